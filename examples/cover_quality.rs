@@ -1,0 +1,71 @@
+//! Prints the quality of the wrapping and draping covers of the given model files (or of the
+//! demo camera): vertex count, angles, edge-length spread and distance to the hull.
+
+use coverwright::cover::{self, CoverKind, CoverParams, VertexKind, metrics};
+use coverwright::mesh::io::{self, LoadOptions};
+use coverwright::mesh::{Aabb, corner_angle};
+use std::path::PathBuf;
+
+fn main() {
+    let paths: Vec<PathBuf> = std::env::args().skip(1).map(PathBuf::from).collect();
+    let models: Vec<(String, Vec<glam::Vec3>)> = if paths.is_empty() {
+        vec![(
+            "demo camera".into(),
+            coverwright::mesh::demo::camera().positions,
+        )]
+    } else {
+        paths
+            .iter()
+            .filter_map(|p| match io::load(p, &LoadOptions::default()) {
+                Ok(m) => Some((p.display().to_string(), m.points)),
+                Err(e) => {
+                    eprintln!("{e}");
+                    None
+                }
+            })
+            .collect()
+    };
+    println!(
+        "| model | cover | vertices | min angle | >=30 deg | <15 deg (not at a corner) | edge CV | hull distance / diagonal |"
+    );
+    println!("|---|---|---:|---:|---:|---:|---:|---:|");
+    for (name, points) in models {
+        for kind in [CoverKind::Wrapping, CoverKind::Draping] {
+            let params = CoverParams {
+                kind,
+                ..Default::default()
+            };
+            let geometry = match cover::build(&points, &params) {
+                Ok(g) => g,
+                Err(e) => {
+                    println!("| {name} | {kind:?} | error: {e} |");
+                    continue;
+                }
+            };
+            let g = &geometry.guide.mesh;
+            let q = metrics::quality(g);
+            let slivers: Vec<usize> = (0..g.faces.len())
+                .filter(|&f| (0..3).any(|i| corner_angle(g.triangle(f), i).to_degrees() < 15.0))
+                .collect();
+            let free_slivers = slivers
+                .iter()
+                .filter(|&&f| {
+                    g.faces[f]
+                        .iter()
+                        .all(|&v| geometry.guide.kinds[v as usize] != VertexKind::Corner)
+                })
+                .count();
+            let diagonal = Aabb::of(&points).map_or(1.0, |b| b.diagonal());
+            let distance = coverwright::project::hull_distance(&geometry);
+            println!(
+                "| {name} | {kind:?} | {} | {:.1} | {:.1}% | {} ({free_slivers}) | {:.3} | {:.3}% |",
+                g.positions.len(),
+                q.min_angle_deg,
+                100.0 * q.share_all_angles_30,
+                slivers.len(),
+                q.edge_length_cv,
+                100.0 * distance / diagonal
+            );
+        }
+    }
+}

@@ -1,0 +1,78 @@
+//! Quality figures of a cover mesh, as report.json and the tests state them.
+
+use crate::mesh::{TriMesh, corner_angle};
+use serde::{Deserialize, Serialize};
+
+/// Triangle shape and size statistics of a mesh.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MeshQuality {
+    /// Smallest interior angle of any triangle, degrees.
+    pub min_angle_deg: f32,
+    /// Share of triangles whose every angle is at least 30 degrees.
+    pub share_all_angles_30: f32,
+    /// Mean edge length, millimetres.
+    pub mean_edge_mm: f32,
+    /// Standard deviation of the edge lengths over their mean.
+    pub edge_length_cv: f32,
+}
+
+/// Measures `mesh`.
+pub fn quality(mesh: &TriMesh) -> MeshQuality {
+    let mut min_angle = f32::INFINITY;
+    let mut good = 0usize;
+    for f in 0..mesh.faces.len() {
+        let tri = mesh.triangle(f);
+        let smallest = (0..3)
+            .map(|i| corner_angle(tri, i))
+            .fold(f32::INFINITY, f32::min)
+            .to_degrees();
+        min_angle = min_angle.min(smallest);
+        if smallest >= 30.0 {
+            good += 1;
+        }
+    }
+    let lengths: Vec<f64> = mesh
+        .edges()
+        .iter()
+        .map(|&[a, b]| (mesh.positions[a as usize] - mesh.positions[b as usize]).length() as f64)
+        .collect();
+    let n = lengths.len().max(1) as f64;
+    let mean = lengths.iter().sum::<f64>() / n;
+    let variance = lengths.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / n;
+    MeshQuality {
+        min_angle_deg: if min_angle.is_finite() {
+            min_angle
+        } else {
+            0.0
+        },
+        share_all_angles_30: good as f32 / mesh.faces.len().max(1) as f32,
+        mean_edge_mm: mean as f32,
+        edge_length_cv: if mean > 0.0 {
+            (variance.sqrt() / mean) as f32
+        } else {
+            0.0
+        },
+    }
+}
+
+/// The largest distance from the surface of `from` to `to`, sampled on a barycentric grid of
+/// about `spacing` millimetres on every face (plus all vertices).
+pub fn one_sided_distance(
+    from: &TriMesh,
+    to: &crate::mesh::parry_bridge::Surface,
+    spacing: f32,
+) -> f32 {
+    let mut worst = 0.0f32;
+    for f in 0..from.faces.len() {
+        let [a, b, c] = from.triangle(f);
+        let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+        let n = ((longest / spacing.max(f32::MIN_POSITIVE)).ceil() as usize).clamp(1, 64);
+        for i in 0..=n {
+            for j in 0..=n - i {
+                let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
+                worst = worst.max(to.distance(a + u * (b - a) + v * (c - a)));
+            }
+        }
+    }
+    worst
+}

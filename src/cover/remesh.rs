@@ -1,0 +1,801 @@
+//! Resampling the hull into near-equilateral, uniformly sized triangles (paper 3.2, after Turk
+//! 1992), by isotropic remeshing (Botsch & Kobbelt 2004): split edges longer than 4/3 L,
+//! collapse edges shorter than 4/5 L, flip edges toward valence 6, relax vertices tangentially
+//! and project them back onto the hull. The hull's sharp edges (creases) and corners are kept:
+//! crease vertices slide only along creases, corners never move.
+
+use crate::mesh::parry_bridge::{Surface, SurfaceError};
+use crate::mesh::{TriMesh, sorted_edge, triangle_area, triangle_normal};
+use glam::Vec3;
+use std::collections::{HashMap, HashSet};
+
+/// Parameters of [`remesh`].
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct RemeshOptions {
+    /// Number of vertices to aim for (the result is within a few percent). Default 1000;
+    /// 200 to 20000.
+    pub target_vertices: usize,
+    /// Split / collapse / flip / relax rounds. Default 12.
+    pub iterations: usize,
+    /// How far G may stray from the hull, as a share of the hull's bounding-box diagonal.
+    /// Hull edges and vertices sharp enough to cause more at the target edge length are kept
+    /// as creases and corners. Default 0.002.
+    pub tolerance: f32,
+}
+
+impl Default for RemeshOptions {
+    fn default() -> Self {
+        RemeshOptions {
+            target_vertices: 1000,
+            iterations: 12,
+            tolerance: 0.002,
+        }
+    }
+}
+
+/// Smallest and largest vertex counts [`remesh`] accepts.
+pub const VERTEX_RANGE: std::ops::RangeInclusive<usize> = 200..=20_000;
+
+/// How a vertex of the remeshed surface may move.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum VertexKind {
+    /// Anywhere on the surface.
+    Free,
+    /// Along a crease (a sharp hull edge, or the open border of a draping cover).
+    Crease,
+    /// Fixed: a sharp hull corner, where creases meet or turn.
+    Corner,
+}
+
+/// The resampled hull G.
+#[derive(Clone, Debug)]
+pub struct Remeshed {
+    /// The new mesh; every vertex lies on the hull.
+    pub mesh: TriMesh,
+    /// How each vertex was constrained.
+    pub kinds: Vec<VertexKind>,
+    /// The edge length aimed for, in millimetres.
+    pub target_edge: f32,
+}
+
+/// Why remeshing failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RemeshError {
+    /// The requested vertex count is outside [`VERTEX_RANGE`].
+    #[error("vertex count {requested} is outside the supported range {min} to {max}")]
+    VertexCount {
+        /// Asked for.
+        requested: usize,
+        /// Smallest allowed.
+        min: usize,
+        /// Largest allowed.
+        max: usize,
+    },
+    /// The hull has no area.
+    #[error("the hull has no area to remesh")]
+    NoArea,
+    /// The hull could not be prepared for projection.
+    #[error(transparent)]
+    Surface(#[from] SurfaceError),
+}
+
+/// Largest turn (degrees) of a crease line at a vertex before the vertex becomes a corner.
+const CORNER_TURN_DEG: f32 = 30.0;
+/// Folds sharper than this (degrees) are creases that G keeps.
+const CREASE_DEG: f32 = 30.0;
+/// The smallest edge the sizing field asks for, as a share of the target edge L.
+const MIN_SIZE: f32 = 0.5;
+/// How fast the sizing field may grow with distance from a curved spot.
+const SIZE_GRADING: f32 = 0.5;
+/// Step size of the tangential relaxation.
+const RELAX_STEP: f32 = 0.6;
+/// Smallest cosine between face normals that a flip or collapse may create.
+const MIN_NORMAL_COS: f32 = 0.9;
+
+/// Resamples `hull` into near-equilateral triangles of uniform size.
+pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshError> {
+    if !VERTEX_RANGE.contains(&opts.target_vertices) {
+        return Err(RemeshError::VertexCount {
+            requested: opts.target_vertices,
+            min: *VERTEX_RANGE.start(),
+            max: *VERTEX_RANGE.end(),
+        });
+    }
+    let area = hull.area();
+    if !(area > 0.0) {
+        return Err(RemeshError::NoArea);
+    }
+    let surface = Surface::new(hull)?;
+    // Equilateral triangles of side L, about two per vertex, cover the area.
+    let mut target = (2.0 * area / (3f32.sqrt() * opts.target_vertices as f32)).sqrt();
+    let diagonal = crate::mesh::Aabb::of(&hull.positions).map_or(0.0, |b| b.diagonal());
+    let mut work = Work::from_hull(hull, target, opts.tolerance * diagonal);
+    let tolerance = opts.tolerance * diagonal;
+    for iteration in 0..opts.iterations {
+        work.update_sizes(hull, &surface, tolerance, target)?;
+        work.split_long();
+        work.collapse_short();
+        work.flip_to_valence();
+        work.relax(&surface, 2);
+        // Steer the edge length toward the requested vertex count while there are rounds left.
+        if iteration + 3 < opts.iterations {
+            let ratio = work.live_vertices() as f32 / opts.target_vertices as f32;
+            target *= ratio.sqrt().clamp(0.8, 1.25);
+        }
+    }
+    work.relax(&surface, 3);
+    let (mesh, kinds) = work.into_mesh();
+    Ok(Remeshed {
+        mesh,
+        kinds,
+        target_edge: target,
+    })
+}
+
+/// The mesh being remeshed, with its crease edges and vertex constraints.
+struct Work {
+    pos: Vec<Vec3>,
+    /// Wanted edge length around each vertex.
+    size: Vec<f32>,
+    faces: Vec<[u32; 3]>,
+    kind: Vec<VertexKind>,
+    creases: HashSet<[u32; 2]>,
+    /// Crease segments of the original hull, for projecting crease vertices.
+    segments: Vec<(Vec3, Vec3)>,
+}
+
+impl Work {
+    /// Marks as creases the hull edges folded more than [`CREASE_DEG`], and as corners the
+    /// crease junctions and the vertices pointed enough that triangles of side `edge` around
+    /// them would cut more than `tolerance` off.
+    fn from_hull(hull: &TriMesh, edge: f32, tolerance: f32) -> Work {
+        let crease_angle = CREASE_DEG.to_radians();
+        let normals = hull.face_normals();
+        let mut edge_faces: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
+        for (f, face) in hull.faces.iter().enumerate() {
+            for i in 0..3 {
+                edge_faces
+                    .entry(sorted_edge(face[i], face[(i + 1) % 3]))
+                    .or_default()
+                    .push(f);
+            }
+        }
+        let mut creases: HashSet<[u32; 2]> = HashSet::new();
+        for (&edge, faces) in &edge_faces {
+            let sharp = match faces.as_slice() {
+                [a, b] => {
+                    let (na, nb) = (normals[*a], normals[*b]);
+                    na != Vec3::ZERO
+                        && nb != Vec3::ZERO
+                        && na.dot(nb).clamp(-1.0, 1.0).acos() > crease_angle
+                }
+                _ => true, // a border (draping cover) or a non-manifold edge
+            };
+            if sharp {
+                creases.insert(edge);
+            }
+        }
+        let mut crease_dirs: Vec<Vec<Vec3>> = vec![Vec::new(); hull.positions.len()];
+        for &[a, b] in &creases {
+            let d = (hull.positions[b as usize] - hull.positions[a as usize]).normalize_or_zero();
+            crease_dirs[a as usize].push(d);
+            crease_dirs[b as usize].push(-d);
+        }
+        let tips = pointed_vertices(hull, edge, tolerance);
+        let kind = crease_dirs
+            .iter()
+            .zip(&tips)
+            .map(|(dirs, &tip)| match dirs.as_slice() {
+                _ if tip => VertexKind::Corner,
+                [] => VertexKind::Free,
+                [d0, d1]
+                    if (-d0.dot(*d1)).clamp(-1.0, 1.0).acos() < CORNER_TURN_DEG.to_radians() =>
+                {
+                    VertexKind::Crease
+                }
+                _ => VertexKind::Corner,
+            })
+            .collect();
+        let mut segments: Vec<(Vec3, Vec3)> = creases
+            .iter()
+            .map(|&[a, b]| (hull.positions[a as usize], hull.positions[b as usize]))
+            .collect();
+        segments.sort_by(|x, y| {
+            x.0.to_array()
+                .partial_cmp(&y.0.to_array())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
+        let size = vec![edge; hull.positions.len()];
+        Work {
+            pos: hull.positions.clone(),
+            size,
+            faces: hull.faces.clone(),
+            kind,
+            creases,
+            segments,
+        }
+    }
+
+    fn live_vertices(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// Adapts the wanted edge length at every vertex to the error measured around it: how far
+    /// the midpoints of its faces and edges sit below the hull, and how far the hull's own
+    /// vertices stand out of the faces nearby. Where that exceeds `tolerance` the size shrinks
+    /// (a chord's sag grows with the square of its length), down to [`MIN_SIZE`] of `target`;
+    /// elsewhere it grows back toward `target`. Sizes then grade smoothly over the mesh.
+    fn update_sizes(
+        &mut self,
+        hull: &TriMesh,
+        surface: &Surface,
+        tolerance: f32,
+        target: f32,
+    ) -> Result<(), SurfaceError> {
+        let mut error = vec![0.0f32; self.pos.len()];
+        for face in &self.faces {
+            let [a, b, c] = face.map(|v| self.pos[v as usize]);
+            let samples = [
+                (a + b + c) / 3.0,
+                0.5 * (a + b),
+                0.5 * (b + c),
+                0.5 * (c + a),
+            ];
+            let worst = samples
+                .iter()
+                .map(|&q| surface.distance(q))
+                .fold(0.0, f32::max);
+            for &v in face {
+                error[v as usize] = error[v as usize].max(worst);
+            }
+        }
+        let current = Surface::new(&TriMesh {
+            positions: self.pos.clone(),
+            faces: self.faces.clone(),
+        })?;
+        for p in hull_samples(hull, 0.5 * target) {
+            let (q, face) = current.closest_point(p);
+            let out = (q - p).length();
+            for &v in &self.faces[face as usize] {
+                error[v as usize] = error[v as usize].max(out);
+            }
+        }
+        for (v, size) in self.size.iter_mut().enumerate() {
+            let factor = (tolerance / error[v].max(f32::MIN_POSITIVE))
+                .sqrt()
+                .clamp(0.7, 1.2);
+            *size = (*size * factor).clamp(MIN_SIZE * target, target);
+        }
+        let vf = self.vertex_faces();
+        for _ in 0..2 {
+            for v in 0..self.pos.len() {
+                for x in neighbours(&self.faces, &vf[v], v as u32) {
+                    let graded = self.size[x as usize] + SIZE_GRADING * self.len(v as u32, x);
+                    self.size[v] = self.size[v].min(graded);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The wanted length of edge (a, b).
+    fn wanted(&self, a: u32, b: u32) -> f32 {
+        0.5 * (self.size[a as usize] + self.size[b as usize])
+    }
+
+    fn len(&self, a: u32, b: u32) -> f32 {
+        (self.pos[a as usize] - self.pos[b as usize]).length()
+    }
+
+    fn vertex_faces(&self) -> Vec<Vec<u32>> {
+        let mut vf = vec![Vec::new(); self.pos.len()];
+        for (f, face) in self.faces.iter().enumerate() {
+            for &v in face {
+                vf[v as usize].push(f as u32);
+            }
+        }
+        vf
+    }
+
+    /// Splits every edge longer than 4/3 of its wanted length at its midpoint, repeatedly,
+    /// refining the faces around split edges red-green style.
+    fn split_long(&mut self) {
+        loop {
+            let mut midpoint: HashMap<[u32; 2], u32> = HashMap::new();
+            for f in 0..self.faces.len() {
+                let face = self.faces[f];
+                for i in 0..3 {
+                    let edge = sorted_edge(face[i], face[(i + 1) % 3]);
+                    if !midpoint.contains_key(&edge)
+                        && self.len(edge[0], edge[1]) > 4.0 / 3.0 * self.wanted(edge[0], edge[1])
+                    {
+                        let m = self.pos.len() as u32;
+                        self.pos
+                            .push(0.5 * (self.pos[edge[0] as usize] + self.pos[edge[1] as usize]));
+                        self.size.push(self.wanted(edge[0], edge[1]));
+                        let on_crease = self.creases.contains(&edge);
+                        self.kind.push(if on_crease {
+                            VertexKind::Crease
+                        } else {
+                            VertexKind::Free
+                        });
+                        midpoint.insert(edge, m);
+                    }
+                }
+            }
+            if midpoint.is_empty() {
+                return;
+            }
+            for (&[a, b], &m) in &midpoint {
+                if self.creases.remove(&[a, b]) {
+                    self.creases.insert(sorted_edge(a, m));
+                    self.creases.insert(sorted_edge(m, b));
+                }
+            }
+            let old = std::mem::take(&mut self.faces);
+            for face in old {
+                let mid: [Option<u32>; 3] = std::array::from_fn(|i| {
+                    midpoint
+                        .get(&sorted_edge(face[i], face[(i + 1) % 3]))
+                        .copied()
+                });
+                self.refine_face(face, mid);
+            }
+        }
+    }
+
+    /// Replaces `face` by the triangles that its split edges (`mid[i]` on edge i→i+1) imply.
+    fn refine_face(&mut self, face: [u32; 3], mid: [Option<u32>; 3]) {
+        let split = mid.iter().filter(|m| m.is_some()).count();
+        let v = |i: usize| face[i % 3];
+        match split {
+            0 => self.faces.push(face),
+            1 => {
+                let i = (0..3).find(|&i| mid[i].is_some()).unwrap_or(0);
+                let m = mid[i].unwrap_or(face[0]);
+                self.faces.push([v(i), m, v(i + 2)]);
+                self.faces.push([m, v(i + 1), v(i + 2)]);
+            }
+            2 => {
+                let i = (0..3).find(|&i| mid[i].is_none()).unwrap_or(0);
+                let (a, b, c) = (v(i), v(i + 1), v(i + 2));
+                let (m1, m2) = (mid[(i + 1) % 3].unwrap_or(b), mid[(i + 2) % 3].unwrap_or(c));
+                self.faces.push([m1, c, m2]);
+                if self.len(a, m1) < self.len(b, m2) {
+                    self.faces.push([a, b, m1]);
+                    self.faces.push([a, m1, m2]);
+                } else {
+                    self.faces.push([a, b, m2]);
+                    self.faces.push([b, m1, m2]);
+                }
+            }
+            _ => {
+                let [m0, m1, m2] = mid.map(|m| m.unwrap_or(face[0]));
+                self.faces.push([face[0], m0, m2]);
+                self.faces.push([m0, face[1], m1]);
+                self.faces.push([m2, m1, face[2]]);
+                self.faces.push([m0, m1, m2]);
+            }
+        }
+    }
+
+    /// Collapses edges shorter than 4/5 of their wanted length, unless that would create an
+    /// edge longer than 4/3 of its wanted length, change the topology, fold a face, or move a
+    /// crease or a corner off its place.
+    fn collapse_short(&mut self) {
+        let mut vf = self.vertex_faces();
+        let mut face_alive = vec![true; self.faces.len()];
+        let mut vertex_alive = vec![true; self.pos.len()];
+        let mut short: Vec<(f32, [u32; 2])> = TriMesh {
+            positions: Vec::new(),
+            faces: self.faces.clone(),
+        }
+        .edges()
+        .into_iter()
+        .map(|[a, b]| (self.len(a, b) / self.wanted(a, b), [a, b]))
+        .filter(|(ratio, _)| *ratio < 4.0 / 5.0)
+        .collect();
+        short.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        for (_, [a, b]) in short {
+            if !vertex_alive[a as usize]
+                || !vertex_alive[b as usize]
+                || self.len(a, b) >= 4.0 / 5.0 * self.wanted(a, b)
+            {
+                continue;
+            }
+            let shared: Vec<u32> = vf[a as usize]
+                .iter()
+                .copied()
+                .filter(|&f| self.faces[f as usize].contains(&b))
+                .collect();
+            if shared.is_empty() {
+                continue;
+            }
+            let Some((removed, kept, target)) = self.collapse_plan(a, b) else {
+                continue;
+            };
+            if !self.collapse_is_safe(removed, kept, target, &shared, &vf) {
+                continue;
+            }
+            // Carry the removed vertex's creases over to the kept one.
+            for x in neighbours(&self.faces, &vf[removed as usize], removed) {
+                if self.creases.remove(&sorted_edge(removed, x)) && x != kept {
+                    self.creases.insert(sorted_edge(kept, x));
+                }
+            }
+            for &f in &shared {
+                face_alive[f as usize] = false;
+            }
+            let moved: Vec<u32> = vf[removed as usize].clone();
+            for f in moved {
+                if face_alive[f as usize] {
+                    for v in &mut self.faces[f as usize] {
+                        if *v == removed {
+                            *v = kept;
+                        }
+                    }
+                    vf[kept as usize].push(f);
+                }
+            }
+            for face in shared.iter().map(|&f| self.faces[f as usize]) {
+                for v in face {
+                    vf[v as usize].retain(|&f| face_alive[f as usize]);
+                }
+            }
+            self.pos[kept as usize] = target;
+            vertex_alive[removed as usize] = false;
+            vf[removed as usize].clear();
+        }
+        self.compact(&face_alive, &vertex_alive);
+    }
+
+    /// Which end of edge (a, b) goes, which stays, and where the kept one ends up; `None` when
+    /// the constraints forbid the collapse.
+    fn collapse_plan(&self, a: u32, b: u32) -> Option<(u32, u32, Vec3)> {
+        let (ka, kb) = (self.kind[a as usize], self.kind[b as usize]);
+        let along_crease = self.creases.contains(&sorted_edge(a, b));
+        let mid = 0.5 * (self.pos[a as usize] + self.pos[b as usize]);
+        use VertexKind::*;
+        match (ka, kb) {
+            (Corner, Corner) => None,
+            (Free, Free) => Some((a, b, mid)),
+            (Crease, Crease) if along_crease => Some((a, b, mid)),
+            (Crease, Crease) => None,
+            (Free, _) => Some((a, b, self.pos[b as usize])),
+            (_, Free) => Some((b, a, self.pos[a as usize])),
+            (Crease, Corner) if along_crease => Some((a, b, self.pos[b as usize])),
+            (Corner, Crease) if along_crease => Some((b, a, self.pos[a as usize])),
+            _ => None,
+        }
+    }
+
+    fn collapse_is_safe(
+        &self,
+        removed: u32,
+        kept: u32,
+        target: Vec3,
+        shared: &[u32],
+        vf: &[Vec<u32>],
+    ) -> bool {
+        let nr = neighbours(&self.faces, &vf[removed as usize], removed);
+        let nk = neighbours(&self.faces, &vf[kept as usize], kept);
+        // Link condition: the two ends share exactly the vertices opposite the edge.
+        let common = nr.iter().filter(|x| nk.contains(x)).count();
+        if common != shared.len() {
+            return false;
+        }
+        let too_long =
+            |x: u32| (self.pos[x as usize] - target).length() > 4.0 / 3.0 * self.wanted(kept, x);
+        if nr
+            .iter()
+            .chain(&nk)
+            .any(|&x| x != removed && x != kept && too_long(x))
+        {
+            return false;
+        }
+        for &f in vf[removed as usize].iter().chain(&vf[kept as usize]) {
+            if shared.contains(&f) {
+                continue;
+            }
+            let face = self.faces[f as usize];
+            let before = face.map(|v| self.pos[v as usize]);
+            let after = face.map(|v| {
+                if v == removed || v == kept {
+                    target
+                } else {
+                    self.pos[v as usize]
+                }
+            });
+            let (n0, n1) = (triangle_normal(before), triangle_normal(after));
+            if n1 == Vec3::ZERO || n0.dot(n1) < MIN_NORMAL_COS {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Removes dead faces and vertices and renumbers the rest.
+    fn compact(&mut self, face_alive: &[bool], vertex_alive: &[bool]) {
+        let mut new_index = vec![u32::MAX; self.pos.len()];
+        let mut pos = Vec::with_capacity(self.pos.len());
+        let mut kind = Vec::with_capacity(self.pos.len());
+        let mut size = Vec::with_capacity(self.pos.len());
+        for v in 0..self.pos.len() {
+            if vertex_alive[v] {
+                new_index[v] = pos.len() as u32;
+                pos.push(self.pos[v]);
+                kind.push(self.kind[v]);
+                size.push(self.size[v]);
+            }
+        }
+        self.faces = self
+            .faces
+            .iter()
+            .zip(face_alive)
+            .filter(|(_, alive)| **alive)
+            .map(|(f, _)| f.map(|v| new_index[v as usize]))
+            .collect();
+        self.creases = self
+            .creases
+            .iter()
+            .map(|&[a, b]| sorted_edge(new_index[a as usize], new_index[b as usize]))
+            .filter(|[a, b]| *a != u32::MAX && *b != u32::MAX)
+            .collect();
+        self.pos = pos;
+        self.kind = kind;
+        self.size = size;
+    }
+
+    /// Flips interior non-crease edges where that brings the four vertices' valences closer to
+    /// 6 (4 on the open border), keeping the surface's shape.
+    fn flip_to_valence(&mut self) {
+        let mut vf = self.vertex_faces();
+        let edges = TriMesh {
+            positions: Vec::new(),
+            faces: self.faces.clone(),
+        }
+        .edges();
+        let border: HashSet<u32> = TriMesh {
+            positions: Vec::new(),
+            faces: self.faces.clone(),
+        }
+        .boundary_edges()
+        .into_iter()
+        .flatten()
+        .collect();
+        let mut valence = vec![0i32; self.pos.len()];
+        for &[a, b] in &edges {
+            valence[a as usize] += 1;
+            valence[b as usize] += 1;
+        }
+        let target = |v: u32| if border.contains(&v) { 4 } else { 6 };
+        for [a, b] in edges {
+            if self.creases.contains(&[a, b]) {
+                continue;
+            }
+            let shared: Vec<u32> = vf[a as usize]
+                .iter()
+                .copied()
+                .filter(|&f| self.faces[f as usize].contains(&b))
+                .collect();
+            let [f1, f2] = shared[..] else { continue };
+            let (Some(c1), Some(c2)) = (
+                opposite(self.faces[f1 as usize], a, b),
+                opposite(self.faces[f2 as usize], a, b),
+            ) else {
+                continue;
+            };
+            // f_ab has the directed edge a→b with opposite c; the other has b→a with opposite d.
+            let (f_ab, c, f_ba, d) = if has_directed(self.faces[f1 as usize], a, b) {
+                (f1, c1, f2, c2)
+            } else {
+                (f2, c2, f1, c1)
+            };
+            if c == d
+                || vf[c as usize]
+                    .iter()
+                    .any(|&f| self.faces[f as usize].contains(&d))
+            {
+                continue;
+            }
+            let deviation = |va: i32, vb: i32, vc: i32, vd: i32| {
+                (va - target(a)).abs()
+                    + (vb - target(b)).abs()
+                    + (vc - target(c)).abs()
+                    + (vd - target(d)).abs()
+            };
+            let (va, vb, vc, vd) = (
+                valence[a as usize],
+                valence[b as usize],
+                valence[c as usize],
+                valence[d as usize],
+            );
+            if deviation(va - 1, vb - 1, vc + 1, vd + 1) >= deviation(va, vb, vc, vd) {
+                continue;
+            }
+            let p = |v: u32| self.pos[v as usize];
+            let (new1, new2) = ([a, d, c], [d, b, c]);
+            let n_old = triangle_normal([p(a), p(b), p(c)]) + triangle_normal([p(b), p(a), p(d)]);
+            let (n1, n2) = (triangle_normal(new1.map(p)), triangle_normal(new2.map(p)));
+            let tiny = 1e-6 * self.len(a, b).powi(2);
+            if n1.dot(n2) < MIN_NORMAL_COS
+                || n1.dot(n_old) <= 0.0
+                || n2.dot(n_old) <= 0.0
+                || triangle_area(new1.map(p)) < tiny
+                || triangle_area(new2.map(p)) < tiny
+            {
+                continue;
+            }
+            self.faces[f_ab as usize] = new1;
+            self.faces[f_ba as usize] = new2;
+            vf[a as usize].retain(|&f| f != f_ba);
+            vf[b as usize].retain(|&f| f != f_ab);
+            vf[c as usize].push(f_ba);
+            vf[d as usize].push(f_ab);
+            valence[a as usize] -= 1;
+            valence[b as usize] -= 1;
+            valence[c as usize] += 1;
+            valence[d as usize] += 1;
+        }
+    }
+
+    /// Moves every free vertex toward the centroid of its neighbours within the tangent plane,
+    /// and every crease vertex toward the middle of its two crease neighbours, then projects
+    /// them back onto the hull (free) or onto the hull's creases (crease). Corners stay.
+    fn relax(&mut self, surface: &Surface, rounds: usize) {
+        for _ in 0..rounds {
+            let vf = self.vertex_faces();
+            let mesh = TriMesh {
+                positions: self.pos.clone(),
+                faces: self.faces.clone(),
+            };
+            let normals = mesh.vertex_normals();
+            let mut next = self.pos.clone();
+            for v in 0..self.pos.len() {
+                let around = neighbours(&self.faces, &vf[v], v as u32);
+                if around.is_empty() {
+                    continue;
+                }
+                let p = self.pos[v];
+                match self.kind[v] {
+                    VertexKind::Free => {
+                        let centroid = around.iter().map(|&x| self.pos[x as usize]).sum::<Vec3>()
+                            / around.len() as f32;
+                        let n = normals[v];
+                        let step = centroid - p;
+                        next[v] = surface
+                            .closest_point(p + RELAX_STEP * (step - n * n.dot(step)))
+                            .0;
+                    }
+                    VertexKind::Crease => {
+                        let along: Vec<u32> = around
+                            .into_iter()
+                            .filter(|&x| self.creases.contains(&sorted_edge(v as u32, x)))
+                            .collect();
+                        if let [x, y] = along[..] {
+                            let (px, py) = (self.pos[x as usize], self.pos[y as usize]);
+                            let moved = p + RELAX_STEP * (0.5 * (px + py) - p);
+                            next[v] = self.project_to_crease(moved, (py - px).normalize_or_zero());
+                        }
+                    }
+                    VertexKind::Corner => {}
+                }
+            }
+            self.pos = next;
+        }
+    }
+
+    /// The closest point on a hull crease running roughly along `direction`.
+    fn project_to_crease(&self, p: Vec3, direction: Vec3) -> Vec3 {
+        let mut best = (f32::INFINITY, p);
+        let mut best_any = (f32::INFINITY, p);
+        for &(a, b) in &self.segments {
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
+            let q = a + t * ab;
+            let d = (q - p).length_squared();
+            if d < best_any.0 {
+                best_any = (d, q);
+            }
+            if d < best.0 && ab.normalize_or_zero().dot(direction).abs() > 0.7 {
+                best = (d, q);
+            }
+        }
+        if best.0.is_finite() {
+            best.1
+        } else {
+            best_any.1
+        }
+    }
+
+    fn into_mesh(self) -> (TriMesh, Vec<VertexKind>) {
+        (
+            TriMesh {
+                positions: self.pos,
+                faces: self.faces,
+            },
+            self.kind,
+        )
+    }
+}
+
+/// The hull's vertices, and points along its edges about `spacing` apart: where its folds
+/// stand out of a coarser mesh.
+fn hull_samples(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
+    let mut samples = hull.positions.clone();
+    for [a, b] in hull.edges() {
+        let (pa, pb) = (hull.positions[a as usize], hull.positions[b as usize]);
+        let n = ((pa - pb).length() / spacing).ceil().min(64.0) as usize;
+        samples.extend((1..n).map(|i| pa.lerp(pb, i as f32 / n as f32)));
+    }
+    samples
+}
+
+/// 2π minus the sum of the face angles at each vertex (π minus it on a border): how pointed
+/// the surface is there.
+fn angle_deficits(mesh: &TriMesh) -> Vec<f32> {
+    let mut sum = vec![0.0f32; mesh.positions.len()];
+    for f in 0..mesh.faces.len() {
+        let tri = mesh.triangle(f);
+        for (i, &v) in mesh.faces[f].iter().enumerate() {
+            sum[v as usize] += crate::mesh::corner_angle(tri, i);
+        }
+    }
+    let mut full = vec![std::f32::consts::TAU; mesh.positions.len()];
+    for [a, b] in mesh.boundary_edges() {
+        full[a as usize] = std::f32::consts::PI;
+        full[b as usize] = std::f32::consts::PI;
+    }
+    sum.iter().zip(&full).map(|(s, f)| f - s).collect()
+}
+
+/// The hull vertices pointed enough that triangles of side `edge` around them would cut more
+/// than `tolerance` off: a cone of angle deficit δ rises about r·sqrt(δ/π) over a disc of
+/// radius r = L/√3. Of two such vertices closer than L/2 only the more pointed one is kept,
+/// so fixed vertices never crowd into slivers.
+fn pointed_vertices(hull: &TriMesh, edge: f32, tolerance: f32) -> Vec<bool> {
+    let deficit = angle_deficits(hull);
+    let mut order: Vec<usize> = (0..deficit.len()).collect();
+    order.sort_by(|&a, &b| deficit[b].total_cmp(&deficit[a]).then(a.cmp(&b)));
+    let mut chosen: Vec<usize> = Vec::new();
+    let mut tip = vec![false; deficit.len()];
+    for v in order {
+        let rise =
+            MIN_SIZE * edge / 3f32.sqrt() * (deficit[v].max(0.0) / std::f32::consts::PI).sqrt();
+        if rise <= tolerance {
+            break;
+        }
+        let p = hull.positions[v];
+        if chosen
+            .iter()
+            .all(|&c| (hull.positions[c] - p).length() >= 0.5 * edge)
+        {
+            chosen.push(v);
+            tip[v] = true;
+        }
+    }
+    tip
+}
+
+/// The vertices around `v`, from the faces `around` that use it, each once, in a stable order.
+fn neighbours(faces: &[[u32; 3]], around: &[u32], v: u32) -> Vec<u32> {
+    let mut out: Vec<u32> = around
+        .iter()
+        .flat_map(|&f| faces[f as usize])
+        .filter(|&x| x != v)
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// The vertex of `face` that is neither `a` nor `b`.
+fn opposite(face: [u32; 3], a: u32, b: u32) -> Option<u32> {
+    face.into_iter().find(|&v| v != a && v != b)
+}
+
+/// True when `face` runs a→b (rather than b→a).
+fn has_directed(face: [u32; 3], a: u32, b: u32) -> bool {
+    (0..3).any(|i| face[i] == a && face[(i + 1) % 3] == b)
+}

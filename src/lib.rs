@@ -1,0 +1,15 @@
+//! Coverwright designs sewable fabric covers for 3D objects, after Igarashi et al.,
+//! "Interactive Cover Design Considering Physical Constraints".
+//!
+//! The pipeline, one module per stage, each a plain function on plain data:
+//! - [`mesh`]: triangle meshes, model loading (OBJ, STL, PLY, glTF/GLB, XYZ), the demo model;
+//! - [`cover`]: the convex hull (wrapping or draping), its resampling G and the target cover C0;
+//! - [`project`]: the saved design document and the report of a run;
+//! - `ui` (feature `gui`): the window, the 3D view and the panels.
+
+pub mod atomic;
+pub mod cover;
+pub mod mesh;
+pub mod project;
+#[cfg(feature = "gui")]
+pub mod ui;

@@ -1,0 +1,55 @@
+//! The one place where Coverwright's glam vectors meet parry3d's (parry uses another glam
+//! version): a surface for closest-point queries and ray casts against a triangle mesh.
+
+use super::TriMesh;
+use glam::Vec3;
+use parry3d::math::Vector as PVec;
+use parry3d::query::{PointQueryWithLocation, Ray, RayCast};
+use parry3d::shape::TriMesh as ParryMesh;
+
+fn to_parry(v: Vec3) -> PVec {
+    PVec::new(v.x, v.y, v.z)
+}
+
+fn from_parry(v: PVec) -> Vec3 {
+    Vec3::new(v.x, v.y, v.z)
+}
+
+/// A triangle mesh with a bounding-volume hierarchy, for nearest-point and ray queries.
+pub struct Surface {
+    shape: ParryMesh,
+}
+
+/// Why a surface could not be built.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot build a query structure for the surface: {0}")]
+pub struct SurfaceError(String);
+
+impl Surface {
+    /// Builds the query structure for `mesh` (which needs at least one triangle).
+    pub fn new(mesh: &TriMesh) -> Result<Self, SurfaceError> {
+        let vertices = mesh.positions.iter().map(|&p| to_parry(p)).collect();
+        let shape = ParryMesh::new(vertices, mesh.faces.clone())
+            .map_err(|e| SurfaceError(format!("{e:?}")))?;
+        Ok(Surface { shape })
+    }
+
+    /// The closest point on the surface to `p` and the index of the face it lies on.
+    pub fn closest_point(&self, p: Vec3) -> (Vec3, u32) {
+        let (proj, (face, _)) = self
+            .shape
+            .project_local_point_and_get_location(to_parry(p), false);
+        (from_parry(proj.point), face)
+    }
+
+    /// Distance from `p` to the surface.
+    pub fn distance(&self, p: Vec3) -> f32 {
+        (self.closest_point(p).0 - p).length()
+    }
+
+    /// Distance along the ray to the first hit, if any within `max_distance`.
+    pub fn ray_hit(&self, origin: Vec3, direction: Vec3, max_distance: f32) -> Option<f32> {
+        let ray = Ray::new(to_parry(origin), to_parry(direction));
+        self.shape.cast_local_ray(&ray, max_distance, false)
+    }
+}

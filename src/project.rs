@@ -1,0 +1,219 @@
+//! The saved design document (`design.json`) and the report of a run (`report.json`).
+//!
+//! The document holds only what the user chose; everything else (hull, G, C0) is derived from
+//! it and recomputed after loading. It carries a version number, and fields added later default
+//! so old files keep loading.
+
+use crate::atomic::write_atomic;
+use crate::cover::{CoverGeometry, CoverKind, CoverParams, StageTimings, metrics};
+use crate::mesh::io::{Format, LoadOptions, Model, Unit};
+use crate::mesh::parry_bridge::Surface;
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Version of the design document format this build writes.
+pub const DESIGN_VERSION: u32 = 1;
+
+/// The saved design: which model, how to read it, and the user's choices.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Design {
+    /// Format version ([`DESIGN_VERSION`] when written by this build).
+    pub version: u32,
+    /// The model file; `None` for the built-in demo model.
+    pub model: Option<PathBuf>,
+    /// How the model file is read.
+    pub load: LoadOptions,
+    /// The cover's geometry parameters.
+    pub cover: CoverParams,
+}
+
+impl Default for Design {
+    fn default() -> Self {
+        Design {
+            version: DESIGN_VERSION,
+            model: None,
+            load: LoadOptions::default(),
+            cover: CoverParams::default(),
+        }
+    }
+}
+
+/// A design file that could not be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum DesignError {
+    /// File system error.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Not a design document.
+    #[error("{}: not a Coverwright design: {source}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: serde_json::Error,
+    },
+    /// Written by a newer Coverwright.
+    #[error("{}: design version {found} is newer than this Coverwright reads ({DESIGN_VERSION})", path.display())]
+    TooNew {
+        /// The file.
+        path: PathBuf,
+        /// Its version.
+        found: u32,
+    },
+}
+
+impl Design {
+    /// Writes the design as JSON, atomically.
+    pub fn save(&self, path: &Path) -> Result<(), DesignError> {
+        write_json(path, self).map_err(|source| DesignError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// Reads a design written by this or an older version.
+    pub fn open(path: &Path) -> Result<Design, DesignError> {
+        let text = std::fs::read_to_string(path).map_err(|source| DesignError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let design: Design = serde_json::from_str(&text).map_err(|source| DesignError::Parse {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        if design.version > DESIGN_VERSION {
+            return Err(DesignError::TooNew {
+                path: path.to_path_buf(),
+                found: design.version,
+            });
+        }
+        Ok(design)
+    }
+}
+
+/// Serialises `value` as pretty JSON and writes it atomically.
+pub fn write_json<T: Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
+    let text = serde_json::to_string_pretty(value).map_err(std::io::Error::other)?;
+    write_atomic(path, text.as_bytes())
+}
+
+/// What a run measured: `report.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Report {
+    /// The input model.
+    pub model: ModelReport,
+    /// The cover geometry G / C0.
+    pub cover: CoverReport,
+    /// Milliseconds per stage.
+    pub timings_ms: StageTimings,
+}
+
+/// The model part of the report.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ModelReport {
+    /// The file read.
+    pub path: PathBuf,
+    /// Its format.
+    pub format: Format,
+    /// Distinct points.
+    pub points: usize,
+    /// Triangles (0 for a point cloud).
+    pub triangles: usize,
+    /// The unit its coordinates were taken in.
+    pub unit: Unit,
+    /// Bounding box in millimetres.
+    pub bbox_mm: BoxReport,
+}
+
+/// A bounding box with its size.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BoxReport {
+    /// Smallest corner.
+    pub min: Vec3,
+    /// Largest corner.
+    pub max: Vec3,
+    /// Extent along x, y, z.
+    pub size: Vec3,
+}
+
+/// The cover part of the report.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CoverReport {
+    /// Wrapping or draping.
+    pub kind: CoverKind,
+    /// Vertices of G (and C0).
+    pub vertices: usize,
+    /// Triangles of G (and C0).
+    pub triangles: usize,
+    /// Smallest triangle angle of G, degrees.
+    pub min_angle_deg: f32,
+    /// Share of G's triangles with all angles of at least 30 degrees.
+    pub share_all_angles_30: f32,
+    /// Mean edge length of G, millimetres.
+    pub mean_edge_mm: f32,
+    /// Edge length standard deviation over mean.
+    pub edge_length_cv: f32,
+    /// Two-sided distance between G and the convex hull, millimetres (sampled).
+    pub max_hull_distance_mm: f32,
+    /// The play C0 stands off G by, millimetres.
+    pub play_mm: f32,
+}
+
+impl ModelReport {
+    /// Describes a loaded model.
+    pub fn new(path: &Path, model: &Model) -> Self {
+        let bbox = model.bbox();
+        ModelReport {
+            path: path.to_path_buf(),
+            format: model.format,
+            points: model.points.len(),
+            triangles: model.triangles.len(),
+            unit: model.unit,
+            bbox_mm: BoxReport {
+                min: bbox.min,
+                max: bbox.max,
+                size: bbox.size(),
+            },
+        }
+    }
+}
+
+impl CoverReport {
+    /// Measures a built cover.
+    pub fn new(geometry: &CoverGeometry, params: &CoverParams) -> Self {
+        let g = &geometry.guide.mesh;
+        let q = metrics::quality(g);
+        CoverReport {
+            kind: params.kind,
+            vertices: g.positions.len(),
+            triangles: g.faces.len(),
+            min_angle_deg: q.min_angle_deg,
+            share_all_angles_30: q.share_all_angles_30,
+            mean_edge_mm: q.mean_edge_mm,
+            edge_length_cv: q.edge_length_cv,
+            max_hull_distance_mm: hull_distance(geometry),
+            play_mm: params.play_mm,
+        }
+    }
+}
+
+/// The two-sided distance between G and the hull it resamples, sampled at a quarter edge length.
+pub fn hull_distance(geometry: &CoverGeometry) -> f32 {
+    let spacing = geometry.guide.target_edge / 4.0;
+    let (Ok(hull), Ok(g)) = (
+        Surface::new(&geometry.hull.mesh),
+        Surface::new(&geometry.guide.mesh),
+    ) else {
+        return f32::NAN;
+    };
+    metrics::one_sided_distance(&geometry.guide.mesh, &hull, spacing).max(
+        metrics::one_sided_distance(&geometry.hull.mesh, &g, spacing),
+    )
+}
