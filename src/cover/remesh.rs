@@ -254,7 +254,7 @@ impl Work {
             positions: self.pos.clone(),
             faces: self.faces.clone(),
         })?;
-        for p in hull_samples(hull, 0.5 * target) {
+        for p in crate::cover::offset::hull_points(hull, 0.5 * target) {
             let (q, face) = current.closest_point(p);
             let out = (q - p).length();
             for &v in &self.faces[face as usize] {
@@ -718,18 +718,6 @@ impl Work {
             self.kind,
         )
     }
-}
-
-/// The hull's vertices, and points along its edges about `spacing` apart: where its folds
-/// stand out of a coarser mesh.
-fn hull_samples(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
-    let mut samples = hull.positions.clone();
-    for [a, b] in hull.edges() {
-        let (pa, pb) = (hull.positions[a as usize], hull.positions[b as usize]);
-        let n = ((pa - pb).length() / spacing).ceil().min(64.0) as usize;
-        samples.extend((1..n).map(|i| pa.lerp(pb, i as f32 / n as f32)));
-    }
-    samples
 }
 
 /// 2π minus the sum of the face angles at each vertex (π minus it on a border): how pointed

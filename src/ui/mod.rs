@@ -1,1 +1,186 @@
-//! placeholder
+//! The designer window (feature `gui`): a 3D view with an orbit camera showing the model and
+//! its cover, and an egui side panel to open a model and set the cover's parameters.
+//!
+//! [`UiPlugin`] adds:
+//! - resources [`Workspace`] (the loaded model and the current cover) and [`ViewOptions`];
+//! - systems that start background jobs (loading, cover building, the file dialog) on
+//!   `AsyncComputeTaskPool` and poll them, so the window never freezes;
+//! - the scene systems that turn the current cover into meshes, and the panel.
+
+mod jobs;
+mod panel;
+mod scene;
+mod screenshot;
+
+use crate::cover::{CoverGeometry, CoverParams};
+use crate::mesh::io::LoadOptions;
+use crate::project::CoverReport;
+use bevy::prelude::*;
+use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
+use bevy_panorbit_camera::{PanOrbitCameraPlugin, PanOrbitCameraSystemSet};
+use glam::Vec3 as GVec3;
+use std::path::PathBuf;
+
+/// How the window was asked to start.
+#[derive(Clone, Debug, Default)]
+pub struct Launch {
+    /// A model file to open instead of the demo camera.
+    pub model: Option<PathBuf>,
+    /// Save a screenshot here after `frames` frames, then quit.
+    pub screenshot: Option<PathBuf>,
+    /// Frames to wait before the screenshot.
+    pub frames: u32,
+}
+
+/// Opens the designer window and runs until it is closed.
+pub fn run(launch: Launch) {
+    App::new()
+        .insert_resource(ClearColor(Color::srgb(0.16, 0.17, 0.19)))
+        .add_plugins(DefaultPlugins.set(WindowPlugin {
+            primary_window: Some(Window {
+                title: "Coverwright".into(),
+                resolution: (1280, 800).into(),
+                ..default()
+            }),
+            ..default()
+        }))
+        .add_plugins((
+            EguiPlugin::default(),
+            PanOrbitCameraPlugin,
+            UiPlugin { launch },
+        ))
+        .run();
+}
+
+/// The designer's systems and resources (see the module docs).
+pub struct UiPlugin {
+    /// How the window was asked to start.
+    pub launch: Launch,
+}
+
+impl Plugin for UiPlugin {
+    fn build(&self, app: &mut App) {
+        let mut workspace = Workspace::default();
+        match &self.launch.model {
+            Some(path) => workspace.request_open(path.clone()),
+            None => workspace.use_demo(),
+        }
+        app.insert_resource(workspace)
+            .init_resource::<ViewOptions>()
+            .init_resource::<jobs::Jobs>()
+            .add_systems(Startup, scene::setup)
+            .add_systems(
+                Update,
+                (
+                    jobs::start_jobs,
+                    jobs::poll_jobs,
+                    scene::show_model,
+                    scene::show_cover,
+                    scene::apply_view_options,
+                )
+                    .chain(),
+            )
+            .add_systems(
+                Update,
+                scene::block_camera_over_panel.before(PanOrbitCameraSystemSet),
+            )
+            .add_systems(EguiPrimaryContextPass, panel::side_panel);
+        if let Some(path) = &self.launch.screenshot {
+            app.insert_resource(screenshot::ScreenshotPlan::new(
+                path.clone(),
+                self.launch.frames,
+            ))
+            .add_systems(Update, screenshot::take_screenshot);
+        }
+    }
+}
+
+/// The model being designed for and its current cover: what the panel edits and the scene shows.
+#[derive(Resource, Default)]
+pub struct Workspace {
+    /// Display name of the model.
+    pub model_name: String,
+    /// The model file, `None` for the demo.
+    pub model_path: Option<PathBuf>,
+    /// How the model file is read.
+    pub load: LoadOptions,
+    /// The model's points (mm, y up).
+    pub points: Vec<GVec3>,
+    /// The model's triangles, for display.
+    pub triangles: Vec<[u32; 3]>,
+    /// Bumped whenever a new model is in place, so the scene reframes.
+    pub model_generation: u64,
+    /// The cover parameters as the user set them.
+    pub params: CoverParams,
+    /// The cover built for `params`, once ready.
+    pub geometry: Option<CoverGeometry>,
+    /// Its measurements.
+    pub report: Option<CoverReport>,
+    /// Bumped whenever `geometry` changes.
+    pub cover_generation: u64,
+    /// A path to open, set by the panel and picked up by the job system.
+    pub pending_open: Option<PathBuf>,
+    /// The path field's text.
+    pub path_text: String,
+    /// True when the cover no longer matches `params`.
+    pub cover_stale: bool,
+    /// The last error, shown in the panel.
+    pub error: Option<String>,
+}
+
+impl Workspace {
+    /// Puts the built-in demo camera in place.
+    pub fn use_demo(&mut self) {
+        let demo = crate::mesh::demo::camera();
+        self.set_model("demo camera".into(), None, demo.positions, demo.faces);
+    }
+
+    /// Asks for `path` to be loaded in the background.
+    pub fn request_open(&mut self, path: PathBuf) {
+        self.path_text = path.display().to_string();
+        self.pending_open = Some(path);
+    }
+
+    /// Installs a loaded model and marks its cover for rebuilding.
+    pub fn set_model(
+        &mut self,
+        name: String,
+        path: Option<PathBuf>,
+        points: Vec<GVec3>,
+        triangles: Vec<[u32; 3]>,
+    ) {
+        self.model_name = name;
+        self.model_path = path;
+        self.points = points;
+        self.triangles = triangles;
+        self.model_generation += 1;
+        self.geometry = None;
+        self.report = None;
+        self.cover_stale = true;
+        self.error = None;
+    }
+}
+
+/// What the 3D view shows.
+#[derive(Resource, Clone, Debug, PartialEq)]
+pub struct ViewOptions {
+    /// Draw the model.
+    pub show_model: bool,
+    /// Draw the cover C0 as a see-through surface.
+    pub cover_surface: bool,
+    /// Draw the cover's triangle edges.
+    pub cover_wireframe: bool,
+    /// Opacity of the cover surface, 0 to 1.
+    pub cover_opacity: f32,
+}
+
+impl Default for ViewOptions {
+    fn default() -> Self {
+        ViewOptions {
+            show_model: true,
+            cover_surface: true,
+            cover_wireframe: true,
+            cover_opacity: 0.35,
+        }
+    }
+}

@@ -1,0 +1,123 @@
+//! Background work: loading a model, building its cover, and the native file dialog, each a
+//! task on `AsyncComputeTaskPool`, polled once a frame so the window never waits for them.
+
+use super::Workspace;
+use crate::cover::{self, CoverGeometry, CoverParams};
+use crate::mesh::io::{self, LoadOptions, Model};
+use crate::project::CoverReport;
+use bevy::prelude::*;
+use bevy::tasks::futures_lite::future::{block_on, poll_once};
+use bevy::tasks::{AsyncComputeTaskPool, Task};
+use std::path::PathBuf;
+
+/// The tasks in flight.
+#[derive(Resource, Default)]
+pub struct Jobs {
+    open: Option<Task<Result<(PathBuf, Model), String>>>,
+    build: Option<(
+        CoverParams,
+        Task<Result<(CoverGeometry, CoverReport), String>>,
+    )>,
+    dialog: Option<Task<Option<PathBuf>>>,
+}
+
+impl Jobs {
+    /// True while a model is loading or a cover is being built.
+    pub fn busy(&self) -> bool {
+        self.open.is_some() || self.build.is_some()
+    }
+
+    /// Opens the native file dialog in the background (the chosen file is then opened).
+    pub fn browse(&mut self) {
+        if self.dialog.is_none() {
+            self.dialog = Some(AsyncComputeTaskPool::get().spawn(async {
+                rfd::AsyncFileDialog::new()
+                    .set_title("Open a model")
+                    .add_filter("3D models", &["obj", "stl", "ply", "gltf", "glb", "xyz"])
+                    .pick_file()
+                    .await
+                    .map(|file| file.path().to_path_buf())
+            }));
+        }
+    }
+}
+
+/// Starts loading a requested file, or building a stale cover when nothing else runs.
+pub fn start_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
+    let pool = AsyncComputeTaskPool::get();
+    if jobs.open.is_none()
+        && let Some(path) = workspace.pending_open.take()
+    {
+        let load: LoadOptions = workspace.load;
+        jobs.open = Some(pool.spawn(async move {
+            io::load(&path, &load)
+                .map(|model| (path, model))
+                .map_err(|e| e.to_string())
+        }));
+    }
+    if jobs.busy() || !workspace.cover_stale || workspace.points.is_empty() {
+        return;
+    }
+    workspace.cover_stale = false;
+    let params = workspace.params.clone();
+    let points = workspace.points.clone();
+    let task_params = params.clone();
+    jobs.build = Some((
+        params,
+        pool.spawn(async move {
+            let geometry = cover::build(&points, &task_params).map_err(|e| e.to_string())?;
+            let report = CoverReport::new(&geometry, &task_params);
+            Ok((geometry, report))
+        }),
+    ));
+}
+
+/// Collects finished tasks into the workspace.
+pub fn poll_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
+    if let Some(task) = &mut jobs.dialog
+        && let Some(chosen) = block_on(poll_once(task))
+    {
+        jobs.dialog = None;
+        if let Some(path) = chosen {
+            workspace.request_open(path);
+        }
+    }
+    if let Some(task) = &mut jobs.open
+        && let Some(result) = block_on(poll_once(task))
+    {
+        jobs.open = None;
+        match result {
+            Ok((path, model)) => {
+                let name = path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |n| n.to_string_lossy().into(),
+                );
+                workspace.set_model(name, Some(path), model.points, model.triangles);
+            }
+            Err(message) => workspace.error = Some(message),
+        }
+    }
+    if let Some((params, task)) = &mut jobs.build
+        && let Some(result) = block_on(poll_once(task))
+    {
+        let built_for = params.clone();
+        jobs.build = None;
+        if built_for != workspace.params {
+            workspace.cover_stale = true; // the user moved on while it ran
+            return;
+        }
+        match result {
+            Ok((geometry, report)) => {
+                workspace.geometry = Some(geometry);
+                workspace.report = Some(report);
+                workspace.error = None;
+            }
+            Err(message) => {
+                workspace.geometry = None;
+                workspace.report = None;
+                workspace.error = Some(message);
+            }
+        }
+        workspace.cover_generation += 1;
+    }
+}

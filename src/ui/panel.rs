@@ -1,0 +1,184 @@
+//! The side panel: model, cover parameters, view toggles and the cover's measurements.
+
+use super::jobs::Jobs;
+use super::scene::PanelWidth;
+use super::{ViewOptions, Workspace};
+use crate::cover::CoverKind;
+use crate::cover::remesh::VERTEX_RANGE;
+use crate::mesh::Aabb;
+use crate::mesh::io::{Unit, UpAxis};
+use bevy::prelude::*;
+use bevy_egui::{EguiContexts, egui};
+use std::path::PathBuf;
+
+/// Draws the side panel and applies what the user changes.
+pub fn side_panel(
+    mut contexts: EguiContexts,
+    mut workspace: ResMut<Workspace>,
+    mut view: ResMut<ViewOptions>,
+    mut jobs: ResMut<Jobs>,
+    mut width: ResMut<PanelWidth>,
+) -> Result {
+    let ctx = contexts.ctx_mut()?;
+    let mut root = egui::Ui::new(
+        ctx.clone(),
+        "root".into(),
+        egui::UiBuilder::new()
+            .layer_id(egui::LayerId::background())
+            .max_rect(ctx.viewport_rect()),
+    );
+    let response = egui::Panel::left("pipeline")
+        .default_size(300.0)
+        .resizable(true)
+        .show(&mut root, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                ui.heading("Coverwright");
+                ui.separator();
+                model_section(ui, &mut workspace, &mut jobs);
+                ui.separator();
+                cover_section(ui, &mut workspace, &jobs);
+                ui.separator();
+                view_section(ui, &mut view);
+                if let Some(error) = &workspace.error {
+                    ui.separator();
+                    ui.colored_label(egui::Color32::from_rgb(255, 110, 100), error);
+                }
+            });
+        });
+    width.0 = response.response.rect.width();
+    Ok(())
+}
+
+fn model_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &mut Jobs) {
+    ui.strong("Model");
+    ui.label(&workspace.model_name);
+    let kind = if workspace.triangles.is_empty() {
+        "point cloud"
+    } else {
+        "mesh"
+    };
+    ui.label(format!(
+        "{} points, {} triangles ({kind})",
+        workspace.points.len(),
+        workspace.triangles.len()
+    ));
+    if let Some(b) = Aabb::of(&workspace.points) {
+        let s = b.size();
+        ui.label(format!("{:.1} × {:.1} × {:.1} mm", s.x, s.y, s.z));
+    }
+    ui.horizontal(|ui| {
+        ui.label("File");
+        let field = ui.add(
+            egui::TextEdit::singleline(&mut workspace.path_text).hint_text("path/to/model.obj"),
+        );
+        let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if (ui.button("Open").clicked() || entered) && !workspace.path_text.trim().is_empty() {
+            let path = PathBuf::from(workspace.path_text.trim());
+            workspace.request_open(path);
+        }
+    });
+    ui.horizontal(|ui| {
+        if ui.button("Browse…").clicked() {
+            jobs.browse();
+        }
+        if ui.button("Demo camera").clicked() {
+            workspace.use_demo();
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("Unit");
+        let mut unit = workspace.load.unit;
+        egui::ComboBox::from_id_salt("unit")
+            .selected_text(
+                unit.map_or("format default".into(), |u| format!("{u:?}").to_lowercase()),
+            )
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut unit, None, "format default");
+                for u in [Unit::Mm, Unit::Cm, Unit::M, Unit::In] {
+                    ui.selectable_value(&mut unit, Some(u), format!("{u:?}").to_lowercase());
+                }
+            });
+        ui.label("Up");
+        let mut up = workspace.load.up;
+        ui.selectable_value(&mut up, UpAxis::Y, "y");
+        ui.selectable_value(&mut up, UpAxis::Z, "z");
+        if (unit, up) != (workspace.load.unit, workspace.load.up) {
+            workspace.load.unit = unit;
+            workspace.load.up = up;
+            if let Some(path) = workspace.model_path.clone() {
+                workspace.request_open(path); // re-read with the new interpretation
+            }
+        }
+    });
+}
+
+fn cover_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &Jobs) {
+    ui.strong("Cover");
+    let mut params = workspace.params.clone();
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut params.kind, CoverKind::Wrapping, "Wrapping")
+            .on_hover_text("Encloses the object: the convex hull");
+        ui.radio_value(&mut params.kind, CoverKind::Draping, "Draping")
+            .on_hover_text("Open at the bottom: hull of the object and its shadow on the ground");
+    });
+    ui.add(
+        egui::Slider::new(
+            &mut params.vertices,
+            *VERTEX_RANGE.start()..=*VERTEX_RANGE.end(),
+        )
+        .logarithmic(true)
+        .text("vertices"),
+    );
+    ui.add(egui::Slider::new(&mut params.play_mm, 0.0..=20.0).text("play (mm)"));
+    if params != workspace.params {
+        workspace.params = params;
+        workspace.cover_stale = true;
+    }
+    if jobs.busy() || workspace.cover_stale {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label("building the cover…");
+        });
+    }
+    if let Some(r) = &workspace.report {
+        egui::Grid::new("cover_stats")
+            .num_columns(2)
+            .show(ui, |ui| {
+                let mut row = |name: &str, value: String| {
+                    ui.label(name);
+                    ui.label(value);
+                    ui.end_row();
+                };
+                row("vertices", r.vertices.to_string());
+                row("triangles", r.triangles.to_string());
+                row("min angle", format!("{:.1}°", r.min_angle_deg));
+                row(
+                    "angles ≥ 30°",
+                    format!("{:.1}% of triangles", 100.0 * r.share_all_angles_30),
+                );
+                row("mean edge", format!("{:.2} mm", r.mean_edge_mm));
+                row("edge spread (CV)", format!("{:.3}", r.edge_length_cv));
+                row("off the hull", format!("{:.2} mm", r.max_hull_distance_mm));
+            });
+        if let Some(g) = &workspace.geometry {
+            let t = g.timings;
+            ui.small(format!(
+                "hull {:.0} ms · remesh {:.0} ms · offset {:.1} ms",
+                t.hull, t.remesh, t.offset
+            ));
+        }
+    }
+}
+
+fn view_section(ui: &mut egui::Ui, view: &mut ViewOptions) {
+    ui.strong("View");
+    let mut next = view.clone();
+    ui.checkbox(&mut next.show_model, "model");
+    ui.checkbox(&mut next.cover_surface, "cover surface (see-through)");
+    ui.checkbox(&mut next.cover_wireframe, "cover wireframe");
+    ui.add(egui::Slider::new(&mut next.cover_opacity, 0.05..=1.0).text("opacity"));
+    ui.small("Drag: orbit · right-drag: pan · wheel: zoom");
+    if next != *view {
+        *view = next;
+    }
+}

@@ -1,0 +1,254 @@
+//! The 3D scene: camera, lights, and the model and cover meshes kept in step with the workspace.
+
+use super::{ViewOptions, Workspace};
+use crate::mesh::{Aabb, TriMesh};
+use bevy::asset::RenderAssetUsages;
+use bevy::camera::Viewport;
+use bevy::mesh::{Indices, PrimitiveTopology};
+use bevy::prelude::*;
+use bevy::window::PrimaryWindow;
+use bevy_egui::input::EguiWantsInput;
+use bevy_panorbit_camera::PanOrbitCamera;
+
+/// The model's mesh entity.
+#[derive(Component)]
+pub struct ModelView;
+
+/// The cover surface entity.
+#[derive(Component)]
+pub struct CoverSurface;
+
+/// The cover wireframe entity.
+#[derive(Component)]
+pub struct CoverWireframe;
+
+/// Width of the side panel in logical pixels, written by the panel, read for the viewport.
+#[derive(Resource, Default)]
+pub struct PanelWidth(pub f32);
+
+/// Spawns the camera, the lights and the (empty) mesh entities.
+pub fn setup(mut commands: Commands, mut materials: ResMut<Assets<StandardMaterial>>) {
+    commands.init_resource::<PanelWidth>();
+    commands.spawn((
+        Camera3d::default(),
+        Transform::from_xyz(250.0, 200.0, 300.0).looking_at(Vec3::ZERO, Vec3::Y),
+        PanOrbitCamera {
+            button_pan: MouseButton::Right,
+            button_orbit: MouseButton::Left,
+            ..default()
+        },
+    ));
+    commands.spawn((
+        DirectionalLight {
+            illuminance: 9000.0,
+            ..default()
+        },
+        Transform::from_xyz(1.0, 2.0, 1.5).looking_at(Vec3::ZERO, Vec3::Y),
+    ));
+    commands.spawn((
+        DirectionalLight {
+            illuminance: 2500.0,
+            ..default()
+        },
+        Transform::from_xyz(-1.5, 0.5, -1.0).looking_at(Vec3::ZERO, Vec3::Y),
+    ));
+    commands.insert_resource(GlobalAmbientLight {
+        brightness: 300.0,
+        ..default()
+    });
+    commands.spawn((
+        ModelView,
+        MeshMaterial3d(materials.add(StandardMaterial {
+            base_color: Color::srgb(0.78, 0.62, 0.42),
+            perceptual_roughness: 0.7,
+            ..default()
+        })),
+    ));
+    commands.spawn((
+        CoverSurface,
+        MeshMaterial3d(materials.add(StandardMaterial {
+            base_color: Color::srgba(0.35, 0.6, 0.95, 0.35),
+            alpha_mode: AlphaMode::Blend,
+            double_sided: true,
+            cull_mode: None,
+            perceptual_roughness: 0.9,
+            ..default()
+        })),
+    ));
+    commands.spawn((
+        CoverWireframe,
+        MeshMaterial3d(materials.add(StandardMaterial {
+            base_color: Color::srgb(0.85, 0.92, 1.0),
+            unlit: true,
+            ..default()
+        })),
+    ));
+}
+
+/// A flat-shaded triangle mesh (each face its own vertices), as polygon soups want.
+pub fn flat_mesh(mesh: &TriMesh) -> Mesh {
+    let mut positions = Vec::with_capacity(mesh.faces.len() * 3);
+    let mut normals = Vec::with_capacity(mesh.faces.len() * 3);
+    for f in 0..mesh.faces.len() {
+        let tri = mesh.triangle(f);
+        let n = crate::mesh::triangle_normal(tri);
+        for p in tri {
+            positions.push(p.to_array());
+            normals.push(n.to_array());
+        }
+    }
+    Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+    .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
+}
+
+/// A smooth-shaded triangle mesh sharing vertices.
+pub fn smooth_mesh(mesh: &TriMesh) -> Mesh {
+    let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
+    let normals: Vec<[f32; 3]> = mesh.vertex_normals().iter().map(|n| n.to_array()).collect();
+    Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+    .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
+    .with_inserted_indices(Indices::U32(mesh.faces.iter().flatten().copied().collect()))
+}
+
+/// The edges of a mesh as a line list.
+pub fn edge_lines(mesh: &TriMesh) -> Mesh {
+    let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
+    let normals = vec![[0.0, 1.0, 0.0]; positions.len()];
+    Mesh::new(PrimitiveTopology::LineList, RenderAssetUsages::default())
+        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+        .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
+        .with_inserted_indices(Indices::U32(mesh.edges().into_iter().flatten().collect()))
+}
+
+/// Replaces the model mesh when a new model arrives, and frames the camera on it.
+pub fn show_model(
+    workspace: Res<Workspace>,
+    mut seen: Local<u64>,
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    model: Single<Entity, With<ModelView>>,
+    mut camera: Single<&mut PanOrbitCamera>,
+) {
+    if *seen == workspace.model_generation {
+        return;
+    }
+    *seen = workspace.model_generation;
+    let mesh = TriMesh {
+        positions: workspace.points.clone(),
+        faces: workspace.triangles.clone(),
+    };
+    if mesh.faces.is_empty() {
+        commands.entity(*model).remove::<Mesh3d>();
+    } else {
+        commands
+            .entity(*model)
+            .insert(Mesh3d(meshes.add(flat_mesh(&mesh))));
+    }
+    if let Some(bbox) = Aabb::of(&workspace.points) {
+        let centre = 0.5 * (bbox.min + bbox.max);
+        camera.target_focus = Vec3::from_array(centre.to_array());
+        camera.target_radius = 1.6 * bbox.diagonal().max(1e-3);
+        camera.target_yaw = 0.6;
+        camera.target_pitch = 0.45;
+        camera.force_update = true;
+    }
+}
+
+/// Replaces the cover meshes when a new cover is ready.
+pub fn show_cover(
+    workspace: Res<Workspace>,
+    mut seen: Local<u64>,
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    surface: Single<Entity, With<CoverSurface>>,
+    wireframe: Single<Entity, With<CoverWireframe>>,
+) {
+    if *seen == workspace.cover_generation {
+        return;
+    }
+    *seen = workspace.cover_generation;
+    match &workspace.geometry {
+        Some(geometry) => {
+            commands
+                .entity(*surface)
+                .insert(Mesh3d(meshes.add(smooth_mesh(&geometry.target))));
+            commands
+                .entity(*wireframe)
+                .insert(Mesh3d(meshes.add(edge_lines(&geometry.target))));
+        }
+        None => {
+            commands.entity(*surface).remove::<Mesh3d>();
+            commands.entity(*wireframe).remove::<Mesh3d>();
+        }
+    }
+}
+
+/// Shows or hides the model and the cover layers, sets the cover's opacity, and keeps the 3D
+/// viewport to the right of the side panel.
+pub fn apply_view_options(
+    view: Res<ViewOptions>,
+    panel: Option<Res<PanelWidth>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+    mut model: Single<
+        &mut Visibility,
+        (
+            With<ModelView>,
+            Without<CoverSurface>,
+            Without<CoverWireframe>,
+        ),
+    >,
+    mut surface: Single<
+        (&mut Visibility, &MeshMaterial3d<StandardMaterial>),
+        (With<CoverSurface>, Without<CoverWireframe>),
+    >,
+    mut wireframe: Single<&mut Visibility, (With<CoverWireframe>, Without<CoverSurface>)>,
+    mut camera: Single<&mut Camera>,
+    window: Single<&Window, With<PrimaryWindow>>,
+) {
+    let shown = |on: bool| {
+        if on {
+            Visibility::Inherited
+        } else {
+            Visibility::Hidden
+        }
+    };
+    **model = shown(view.show_model);
+    *surface.0 = shown(view.cover_surface);
+    **wireframe = shown(view.cover_wireframe);
+    if view.is_changed()
+        && let Some(material) = materials.get_mut(&surface.1.0)
+    {
+        material.base_color.set_alpha(view.cover_opacity);
+    }
+    let left = (panel.map_or(0.0, |p| p.0) * window.scale_factor()) as u32;
+    let size = UVec2::new(
+        window.physical_width().saturating_sub(left),
+        window.physical_height(),
+    );
+    if size.x > 0 && size.y > 0 {
+        camera.viewport = Some(Viewport {
+            physical_position: UVec2::new(left, 0),
+            physical_size: size,
+            ..default()
+        });
+    }
+}
+
+/// Keeps the orbit camera still while the pointer is over a panel.
+pub fn block_camera_over_panel(
+    wants: Option<Res<EguiWantsInput>>,
+    mut camera: Single<&mut PanOrbitCamera>,
+) {
+    let over_panel = wants.is_some_and(|w| w.wants_pointer_input() || w.is_pointer_over_area());
+    if camera.enabled == over_panel {
+        camera.enabled = !over_panel;
+    }
+}

@@ -1,0 +1,54 @@
+//! `--screenshot PATH`: after a number of frames (and once the cover is built), save the
+//! window to a PNG and quit. Used for the README and to check the GUI under Xvfb.
+
+use super::Workspace;
+use super::jobs::Jobs;
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, save_to_disk};
+use std::path::PathBuf;
+
+/// When and where to take the screenshot.
+#[derive(Resource)]
+pub struct ScreenshotPlan {
+    path: PathBuf,
+    frames_left: u32,
+    taken_at: Option<u32>,
+}
+
+impl ScreenshotPlan {
+    /// A screenshot to `path` after `frames` frames.
+    pub fn new(path: PathBuf, frames: u32) -> Self {
+        ScreenshotPlan {
+            path,
+            frames_left: frames,
+            taken_at: None,
+        }
+    }
+}
+
+/// Counts frames down, takes the screenshot when the cover is ready, and exits a few frames
+/// later, once it has been written.
+pub fn take_screenshot(
+    mut plan: ResMut<ScreenshotPlan>,
+    workspace: Res<Workspace>,
+    jobs: Res<Jobs>,
+    mut commands: Commands,
+    mut exit: MessageWriter<AppExit>,
+) {
+    if let Some(frames_since) = plan.taken_at.as_mut() {
+        *frames_since += 1;
+        if *frames_since > 20 && plan.path.exists() {
+            exit.write(AppExit::Success);
+        }
+        return;
+    }
+    plan.frames_left = plan.frames_left.saturating_sub(1);
+    let ready = !jobs.busy() && !workspace.cover_stale;
+    if plan.frames_left == 0 && ready {
+        let _ = std::fs::remove_file(&plan.path);
+        commands
+            .spawn(Screenshot::primary_window())
+            .observe(save_to_disk(plan.path.clone()));
+        plan.taken_at = Some(0);
+    }
+}

@@ -1,0 +1,202 @@
+//! The `coverwright` command as a user meets it: the bad-input corpus (one clear line, exit 2,
+//! never a panic), `info`, and `design` with the files it writes.
+
+use crate::common::temp_dir;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn coverwright(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_coverwright"))
+        .args(args)
+        .output()
+        .expect("run coverwright")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn demo_model() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/camera.obj")
+}
+
+/// A binary STL header announcing `count` triangles.
+fn stl_header(count: u32) -> Vec<u8> {
+    let mut b = vec![0u8; 80];
+    b.extend(count.to_le_bytes());
+    b
+}
+
+fn stl_triangles(triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {
+    let mut b = stl_header(triangles.len() as u32);
+    for t in triangles {
+        b.extend([0u8; 12]);
+        for p in t {
+            for c in p {
+                b.extend(c.to_le_bytes());
+            }
+        }
+        b.extend([0u8; 2]);
+    }
+    b
+}
+
+#[test]
+fn bad_input_gets_one_clear_line_and_exit_code_2() {
+    let dir = temp_dir("bad-input");
+    let mut truncated = stl_header(10);
+    truncated.extend(vec![0u8; 50 * 3]);
+    let glb_no_mesh = crate::loading::glb(
+        r#"{"asset":{"version":"2.0"},"scenes":[{"nodes":[]}]}"#,
+        &[],
+    );
+    let corpus: Vec<(&str, Vec<u8>, &str)> = vec![
+        ("empty.obj", vec![], "empty"),
+        ("truncated.stl", truncated, "truncated"),
+        ("nan.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv NaN 0 1\nf 1 2 3\n".to_vec(), "non-finite"),
+        ("infinite.xyz", b"0 0 0\n1 0 0\n0 1 0\ninf 0 1\n".to_vec(), "non-finite"),
+        ("three_points.xyz", b"0 0 0\n1 0 0\n0 1 0\n".to_vec(), "at least 4"),
+        ("flat.xyz", b"0 0 0\n1 0 0\n0 0 1\n1 0 1\n0.5 0 0.3\n".to_vec(), "one plane"),
+        ("line.xyz", b"0 0 0\n1 1 1\n2 2 2\n3 3 3\n".to_vec(), "one line"),
+        ("bad_index.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 9\n".to_vec(), "vertex 8"),
+        ("bad_index.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n".to_vec(), "vertex 7"),
+        ("mystery.bin", vec![0x13, 0x37, 0x00, 0xff, 0x42], "unknown format"),
+        ("no_mesh.glb", glb_no_mesh, "no mesh"),
+        ("garbage.obj", b"v 1 2 three\n".to_vec(), "line 1"),
+        ("flat_triangles.stl", stl_triangles(&[[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0], [1.0, 0.0, 1.0], [0.0, 0.0, 1.0]]]), "one plane"),
+    ];
+    for (name, bytes, expected) in corpus {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let out = coverwright(&[
+            "design",
+            path.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ]);
+        let message = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{name}: {message}");
+        assert!(!message.contains("panicked"), "{name} panicked: {message}");
+        assert_eq!(
+            message.trim_end().lines().count(),
+            1,
+            "{name}: one line expected, got {message}"
+        );
+        assert!(
+            message.contains(name),
+            "{name}: the message must name the file: {message}"
+        );
+        assert!(
+            message.to_lowercase().contains(expected),
+            "{name}: expected '{expected}' in: {message}"
+        );
+    }
+    let out = coverwright(&["info", dir.join("does_not_exist.obj").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("does_not_exist.obj"));
+    let out = coverwright(&[
+        "design",
+        demo_model().to_str().unwrap(),
+        "--vertices",
+        "50",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "a vertex count out of range is refused"
+    );
+}
+
+#[test]
+fn info_describes_the_demo_model() {
+    let out = coverwright(&["info", demo_model().to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("format:    OBJ"), "{text}");
+    assert!(text.contains("130.000 x 95.000 x 109.000 mm"), "{text}");
+}
+
+#[test]
+fn design_writes_meshes_document_and_report() {
+    let dir = temp_dir("design");
+    for cover in ["wrapping", "draping"] {
+        let out_dir = dir.join(cover);
+        let out = coverwright(&[
+            "design",
+            demo_model().to_str().unwrap(),
+            "--cover",
+            cover,
+            "--vertices",
+            "600",
+            "--play",
+            "3",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        for file in ["hull.obj", "cover.obj", "design.json", "report.json"] {
+            assert!(out_dir.join(file).is_file(), "{cover}: {file} missing");
+        }
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out_dir.join("report.json")).unwrap())
+                .unwrap();
+        for key in ["path", "format", "points", "triangles", "unit", "bbox_mm"] {
+            assert!(report["model"].get(key).is_some(), "model.{key} missing");
+        }
+        for key in [
+            "kind",
+            "vertices",
+            "triangles",
+            "min_angle_deg",
+            "mean_edge_mm",
+            "edge_length_cv",
+            "max_hull_distance_mm",
+            "play_mm",
+        ] {
+            assert!(report["cover"].get(key).is_some(), "cover.{key} missing");
+        }
+        for key in ["load", "hull", "remesh", "offset"] {
+            assert!(
+                report["timings_ms"][key].as_f64().is_some(),
+                "timings_ms.{key} missing"
+            );
+        }
+        assert_eq!(report["cover"]["kind"], cover);
+        assert_eq!(report["cover"]["play_mm"], 3.0);
+        let vertices = report["cover"]["vertices"].as_u64().unwrap();
+        assert!(
+            (540..=660).contains(&vertices),
+            "{vertices} vertices for 600 asked"
+        );
+        // The written cover reads back with the reported size.
+        let cover_mesh =
+            coverwright::mesh::io::load(&out_dir.join("cover.obj"), &Default::default()).unwrap();
+        assert_eq!(cover_mesh.points.len() as u64, vertices);
+        let design = coverwright::project::Design::open(&out_dir.join("design.json")).unwrap();
+        assert_eq!(design.cover.vertices, 600);
+        assert_eq!(
+            design.model.as_deref(),
+            Some(Path::new(demo_model().to_str().unwrap()))
+        );
+    }
+}
+
+#[test]
+fn design_documents_from_older_versions_still_open() {
+    let dir = temp_dir("old-design");
+    let path = dir.join("old.json");
+    std::fs::write(&path, r#"{"version": 1, "cover": {"kind": "draping"}}"#).unwrap();
+    let design = coverwright::project::Design::open(&path).unwrap();
+    assert_eq!(design.cover.kind, coverwright::cover::CoverKind::Draping);
+    assert_eq!(
+        design.cover.vertices, 1000,
+        "missing fields take their defaults"
+    );
+    std::fs::write(&path, r#"{"version": 99}"#).unwrap();
+    assert!(
+        coverwright::project::Design::open(&path).is_err(),
+        "a newer version is refused, not misread"
+    );
+}

@@ -1,0 +1,215 @@
+//! Shapes, meshes and geometric checks the tests share. The checks are computed here, not
+//! taken from the code under test.
+
+use coverwright::mesh::TriMesh;
+use coverwright::mesh::io::{LoadOptions, Unit, UpAxis};
+use glam::Vec3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::PathBuf;
+
+/// A seeded random generator: the same test, the same numbers.
+pub fn rng(seed: u64) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(seed)
+}
+
+/// Points on the surface and inside of a box.
+pub fn box_points(size: Vec3, seed: u64) -> Vec<Vec3> {
+    let mut r = rng(seed);
+    let mut points = Vec::new();
+    for i in 0..8 {
+        let corner = |bit: u32, s: f32| if i & bit != 0 { s / 2.0 } else { -s / 2.0 };
+        points.push(Vec3::new(
+            corner(1, size.x),
+            corner(2, size.y),
+            corner(4, size.z),
+        ));
+    }
+    for _ in 0..400 {
+        points.push(Vec3::new(
+            r.random_range(-0.5..0.5) * size.x,
+            r.random_range(-0.5..0.5) * size.y,
+            r.random_range(-0.5..0.5) * size.z,
+        ));
+    }
+    points
+}
+
+/// Points on a cylinder (axis y, base on y = 0) with its rims finely sampled.
+pub fn cylinder_points(radius: f32, height: f32, segments: usize) -> Vec<Vec3> {
+    let mut points = Vec::new();
+    for s in 0..segments {
+        let t = std::f32::consts::TAU * s as f32 / segments as f32;
+        for y in [0.0, height * 0.5, height] {
+            points.push(Vec3::new(radius * t.cos(), y, radius * t.sin()));
+        }
+    }
+    points
+}
+
+/// Random points on a sphere.
+pub fn sphere_points(radius: f32, count: usize, seed: u64) -> Vec<Vec3> {
+    let mut r = rng(seed);
+    (0..count)
+        .map(|_| {
+            loop {
+                let p = Vec3::new(
+                    r.random_range(-1.0..1.0),
+                    r.random_range(-1.0..1.0),
+                    r.random_range(-1.0..1.0),
+                );
+                if p.length_squared() > 0.01 && p.length_squared() <= 1.0 {
+                    break p.normalize() * radius;
+                }
+            }
+        })
+        .collect()
+}
+
+/// A random cloud: uniform in a box, or Gaussian (a blob with no sharp features).
+pub fn random_cloud(count: usize, gaussian: bool, seed: u64) -> Vec<Vec3> {
+    let mut r = rng(seed);
+    (0..count)
+        .map(|_| {
+            if gaussian {
+                let g = |r: &mut ChaCha8Rng| -> f32 {
+                    (0..6).map(|_| r.random_range(-1.0f32..1.0)).sum::<f32>() * 20.0
+                };
+                Vec3::new(g(&mut r), g(&mut r) * 0.7, g(&mut r) * 1.3)
+            } else {
+                Vec3::new(
+                    r.random_range(0.0..120.0),
+                    r.random_range(0.0..60.0),
+                    r.random_range(0.0..80.0),
+                )
+            }
+        })
+        .collect()
+}
+
+/// The folder of meshes shared by the team, if this checkout has it.
+pub fn shared_meshes() -> Option<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes");
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!(
+            "skipping the shared meshes: {} is absent (it is not part of a fresh clone)",
+            dir.display()
+        );
+        None
+    }
+}
+
+/// The shared meshes with a sensible unit and up axis each.
+pub fn shared_mesh_list() -> Vec<(&'static str, LoadOptions)> {
+    let opts = |unit, up| LoadOptions {
+        unit: Some(unit),
+        up,
+    };
+    vec![
+        ("teapot_solid.stl", opts(Unit::Cm, UpAxis::Z)),
+        ("spot.obj", opts(Unit::In, UpAxis::Y)),
+        ("cesium_milk_truck.glb", LoadOptions::default()),
+        ("boombox.glb", opts(Unit::M, UpAxis::Y)),
+        ("water_bottle.obj", opts(Unit::M, UpAxis::Y)),
+        ("lantern.stl", opts(Unit::M, UpAxis::Y)),
+        ("milk_carton_scan.ply", opts(Unit::M, UpAxis::Y)),
+    ]
+}
+
+/// Generalised winding number of `p` with respect to a closed mesh: 1 inside, 0 outside.
+pub fn winding_number(mesh: &TriMesh, p: Vec3) -> f64 {
+    let mut total = 0.0f64;
+    for f in 0..mesh.faces.len() {
+        let [a, b, c] = mesh.triangle(f).map(|v| (v - p).as_dvec3());
+        let (la, lb, lc) = (a.length(), b.length(), c.length());
+        let numerator = a.dot(b.cross(c));
+        let denominator = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+        total += 2.0 * numerator.atan2(denominator);
+    }
+    total / (4.0 * std::f64::consts::PI)
+}
+
+/// The mesh closed by a fan over its border loops at height `cap_y` (for open draping covers).
+pub fn closed_with_cap(mesh: &TriMesh, cap_y: f32) -> TriMesh {
+    let mut closed = mesh.clone();
+    let border = mesh.boundary_edges();
+    if border.is_empty() {
+        return closed;
+    }
+    let centre_of_border: Vec3 = border
+        .iter()
+        .map(|e| mesh.positions[e[0] as usize])
+        .sum::<Vec3>()
+        / border.len() as f32;
+    let centre = closed.positions.len() as u32;
+    closed
+        .positions
+        .push(Vec3::new(centre_of_border.x, cap_y, centre_of_border.z));
+    // Each border edge appears in one face a→b; the cap uses it the other way round.
+    for face in &mesh.faces {
+        for i in 0..3 {
+            let (a, b) = (face[i], face[(i + 1) % 3]);
+            let key = if a < b { [a, b] } else { [b, a] };
+            if border.binary_search(&key).is_ok() {
+                closed.faces.push([b, a, centre]);
+            }
+        }
+    }
+    closed
+}
+
+/// Distance from `p` to a triangle mesh, brute force.
+pub fn distance_to_mesh(mesh: &TriMesh, p: Vec3) -> f32 {
+    (0..mesh.faces.len())
+        .map(|f| distance_to_triangle(p, mesh.triangle(f)))
+        .fold(f32::INFINITY, f32::min)
+}
+
+/// Distance from `p` to triangle `[a, b, c]` (Ericson, Real-Time Collision Detection 5.1.5).
+pub fn distance_to_triangle(p: Vec3, [a, b, c]: [Vec3; 3]) -> f32 {
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return ap.length();
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return bp.length();
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return (p - (a + ab * (d1 / (d1 - d3)))).length();
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return cp.length();
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return (p - (a + ac * (d2 / (d2 - d6)))).length();
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).length();
+    }
+    let denom = 1.0 / (va + vb + vc);
+    (p - (a + ab * (vb * denom) + ac * (vc * denom))).length()
+}
+
+/// At most `n` of `points`, evenly spread over the list.
+pub fn subsample(points: &[Vec3], n: usize) -> Vec<Vec3> {
+    let step = points.len().div_ceil(n.max(1)).max(1);
+    points.iter().step_by(step).copied().collect()
+}
+
+/// A fresh empty folder for one test.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("coverwright-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}

@@ -1,0 +1,6 @@
+//! Coverwright's integration tests, one binary (each test binary links the whole crate).
+
+mod cli;
+mod common;
+mod cover;
+mod loading;
