@@ -1,1 +1,111 @@
-fn main() {}
+//! Benchmarks of the cover stages: a million-point cloud from file to a 2000-vertex C0, the
+//! convex hull with and without the extreme-point filter (parry alone is the baseline), and
+//! load + hull + remesh + offset for each shared mesh when `../shared/meshes` is present.
+
+use coverwright::cover::{self, CoverParams};
+use coverwright::mesh::io::{self, LoadOptions};
+use criterion::{Criterion, criterion_group, criterion_main};
+use glam::Vec3;
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+
+/// A scan-like cloud: points on and just under the surface of a rounded box, with noise.
+fn scan_cloud(count: usize) -> Vec<Vec3> {
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f32 / (1u64 << 53) as f32
+    };
+    (0..count)
+        .map(|_| {
+            let d = Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize_or(Vec3::X);
+            // A superellipsoid-like squircle: boxy with rounded edges.
+            let s = (d.x.abs().powi(4) + d.y.abs().powi(4) + d.z.abs().powi(4)).powf(-0.25);
+            let depth = 1.0 - 0.02 * next();
+            d * s * depth * Vec3::new(120.0, 80.0, 60.0)
+        })
+        .collect()
+}
+
+/// Writes points as a binary little-endian PLY, the way a scanner would hand them over.
+fn write_ply(path: &Path, points: &[Vec3]) {
+    let mut bytes = format!(
+        "ply\nformat binary_little_endian 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
+        points.len()
+    )
+    .into_bytes();
+    for p in points {
+        for c in p.to_array() {
+            bytes.extend(c.to_le_bytes());
+        }
+    }
+    std::fs::write(path, bytes).expect("write the benchmark cloud");
+}
+
+fn million_points(c: &mut Criterion) {
+    let points = scan_cloud(1_000_000);
+    let path = std::env::temp_dir().join("coverwright-bench-1m.ply");
+    write_ply(&path, &points);
+    let mut group = c.benchmark_group("cloud_1m");
+    group.sample_size(10);
+    group.bench_function("hull_parry_alone", |b| {
+        let converted: Vec<parry3d::math::Vector> = points
+            .iter()
+            .map(|p| parry3d::math::Vector::new(p.x, p.y, p.z))
+            .collect();
+        b.iter(|| black_box(parry3d::transformation::try_convex_hull(&converted).expect("hull")))
+    });
+    group.bench_function("hull_filtered", |b| {
+        b.iter(|| black_box(cover::hull(&points, cover::CoverKind::Wrapping).expect("hull")))
+    });
+    group.bench_function("load_hull_remesh_offset_2000", |b| {
+        b.iter(|| {
+            let model = io::load(&path, &LoadOptions::default()).expect("load");
+            black_box(
+                cover::build(
+                    &model.points,
+                    &CoverParams {
+                        vertices: 2000,
+                        ..Default::default()
+                    },
+                )
+                .expect("cover"),
+            )
+        })
+    });
+    group.finish();
+    let _ = std::fs::remove_file(path);
+}
+
+fn shared_meshes(c: &mut Criterion) {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes");
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        eprintln!("skipping shared meshes: {} is absent", dir.display());
+        return;
+    };
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e != "md"))
+        .collect();
+    files.sort();
+    let mut group = c.benchmark_group("shared_mesh_cover_1000");
+    group.sample_size(10);
+    for file in files {
+        let name = file
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let model = io::load(&file, &LoadOptions::default()).expect("load");
+                black_box(cover::build(&model.points, &CoverParams::default()).expect("cover"))
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, million_points, shared_meshes);
+criterion_main!(benches);

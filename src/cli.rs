@@ -32,6 +32,9 @@ pub struct WindowArgs {
     /// Frames to render before the screenshot is taken.
     #[arg(long, default_value_t = 90)]
     pub frames: u32,
+    /// The cover to start with.
+    #[arg(long, value_enum, default_value_t = CoverKind::Wrapping)]
+    pub cover: CoverKind,
 }
 
 #[derive(Subcommand, Debug)]
@@ -113,6 +116,10 @@ fn open_window(window: WindowArgs) -> Result<()> {
         model: window.model,
         screenshot: window.screenshot,
         frames: window.frames,
+        cover: CoverParams {
+            kind: window.cover,
+            ..Default::default()
+        },
     });
     Ok(())
 }

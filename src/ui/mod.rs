@@ -30,6 +30,8 @@ pub struct Launch {
     pub screenshot: Option<PathBuf>,
     /// Frames to wait before the screenshot.
     pub frames: u32,
+    /// The cover parameters to start with.
+    pub cover: CoverParams,
 }
 
 /// Opens the designer window and runs until it is closed.
@@ -60,7 +62,10 @@ pub struct UiPlugin {
 
 impl Plugin for UiPlugin {
     fn build(&self, app: &mut App) {
-        let mut workspace = Workspace::default();
+        let mut workspace = Workspace {
+            params: self.launch.cover.clone(),
+            ..Default::default()
+        };
         match &self.launch.model {
             Some(path) => workspace.request_open(path.clone()),
             None => workspace.use_demo(),

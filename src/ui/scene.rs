@@ -3,11 +3,14 @@
 use super::{ViewOptions, Workspace};
 use crate::mesh::{Aabb, TriMesh};
 use bevy::asset::RenderAssetUsages;
-use bevy::camera::Viewport;
+use bevy::camera::visibility::RenderLayers;
+use bevy::camera::{CameraOutputMode, ClearColorConfig, Viewport};
 use bevy::mesh::{Indices, PrimitiveTopology};
 use bevy::prelude::*;
+use bevy::render::render_resource::BlendState;
 use bevy::window::PrimaryWindow;
 use bevy_egui::input::EguiWantsInput;
+use bevy_egui::{EguiGlobalSettings, PrimaryEguiContext};
 use bevy_panorbit_camera::PanOrbitCamera;
 
 /// The model's mesh entity.
@@ -22,13 +25,38 @@ pub struct CoverSurface;
 #[derive(Component)]
 pub struct CoverWireframe;
 
+/// A grid on the ground plane under the model, for scale and orientation.
+#[derive(Component)]
+pub struct GroundGrid;
+
 /// Width of the side panel in logical pixels, written by the panel, read for the viewport.
 #[derive(Resource, Default)]
 pub struct PanelWidth(pub f32);
 
-/// Spawns the camera, the lights and the (empty) mesh entities.
-pub fn setup(mut commands: Commands, mut materials: ResMut<Assets<StandardMaterial>>) {
+/// Spawns the cameras (the 3D view, and one that only draws the panels over the whole
+/// window), the lights and the (empty) mesh entities.
+pub fn setup(
+    mut commands: Commands,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+    mut egui_settings: ResMut<EguiGlobalSettings>,
+) {
     commands.init_resource::<PanelWidth>();
+    // The panels get their own camera, so the 3D camera's viewport can leave room for them.
+    egui_settings.auto_create_primary_context = false;
+    commands.spawn((
+        PrimaryEguiContext,
+        Camera3d::default(),
+        RenderLayers::none(),
+        Camera {
+            order: 1,
+            output_mode: CameraOutputMode::Write {
+                blend_state: Some(BlendState::ALPHA_BLENDING),
+                clear_color: ClearColorConfig::None,
+            },
+            clear_color: ClearColorConfig::Custom(Color::NONE),
+            ..default()
+        },
+    ));
     commands.spawn((
         Camera3d::default(),
         Transform::from_xyz(250.0, 200.0, 300.0).looking_at(Vec3::ZERO, Vec3::Y),
@@ -72,6 +100,14 @@ pub fn setup(mut commands: Commands, mut materials: ResMut<Assets<StandardMateri
             double_sided: true,
             cull_mode: None,
             perceptual_roughness: 0.9,
+            ..default()
+        })),
+    ));
+    commands.spawn((
+        GroundGrid,
+        MeshMaterial3d(materials.add(StandardMaterial {
+            base_color: Color::srgb(0.32, 0.34, 0.38),
+            unlit: true,
             ..default()
         })),
     ));
@@ -128,13 +164,33 @@ pub fn edge_lines(mesh: &TriMesh) -> Mesh {
         .with_inserted_indices(Indices::U32(mesh.edges().into_iter().flatten().collect()))
 }
 
-/// Replaces the model mesh when a new model arrives, and frames the camera on it.
+/// A square grid of lines on the plane y = `height`, centred on `centre`, `cells` cells of
+/// `step` across: the ground the model stands on.
+pub fn ground_grid(centre: Vec3, height: f32, step: f32, cells: i32) -> Mesh {
+    let half = step * cells as f32 / 2.0;
+    let mut positions = Vec::new();
+    for i in 0..=cells {
+        let t = -half + step * i as f32;
+        positions.push([centre.x + t, height, centre.z - half]);
+        positions.push([centre.x + t, height, centre.z + half]);
+        positions.push([centre.x - half, height, centre.z + t]);
+        positions.push([centre.x + half, height, centre.z + t]);
+    }
+    let normals = vec![[0.0, 1.0, 0.0]; positions.len()];
+    Mesh::new(PrimitiveTopology::LineList, RenderAssetUsages::default())
+        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+        .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
+}
+
+/// Replaces the model mesh when a new model arrives, puts the ground grid under it and frames
+/// the camera on it.
 pub fn show_model(
     workspace: Res<Workspace>,
     mut seen: Local<u64>,
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     model: Single<Entity, With<ModelView>>,
+    grid: Single<Entity, With<GroundGrid>>,
     mut camera: Single<&mut PanOrbitCamera>,
 ) {
     if *seen == workspace.model_generation {
@@ -153,9 +209,14 @@ pub fn show_model(
             .insert(Mesh3d(meshes.add(flat_mesh(&mesh))));
     }
     if let Some(bbox) = Aabb::of(&workspace.points) {
-        let centre = 0.5 * (bbox.min + bbox.max);
-        camera.target_focus = Vec3::from_array(centre.to_array());
-        camera.target_radius = 1.6 * bbox.diagonal().max(1e-3);
+        let centre = Vec3::from_array((0.5 * (bbox.min + bbox.max)).to_array());
+        // Grid lines at a round number of millimetres, about 20 cells across the model.
+        let step = 10f32.powf((bbox.diagonal().max(1e-3) / 10.0).log10().floor());
+        commands.entity(*grid).insert(Mesh3d(
+            meshes.add(ground_grid(centre, bbox.min.y, step, 40)),
+        ));
+        camera.target_focus = centre;
+        camera.target_radius = 1.4 * bbox.diagonal().max(1e-3);
         camera.target_yaw = 0.6;
         camera.target_pitch = 0.45;
         camera.force_update = true;
@@ -210,7 +271,7 @@ pub fn apply_view_options(
         (With<CoverSurface>, Without<CoverWireframe>),
     >,
     mut wireframe: Single<&mut Visibility, (With<CoverWireframe>, Without<CoverSurface>)>,
-    mut camera: Single<&mut Camera>,
+    mut camera: Single<&mut Camera, With<PanOrbitCamera>>,
     window: Single<&Window, With<PrimaryWindow>>,
 ) {
     let shown = |on: bool| {
@@ -224,7 +285,7 @@ pub fn apply_view_options(
     *surface.0 = shown(view.cover_surface);
     **wireframe = shown(view.cover_wireframe);
     if view.is_changed()
-        && let Some(material) = materials.get_mut(&surface.1.0)
+        && let Some(mut material) = materials.get_mut(&surface.1.0)
     {
         material.base_color.set_alpha(view.cover_opacity);
     }
