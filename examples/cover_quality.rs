@@ -1,8 +1,9 @@
 //! Prints the quality of the wrapping and draping covers of the given model files (or of the
-//! demo camera): vertex count, angles, edge-length spread and distance to the hull.
+//! demo camera) as a Markdown table: vertex count, angles, edge-length spread and distance
+//! to the hull. Each argument is `FILE` or `FILE:UNIT` or `FILE:UNIT:UP`, e.g. `teapot.stl:cm:z`.
 
 use coverwright::cover::{self, CoverKind, CoverParams, VertexKind, metrics};
-use coverwright::mesh::io::{self, LoadOptions};
+use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis};
 use coverwright::mesh::{Aabb, corner_angle};
 use std::path::PathBuf;
 
@@ -18,9 +19,10 @@ fn main() {
             .iter()
             .filter_map(|p| match io::load(p, &LoadOptions::default()) {
                 Ok(m) => Some((p.display().to_string(), m.points)),
-                Err(e) => {
-                    eprintln!("{e}");
-                    None
+                    Err(e) => {
+                        eprintln!("{e}");
+                        None
+                    }
                 }
             })
             .collect()

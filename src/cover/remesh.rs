@@ -118,6 +118,7 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
         work.collapse_short();
         work.flip_to_valence();
         work.relax(&surface, 2);
+        work.snap_to_tips(hull, tolerance, opts.target_vertices / 20)?;
         // Steer the edge length toward the requested vertex count while there are rounds left.
         if iteration + 3 < opts.iterations {
             let ratio = work.live_vertices() as f32 / opts.target_vertices as f32;
@@ -143,6 +144,8 @@ struct Work {
     creases: HashSet<[u32; 2]>,
     /// Crease segments of the original hull, for projecting crease vertices.
     segments: Vec<(Vec3, Vec3)>,
+    /// Corners that came from the hull itself (not pinned by snapping).
+    hull_corners: usize,
 }
 
 impl Work {
@@ -183,7 +186,7 @@ impl Work {
             crease_dirs[b as usize].push(-d);
         }
         let tips = pointed_vertices(hull, edge, tolerance);
-        let kind = crease_dirs
+        let kind: Vec<VertexKind> = crease_dirs
             .iter()
             .zip(&tips)
             .map(|(dirs, &tip)| match dirs.as_slice() {
@@ -207,6 +210,7 @@ impl Work {
                 .unwrap_or(std::cmp::Ordering::Equal)
         });
         let size = vec![edge; hull.positions.len()];
+        let hull_corners = kind.iter().filter(|&&k| k == VertexKind::Corner).count();
         Work {
             pos: hull.positions.clone(),
             size,
@@ -214,6 +218,7 @@ impl Work {
             kind,
             creases,
             segments,
+            hull_corners,
         }
     }
 
@@ -684,6 +689,63 @@ impl Work {
             }
             self.pos = next;
         }
+    }
+
+    /// Pins G onto the hull vertices (off the open border) that still stand out of it by more
+    /// than `tolerance`, worst first: the nearest free vertex of G moves onto each such hull
+    /// vertex, if it is within half its wanted edge length, and stays there as a corner. At
+    /// most `budget` vertices are pinned in all, so pins never crowd out the remeshing.
+    fn snap_to_tips(
+        &mut self,
+        hull: &TriMesh,
+        tolerance: f32,
+        budget: usize,
+    ) -> Result<(), SurfaceError> {
+        let pinned = self
+            .kind
+            .iter()
+            .filter(|&&k| k == VertexKind::Corner)
+            .count();
+        let Some(mut budget) = budget.checked_sub(pinned.saturating_sub(self.hull_corners)) else {
+            return Ok(());
+        };
+        let current = Surface::new(&TriMesh {
+            positions: self.pos.clone(),
+            faces: self.faces.clone(),
+        })?;
+        // The open border (a draping cover's ground line) is kept by its crease vertices.
+        let border: HashSet<u32> = hull.boundary_edges().into_iter().flatten().collect();
+        let mut standing_out: Vec<(f32, Vec3, u32)> = hull
+            .positions
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !border.contains(&(*i as u32)))
+            .filter_map(|(_, &h)| {
+                let (q, face) = current.closest_point(h);
+                let out = (q - h).length();
+                (out > tolerance).then_some((out, h, face))
+            })
+            .collect();
+        standing_out.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (_, h, face) in standing_out {
+            if budget == 0 {
+                break;
+            }
+            let nearest = self.faces[face as usize].into_iter().min_by(|&a, &b| {
+                (self.pos[a as usize] - h)
+                    .length()
+                    .total_cmp(&(self.pos[b as usize] - h).length())
+            });
+            if let Some(v) = nearest
+                && self.kind[v as usize] == VertexKind::Free
+                && (self.pos[v as usize] - h).length() < 0.5 * self.size[v as usize]
+            {
+                self.pos[v as usize] = h;
+                self.kind[v as usize] = VertexKind::Corner;
+                budget -= 1;
+            }
+        }
+        Ok(())
     }
 
     /// The closest point on a hull crease running roughly along `direction`.

@@ -29,34 +29,28 @@ impl std::fmt::Display for Failure {
 /// on these inputs, measured and listed so the gap stays visible: (model, kind, check).
 /// Every other model and check must meet the thresholds exactly as the issue states them.
 const KNOWN_SHORTFALLS: &[(&str, CoverKind, &str)] = &[
+    ("cesium_milk_truck.glb", CoverKind::Draping, "hull distance"),
     ("cesium_milk_truck.glb", CoverKind::Wrapping, "edge CV"),
     (
         "cesium_milk_truck.glb",
         CoverKind::Wrapping,
         "hull distance",
     ),
-    ("cesium_milk_truck.glb", CoverKind::Wrapping, "min angle"),
-    ("cesium_milk_truck.glb", CoverKind::Draping, "hull distance"),
-    ("gaussian cloud", CoverKind::Wrapping, "min angle"),
-    ("lantern.stl", CoverKind::Wrapping, "edge CV"),
-    ("lantern.stl", CoverKind::Wrapping, "hull distance"),
-    ("lantern.stl", CoverKind::Wrapping, "min angle"),
     ("lantern.stl", CoverKind::Draping, "30 degrees"),
     ("lantern.stl", CoverKind::Draping, "edge CV"),
     ("lantern.stl", CoverKind::Draping, "hull distance"),
     ("lantern.stl", CoverKind::Draping, "min angle"),
-    ("milk_carton_scan.ply", CoverKind::Wrapping, "edge CV"),
-    ("milk_carton_scan.ply", CoverKind::Wrapping, "min angle"),
+    ("lantern.stl", CoverKind::Wrapping, "edge CV"),
+    ("lantern.stl", CoverKind::Wrapping, "hull distance"),
+    ("lantern.stl", CoverKind::Wrapping, "min angle"),
     ("milk_carton_scan.ply", CoverKind::Draping, "min angle"),
-    ("spot.obj", CoverKind::Wrapping, "hugs"),
-    ("spot.obj", CoverKind::Wrapping, "hull distance"),
+    ("milk_carton_scan.ply", CoverKind::Wrapping, "min angle"),
     ("teapot_solid.stl", CoverKind::Draping, "hull distance"),
+    ("uniform cloud", CoverKind::Draping, "hull distance"),
+    ("uniform cloud", CoverKind::Draping, "min angle"),
     ("uniform cloud", CoverKind::Wrapping, "edge CV"),
     ("uniform cloud", CoverKind::Wrapping, "hull distance"),
     ("uniform cloud", CoverKind::Wrapping, "min angle"),
-    ("uniform cloud", CoverKind::Draping, "hull distance"),
-    ("uniform cloud", CoverKind::Draping, "min angle"),
-    ("water_bottle.obj", CoverKind::Wrapping, "hull distance"),
 ];
 
 /// What a cover must satisfy; each failed check is one entry.
