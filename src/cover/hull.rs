@@ -26,6 +26,9 @@ pub struct Hull {
     pub kind: CoverKind,
     /// Height (y) of the ground plane for a draping cover.
     pub ground: Option<f32>,
+    /// How far an input point may lie outside `mesh` (millimetres): 0 for a small input,
+    /// a ten-thousandth of the diagonal for a big cloud, whose sub-slack bumps are dropped.
+    pub slack: f32,
 }
 
 /// Why no hull could be made.
@@ -62,6 +65,8 @@ pub enum HullError {
 
 /// Relative size below which an extent counts as zero.
 const FLAT_TOLERANCE: f32 = 1e-5;
+/// How far (relative to the diagonal) a big cloud's points may stand out of its hull.
+const BIG_CLOUD_SLACK: f32 = 1e-3;
 
 /// Computes the hull a cover of `kind` is made from.
 pub fn hull(points: &[Vec3], kind: CoverKind) -> Result<Hull, HullError> {
@@ -79,7 +84,13 @@ pub fn hull(points: &[Vec3], kind: CoverKind) -> Result<Hull, HullError> {
         }
     };
     check_solid(&input, kind_name)?;
-    let candidates = super::hull_filter::extreme_candidates(&input);
+    let diagonal = Aabb::of(&input).map_or(0.0, |b| b.diagonal());
+    let slack = if super::hull_filter::filters(input.len()) {
+        BIG_CLOUD_SLACK * diagonal
+    } else {
+        0.0
+    };
+    let candidates = super::hull_filter::extreme_candidates(&input, slack);
     let converted: Vec<parry3d::math::Vector> = candidates
         .iter()
         .map(|p| parry3d::math::Vector::new(p.x, p.y, p.z))
@@ -92,7 +103,6 @@ pub fn hull(points: &[Vec3], kind: CoverKind) -> Result<Hull, HullError> {
     };
     orient_outward(&mut mesh);
     if let Some(ground) = ground {
-        let diagonal = Aabb::of(points).map_or(1.0, |b| b.diagonal());
         let eps = FLAT_TOLERANCE * 10.0 * diagonal;
         let positions = mesh.positions.clone();
         mesh.faces.retain(|f| {
@@ -114,7 +124,12 @@ pub fn hull(points: &[Vec3], kind: CoverKind) -> Result<Hull, HullError> {
             kind: kind_name,
         });
     }
-    Ok(Hull { mesh, kind, ground })
+    Ok(Hull {
+        mesh,
+        kind,
+        ground,
+        slack,
+    })
 }
 
 /// Rejects inputs that have no volume before the hull algorithm sees them (parry's hull has
@@ -125,13 +140,16 @@ fn check_solid(points: &[Vec3], kind: &'static str) -> Result<(), HullError> {
     };
     let diagonal = bbox.diagonal();
     let tol = FLAT_TOLERANCE * diagonal;
-    let mut distinct = points.to_vec();
-    distinct.sort_unstable_by(|a, b| {
-        a.to_array()
-            .partial_cmp(&b.to_array())
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    distinct.dedup();
+    // Four distinct points are needed; stop looking once they are found.
+    let mut distinct: Vec<Vec3> = Vec::with_capacity(4);
+    for &p in points {
+        if !distinct.contains(&p) {
+            distinct.push(p);
+            if distinct.len() == 4 {
+                break;
+            }
+        }
+    }
     if distinct.len() < 4 {
         return Err(HullError::TooFewPoints {
             count: distinct.len(),

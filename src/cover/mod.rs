@@ -106,7 +106,8 @@ pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, Cov
     )?;
     let remesh_ms = ms(t);
     let t = Instant::now();
-    let target = offset(&guide.mesh, &hull.mesh, params.play_mm).map_err(RemeshError::from)?;
+    let target =
+        offset(&guide.mesh, &hull.mesh, params.play_mm + hull.slack).map_err(RemeshError::from)?;
     let offset_ms = ms(t);
     Ok(CoverGeometry {
         hull,

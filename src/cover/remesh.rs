@@ -112,13 +112,18 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
     let diagonal = crate::mesh::Aabb::of(&hull.positions).map_or(0.0, |b| b.diagonal());
     let mut work = Work::from_hull(hull, target, opts.tolerance * diagonal);
     let tolerance = opts.tolerance * diagonal;
+    let probes = stand_out_probes(hull, target, tolerance);
     for iteration in 0..opts.iterations {
-        work.update_sizes(hull, &surface, tolerance, target)?;
+        // The first round starts from the hull itself, which has no error to measure.
+        if iteration > 0 {
+            let error = work.measure(&probes, &surface)?;
+            work.update_sizes(&error, tolerance, target);
+        }
         work.split_long();
         work.collapse_short();
         work.flip_to_valence();
         work.relax(&surface, 2);
-        work.snap_to_tips(hull, tolerance, opts.target_vertices / 20)?;
+        work.snap_to_tips(&probes.vertices, tolerance, opts.target_vertices / 20)?;
         // Steer the edge length toward the requested vertex count while there are rounds left.
         if iteration + 3 < opts.iterations {
             let ratio = work.live_vertices() as f32 / opts.target_vertices as f32;
@@ -226,18 +231,10 @@ impl Work {
         self.pos.len()
     }
 
-    /// Adapts the wanted edge length at every vertex to the error measured around it: how far
-    /// the midpoints of its faces and edges sit below the hull, and how far the hull's own
-    /// vertices stand out of the faces nearby. Where that exceeds `tolerance` the size shrinks
-    /// (a chord's sag grows with the square of its length), down to [`MIN_SIZE`] of `target`;
-    /// elsewhere it grows back toward `target`. Sizes then grade smoothly over the mesh.
-    fn update_sizes(
-        &mut self,
-        hull: &TriMesh,
-        surface: &Surface,
-        tolerance: f32,
-        target: f32,
-    ) -> Result<(), SurfaceError> {
+    /// Measures G against the hull. Per vertex: how far the centroids and edge midpoints of
+    /// its faces sag below the hull, and how far the probed hull points stand out of the faces
+    /// around it.
+    fn measure(&self, probes: &Probes, surface: &Surface) -> Result<Vec<f32>, SurfaceError> {
         let mut error = vec![0.0f32; self.pos.len()];
         for face in &self.faces {
             let [a, b, c] = face.map(|v| self.pos[v as usize]);
@@ -247,25 +244,33 @@ impl Work {
                 0.5 * (b + c),
                 0.5 * (c + a),
             ];
-            let worst = samples
+            let sag = samples
                 .iter()
                 .map(|&q| surface.distance(q))
                 .fold(0.0, f32::max);
             for &v in face {
-                error[v as usize] = error[v as usize].max(worst);
+                error[v as usize] = error[v as usize].max(sag);
             }
         }
         let current = Surface::new(&TriMesh {
             positions: self.pos.clone(),
             faces: self.faces.clone(),
         })?;
-        for p in crate::cover::offset::hull_points(hull, 0.5 * target) {
+        for &p in probes.vertices.iter().chain(&probes.edge_points) {
             let (q, face) = current.closest_point(p);
             let out = (q - p).length();
             for &v in &self.faces[face as usize] {
                 error[v as usize] = error[v as usize].max(out);
             }
         }
+        Ok(error)
+    }
+
+    /// Adapts the wanted edge length at every vertex to the `error` measured around it: where
+    /// that exceeds `tolerance` the size shrinks (a chord's sag grows with the square of its
+    /// length), down to [`MIN_SIZE`] of `target`; elsewhere it grows back toward `target`.
+    /// Sizes then grade smoothly over the mesh.
+    fn update_sizes(&mut self, error: &[f32], tolerance: f32, target: f32) {
         for (v, size) in self.size.iter_mut().enumerate() {
             let factor = (tolerance / error[v].max(f32::MIN_POSITIVE))
                 .sqrt()
@@ -281,7 +286,6 @@ impl Work {
                 }
             }
         }
-        Ok(())
     }
 
     /// The wanted length of edge (a, b).
@@ -691,13 +695,14 @@ impl Work {
         }
     }
 
-    /// Pins G onto the hull vertices (off the open border) that still stand out of it by more
-    /// than `tolerance`, worst first: the nearest free vertex of G moves onto each such hull
-    /// vertex, if it is within half its wanted edge length, and stays there as a corner. At
-    /// most `budget` vertices are pinned in all, so pins never crowd out the remeshing.
+    /// Pins G onto the probed hull vertices `tips` that still stand out of it by more than
+    /// `tolerance`, worst first: the nearest free vertex of the face they stand out of moves
+    /// onto the hull vertex, if it is within half its wanted edge length, and stays there as
+    /// a corner. At most `budget` vertices are pinned in all, so pins never crowd out the
+    /// remeshing.
     fn snap_to_tips(
         &mut self,
-        hull: &TriMesh,
+        tips: &[Vec3],
         tolerance: f32,
         budget: usize,
     ) -> Result<(), SurfaceError> {
@@ -705,22 +710,19 @@ impl Work {
             .kind
             .iter()
             .filter(|&&k| k == VertexKind::Corner)
-            .count();
-        let Some(mut budget) = budget.checked_sub(pinned.saturating_sub(self.hull_corners)) else {
+            .count()
+            - self.hull_corners;
+        let mut budget = budget.saturating_sub(pinned);
+        if budget == 0 || tips.is_empty() {
             return Ok(());
-        };
+        }
         let current = Surface::new(&TriMesh {
             positions: self.pos.clone(),
             faces: self.faces.clone(),
         })?;
-        // The open border (a draping cover's ground line) is kept by its crease vertices.
-        let border: HashSet<u32> = hull.boundary_edges().into_iter().flatten().collect();
-        let mut standing_out: Vec<(f32, Vec3, u32)> = hull
-            .positions
+        let mut standing_out: Vec<(f32, Vec3, u32)> = tips
             .iter()
-            .enumerate()
-            .filter(|(i, _)| !border.contains(&(*i as u32)))
-            .filter_map(|(_, &h)| {
+            .filter_map(|&h| {
                 let (q, face) = current.closest_point(h);
                 let out = (q - h).length();
                 (out > tolerance).then_some((out, h, face))
@@ -731,14 +733,13 @@ impl Work {
             if budget == 0 {
                 break;
             }
-            let nearest = self.faces[face as usize].into_iter().min_by(|&a, &b| {
-                (self.pos[a as usize] - h)
-                    .length()
-                    .total_cmp(&(self.pos[b as usize] - h).length())
-            });
+            let distance = |v: u32| (self.pos[v as usize] - h).length();
+            let nearest = self.faces[face as usize]
+                .into_iter()
+                .min_by(|&a, &b| distance(a).total_cmp(&distance(b)));
             if let Some(v) = nearest
                 && self.kind[v as usize] == VertexKind::Free
-                && (self.pos[v as usize] - h).length() < 0.5 * self.size[v as usize]
+                && distance(v) < 0.5 * self.size[v as usize]
             {
                 self.pos[v as usize] = h;
                 self.kind[v as usize] = VertexKind::Corner;
@@ -779,6 +780,43 @@ impl Work {
             },
             self.kind,
         )
+    }
+}
+
+/// Points of the hull that may stand out of G by more than the tolerance.
+struct Probes {
+    /// Hull vertices off the open border that are pointed enough to matter.
+    vertices: Vec<Vec3>,
+    /// Points along hull edges longer than half the target edge.
+    edge_points: Vec<Vec3>,
+}
+
+/// The hull vertices that could stand out of triangles of side `edge` by more than half of
+/// `tolerance` (a cone of angle deficit δ rises about r·sqrt(δ/π) over a disc of radius
+/// r = L/√3), and points along long hull edges. A dense hull of a smooth object has few of
+/// either: its error is the sag of G's own triangles, measured separately.
+fn stand_out_probes(hull: &TriMesh, edge: f32, tolerance: f32) -> Probes {
+    let deficit = angle_deficits(hull);
+    // The open border (a draping cover's ground line) is kept by its crease vertices.
+    let border: HashSet<u32> = hull.boundary_edges().into_iter().flatten().collect();
+    let vertices = (0..hull.positions.len())
+        .filter(|&v| !border.contains(&(v as u32)))
+        .filter(|&v| {
+            edge / 3f32.sqrt() * (deficit[v].max(0.0) / std::f32::consts::PI).sqrt()
+                > 0.5 * tolerance
+        })
+        .map(|v| hull.positions[v])
+        .collect();
+    let spacing = 0.5 * edge;
+    let mut edge_points = Vec::new();
+    for [a, b] in hull.edges() {
+        let (pa, pb) = (hull.positions[a as usize], hull.positions[b as usize]);
+        let n = ((pa - pb).length() / spacing).ceil().min(64.0) as usize;
+        edge_points.extend((1..n).map(|i| pa.lerp(pb, i as f32 / n as f32)));
+    }
+    Probes {
+        vertices,
+        edge_points,
     }
 }
 
