@@ -43,6 +43,13 @@ pub fn camera() -> TriMesh {
     mesh
 }
 
+/// An axis-aligned box from `min` to `max`: 8 corners, 12 outward-facing triangles.
+pub fn cuboid(min: Vec3, max: Vec3) -> TriMesh {
+    let mut mesh = TriMesh::default();
+    add_box(&mut mesh, min, max);
+    mesh
+}
+
 /// Appends an axis-aligned box with outward-facing triangles.
 fn add_box(mesh: &mut TriMesh, min: Vec3, max: Vec3) {
     let first = mesh.positions.len() as u32;

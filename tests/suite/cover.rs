@@ -457,3 +457,33 @@ fn big_clouds_keep_every_point_within_the_hull_slack() {
         .count();
     assert_eq!(outside_c0, 0, "points outside C0 with no play");
 }
+
+#[test]
+fn tiny_and_nearly_flat_clouds_give_a_cover_or_an_error_never_a_panic() {
+    let mut r = rng(21);
+    for case in 0..120 {
+        let count = 4 + case % 12;
+        let flatness = [1.0, 1e-2, 1e-4, 1e-6, 0.0][case % 5];
+        let points: Vec<Vec3> = (0..count)
+            .map(|_| {
+                let mut p = || rand::Rng::random_range(&mut r, -10.0f32..10.0);
+                Vec3::new(p(), p() * flatness, p())
+            })
+            .collect();
+        for kind in [CoverKind::Wrapping, CoverKind::Draping] {
+            let params = CoverParams {
+                kind,
+                vertices: 200,
+                ..Default::default()
+            };
+            if let Ok(geometry) = cover::build(&points, &params) {
+                let finite = geometry.target.positions.iter().all(|p| p.is_finite());
+                assert!(finite, "case {case} {kind:?}: non-finite cover vertex");
+                assert!(
+                    !geometry.target.faces.is_empty(),
+                    "case {case} {kind:?}: empty cover"
+                );
+            }
+        }
+    }
+}

@@ -9,28 +9,7 @@ use std::path::Path;
 
 /// A box from (0,0,0) to (30,20,10) as 12 triangles.
 fn known_box() -> TriMesh {
-    let positions = (0..8)
-        .map(|i| {
-            Vec3::new(
-                if i & 1 != 0 { 30.0 } else { 0.0 },
-                if i & 2 != 0 { 20.0 } else { 0.0 },
-                if i & 4 != 0 { 10.0 } else { 0.0 },
-            )
-        })
-        .collect();
-    let quads = [
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-    ];
-    let faces = quads
-        .iter()
-        .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
-        .collect();
-    TriMesh { positions, faces }
+    coverwright::mesh::demo::cuboid(Vec3::ZERO, Vec3::new(30.0, 20.0, 10.0))
 }
 
 fn stl_ascii(m: &TriMesh) -> Vec<u8> {
