@@ -122,7 +122,7 @@ pub struct ModelReport {
     pub path: PathBuf,
     /// Its format.
     pub format: Format,
-    /// Distinct points.
+    /// Points (a mesh's corners welded where bit-identical).
     pub points: usize,
     /// Triangles (0 for a point cloud).
     pub triangles: usize,

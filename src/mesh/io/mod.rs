@@ -24,7 +24,7 @@ pub struct Model {
     pub format: Format,
     /// The unit its coordinates were read in.
     pub unit: Unit,
-    /// Distinct points, in millimetres, y up.
+    /// The points, in millimetres, y up; a mesh's corners welded where bit-identical.
     pub points: Vec<Vec3>,
     /// Triangles as indices into `points` (empty for a point cloud).
     pub triangles: Vec<[u32; 3]>,
@@ -278,7 +278,12 @@ pub fn load_bytes(bytes: &[u8], path: &Path, opts: &LoadOptions) -> Result<Model
         });
     }
     let unit = opts.unit.or(format.defined_unit()).unwrap_or_default();
-    let (points, triangles) = weld_exact(&raw.points, &raw.triangles);
+    // Triangles need shared corners; a point cloud's duplicates change nothing for a hull.
+    let (points, triangles) = if raw.triangles.is_empty() {
+        (raw.points, raw.triangles)
+    } else {
+        weld_exact(&raw.points, &raw.triangles)
+    };
     let scale = unit.to_mm();
     let points = points
         .into_iter()
