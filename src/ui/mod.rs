@@ -66,9 +66,10 @@ impl Plugin for UiPlugin {
             params: self.launch.cover.clone(),
             ..Default::default()
         };
-        match &self.launch.model {
-            Some(path) => workspace.request_open(path.clone()),
-            None => workspace.use_demo(),
+        // The demo stays in place if the requested model cannot be opened.
+        workspace.use_demo();
+        if let Some(path) = &self.launch.model {
+            workspace.request_open(path.clone());
         }
         app.insert_resource(workspace)
             .init_resource::<ViewOptions>()
