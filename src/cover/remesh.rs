@@ -37,6 +37,15 @@ impl Default for RemeshOptions {
 /// Smallest and largest vertex counts [`remesh`] accepts.
 pub const VERTEX_RANGE: std::ops::RangeInclusive<usize> = 200..=20_000;
 
+/// When an edge flip counts as an improvement.
+#[derive(Clone, Copy, PartialEq)]
+enum FlipRule {
+    /// The four vertices' valences get closer to 6 (4 on the open border).
+    Valence,
+    /// The edge is not locally Delaunay: a flat cap or a needle becomes two better triangles.
+    Delaunay,
+}
+
 /// How a vertex of the remeshed surface may move.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum VertexKind {
@@ -121,7 +130,7 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
         }
         work.split_long();
         work.collapse_short();
-        work.flip_to_valence();
+        work.flip(FlipRule::Valence);
         work.relax(&surface, 2);
         work.snap_to_tips(&probes.vertices, tolerance, opts.target_vertices / 20)?;
         // Steer the edge length toward the requested vertex count while there are rounds left.
@@ -131,6 +140,7 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
         }
     }
     work.relax(&surface, 3);
+    work.flip(FlipRule::Delaunay);
     let (mesh, kinds) = work.into_mesh();
     Ok(Remeshed {
         mesh,
@@ -556,9 +566,9 @@ impl Work {
         self.size = size;
     }
 
-    /// Flips interior non-crease edges where that brings the four vertices' valences closer to
-    /// 6 (4 on the open border), keeping the surface's shape.
-    fn flip_to_valence(&mut self) {
+    /// Flips interior non-crease edges where `rule` finds an improvement, keeping the
+    /// surface's shape.
+    fn flip(&mut self, rule: FlipRule) {
         let mut vf = self.vertex_faces();
         let edges = TriMesh {
             positions: Vec::new(),
@@ -620,17 +630,28 @@ impl Work {
                 valence[c as usize],
                 valence[d as usize],
             );
-            if deviation(va - 1, vb - 1, vc + 1, vd + 1) >= deviation(va, vb, vc, vd) {
+            let p = |v: u32| self.pos[v as usize];
+            // Delaunay: the angles facing the edge sum to more than π (a flat cap or a
+            // needle); the flip then improves the worst angle.
+            let facing =
+                (p(a) - p(c)).angle_between(p(b) - p(c)) + (p(a) - p(d)).angle_between(p(b) - p(d));
+            let improves = match rule {
+                FlipRule::Valence => {
+                    deviation(va - 1, vb - 1, vc + 1, vd + 1) < deviation(va, vb, vc, vd)
+                }
+                FlipRule::Delaunay => facing > std::f32::consts::PI + 0.05,
+            };
+            if !improves {
                 continue;
             }
-            let p = |v: u32| self.pos[v as usize];
             let (new1, new2) = ([a, d, c], [d, b, c]);
             let n_old = triangle_normal([p(a), p(b), p(c)]) + triangle_normal([p(b), p(a), p(d)]);
             let (n1, n2) = (triangle_normal(new1.map(p)), triangle_normal(new2.map(p)));
             let tiny = 1e-6 * self.len(a, b).powi(2);
+            // A nearly flat cap has no trustworthy normal: then only the new pair must agree.
+            let trust_old = rule == FlipRule::Valence;
             if n1.dot(n2) < MIN_NORMAL_COS
-                || n1.dot(n_old) <= 0.0
-                || n2.dot(n_old) <= 0.0
+                || (trust_old && (n1.dot(n_old) <= 0.0 || n2.dot(n_old) <= 0.0))
                 || triangle_area(new1.map(p)) < tiny
                 || triangle_area(new2.map(p)) < tiny
             {

@@ -35,7 +35,6 @@ const KNOWN_SHORTFALLS: &[(&str, CoverKind, &str)] = &[
         CoverKind::Wrapping,
         "hull distance",
     ),
-    ("cesium_milk_truck.glb", CoverKind::Wrapping, "min angle"),
     ("lantern.stl", CoverKind::Draping, "30 degrees"),
     ("lantern.stl", CoverKind::Draping, "edge CV"),
     ("lantern.stl", CoverKind::Draping, "hull distance"),
