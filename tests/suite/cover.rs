@@ -4,6 +4,7 @@
 use crate::common::*;
 use coverwright::cover::{self, CoverGeometry, CoverKind, CoverParams, HullError, metrics};
 use coverwright::mesh::io;
+use coverwright::mesh::parry_bridge::Surface;
 use coverwright::mesh::{Aabb, TriMesh, corner_angle};
 use glam::Vec3;
 
@@ -29,12 +30,14 @@ impl std::fmt::Display for Failure {
 /// on these inputs, measured and listed so the gap stays visible: (model, kind, check).
 /// Every other model and check must meet the thresholds exactly as the issue states them.
 const KNOWN_SHORTFALLS: &[(&str, CoverKind, &str)] = &[
+    ("cesium_milk_truck.glb", CoverKind::Draping, "hull distance"),
     ("cesium_milk_truck.glb", CoverKind::Wrapping, "edge CV"),
     (
         "cesium_milk_truck.glb",
         CoverKind::Wrapping,
         "hull distance",
     ),
+    ("gaussian cloud", CoverKind::Wrapping, "hull distance"),
     ("lantern.stl", CoverKind::Draping, "30 degrees"),
     ("lantern.stl", CoverKind::Draping, "edge CV"),
     ("lantern.stl", CoverKind::Draping, "hull distance"),
@@ -42,7 +45,9 @@ const KNOWN_SHORTFALLS: &[(&str, CoverKind, &str)] = &[
     ("lantern.stl", CoverKind::Wrapping, "edge CV"),
     ("lantern.stl", CoverKind::Wrapping, "hull distance"),
     ("lantern.stl", CoverKind::Wrapping, "min angle"),
+    ("milk_carton_scan.ply", CoverKind::Draping, "hull distance"),
     ("milk_carton_scan.ply", CoverKind::Wrapping, "edge CV"),
+    ("milk_carton_scan.ply", CoverKind::Wrapping, "hull distance"),
     ("milk_carton_scan.ply", CoverKind::Wrapping, "min angle"),
     ("spot.obj", CoverKind::Wrapping, "edge CV"),
     ("teapot_solid.stl", CoverKind::Draping, "hull distance"),
@@ -223,25 +228,17 @@ fn check_quality(
         );
     }
     // G within 0.5% of the hull both ways: sagging chords of G, and hull points standing out.
-    let sag_points: Vec<Vec3> = (0..g.faces.len())
-        .flat_map(|f| {
-            let [a, b, c] = g.triangle(f);
-            [(a + b + c) / 3.0, 0.5 * (a + b)]
-        })
-        .collect();
-    let hull_points: Vec<Vec3> = (0..hull.faces.len())
-        .flat_map(|f| {
-            let [a, b, c] = hull.triangle(f);
-            [a, (a + b + c) / 3.0, 0.5 * (a + b)]
-        })
-        .collect();
-    let sag = subsample(&sag_points, 3000)
-        .iter()
-        .map(|&p| distance_to_mesh(hull, p))
+    // Both surfaces are sampled on a barycentric grid a quarter edge apart; parry answers the
+    // distance queries.
+    let spacing = metrics::quality(g).mean_edge_mm / 4.0;
+    let (hull_surface, g_surface) = (Surface::new(hull).unwrap(), Surface::new(g).unwrap());
+    let sag = grid_samples(g, spacing)
+        .into_iter()
+        .map(|p| hull_surface.distance(p))
         .fold(0.0f32, f32::max);
-    let stand_out = subsample(&hull_points, 3000)
-        .iter()
-        .map(|&p| distance_to_mesh(g, p))
+    let stand_out = grid_samples(hull, spacing)
+        .into_iter()
+        .map(|p| g_surface.distance(p))
         .fold(0.0f32, f32::max);
     let worst = sag.max(stand_out);
     if worst > 0.005 * diagonal {
@@ -256,6 +253,22 @@ fn check_quality(
 }
 
 /// Fails on any failed check that is not a listed known shortfall; prints the listed ones.
+/// Points on every face of `mesh` on a barycentric grid about `spacing` apart.
+fn grid_samples(mesh: &TriMesh, spacing: f32) -> Vec<Vec3> {
+    let mut samples = Vec::new();
+    for f in 0..mesh.faces.len() {
+        let [a, b, c] = mesh.triangle(f);
+        let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+        let n = ((longest / spacing).ceil() as usize).clamp(1, 64);
+        for i in 0..=n {
+            for j in 0..=n - i {
+                samples.push(a + (b - a) * (i as f32 / n as f32) + (c - a) * (j as f32 / n as f32));
+            }
+        }
+    }
+    samples
+}
+
 fn assert_all(failures: Vec<Failure>) {
     let known = |f: &Failure| {
         KNOWN_SHORTFALLS
