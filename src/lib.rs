@@ -4,6 +4,7 @@
 //! The pipeline, one module per stage, each a plain function on plain data:
 //! - [`mesh`]: triangle meshes, model loading (OBJ, STL, PLY, glTF/GLB, XYZ), the demo model;
 //! - [`cover`]: the convex hull (wrapping or draping), its resampling G and the target cover C0;
+//! - [`segment`]: cloth patches and seams, automatic segmentation by planar proxies;
 //! - [`project`]: the saved design document and the report of a run;
 //! - `ui` (feature `gui`): the window, the 3D view and the panels.
 
@@ -11,5 +12,6 @@ pub mod atomic;
 pub mod cover;
 pub mod mesh;
 pub mod project;
+pub mod segment;
 #[cfg(feature = "gui")]
 pub mod ui;

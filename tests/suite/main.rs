@@ -4,3 +4,4 @@ mod cli;
 mod common;
 mod cover;
 mod loading;
+mod segment;
