@@ -5,7 +5,14 @@ use clap::{Parser, Subcommand};
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, write_obj};
-use coverwright::project::{CoverReport, Design, ModelReport, Report, write_json};
+use coverwright::project::{
+    CoverReport, Design, ModelReport, PatchReport, Report, SavedSegmentation, SeamReport,
+    write_json,
+};
+use coverwright::segment::{
+    self,
+    auto::{AutoOptions, auto_segment},
+};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -61,6 +68,12 @@ enum Command {
         /// How far the cover stands off the hull, in millimetres.
         #[arg(long, default_value_t = 2.0)]
         play: f32,
+        /// Patches of the automatic segmentation (default 6 wrapping, 5 draping).
+        #[arg(long)]
+        patches: Option<usize>,
+        /// Seed of the automatic segmentation: another seed, another result.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
         /// Output folder (created if missing).
         #[arg(long)]
         out: PathBuf,
@@ -97,6 +110,8 @@ pub fn run(args: Args) -> Result<()> {
             cover,
             vertices,
             play,
+            patches,
+            seed,
             out,
         }) => {
             let params = CoverParams {
@@ -104,7 +119,16 @@ pub fn run(args: Args) -> Result<()> {
                 vertices,
                 play_mm: play,
             };
-            design(&model, &load.options(), &params, &out)
+            let default_patches = match cover {
+                CoverKind::Wrapping => 6,
+                CoverKind::Draping => 5,
+            };
+            let auto = AutoOptions {
+                patches: patches.unwrap_or(default_patches),
+                seed,
+                ..Default::default()
+            };
+            design(&model, &load.options(), &params, &auto, &out)
         }
         None => open_window(args.window),
     }
@@ -149,13 +173,25 @@ fn info(path: &Path, opts: &LoadOptions) -> Result<()> {
     Ok(())
 }
 
-fn design(path: &Path, opts: &LoadOptions, params: &CoverParams, out: &Path) -> Result<()> {
+fn design(
+    path: &Path,
+    opts: &LoadOptions,
+    params: &CoverParams,
+    auto: &AutoOptions,
+    out: &Path,
+) -> Result<()> {
     let started = Instant::now();
     let model = io::load(path, opts)?;
     let load_ms = started.elapsed().as_secs_f64() * 1000.0;
     let mut geometry =
         cover::build(&model.points, params).with_context(|| format!("{}", path.display()))?;
     geometry.timings.load = load_ms;
+    let started = Instant::now();
+    let segmentation =
+        auto_segment(&geometry.target, auto).with_context(|| format!("{}", path.display()))?;
+    geometry.timings.segment = started.elapsed().as_secs_f64() * 1000.0;
+    let patches = segmentation.patches(&geometry.target);
+    let seams = segment::seams(&geometry.target, &segmentation);
     std::fs::create_dir_all(out)
         .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
     let write_mesh = |name: &str, mesh: &TriMesh| {
@@ -168,12 +204,18 @@ fn design(path: &Path, opts: &LoadOptions, params: &CoverParams, out: &Path) -> 
         model: Some(path.to_path_buf()),
         load: *opts,
         cover: params.clone(),
+        segmentation: Some(SavedSegmentation {
+            auto: Some(auto.clone()),
+            labels: segmentation.labels.clone(),
+        }),
         ..Design::default()
     };
     design.save(&out.join("design.json"))?;
     let report = Report {
         model: ModelReport::new(path, &model),
         cover: CoverReport::new(&geometry, params),
+        seams: seams.iter().map(SeamReport::from).collect(),
+        patches: patches.iter().map(PatchReport::from).collect(),
         timings_ms: geometry.timings,
     };
     let report_path = out.join("report.json");
@@ -181,7 +223,7 @@ fn design(path: &Path, opts: &LoadOptions, params: &CoverParams, out: &Path) -> 
         .with_context(|| format!("{}: cannot write", report_path.display()))?;
     let c = &report.cover;
     println!(
-        "{} cover: {} vertices, {} triangles, min angle {:.1} deg, edge CV {:.3}, hull distance {:.3} mm -> {}",
+        "{} cover: {} vertices, {} triangles, min angle {:.1} deg, edge CV {:.3}, hull distance {:.3} mm, {} patches, {} seams -> {}",
         match params.kind {
             CoverKind::Wrapping => "wrapping",
             CoverKind::Draping => "draping",
@@ -191,6 +233,8 @@ fn design(path: &Path, opts: &LoadOptions, params: &CoverParams, out: &Path) -> 
         c.min_angle_deg,
         c.edge_length_cv,
         c.max_hull_distance_mm,
+        report.patches.len(),
+        report.seams.len(),
         out.display()
     );
     if c.vertices == 0 {

@@ -8,6 +8,8 @@ use crate::atomic::write_atomic;
 use crate::cover::{CoverGeometry, CoverKind, CoverParams, StageTimings, metrics};
 use crate::mesh::io::{Format, LoadOptions, Model, Unit};
 use crate::mesh::parry_bridge::Surface;
+use crate::segment::auto::AutoOptions;
+use crate::segment::{Patch, PatchId, Seam, SeamId};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -27,6 +29,18 @@ pub struct Design {
     pub load: LoadOptions,
     /// The cover's geometry parameters.
     pub cover: CoverParams,
+    /// How the cover is cut into patches, if it has been.
+    pub segmentation: Option<SavedSegmentation>,
+}
+
+/// The patches of the saved design: the labels of C0's faces, and the automatic run they came
+/// from, if any (C0 is rebuilt from the same parameters, face for face).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SavedSegmentation {
+    /// The automatic segmentation's parameters, when it made the labels.
+    pub auto: Option<AutoOptions>,
+    /// Patch per face of C0.
+    pub labels: Vec<PatchId>,
 }
 
 impl Default for Design {
@@ -36,6 +50,7 @@ impl Default for Design {
             model: None,
             load: LoadOptions::default(),
             cover: CoverParams::default(),
+            segmentation: None,
         }
     }
 }
@@ -111,8 +126,60 @@ pub struct Report {
     pub model: ModelReport,
     /// The cover geometry G / C0.
     pub cover: CoverReport,
+    /// The patches of C0.
+    pub patches: Vec<PatchReport>,
+    /// The seams between them.
+    pub seams: Vec<SeamReport>,
     /// Milliseconds per stage.
     pub timings_ms: StageTimings,
+}
+
+/// A patch as report.json gives it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PatchReport {
+    /// Its id.
+    pub id: PatchId,
+    /// Number of faces.
+    pub faces: usize,
+    /// Number of vertices.
+    pub vertices: usize,
+    /// Area in square millimetres.
+    pub area_mm2: f32,
+}
+
+impl From<&Patch> for PatchReport {
+    fn from(patch: &Patch) -> Self {
+        PatchReport {
+            id: patch.id,
+            faces: patch.faces.len(),
+            vertices: patch.vertices,
+            area_mm2: patch.area_mm2,
+        }
+    }
+}
+
+/// A seam as report.json gives it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SeamReport {
+    /// Its id.
+    pub id: SeamId,
+    /// The two patches it joins.
+    pub patches: [PatchId; 2],
+    /// Number of mesh edges along it.
+    pub edges: usize,
+    /// Its length in millimetres.
+    pub length_mm: f32,
+}
+
+impl From<&Seam> for SeamReport {
+    fn from(seam: &Seam) -> Self {
+        SeamReport {
+            id: seam.id,
+            patches: seam.patches,
+            edges: seam.edges.len(),
+            length_mm: seam.length_mm,
+        }
+    }
 }
 
 /// The model part of the report.

@@ -62,6 +62,9 @@ pub struct StageTimings {
     pub remesh: f64,
     /// Offsetting into C0.
     pub offset: f64,
+    /// Segmenting C0 into patches (filled in by the caller that segmented).
+    #[serde(default)]
+    pub segment: f64,
 }
 
 /// Why a cover could not be built.
@@ -118,6 +121,7 @@ pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, Cov
             hull: hull_ms,
             remesh: remesh_ms,
             offset: offset_ms,
+            segment: 0.0,
         },
     })
 }

@@ -157,7 +157,26 @@ fn design_writes_meshes_document_and_report() {
         ] {
             assert!(report["cover"].get(key).is_some(), "cover.{key} missing");
         }
-        for key in ["load", "hull", "remesh", "offset"] {
+        let expected_patches = if cover == "wrapping" { 6 } else { 5 };
+        let patches = report["patches"].as_array().unwrap();
+        assert!(
+            patches.len() >= expected_patches,
+            "{cover}: {} patches",
+            patches.len()
+        );
+        let faces: u64 = patches.iter().map(|p| p["faces"].as_u64().unwrap()).sum();
+        assert_eq!(
+            faces,
+            report["cover"]["triangles"].as_u64().unwrap(),
+            "the patches cover every face"
+        );
+        for seam in report["seams"].as_array().unwrap() {
+            assert!(
+                seam["length_mm"].as_f64().unwrap() > 0.0 && seam["edges"].as_u64().unwrap() > 0
+            );
+            assert_eq!(seam["patches"].as_array().unwrap().len(), 2);
+        }
+        for key in ["load", "hull", "remesh", "offset", "segment"] {
             assert!(
                 report["timings_ms"][key].as_f64().is_some(),
                 "timings_ms.{key} missing"
@@ -176,6 +195,11 @@ fn design_writes_meshes_document_and_report() {
         assert_eq!(cover_mesh.points.len() as u64, vertices);
         let design = coverwright::project::Design::open(&out_dir.join("design.json")).unwrap();
         assert_eq!(design.cover.vertices, 600);
+        let saved = design.segmentation.expect("the design keeps its patches");
+        assert_eq!(
+            saved.labels.len() as u64,
+            report["cover"]["triangles"].as_u64().unwrap()
+        );
         assert_eq!(
             design.model.as_deref(),
             Some(Path::new(demo_model().to_str().unwrap()))
