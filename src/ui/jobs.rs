@@ -5,6 +5,8 @@ use super::Workspace;
 use crate::cover::{self, CoverGeometry, CoverParams};
 use crate::mesh::io::{self, LoadOptions, Model};
 use crate::project::CoverReport;
+use crate::segment::Segmentation;
+use crate::segment::auto::{AutoOptions, auto_segment};
 use bevy::prelude::*;
 use bevy::tasks::futures_lite::future::{block_on, poll_once};
 use bevy::tasks::{AsyncComputeTaskPool, Task};
@@ -19,12 +21,14 @@ pub struct Jobs {
         Task<Result<(CoverGeometry, CoverReport), String>>,
     )>,
     dialog: Option<Task<Option<PathBuf>>>,
+    /// Segmenting: for which options and which cover.
+    segment: Option<(AutoOptions, u64, Task<Result<Segmentation, String>>)>,
 }
 
 impl Jobs {
-    /// True while a model is loading or a cover is being built.
+    /// True while a model is loading, a cover is being built or segmented.
     pub fn busy(&self) -> bool {
-        self.open.is_some() || self.build.is_some()
+        self.open.is_some() || self.build.is_some() || self.segment.is_some()
     }
 
     /// Opens the native file dialog in the background (the chosen file is then opened).
@@ -54,6 +58,21 @@ pub fn start_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
                 .map(|model| (path, model))
                 .map_err(|e| e.to_string())
         }));
+    }
+    if !jobs.busy()
+        && !workspace.cover_stale
+        && workspace.segmentation_stale
+        && let Some(geometry) = &workspace.geometry
+    {
+        let (auto, cover) = (workspace.auto.clone(), workspace.cover_generation);
+        let mesh = geometry.target.clone();
+        let task_auto = auto.clone();
+        jobs.segment = Some((
+            auto,
+            cover,
+            pool.spawn(async move { auto_segment(&mesh, &task_auto).map_err(|e| e.to_string()) }),
+        ));
+        workspace.segmentation_stale = false;
     }
     if jobs.busy() || !workspace.cover_stale || workspace.points.is_empty() {
         return;
@@ -119,5 +138,23 @@ pub fn poll_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
             }
         }
         workspace.cover_generation += 1;
+        workspace.segmentation = None;
+        workspace.segmentation_stale = true;
+        workspace.segmentation_generation += 1;
+    }
+    if let Some((auto, cover, task)) = &mut jobs.segment
+        && let Some(result) = block_on(poll_once(task))
+    {
+        let current = *auto == workspace.auto && *cover == workspace.cover_generation;
+        jobs.segment = None;
+        if !current {
+            workspace.segmentation_stale = true; // options or cover changed while it ran
+            return;
+        }
+        match result {
+            Ok(segmentation) => workspace.segmentation = Some(segmentation),
+            Err(message) => workspace.error = Some(message),
+        }
+        workspace.segmentation_generation += 1;
     }
 }

@@ -15,6 +15,8 @@ mod screenshot;
 use crate::cover::{CoverGeometry, CoverParams};
 use crate::mesh::io::LoadOptions;
 use crate::project::CoverReport;
+use crate::segment::Segmentation;
+use crate::segment::auto::AutoOptions;
 use bevy::prelude::*;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 use bevy_panorbit_camera::{PanOrbitCameraPlugin, PanOrbitCameraSystemSet};
@@ -63,6 +65,10 @@ pub struct UiPlugin {
 impl Plugin for UiPlugin {
     fn build(&self, app: &mut App) {
         let mut workspace = Workspace {
+            auto: AutoOptions {
+                patches: panel::default_patches(self.launch.cover.kind),
+                ..Default::default()
+            },
             params: self.launch.cover.clone(),
             ..Default::default()
         };
@@ -130,6 +136,14 @@ pub struct Workspace {
     pub path_text: String,
     /// True when the cover no longer matches `params`.
     pub cover_stale: bool,
+    /// How to segment the cover automatically.
+    pub auto: AutoOptions,
+    /// The cover's patches, once segmented.
+    pub segmentation: Option<Segmentation>,
+    /// True when the patches no longer match the cover or `auto`.
+    pub segmentation_stale: bool,
+    /// Bumped whenever `segmentation` changes.
+    pub segmentation_generation: u64,
     /// The last error, shown in the panel.
     pub error: Option<String>,
 }
@@ -178,6 +192,8 @@ pub struct ViewOptions {
     pub cover_wireframe: bool,
     /// Opacity of the cover surface, 0 to 1.
     pub cover_opacity: f32,
+    /// Colour the cover by patch and draw the seams.
+    pub show_patches: bool,
 }
 
 impl Default for ViewOptions {
@@ -185,8 +201,9 @@ impl Default for ViewOptions {
         ViewOptions {
             show_model: true,
             cover_surface: true,
-            cover_wireframe: true,
-            cover_opacity: 0.35,
+            cover_wireframe: false,
+            cover_opacity: 0.55,
+            show_patches: true,
         }
     }
 }

@@ -38,6 +38,8 @@ pub fn side_panel(
                 ui.separator();
                 cover_section(ui, &mut workspace, &jobs);
                 ui.separator();
+                patches_section(ui, &mut workspace);
+                ui.separator();
                 view_section(ui, &mut view);
                 if let Some(error) = &workspace.error {
                     ui.separator();
@@ -131,6 +133,10 @@ fn cover_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &Jobs) {
     );
     ui.add(egui::Slider::new(&mut params.play_mm, 0.0..=20.0).text("play (mm)"));
     if params != workspace.params {
+        if params.kind != workspace.params.kind {
+            // The paper's proxy counts: 6 for a wrapping cover, 5 for a draping one.
+            workspace.auto.patches = default_patches(params.kind);
+        }
         workspace.params = params;
         workspace.cover_stale = true;
     }
@@ -170,12 +176,66 @@ fn cover_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &Jobs) {
     }
 }
 
+/// The automatic segmentation's proxy count for a kind of cover (the paper's choice).
+pub fn default_patches(kind: CoverKind) -> usize {
+    match kind {
+        CoverKind::Wrapping => 6,
+        CoverKind::Draping => 5,
+    }
+}
+
+fn patches_section(ui: &mut egui::Ui, workspace: &mut Workspace) {
+    ui.strong("Patches");
+    let mut auto = workspace.auto.clone();
+    ui.add(egui::Slider::new(&mut auto.patches, 1..=24).text("proxies"));
+    ui.horizontal(|ui| {
+        if ui
+            .button("Re-roll")
+            .on_hover_text("Place the proxies anew: another segmentation")
+            .clicked()
+        {
+            auto.seed = auto.seed.wrapping_add(1);
+        }
+        ui.label(format!("seed {}", auto.seed));
+    });
+    if auto != workspace.auto {
+        workspace.auto = auto;
+        workspace.segmentation_stale = true;
+    }
+    if let (Some(segmentation), Some(geometry)) = (&workspace.segmentation, &workspace.geometry) {
+        let patches = segmentation.patches(&geometry.target);
+        let seams = crate::segment::seams(&geometry.target, segmentation);
+        let seam_length: f32 = seams.iter().map(|s| s.length_mm).sum();
+        ui.label(format!(
+            "{} patches, {} seams, {:.0} mm of seams",
+            patches.len(),
+            seams.len(),
+            seam_length
+        ));
+        for patch in &patches {
+            let [r, g, b, _] = super::scene::patch_colour(patch.id.0)
+                .to_srgba()
+                .to_u8_array();
+            ui.horizontal(|ui| {
+                ui.colored_label(egui::Color32::from_rgb(r, g, b), "■");
+                ui.label(format!(
+                    "patch {}: {:.0} cm², {} vertices",
+                    patch.id.0,
+                    patch.area_mm2 / 100.0,
+                    patch.vertices
+                ));
+            });
+        }
+    }
+}
+
 fn view_section(ui: &mut egui::Ui, view: &mut ViewOptions) {
     ui.strong("View");
     let mut next = view.clone();
     ui.checkbox(&mut next.show_model, "model");
     ui.checkbox(&mut next.cover_surface, "cover surface (see-through)");
     ui.checkbox(&mut next.cover_wireframe, "cover wireframe");
+    ui.checkbox(&mut next.show_patches, "seams");
     ui.add(egui::Slider::new(&mut next.cover_opacity, 0.05..=1.0).text("opacity"));
     ui.small("Drag: orbit · right-drag: pan · wheel: zoom");
     if next != *view {

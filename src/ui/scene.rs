@@ -25,6 +25,19 @@ pub struct CoverSurface;
 #[derive(Component)]
 pub struct CoverWireframe;
 
+/// The seams between patches, drawn as lines.
+#[derive(Component)]
+pub struct SeamLines;
+
+/// The cover's two looks: one colour, or coloured by patch (vertex colours on white).
+#[derive(Resource)]
+pub struct CoverMaterials {
+    /// Before segmentation.
+    pub plain: Handle<StandardMaterial>,
+    /// With a colour per patch.
+    pub patches: Handle<StandardMaterial>,
+}
+
 /// A grid on the ground plane under the model, for scale and orientation.
 #[derive(Component)]
 pub struct GroundGrid;
@@ -92,14 +105,25 @@ pub fn setup(
             ..default()
         })),
     ));
+    let cover_material = |base_color: Color| StandardMaterial {
+        base_color,
+        alpha_mode: AlphaMode::Blend,
+        double_sided: true,
+        cull_mode: None,
+        perceptual_roughness: 0.9,
+        ..default()
+    };
+    let cover_materials = CoverMaterials {
+        plain: materials.add(cover_material(Color::srgba(0.35, 0.6, 0.95, 0.55))),
+        patches: materials.add(cover_material(Color::srgba(1.0, 1.0, 1.0, 0.55))),
+    };
+    commands.spawn((CoverSurface, MeshMaterial3d(cover_materials.plain.clone())));
+    commands.insert_resource(cover_materials);
     commands.spawn((
-        CoverSurface,
+        SeamLines,
         MeshMaterial3d(materials.add(StandardMaterial {
-            base_color: Color::srgba(0.35, 0.6, 0.95, 0.35),
-            alpha_mode: AlphaMode::Blend,
-            double_sided: true,
-            cull_mode: None,
-            perceptual_roughness: 0.9,
+            base_color: Color::srgb(1.0, 0.55, 0.1),
+            unlit: true,
             ..default()
         })),
     ));
@@ -156,12 +180,17 @@ pub fn smooth_mesh(mesh: &TriMesh) -> Mesh {
 
 /// The edges of a mesh as a line list.
 pub fn edge_lines(mesh: &TriMesh) -> Mesh {
+    lines(mesh, &mesh.edges())
+}
+
+/// Some edges of a mesh as a line list.
+pub fn lines(mesh: &TriMesh, edges: &[[u32; 2]]) -> Mesh {
     let positions: Vec<[f32; 3]> = mesh.positions.iter().map(|p| p.to_array()).collect();
     let normals = vec![[0.0, 1.0, 0.0]; positions.len()];
     Mesh::new(PrimitiveTopology::LineList, RenderAssetUsages::default())
         .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
         .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
-        .with_inserted_indices(Indices::U32(mesh.edges().into_iter().flatten().collect()))
+        .with_inserted_indices(Indices::U32(edges.iter().flatten().copied().collect()))
 }
 
 /// A square grid of lines on the plane y = `height`, centred on `centre`, `cells` cells of
@@ -223,33 +252,86 @@ pub fn show_model(
     }
 }
 
-/// Replaces the cover meshes when a new cover is ready.
+/// Replaces the cover meshes when a new cover or new patches are ready: coloured by patch,
+/// with the seams drawn, once segmented.
 pub fn show_cover(
     workspace: Res<Workspace>,
-    mut seen: Local<u64>,
+    mut seen: Local<(u64, u64)>,
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
+    materials: Res<CoverMaterials>,
     surface: Single<Entity, With<CoverSurface>>,
     wireframe: Single<Entity, With<CoverWireframe>>,
+    seam_lines: Single<Entity, With<SeamLines>>,
 ) {
-    if *seen == workspace.cover_generation {
+    let now = (
+        workspace.cover_generation,
+        workspace.segmentation_generation,
+    );
+    if *seen == now {
         return;
     }
-    *seen = workspace.cover_generation;
-    match &workspace.geometry {
-        Some(geometry) => {
+    *seen = now;
+    let Some(geometry) = &workspace.geometry else {
+        for entity in [*surface, *wireframe, *seam_lines] {
+            commands.entity(entity).remove::<Mesh3d>();
+        }
+        return;
+    };
+    let cover = &geometry.target;
+    commands
+        .entity(*wireframe)
+        .insert(Mesh3d(meshes.add(edge_lines(cover))));
+    match &workspace.segmentation {
+        Some(segmentation) => {
+            commands.entity(*surface).insert((
+                Mesh3d(meshes.add(patch_mesh(cover, segmentation))),
+                MeshMaterial3d(materials.patches.clone()),
+            ));
+            let seams = crate::segment::seams(cover, segmentation);
+            let edges: Vec<[u32; 2]> = seams.iter().flat_map(|s| s.edges.iter().copied()).collect();
             commands
-                .entity(*surface)
-                .insert(Mesh3d(meshes.add(smooth_mesh(&geometry.target))));
-            commands
-                .entity(*wireframe)
-                .insert(Mesh3d(meshes.add(edge_lines(&geometry.target))));
+                .entity(*seam_lines)
+                .insert(Mesh3d(meshes.add(lines(cover, &edges))));
         }
         None => {
-            commands.entity(*surface).remove::<Mesh3d>();
-            commands.entity(*wireframe).remove::<Mesh3d>();
+            commands.entity(*surface).insert((
+                Mesh3d(meshes.add(smooth_mesh(cover))),
+                MeshMaterial3d(materials.plain.clone()),
+            ));
+            commands.entity(*seam_lines).remove::<Mesh3d>();
         }
     }
+}
+
+/// A distinct colour for patch `index`, from a palette of twelve that stay apart.
+pub fn patch_colour(index: u32) -> Color {
+    const PALETTE: [(u8, u8, u8); 12] = [
+        (230, 97, 92),
+        (93, 173, 226),
+        (120, 200, 120),
+        (245, 190, 80),
+        (175, 122, 197),
+        (72, 201, 176),
+        (240, 150, 190),
+        (160, 160, 80),
+        (110, 130, 220),
+        (220, 140, 90),
+        (150, 210, 230),
+        (200, 200, 200),
+    ];
+    let (r, g, b) = PALETTE[index as usize % PALETTE.len()];
+    Color::srgb_u8(r, g, b)
+}
+
+/// The cover flat-shaded with each face in its patch's colour.
+pub fn patch_mesh(mesh: &TriMesh, segmentation: &crate::segment::Segmentation) -> Mesh {
+    let colours: Vec<[f32; 4]> = segmentation
+        .labels
+        .iter()
+        .flat_map(|label| [patch_colour(label.0).to_linear().to_f32_array(); 3])
+        .collect();
+    flat_mesh(mesh).with_inserted_attribute(Mesh::ATTRIBUTE_COLOR, colours)
 }
 
 /// Shows or hides the model and the cover layers, sets the cover's opacity, and keeps the 3D
@@ -258,19 +340,13 @@ pub fn apply_view_options(
     view: Res<ViewOptions>,
     panel: Option<Res<PanelWidth>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
-    mut model: Single<
-        &mut Visibility,
-        (
-            With<ModelView>,
-            Without<CoverSurface>,
-            Without<CoverWireframe>,
-        ),
-    >,
-    mut surface: Single<
-        (&mut Visibility, &MeshMaterial3d<StandardMaterial>),
-        (With<CoverSurface>, Without<CoverWireframe>),
-    >,
-    mut wireframe: Single<&mut Visibility, (With<CoverWireframe>, Without<CoverSurface>)>,
+    cover_materials: Res<CoverMaterials>,
+    mut layers: ParamSet<(
+        Single<&mut Visibility, With<ModelView>>,
+        Single<&mut Visibility, With<CoverSurface>>,
+        Single<&mut Visibility, With<CoverWireframe>>,
+        Single<&mut Visibility, With<SeamLines>>,
+    )>,
     mut camera: Single<&mut Camera, With<PanOrbitCamera>>,
     window: Single<&Window, With<PrimaryWindow>>,
 ) {
@@ -281,13 +357,16 @@ pub fn apply_view_options(
             Visibility::Hidden
         }
     };
-    **model = shown(view.show_model);
-    *surface.0 = shown(view.cover_surface);
-    **wireframe = shown(view.cover_wireframe);
-    if view.is_changed()
-        && let Some(mut material) = materials.get_mut(&surface.1.0)
-    {
-        material.base_color.set_alpha(view.cover_opacity);
+    **layers.p0() = shown(view.show_model);
+    **layers.p1() = shown(view.cover_surface);
+    **layers.p2() = shown(view.cover_wireframe);
+    **layers.p3() = shown(view.show_patches);
+    if view.is_changed() {
+        for handle in [&cover_materials.plain, &cover_materials.patches] {
+            if let Some(mut material) = materials.get_mut(handle) {
+                material.base_color.set_alpha(view.cover_opacity);
+            }
+        }
     }
     let left = (panel.map_or(0.0, |p| p.0) * window.scale_factor()) as u32;
     let size = UVec2::new(

@@ -43,7 +43,7 @@ pub fn take_screenshot(
         return;
     }
     plan.frames_left = plan.frames_left.saturating_sub(1);
-    let ready = !jobs.busy() && !workspace.cover_stale;
+    let ready = !jobs.busy() && !workspace.cover_stale && !workspace.segmentation_stale;
     if plan.frames_left == 0 && ready {
         let _ = std::fs::remove_file(&plan.path);
         commands
