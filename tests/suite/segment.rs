@@ -264,3 +264,140 @@ fn rings_and_closed_patches_are_reported() {
     .unwrap();
     check_segmentation("one proxy", &mesh, &one);
 }
+
+#[test]
+fn drawing_across_a_patch_splits_it_and_erasing_merges_it_back() {
+    use coverwright::segment::edit::{EditError, History, draw_seam, erase_seam};
+    let mesh = cover_of(
+        &box_points(Vec3::new(120.0, 60.0, 80.0), 5),
+        CoverKind::Wrapping,
+    );
+    let original = auto_segment(
+        &mesh,
+        &AutoOptions {
+            patches: 6,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let top = mesh
+        .positions
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::NEG_INFINITY, f32::max);
+    // From one side over the top to the opposite side: the top is cut from seam to seam.
+    let stroke = [
+        Vec3::new(-62.0, top - 10.0, 0.0),
+        Vec3::new(0.0, top, 0.0),
+        Vec3::new(62.0, top - 10.0, 0.0),
+    ];
+    let mut history = History::default();
+    let drawn = draw_seam(&mesh, &original, &stroke).unwrap();
+    history.record(original.clone());
+    check_segmentation("after drawing", &mesh, &drawn);
+    assert_eq!(
+        drawn.patches(&mesh).len(),
+        7,
+        "the stroke cuts the top in two"
+    );
+    let old_labels: std::collections::HashSet<PatchId> = original.labels.iter().copied().collect();
+    let new_patch = drawn
+        .labels
+        .iter()
+        .copied()
+        .find(|l| !old_labels.contains(l))
+        .unwrap();
+    let new_faces: Vec<usize> = (0..mesh.faces.len())
+        .filter(|&f| drawn.labels[f] == new_patch)
+        .collect();
+    let side = |f: usize| (mesh.triangle(f).iter().sum::<Vec3>() / 3.0).z.signum();
+    assert!(
+        new_faces.iter().all(|&f| side(f) == side(new_faces[0])),
+        "the new patch is one half of the top"
+    );
+    // Erase the new seam: back to the original patches.
+    let cut_from = original.labels[new_faces[0]];
+    let pair = [cut_from.min(new_patch), cut_from.max(new_patch)];
+    let new_seam = seams(&mesh, &drawn)
+        .into_iter()
+        .find(|s| s.patches == pair)
+        .unwrap();
+    let erased = erase_seam(&mesh, &drawn, new_seam.id).unwrap();
+    assert_eq!(erased, original);
+    // Undo and redo step through the same states.
+    let undone = history.undo(drawn.clone()).unwrap();
+    assert_eq!(undone, original);
+    assert_eq!(history.redo(undone).unwrap(), drawn);
+    assert!(history.can_undo() && !history.can_redo());
+    // A closed loop inside the top would leave the rest of the top a ring: refused.
+    let square = [
+        (-25.0, -20.0),
+        (25.0, -20.0),
+        (25.0, 20.0),
+        (-25.0, 20.0),
+        (-25.0, -20.0),
+    ];
+    let loop_stroke: Vec<Vec3> = square.iter().map(|&(x, z)| Vec3::new(x, top, z)).collect();
+    let refused = draw_seam(&mesh, &original, &loop_stroke);
+    assert!(
+        matches!(
+            refused,
+            Err(EditError::Invalid(SegmentError::NotADisk {
+                border_loops: 2,
+                ..
+            }))
+        ),
+        "{refused:?}"
+    );
+}
+
+#[test]
+fn edits_that_would_make_a_ring_or_cut_nothing_are_refused() {
+    use coverwright::segment::edit::{EditError, draw_seam, erase_seam};
+    let mesh = cover_of(&cylinder_points(40.0, 100.0, 64), CoverKind::Wrapping);
+    let normals = mesh.face_normals();
+    // Top, bottom, and the side in two halves (x > 0 and x < 0): four disks.
+    let labels = (0..mesh.faces.len())
+        .map(|f| {
+            let n = normals[f];
+            let c = mesh.triangle(f).iter().sum::<Vec3>() / 3.0;
+            PatchId(if n.y > 0.7 {
+                0
+            } else if n.y < -0.7 {
+                1
+            } else if c.x > 0.0 {
+                2
+            } else {
+                3
+            })
+        })
+        .collect();
+    let halves = Segmentation { labels };
+    validate(&mesh, &halves).unwrap();
+    // Erasing either seam between the halves would make the side a ring.
+    let between: Vec<_> = seams(&mesh, &halves)
+        .into_iter()
+        .filter(|s| s.patches == [PatchId(2), PatchId(3)])
+        .collect();
+    assert_eq!(between.len(), 2, "two vertical seams join the halves");
+    for seam in between {
+        let refused = erase_seam(&mesh, &halves, seam.id);
+        assert!(
+            matches!(
+                refused,
+                Err(EditError::Invalid(SegmentError::NotADisk {
+                    border_loops: 2,
+                    ..
+                }))
+            ),
+            "{refused:?}"
+        );
+    }
+    // A stroke that ends inside a patch cuts nothing.
+    let stroke = [Vec3::new(41.0, 40.0, 0.0), Vec3::new(41.0, 60.0, 0.0)];
+    assert_eq!(draw_seam(&mesh, &halves, &stroke), Err(EditError::NoSplit));
+    assert_eq!(
+        draw_seam(&mesh, &halves, &stroke[..1]),
+        Err(EditError::ShortStroke)
+    );
+}

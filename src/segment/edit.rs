@@ -1,0 +1,265 @@
+//! Hand editing of a segmentation, as the window's draw and erase tools call it: draw a seam
+//! along a stroke of surface points, erase a seam, undo and redo. An edit that would leave a
+//! patch that is not a disk is refused with the reason, and the segmentation stays as it was.
+
+use super::{PatchId, SeamId, SegmentError, Segmentation, face_adjacency, seams, validate};
+use crate::mesh::{TriMesh, sorted_edge};
+use glam::Vec3;
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap, HashSet};
+
+/// Why an edit was refused.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum EditError {
+    /// The stroke has fewer than two points.
+    #[error("a seam needs a stroke of at least two points")]
+    ShortStroke,
+    /// The stroke's path cuts no patch in two (it ends inside a patch, or runs along seams).
+    #[error("the stroke does not cut a patch in two: close it, or run it from seam to seam")]
+    NoSplit,
+    /// No such seam.
+    #[error("there is no seam {0:?}")]
+    NoSuchSeam(SeamId),
+    /// The edit would break the disk rule.
+    #[error("refused: {0}")]
+    Invalid(#[from] SegmentError),
+}
+
+/// Draws a seam along `stroke` (points on or near the surface): each point snaps to its nearest
+/// vertex, consecutive vertices are joined by the shortest edge path, and every patch that
+/// the path cuts into pieces is split, the largest piece keeping the patch's id.
+pub fn draw_seam(
+    mesh: &TriMesh,
+    segmentation: &Segmentation,
+    stroke: &[Vec3],
+) -> Result<Segmentation, EditError> {
+    if stroke.len() < 2 {
+        return Err(EditError::ShortStroke);
+    }
+    let graph = EdgeGraph::new(mesh);
+    let snapped: Vec<u32> = stroke.iter().map(|&p| nearest_vertex(mesh, p)).collect();
+    let mut cut: HashSet<[u32; 2]> = HashSet::new();
+    for pair in snapped.windows(2) {
+        for edge in graph.shortest_path(mesh, pair[0], pair[1]) {
+            cut.insert(edge);
+        }
+    }
+    let split = split_by_cut(mesh, segmentation, &cut);
+    if split.patches(mesh).len() == segmentation.patches(mesh).len() {
+        return Err(EditError::NoSplit);
+    }
+    validate(mesh, &split)?;
+    Ok(split)
+}
+
+/// Erases a seam: the two patches it joins become one (the smaller id stays).
+pub fn erase_seam(
+    mesh: &TriMesh,
+    segmentation: &Segmentation,
+    seam: SeamId,
+) -> Result<Segmentation, EditError> {
+    let all = seams(mesh, segmentation);
+    let found = all
+        .iter()
+        .find(|s| s.id == seam)
+        .ok_or(EditError::NoSuchSeam(seam))?;
+    let [keep, gone] = found.patches;
+    let merged = Segmentation {
+        labels: segmentation
+            .labels
+            .iter()
+            .map(|&l| if l == gone { keep } else { l })
+            .collect(),
+    };
+    validate(mesh, &merged)?;
+    Ok(merged)
+}
+
+/// The seam nearest to the point `p`, for picking a seam to erase with the mouse.
+pub fn seam_near(mesh: &TriMesh, segmentation: &Segmentation, p: Vec3) -> Option<SeamId> {
+    let distance = |[a, b]: [u32; 2]| {
+        let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
+        let t = ((p - pa).dot(pb - pa) / (pb - pa).length_squared().max(f32::MIN_POSITIVE))
+            .clamp(0.0, 1.0);
+        (pa + t * (pb - pa) - p).length()
+    };
+    seams(mesh, segmentation)
+        .into_iter()
+        .map(|s| {
+            (
+                s.edges
+                    .iter()
+                    .map(|&e| distance(e))
+                    .fold(f32::INFINITY, f32::min),
+                s.id,
+            )
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, id)| id)
+}
+
+/// Undo and redo over whole segmentations (a few kilobytes each), one entry per gesture.
+#[derive(Clone, Debug, Default)]
+pub struct History {
+    undo: Vec<Segmentation>,
+    redo: Vec<Segmentation>,
+}
+
+impl History {
+    /// Records `before` as the state an edit started from; clears the redo stack.
+    pub fn record(&mut self, before: Segmentation) {
+        self.undo.push(before);
+        self.redo.clear();
+    }
+
+    /// Steps back: returns the previous segmentation, keeping `current` for redo.
+    pub fn undo(&mut self, current: Segmentation) -> Option<Segmentation> {
+        let previous = self.undo.pop()?;
+        self.redo.push(current);
+        Some(previous)
+    }
+
+    /// Steps forward again after an undo.
+    pub fn redo(&mut self, current: Segmentation) -> Option<Segmentation> {
+        let next = self.redo.pop()?;
+        self.undo.push(current);
+        Some(next)
+    }
+
+    /// Whether there is anything to undo / redo.
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    /// Whether there is anything to redo.
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+}
+
+/// Relabels so that faces separated by `cut` edges (or by existing seams) are in different
+/// patches: each old patch's largest piece keeps its id, the other pieces get new ids.
+fn split_by_cut(
+    mesh: &TriMesh,
+    segmentation: &Segmentation,
+    cut: &HashSet<[u32; 2]>,
+) -> Segmentation {
+    let adjacency = face_adjacency(mesh);
+    let n = mesh.faces.len();
+    let mut piece = vec![u32::MAX; n];
+    let mut sizes: Vec<(PatchId, usize)> = Vec::new();
+    for start in 0..n {
+        if piece[start] != u32::MAX {
+            continue;
+        }
+        let id = sizes.len() as u32;
+        let label = segmentation.labels[start];
+        let mut count = 0;
+        let mut stack = vec![start as u32];
+        piece[start] = id;
+        while let Some(f) = stack.pop() {
+            count += 1;
+            let face = mesh.faces[f as usize];
+            for (i, &g) in adjacency[f as usize].iter().enumerate() {
+                let edge = sorted_edge(face[i], face[(i + 1) % 3]);
+                if g != u32::MAX
+                    && piece[g as usize] == u32::MAX
+                    && segmentation.labels[g as usize] == label
+                    && !cut.contains(&edge)
+                {
+                    piece[g as usize] = id;
+                    stack.push(g);
+                }
+            }
+        }
+        sizes.push((label, count));
+    }
+    // The largest piece of each patch keeps the patch's id.
+    let mut keeper: HashMap<PatchId, u32> = HashMap::new();
+    for (id, &(label, count)) in sizes.iter().enumerate() {
+        let best = keeper.entry(label).or_insert(id as u32);
+        if count > sizes[*best as usize].1 {
+            *best = id as u32;
+        }
+    }
+    let mut next = segmentation
+        .labels
+        .iter()
+        .map(|l| l.0)
+        .max()
+        .map_or(0, |m| m + 1);
+    let mut new_id: HashMap<u32, PatchId> = HashMap::new();
+    for (id, &(label, _)) in sizes.iter().enumerate() {
+        let assigned = if keeper[&label] == id as u32 {
+            label
+        } else {
+            next += 1;
+            PatchId(next - 1)
+        };
+        new_id.insert(id as u32, assigned);
+    }
+    Segmentation {
+        labels: piece.iter().map(|p| new_id[p]).collect(),
+    }
+}
+
+fn nearest_vertex(mesh: &TriMesh, p: Vec3) -> u32 {
+    (0..mesh.positions.len() as u32)
+        .min_by(|&a, &b| {
+            (mesh.positions[a as usize] - p)
+                .length_squared()
+                .total_cmp(&(mesh.positions[b as usize] - p).length_squared())
+        })
+        .unwrap_or(0)
+}
+
+/// The mesh's vertex graph, for shortest edge paths.
+struct EdgeGraph {
+    neighbours: Vec<Vec<u32>>,
+}
+
+impl EdgeGraph {
+    fn new(mesh: &TriMesh) -> Self {
+        let mut neighbours = vec![Vec::new(); mesh.positions.len()];
+        for [a, b] in mesh.edges() {
+            neighbours[a as usize].push(b);
+            neighbours[b as usize].push(a);
+        }
+        EdgeGraph { neighbours }
+    }
+
+    /// The edges of a shortest path from `from` to `to` (Dijkstra on edge lengths).
+    fn shortest_path(&self, mesh: &TriMesh, from: u32, to: u32) -> Vec<[u32; 2]> {
+        let n = self.neighbours.len();
+        let mut distance = vec![f32::INFINITY; n];
+        let mut previous = vec![u32::MAX; n];
+        let mut queue = BinaryHeap::new();
+        distance[from as usize] = 0.0;
+        queue.push(Reverse((0u32, from)));
+        while let Some(Reverse((d_bits, v))) = queue.pop() {
+            let d = f32::from_bits(d_bits);
+            if v == to {
+                break;
+            }
+            if d > distance[v as usize] {
+                continue;
+            }
+            for &w in &self.neighbours[v as usize] {
+                let nd = d + (mesh.positions[v as usize] - mesh.positions[w as usize]).length();
+                if nd < distance[w as usize] {
+                    distance[w as usize] = nd;
+                    previous[w as usize] = v;
+                    queue.push(Reverse((nd.to_bits(), w)));
+                }
+            }
+        }
+        let mut path = Vec::new();
+        let mut at = to;
+        while at != from && previous[at as usize] != u32::MAX {
+            let p = previous[at as usize];
+            path.push(sorted_edge(p, at));
+            at = p;
+        }
+        path
+    }
+}
