@@ -1,6 +1,7 @@
 //! Benchmarks of the cover stages: a million-point cloud from file to a 2000-vertex C0, the
-//! convex hull with and without the extreme-point filter (parry alone is the baseline), and
-//! load + hull + remesh + offset for each shared mesh when `../shared/meshes` is present.
+//! convex hull with and without the extreme-point filter (parry alone is the baseline),
+//! load + hull + remesh + offset for each shared mesh when `../shared/meshes` is present, and
+//! the automatic segmentation of a 2000-vertex cover (one region-growing pass is the baseline).
 
 use coverwright::cover::{self, CoverParams};
 use coverwright::mesh::io::{self, LoadOptions};
@@ -107,5 +108,34 @@ fn shared_meshes(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, million_points, shared_meshes);
+fn segmentation(c: &mut Criterion) {
+    use coverwright::segment::auto::{AutoOptions, auto_segment};
+    let camera = coverwright::mesh::demo::camera();
+    let cover = cover::build(
+        &camera.positions,
+        &CoverParams {
+            vertices: 2000,
+            ..Default::default()
+        },
+    )
+    .expect("cover");
+    let mut group = c.benchmark_group("segment_2000");
+    group.bench_function("one_pass", |b| {
+        b.iter(|| {
+            black_box(auto_segment(
+                &cover.target,
+                &AutoOptions {
+                    iterations: 0,
+                    ..Default::default()
+                },
+            ))
+        })
+    });
+    group.bench_function("auto_6_patches", |b| {
+        b.iter(|| black_box(auto_segment(&cover.target, &AutoOptions::default())))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, million_points, shared_meshes, segmentation);
 criterion_main!(benches);
