@@ -137,8 +137,12 @@ impl History {
     }
 }
 
+/// Pieces cut off a patch with fewer faces than this share of its largest piece stay in it.
+const MIN_PIECE_SHARE: f32 = 0.02;
+
 /// Relabels so that faces separated by `cut` edges (or by existing seams) are in different
-/// patches: each old patch's largest piece keeps its id, the other pieces get new ids.
+/// patches: each old patch's largest piece keeps its id, the other pieces get new ids, except
+/// scraps (under [`MIN_PIECE_SHARE`] of the largest piece), which stay with the patch.
 fn split_by_cut(
     mesh: &TriMesh,
     segmentation: &Segmentation,
@@ -189,8 +193,11 @@ fn split_by_cut(
         .max()
         .map_or(0, |m| m + 1);
     let mut new_id: HashMap<u32, PatchId> = HashMap::new();
-    for (id, &(label, _)) in sizes.iter().enumerate() {
-        let assigned = if keeper[&label] == id as u32 {
+    for (id, &(label, count)) in sizes.iter().enumerate() {
+        let keeper_size = sizes[keeper[&label] as usize].1;
+        // A scrap cut off where the stroke ran close to a seam stays with its patch.
+        let scrap = (count as f32) < MIN_PIECE_SHARE * keeper_size as f32;
+        let assigned = if keeper[&label] == id as u32 || scrap {
             label
         } else {
             next += 1;

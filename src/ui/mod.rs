@@ -5,12 +5,14 @@
 //! - resources [`Workspace`] (the loaded model and the current cover) and [`ViewOptions`];
 //! - systems that start background jobs (loading, cover building, the file dialog) on
 //!   `AsyncComputeTaskPool` and poll them, so the window never freezes;
-//! - the scene systems that turn the current cover into meshes, and the panel.
+//! - the scene systems that turn the current cover into meshes, and the panel;
+//! - the seam tools (draw, erase, undo, redo) on the 3D surface.
 
 mod jobs;
 mod panel;
 mod scene;
 mod screenshot;
+mod tools;
 
 use crate::cover::{CoverGeometry, CoverParams};
 use crate::mesh::io::LoadOptions;
@@ -92,9 +94,14 @@ impl Plugin for UiPlugin {
                 )
                     .chain(),
             )
+            .init_resource::<tools::Tool>()
+            .init_resource::<tools::ToolState>()
             .add_systems(
                 Update,
-                scene::block_camera_over_panel.before(PanOrbitCameraSystemSet),
+                (
+                    tools::hold_camera.before(PanOrbitCameraSystemSet),
+                    tools::use_tools,
+                ),
             )
             .add_systems(EguiPrimaryContextPass, panel::side_panel);
         if let Some(path) = &self.launch.screenshot {

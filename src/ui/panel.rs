@@ -2,6 +2,7 @@
 
 use super::jobs::Jobs;
 use super::scene::PanelWidth;
+use super::tools::Tool;
 use super::{ViewOptions, Workspace};
 use crate::cover::CoverKind;
 use crate::cover::remesh::VERTEX_RANGE;
@@ -18,6 +19,7 @@ pub fn side_panel(
     mut view: ResMut<ViewOptions>,
     mut jobs: ResMut<Jobs>,
     mut width: ResMut<PanelWidth>,
+    mut tool: ResMut<Tool>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
     let mut root = egui::Ui::new(
@@ -38,7 +40,7 @@ pub fn side_panel(
                 ui.separator();
                 cover_section(ui, &mut workspace, &jobs);
                 ui.separator();
-                patches_section(ui, &mut workspace);
+                patches_section(ui, &mut workspace, &mut tool);
                 ui.separator();
                 view_section(ui, &mut view);
                 if let Some(error) = &workspace.error {
@@ -184,8 +186,18 @@ pub fn default_patches(kind: CoverKind) -> usize {
     }
 }
 
-fn patches_section(ui: &mut egui::Ui, workspace: &mut Workspace) {
+fn patches_section(ui: &mut egui::Ui, workspace: &mut Workspace, tool: &mut Tool) {
     ui.strong("Patches");
+    ui.horizontal(|ui| {
+        ui.label("Tool");
+        ui.selectable_value(tool, Tool::Orbit, "orbit")
+            .on_hover_text("Drag to turn the view");
+        ui.selectable_value(tool, Tool::Draw, "draw seam")
+            .on_hover_text("Drag across a patch, seam to seam");
+        ui.selectable_value(tool, Tool::Erase, "erase seam")
+            .on_hover_text("Click a seam to join its two patches");
+    });
+    ui.small("Ctrl+Z undo · Ctrl+Shift+Z redo");
     let mut auto = workspace.auto.clone();
     ui.add(egui::Slider::new(&mut auto.patches, 1..=24).text("proxies"));
     ui.horizontal(|ui| {

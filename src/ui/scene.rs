@@ -9,7 +9,6 @@ use bevy::mesh::{Indices, PrimitiveTopology};
 use bevy::prelude::*;
 use bevy::render::render_resource::BlendState;
 use bevy::window::PrimaryWindow;
-use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiGlobalSettings, PrimaryEguiContext};
 use bevy_panorbit_camera::PanOrbitCamera;
 
@@ -379,16 +378,5 @@ pub fn apply_view_options(
             physical_size: size,
             ..default()
         });
-    }
-}
-
-/// Keeps the orbit camera still while the pointer is over a panel.
-pub fn block_camera_over_panel(
-    wants: Option<Res<EguiWantsInput>>,
-    mut camera: Single<&mut PanOrbitCamera>,
-) {
-    let over_panel = wants.is_some_and(|w| w.wants_pointer_input() || w.is_pointer_over_area());
-    if camera.enabled == over_panel {
-        camera.enabled = !over_panel;
     }
 }

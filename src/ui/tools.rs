@@ -1,0 +1,177 @@
+//! The seam tools on the 3D surface: draw a seam with a left-drag stroke, erase the seam
+//! nearest a click, undo (Ctrl+Z) and redo (Ctrl+Shift+Z or Ctrl+Y). The camera stays still
+//! while a tool is active, and nothing happens while the pointer is over a panel.
+
+use super::Workspace;
+use crate::mesh::parry_bridge::Surface;
+use crate::segment::edit::{History, draw_seam, erase_seam, seam_near};
+use bevy::prelude::*;
+use bevy::window::PrimaryWindow;
+use bevy_egui::input::EguiWantsInput;
+use bevy_panorbit_camera::PanOrbitCamera;
+
+/// What a left-drag on the 3D view does.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Tool {
+    /// Orbit the camera.
+    #[default]
+    Orbit,
+    /// Draw a seam along the stroke.
+    Draw,
+    /// Erase the seam nearest the click.
+    Erase,
+}
+
+/// The seam tools' working state: the stroke in progress, the undo history, and the cover's
+/// ray-cast structure (rebuilt when the cover changes).
+#[derive(Resource, Default)]
+pub struct ToolState {
+    /// Surface points of the stroke being drawn.
+    pub stroke: Vec<Vec3>,
+    /// Undo / redo of segmentation edits.
+    pub history: History,
+    picker: Option<(u64, Surface)>,
+}
+
+/// Runs the active tool and the undo / redo keys.
+pub fn use_tools(
+    tool: Res<Tool>,
+    mut state: ResMut<ToolState>,
+    mut workspace: ResMut<Workspace>,
+    buttons: Res<ButtonInput<MouseButton>>,
+    keys: Res<ButtonInput<KeyCode>>,
+    wants: Option<Res<EguiWantsInput>>,
+    window: Single<&Window, With<PrimaryWindow>>,
+    camera: Single<(&Camera, &GlobalTransform), With<PanOrbitCamera>>,
+) {
+    undo_redo(&keys, &mut state, &mut workspace);
+    let over_panel = wants.is_some_and(|w| w.wants_pointer_input() || w.is_pointer_over_area());
+    if *tool == Tool::Orbit || over_panel && state.stroke.is_empty() {
+        return;
+    }
+    let Some(geometry) = &workspace.geometry else {
+        return;
+    };
+    if state
+        .picker
+        .as_ref()
+        .is_none_or(|(generation, _)| *generation != workspace.cover_generation)
+    {
+        state.picker = Surface::new(&geometry.target)
+            .ok()
+            .map(|s| (workspace.cover_generation, s));
+    }
+    let hit = window.cursor_position().and_then(|cursor| {
+        let (camera, transform) = *camera;
+        let ray = camera.viewport_to_world(transform, cursor).ok()?;
+        let (origin, direction) = (
+            glam::Vec3::from_array(ray.origin.to_array()),
+            glam::Vec3::from_array(ray.direction.to_array()),
+        );
+        let (_, picker) = state.picker.as_ref()?;
+        picker
+            .ray_hit(origin, direction, f32::MAX)
+            .map(|t| Vec3::from_array((origin + direction * t).to_array()))
+    });
+    match *tool {
+        Tool::Draw => {
+            if buttons.pressed(MouseButton::Left)
+                && let Some(p) = hit
+            {
+                let spacing = workspace
+                    .report
+                    .as_ref()
+                    .map_or(1.0, |r| r.mean_edge_mm * 0.5);
+                if state
+                    .stroke
+                    .last()
+                    .is_none_or(|last| last.distance(p) > spacing)
+                {
+                    state.stroke.push(p);
+                }
+            }
+            if buttons.just_released(MouseButton::Left) && !state.stroke.is_empty() {
+                let stroke: Vec<glam::Vec3> = state
+                    .stroke
+                    .drain(..)
+                    .map(|p| glam::Vec3::from_array(p.to_array()))
+                    .collect();
+                apply(&mut workspace, &mut state.history, |mesh, seg| {
+                    draw_seam(mesh, seg, &stroke)
+                });
+            }
+        }
+        Tool::Erase => {
+            if buttons.just_pressed(MouseButton::Left)
+                && let Some(p) = hit
+            {
+                let p = glam::Vec3::from_array(p.to_array());
+                apply(&mut workspace, &mut state.history, |mesh, seg| {
+                    let seam =
+                        seam_near(mesh, seg, p).ok_or(crate::segment::edit::EditError::NoSplit)?;
+                    erase_seam(mesh, seg, seam)
+                });
+            }
+        }
+        Tool::Orbit => {}
+    }
+}
+
+/// Applies an edit to the current segmentation, recording it for undo; a refused edit leaves
+/// the patches as they were and shows why.
+fn apply(
+    workspace: &mut Workspace,
+    history: &mut History,
+    edit: impl FnOnce(
+        &crate::mesh::TriMesh,
+        &crate::segment::Segmentation,
+    ) -> Result<crate::segment::Segmentation, crate::segment::edit::EditError>,
+) {
+    let (Some(geometry), Some(current)) = (&workspace.geometry, &workspace.segmentation) else {
+        return;
+    };
+    match edit(&geometry.target, current) {
+        Ok(next) => {
+            history.record(current.clone());
+            workspace.segmentation = Some(next);
+            workspace.segmentation_generation += 1;
+            workspace.error = None;
+        }
+        Err(error) => workspace.error = Some(error.to_string()),
+    }
+}
+
+fn undo_redo(keys: &ButtonInput<KeyCode>, state: &mut ToolState, workspace: &mut Workspace) {
+    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
+    let shift = keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]);
+    let undo = ctrl && !shift && keys.just_pressed(KeyCode::KeyZ);
+    let redo =
+        ctrl && (shift && keys.just_pressed(KeyCode::KeyZ) || keys.just_pressed(KeyCode::KeyY));
+    let Some(current) = workspace.segmentation.clone() else {
+        return;
+    };
+    let stepped = if undo {
+        state.history.undo(current)
+    } else if redo {
+        state.history.redo(current)
+    } else {
+        None
+    };
+    if let Some(segmentation) = stepped {
+        workspace.segmentation = Some(segmentation);
+        workspace.segmentation_generation += 1;
+    }
+}
+
+/// Keeps the orbit camera still while the pointer is over a panel or a seam tool is active.
+pub fn hold_camera(
+    tool: Res<Tool>,
+    wants: Option<Res<EguiWantsInput>>,
+    mut camera: Single<&mut PanOrbitCamera>,
+) {
+    let over_panel = wants.is_some_and(|w| w.wants_pointer_input() || w.is_pointer_over_area());
+    let enabled = !over_panel && *tool == Tool::Orbit;
+    if camera.enabled != enabled {
+        camera.enabled = enabled;
+    }
+}
