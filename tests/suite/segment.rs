@@ -267,7 +267,7 @@ fn rings_and_closed_patches_are_reported() {
 
 #[test]
 fn drawing_across_a_patch_splits_it_and_erasing_merges_it_back() {
-    use coverwright::segment::edit::{EditError, History, draw_seam, erase_seam};
+    use coverwright::segment::edit::{History, draw_seam, erase_seam};
     let mesh = cover_of(
         &box_points(Vec3::new(120.0, 60.0, 80.0), 5),
         CoverKind::Wrapping,
@@ -338,17 +338,7 @@ fn drawing_across_a_patch_splits_it_and_erasing_merges_it_back() {
         (-25.0, -20.0),
     ];
     let loop_stroke: Vec<Vec3> = square.iter().map(|&(x, z)| Vec3::new(x, top, z)).collect();
-    let refused = draw_seam(&mesh, &original, &loop_stroke);
-    assert!(
-        matches!(
-            refused,
-            Err(EditError::Invalid(SegmentError::NotADisk {
-                border_loops: 2,
-                ..
-            }))
-        ),
-        "{refused:?}"
-    );
+    assert_refused_as_ring(draw_seam(&mesh, &original, &loop_stroke));
 }
 
 #[test]
@@ -381,17 +371,7 @@ fn edits_that_would_make_a_ring_or_cut_nothing_are_refused() {
         .collect();
     assert_eq!(between.len(), 2, "two vertical seams join the halves");
     for seam in between {
-        let refused = erase_seam(&mesh, &halves, seam.id);
-        assert!(
-            matches!(
-                refused,
-                Err(EditError::Invalid(SegmentError::NotADisk {
-                    border_loops: 2,
-                    ..
-                }))
-            ),
-            "{refused:?}"
-        );
+        assert_refused_as_ring(erase_seam(&mesh, &halves, seam.id));
     }
     // A stroke that ends inside a patch cuts nothing.
     let stroke = [Vec3::new(41.0, 40.0, 0.0), Vec3::new(41.0, 60.0, 0.0)];
@@ -399,5 +379,20 @@ fn edits_that_would_make_a_ring_or_cut_nothing_are_refused() {
     assert_eq!(
         draw_seam(&mesh, &halves, &stroke[..1]),
         Err(EditError::ShortStroke)
+    );
+}
+
+/// The edit was refused because it would leave a ring (a patch with two border loops).
+fn assert_refused_as_ring(result: Result<Segmentation, coverwright::segment::edit::EditError>) {
+    use coverwright::segment::edit::EditError;
+    assert!(
+        matches!(
+            result,
+            Err(EditError::Invalid(SegmentError::NotADisk {
+                border_loops: 2,
+                ..
+            }))
+        ),
+        "{result:?}"
     );
 }
