@@ -9,6 +9,7 @@ use coverwright::project::{
     CoverReport, Design, ModelReport, PatchReport, Report, SavedSegmentation, SeamReport,
     write_json,
 };
+use coverwright::segment::symmetry::{find_mirror, symmetrize};
 use coverwright::segment::{
     self,
     auto::{AutoOptions, auto_segment},
@@ -74,10 +75,28 @@ enum Command {
         /// Seed of the automatic segmentation: another seed, another result.
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        /// Make the patches mirror-symmetric across the model's mirror plane (found among the
+        /// x, y and z planes through its middle).
+        #[arg(long)]
+        symmetric: bool,
+        /// Make the patches mirror-symmetric across the plane normal to this axis.
+        #[arg(long, value_enum, conflicts_with = "symmetric")]
+        mirror: Option<Axis>,
         /// Output folder (created if missing).
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+/// A coordinate axis, for `--mirror`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum Axis {
+    /// The plane normal to x.
+    X,
+    /// The plane normal to y.
+    Y,
+    /// The plane normal to z.
+    Z,
 }
 
 /// How to read a model file.
@@ -112,6 +131,8 @@ pub fn run(args: Args) -> Result<()> {
             play,
             patches,
             seed,
+            symmetric,
+            mirror,
             out,
         }) => {
             let params = CoverParams {
@@ -128,7 +149,12 @@ pub fn run(args: Args) -> Result<()> {
                 seed,
                 ..Default::default()
             };
-            design(&model, &load.options(), &params, &auto, &out)
+            let symmetry = match (symmetric, mirror) {
+                (_, Some(axis)) => Some(Some(axis as usize)),
+                (true, None) => Some(None),
+                (false, None) => None,
+            };
+            design(&model, &load.options(), &params, &auto, symmetry, &out)
         }
         None => open_window(args.window),
     }
@@ -173,11 +199,14 @@ fn info(path: &Path, opts: &LoadOptions) -> Result<()> {
     Ok(())
 }
 
+/// `symmetry`: `None` for none, `Some(None)` for the best mirror plane, `Some(Some(axis))` for
+/// the plane normal to that axis.
 fn design(
     path: &Path,
     opts: &LoadOptions,
     params: &CoverParams,
     auto: &AutoOptions,
+    symmetry: Option<Option<usize>>,
     out: &Path,
 ) -> Result<()> {
     let started = Instant::now();
@@ -189,6 +218,19 @@ fn design(
     let started = Instant::now();
     let segmentation =
         auto_segment(&geometry.target, auto).with_context(|| format!("{}", path.display()))?;
+    let mirror = match symmetry {
+        None => None,
+        Some(axis) => Some(find_mirror(&geometry.hull.mesh, axis).ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: the model has no mirror plane there (within 1% of its size)",
+                path.display()
+            )
+        })?),
+    };
+    let segmentation = match &mirror {
+        Some(mirror) => symmetrize(&geometry.target, &segmentation, mirror),
+        None => segmentation,
+    };
     geometry.timings.segment = started.elapsed().as_secs_f64() * 1000.0;
     let patches = segmentation.patches(&geometry.target);
     let seams = segment::seams(&geometry.target, &segmentation);
@@ -206,6 +248,7 @@ fn design(
         cover: params.clone(),
         segmentation: Some(SavedSegmentation {
             auto: Some(auto.clone()),
+            mirror,
             labels: segmentation.labels.clone(),
         }),
         ..Design::default()

@@ -9,6 +9,7 @@ use crate::cover::{CoverGeometry, CoverKind, CoverParams, StageTimings, metrics}
 use crate::mesh::io::{Format, LoadOptions, Model, Unit};
 use crate::mesh::parry_bridge::Surface;
 use crate::segment::auto::AutoOptions;
+use crate::segment::symmetry::Mirror;
 use crate::segment::{Patch, PatchId, Seam, SeamId};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -39,6 +40,9 @@ pub struct Design {
 pub struct SavedSegmentation {
     /// The automatic segmentation's parameters, when it made the labels.
     pub auto: Option<AutoOptions>,
+    /// The mirror plane the patches were made symmetric across, if any.
+    #[serde(default)]
+    pub mirror: Option<Mirror>,
     /// Patch per face of C0.
     pub labels: Vec<PatchId>,
 }

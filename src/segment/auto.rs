@@ -52,15 +52,31 @@ pub fn auto_segment(mesh: &TriMesh, opts: &AutoOptions) -> Result<Segmentation, 
     let everything: Vec<u32> = (0..faces as u32).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let seeds = spread_seeds(&fit, &everything, opts.patches, &mut rng);
-    let mut labels = lloyd(&fit, &adjacency, &everything, seeds, opts.iterations);
+    let labels = lloyd(&fit, &adjacency, &everything, seeds, opts.iterations);
+    Ok(repair(mesh, &fit, &adjacency, labels))
+}
+
+/// Splits the patches of `segmentation` that are not disks until every patch is one (or the
+/// repair rounds run out), and renumbers the patches in order of first appearance.
+pub fn repair_to_disks(mesh: &TriMesh, segmentation: Segmentation) -> Segmentation {
+    let labels = segmentation.labels.iter().map(|l| l.0).collect();
+    repair(mesh, &FaceFit::new(mesh), &face_adjacency(mesh), labels)
+}
+
+fn repair(
+    mesh: &TriMesh,
+    fit: &FaceFit,
+    adjacency: &[[u32; 3]],
+    mut labels: Vec<u32>,
+) -> Segmentation {
     for _ in 0..MAX_REPAIRS {
-        if !split_non_disks(mesh, &fit, &adjacency, &mut labels) {
+        if !split_non_disks(mesh, fit, adjacency, &mut labels) {
             break;
         }
     }
-    Ok(Segmentation {
+    Segmentation {
         labels: renumber(&labels),
-    })
+    }
 }
 
 /// Per face: unit normal and area, for the L2,1 error a·|n - N|².

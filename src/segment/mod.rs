@@ -4,10 +4,12 @@
 //! - [`seams`]: the seams, each a maximal chain of edges between the same two patches;
 //! - [`validate`]: every patch connected and a topological disk (one border loop);
 //! - [`auto`]: automatic segmentation by planar proxies (variational shape approximation);
-//! - [`edit`]: drawing and erasing seams by hand, with undo and redo.
+//! - [`edit`]: drawing and erasing seams by hand, with undo and redo;
+//! - [`symmetry`]: a model's mirror plane, and segmentations made symmetric across it.
 
 pub mod auto;
 pub mod edit;
+pub mod symmetry;
 
 use crate::mesh::{TriMesh, sorted_edge, triangle_area};
 use serde::{Deserialize, Serialize};

@@ -224,3 +224,40 @@ fn design_documents_from_older_versions_still_open() {
         "a newer version is refused, not misread"
     );
 }
+
+#[test]
+fn design_makes_symmetric_patches_or_says_why_not() {
+    let dir = temp_dir("symmetric");
+    // The corners of a body and a hump, symmetric across x = 0 and z = 0.
+    let cloud = "-50 0 -30\n50 0 -30\n-50 40 -30\n50 40 -30\n-50 0 30\n50 0 30\n-50 40 30\n50 40 30\n\
+                 -20 60 -10\n20 60 -10\n-20 60 10\n20 60 10\n";
+    let model = dir.join("symmetric.xyz");
+    std::fs::write(&model, cloud).unwrap();
+    let out_dir = dir.join("out");
+    let out = coverwright(&[
+        "design",
+        model.to_str().unwrap(),
+        "--mirror",
+        "x",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let design = coverwright::project::Design::open(&out_dir.join("design.json")).unwrap();
+    let mirror = design
+        .segmentation
+        .unwrap()
+        .mirror
+        .expect("the mirror plane is saved");
+    assert_eq!((mirror.axis, mirror.offset), (0, 0.0));
+    // The demo camera has no mirror plane: a clear error, exit 2.
+    let out = coverwright(&[
+        "design",
+        demo_model().to_str().unwrap(),
+        "--symmetric",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("no mirror plane"), "{}", stderr(&out));
+}

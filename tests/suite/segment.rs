@@ -396,3 +396,75 @@ fn assert_refused_as_ring(result: Result<Segmentation, coverwright::segment::edi
         "{result:?}"
     );
 }
+
+#[test]
+fn a_mirror_symmetric_model_gets_a_mirror_symmetric_segmentation() {
+    use coverwright::mesh::demo::cuboid;
+    use coverwright::segment::symmetry::{find_mirror, symmetrize};
+    // A body with a hump, symmetric across x = 0 (and z = 0), off-centre along y.
+    let mut points = cuboid(Vec3::new(-50.0, 0.0, -30.0), Vec3::new(50.0, 40.0, 30.0)).positions;
+    points.extend(cuboid(Vec3::new(-20.0, 40.0, -10.0), Vec3::new(20.0, 60.0, 10.0)).positions);
+    let geometry = cover::build(&points, &CoverParams::default()).unwrap();
+    let mirror =
+        find_mirror(&geometry.hull.mesh, Some(0)).expect("the model is symmetric across x");
+    assert!(mirror.offset.abs() < 1e-3);
+    let mesh = &geometry.target;
+    for seed in 0..3 {
+        let auto = auto_segment(
+            mesh,
+            &AutoOptions {
+                seed,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let symmetric = symmetrize(mesh, &auto, &mirror);
+        check_segmentation(&format!("symmetric seed {seed}"), mesh, &symmetric);
+        // Pair each face with the face nearest its mirror image: their patches must pair up
+        // one to one over nearly all of the area.
+        let centroids: Vec<Vec3> = (0..mesh.faces.len())
+            .map(|f| mesh.triangle(f).iter().sum::<Vec3>() / 3.0)
+            .collect();
+        let areas: Vec<f32> = (0..mesh.faces.len())
+            .map(|f| coverwright::mesh::triangle_area(mesh.triangle(f)))
+            .collect();
+        let mut votes: HashMap<(PatchId, PatchId), f32> = HashMap::new();
+        for f in 0..mesh.faces.len() {
+            let image = mirror.reflect(centroids[f]);
+            let g = (0..mesh.faces.len())
+                .min_by(|&a, &b| {
+                    (centroids[a] - image)
+                        .length_squared()
+                        .total_cmp(&(centroids[b] - image).length_squared())
+                })
+                .unwrap();
+            *votes
+                .entry((symmetric.labels[f], symmetric.labels[g]))
+                .or_default() += areas[f];
+        }
+        // For each patch, the share of its area whose mirror lands in its best partner patch.
+        let mut best: HashMap<PatchId, f32> = HashMap::new();
+        let mut total: HashMap<PatchId, f32> = HashMap::new();
+        for (&(a, _), &area) in &votes {
+            *total.entry(a).or_default() += area;
+        }
+        for (&(a, _), &area) in &votes {
+            let e = best.entry(a).or_default();
+            *e = e.max(area);
+        }
+        let agreeing: f32 = best.values().sum();
+        let all: f32 = total.values().sum();
+        assert!(
+            agreeing > 0.95 * all,
+            "seed {seed}: only {:.1}% of the area mirrors onto one patch",
+            100.0 * agreeing / all
+        );
+    }
+    // The demo camera (lens and grip off-centre) has no mirror plane.
+    let camera = cover::build(
+        &coverwright::mesh::demo::camera().positions,
+        &CoverParams::default(),
+    )
+    .unwrap();
+    assert_eq!(find_mirror(&camera.hull.mesh, None), None);
+}

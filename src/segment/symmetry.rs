@@ -1,0 +1,114 @@
+//! Mirror symmetry (asked for by the paper's test users): find a model's mirror plane, and
+//! make a segmentation mirror-symmetric across it.
+//!
+//! G is not exactly symmetric (the remesher does not know about mirrors), so "symmetric" means
+//! up to the mesh's resolution: each face on the negative side takes the patch of the face
+//! nearest its mirror image. A patch that crosses the plane stays one patch; a patch wholly on
+//! the positive side gets a mirrored twin with a new id.
+
+use super::auto::repair_to_disks;
+use super::{PatchId, Segmentation};
+use crate::mesh::parry_bridge::Surface;
+use crate::mesh::{Aabb, TriMesh};
+use glam::Vec3;
+use std::collections::HashMap;
+
+/// An axis-aligned mirror plane: `axis` (0 = x, 1 = y, 2 = z) = `offset`.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Mirror {
+    /// Index of the axis normal to the plane.
+    pub axis: usize,
+    /// Where the plane cuts that axis, in millimetres.
+    pub offset: f32,
+}
+
+impl Mirror {
+    /// The reflection of `p` in the plane.
+    pub fn reflect(&self, p: Vec3) -> Vec3 {
+        let mut q = p;
+        q[self.axis] = 2.0 * self.offset - p[self.axis];
+        q
+    }
+
+    /// Signed distance of `p` from the plane.
+    pub fn side(&self, p: Vec3) -> f32 {
+        p[self.axis] - self.offset
+    }
+}
+
+/// How far off a mirror image may land, as a share of the diagonal, to count as symmetric.
+const SYMMETRY_TOLERANCE: f32 = 0.01;
+
+/// The axis-aligned plane through the middle of `hull` that mirrors it best, if one mirrors it
+/// within 1% of its diagonal (every reflected hull vertex that close to the hull); planes
+/// normal to `only` when given.
+pub fn find_mirror(hull: &TriMesh, only: Option<usize>) -> Option<Mirror> {
+    let bbox = Aabb::of(&hull.positions)?;
+    let surface = Surface::new(hull).ok()?;
+    let centre = 0.5 * (bbox.min + bbox.max);
+    let tolerance = SYMMETRY_TOLERANCE * bbox.diagonal();
+    (0..3)
+        .filter(|&axis| only.is_none_or(|a| a == axis))
+        .map(|axis| {
+            let mirror = Mirror {
+                axis,
+                offset: centre[axis],
+            };
+            let worst = hull
+                .positions
+                .iter()
+                .map(|&p| surface.distance(mirror.reflect(p)))
+                .fold(0.0f32, f32::max);
+            (worst, mirror)
+        })
+        .filter(|(worst, _)| *worst <= tolerance)
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, mirror)| mirror)
+}
+
+/// `segmentation` made symmetric across `mirror`: the positive side is kept, the negative side
+/// copied from it, and any patch that is then not a disk split until it is.
+pub fn symmetrize(mesh: &TriMesh, segmentation: &Segmentation, mirror: &Mirror) -> Segmentation {
+    let centroids: Vec<Vec3> = (0..mesh.faces.len())
+        .map(|f| mesh.triangle(f).iter().sum::<Vec3>() / 3.0)
+        .collect();
+    let positive: Vec<u32> = (0..mesh.faces.len() as u32)
+        .filter(|&f| mirror.side(centroids[f as usize]) >= 0.0)
+        .collect();
+    // Patches that reach the negative side through the plane stay one patch across it.
+    let crossing: std::collections::HashSet<PatchId> = positive
+        .iter()
+        .filter(|&&f| mirror.side(centroids[f as usize]).abs() < 1e-3 * mesh.area().sqrt())
+        .map(|&f| segmentation.labels[f as usize])
+        .collect();
+    let mut next = segmentation
+        .labels
+        .iter()
+        .map(|l| l.0)
+        .max()
+        .map_or(0, |m| m + 1);
+    let mut twin: HashMap<PatchId, PatchId> = HashMap::new();
+    let mut labels = segmentation.labels.clone();
+    for f in 0..mesh.faces.len() {
+        if mirror.side(centroids[f]) >= 0.0 {
+            continue;
+        }
+        let image = mirror.reflect(centroids[f]);
+        let source = positive.iter().copied().min_by(|&a, &b| {
+            (centroids[a as usize] - image)
+                .length_squared()
+                .total_cmp(&(centroids[b as usize] - image).length_squared())
+        });
+        let Some(source) = source else { continue };
+        let label = segmentation.labels[source as usize];
+        labels[f] = if crossing.contains(&label) {
+            label
+        } else {
+            *twin.entry(label).or_insert_with(|| {
+                next += 1;
+                PatchId(next - 1)
+            })
+        };
+    }
+    repair_to_disks(mesh, Segmentation { labels })
+}
