@@ -2,6 +2,7 @@
 //! along a stroke of surface points, erase a seam, undo and redo. An edit that would leave a
 //! patch that is not a disk is refused with the reason, and the segmentation stays as it was.
 
+use super::symmetry::Mirror;
 use super::{PatchId, SeamId, SegmentError, Segmentation, face_adjacency, seams, validate};
 use crate::mesh::{TriMesh, sorted_edge};
 use glam::Vec3;
@@ -20,6 +21,9 @@ pub enum EditError {
     /// No such seam.
     #[error("there is no seam {0:?}")]
     NoSuchSeam(SeamId),
+    /// Nothing to erase.
+    #[error("there is no seam to erase")]
+    NoSeam,
     /// The edit would break the disk rule.
     #[error("refused: {0}")]
     Invalid(#[from] SegmentError),
@@ -75,8 +79,8 @@ pub fn erase_seam(
     Ok(merged)
 }
 
-/// The seam nearest to the point `p`, for picking a seam to erase with the mouse.
-pub fn seam_near(mesh: &TriMesh, segmentation: &Segmentation, p: Vec3) -> Option<SeamId> {
+/// The seam nearest to the point `p` and its distance, for picking a seam with the mouse.
+pub fn seam_near(mesh: &TriMesh, segmentation: &Segmentation, p: Vec3) -> Option<(SeamId, f32)> {
     let distance = |[a, b]: [u32; 2]| {
         let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
         let t = ((p - pa).dot(pb - pa) / (pb - pa).length_squared().max(f32::MIN_POSITIVE))
@@ -95,7 +99,47 @@ pub fn seam_near(mesh: &TriMesh, segmentation: &Segmentation, p: Vec3) -> Option
             )
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, id)| id)
+        .map(|(distance, id)| (id, distance))
+}
+
+/// Draws a seam along `stroke` and, given a mirror, along the stroke's mirror image too (a
+/// stroke that is its own mirror image is drawn once).
+pub fn draw_seam_mirrored(
+    mesh: &TriMesh,
+    segmentation: &Segmentation,
+    stroke: &[Vec3],
+    mirror: Option<&Mirror>,
+) -> Result<Segmentation, EditError> {
+    let drawn = draw_seam(mesh, segmentation, stroke)?;
+    let Some(mirror) = mirror else {
+        return Ok(drawn);
+    };
+    let image: Vec<Vec3> = stroke.iter().map(|&p| mirror.reflect(p)).collect();
+    match draw_seam(mesh, &drawn, &image) {
+        Err(EditError::NoSplit) => Ok(drawn),
+        other => other,
+    }
+}
+
+/// Erases the seam nearest `p` and, given a mirror, the seam nearest its mirror image (when
+/// that is as near: not the same seam crossing the plane).
+pub fn erase_seam_mirrored(
+    mesh: &TriMesh,
+    segmentation: &Segmentation,
+    p: Vec3,
+    mirror: Option<&Mirror>,
+) -> Result<Segmentation, EditError> {
+    let (seam, distance) = seam_near(mesh, segmentation, p).ok_or(EditError::NoSeam)?;
+    let erased = erase_seam(mesh, segmentation, seam)?;
+    let Some(mirror) = mirror else {
+        return Ok(erased);
+    };
+    match seam_near(mesh, &erased, mirror.reflect(p)) {
+        Some((twin, twin_distance)) if twin_distance <= 2.0 * distance + MIRROR_PICK_SLACK_MM => {
+            erase_seam(mesh, &erased, twin)
+        }
+        _ => Ok(erased),
+    }
 }
 
 /// Undo and redo over whole segmentations (a few kilobytes each), one entry per gesture.
@@ -136,6 +180,9 @@ impl History {
         !self.redo.is_empty()
     }
 }
+
+/// How much farther than the picked seam its mirror twin may lie and still be picked.
+const MIRROR_PICK_SLACK_MM: f32 = 1.0;
 
 /// Pieces cut off a patch with fewer faces than this share of its largest piece stay in it.
 const MIN_PIECE_SHARE: f32 = 0.02;

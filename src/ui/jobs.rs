@@ -7,6 +7,7 @@ use crate::mesh::io::{self, LoadOptions, Model};
 use crate::project::CoverReport;
 use crate::segment::Segmentation;
 use crate::segment::auto::{AutoOptions, auto_segment};
+use crate::segment::symmetry::{find_mirror, symmetrize};
 use bevy::prelude::*;
 use bevy::tasks::futures_lite::future::{block_on, poll_once};
 use bevy::tasks::{AsyncComputeTaskPool, Task};
@@ -67,10 +68,17 @@ pub fn start_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
         let (auto, cover) = (workspace.auto.clone(), workspace.cover_generation);
         let mesh = geometry.target.clone();
         let task_auto = auto.clone();
+        let mirror = workspace.mirror;
         jobs.segment = Some((
             auto,
             cover,
-            pool.spawn(async move { auto_segment(&mesh, &task_auto).map_err(|e| e.to_string()) }),
+            pool.spawn(async move {
+                let segmentation = auto_segment(&mesh, &task_auto).map_err(|e| e.to_string())?;
+                Ok(match mirror {
+                    Some(mirror) => symmetrize(&mesh, &segmentation, &mirror),
+                    None => segmentation,
+                })
+            }),
         ));
         workspace.segmentation_stale = false;
     }
@@ -127,6 +135,10 @@ pub fn poll_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
         }
         match result {
             Ok((geometry, report)) => {
+                // Symmetry stays on only if the new cover still has the mirror plane.
+                if workspace.mirror.is_some() {
+                    workspace.mirror = find_mirror(&geometry.hull.mesh, None);
+                }
                 workspace.geometry = Some(geometry);
                 workspace.report = Some(report);
                 workspace.error = None;

@@ -19,6 +19,7 @@ use crate::mesh::io::LoadOptions;
 use crate::project::CoverReport;
 use crate::segment::Segmentation;
 use crate::segment::auto::AutoOptions;
+use crate::segment::symmetry::Mirror;
 use bevy::prelude::*;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 use bevy_panorbit_camera::{PanOrbitCameraPlugin, PanOrbitCameraSystemSet};
@@ -151,6 +152,8 @@ pub struct Workspace {
     pub segmentation_stale: bool,
     /// Bumped whenever `segmentation` changes.
     pub segmentation_generation: u64,
+    /// The mirror plane patches and hand edits are kept symmetric across, when symmetry is on.
+    pub mirror: Option<Mirror>,
     /// The last error, shown in the panel.
     pub error: Option<String>,
 }

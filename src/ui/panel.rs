@@ -214,6 +214,22 @@ fn patches_section(ui: &mut egui::Ui, workspace: &mut Workspace, tool: &mut Tool
         workspace.auto = auto;
         workspace.segmentation_stale = true;
     }
+    let mut symmetric = workspace.mirror.is_some();
+    let toggled = ui
+        .checkbox(&mut symmetric, "mirror-symmetric")
+        .on_hover_text("Patches and hand edits mirrored across the model's mirror plane")
+        .changed();
+    if toggled {
+        workspace.mirror = None;
+        if symmetric && let Some(geometry) = &workspace.geometry {
+            workspace.mirror = crate::segment::symmetry::find_mirror(&geometry.hull.mesh, None);
+            if workspace.mirror.is_none() {
+                workspace.error =
+                    Some("this model has no mirror plane (within 1% of its size)".into());
+            }
+        }
+        workspace.segmentation_stale = true;
+    }
     if let (Some(segmentation), Some(geometry)) = (&workspace.segmentation, &workspace.geometry) {
         let patches = segmentation.patches(&geometry.target);
         let seams = crate::segment::seams(&geometry.target, segmentation);

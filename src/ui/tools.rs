@@ -1,10 +1,11 @@
 //! The seam tools on the 3D surface: draw a seam with a left-drag stroke, erase the seam
-//! nearest a click, undo (Ctrl+Z) and redo (Ctrl+Shift+Z or Ctrl+Y). The camera stays still
+//! nearest a click (both mirrored when symmetry is on), undo (Ctrl+Z) and redo (Ctrl+Shift+Z
+//! or Ctrl+Y). The camera stays still
 //! while a tool is active, and nothing happens while the pointer is over a panel.
 
 use super::Workspace;
 use crate::mesh::parry_bridge::Surface;
-use crate::segment::edit::{History, draw_seam, erase_seam, seam_near};
+use crate::segment::edit::{History, draw_seam_mirrored, erase_seam_mirrored};
 use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::input::EguiWantsInput;
@@ -96,8 +97,9 @@ pub fn use_tools(
                     .drain(..)
                     .map(|p| glam::Vec3::from_array(p.to_array()))
                     .collect();
+                let mirror = workspace.mirror;
                 apply(&mut workspace, &mut state.history, |mesh, seg| {
-                    draw_seam(mesh, seg, &stroke)
+                    draw_seam_mirrored(mesh, seg, &stroke, mirror.as_ref())
                 });
             }
         }
@@ -106,10 +108,9 @@ pub fn use_tools(
                 && let Some(p) = hit
             {
                 let p = glam::Vec3::from_array(p.to_array());
+                let mirror = workspace.mirror;
                 apply(&mut workspace, &mut state.history, |mesh, seg| {
-                    let seam =
-                        seam_near(mesh, seg, p).ok_or(crate::segment::edit::EditError::NoSplit)?;
-                    erase_seam(mesh, seg, seam)
+                    erase_seam_mirrored(mesh, seg, p, mirror.as_ref())
                 });
             }
         }

@@ -397,14 +397,54 @@ fn assert_refused_as_ring(result: Result<Segmentation, coverwright::segment::edi
     );
 }
 
-#[test]
-fn a_mirror_symmetric_model_gets_a_mirror_symmetric_segmentation() {
+/// A body with a hump, symmetric across x = 0 (and z = 0), off-centre along y.
+fn symmetric_model() -> cover::CoverGeometry {
     use coverwright::mesh::demo::cuboid;
-    use coverwright::segment::symmetry::{find_mirror, symmetrize};
-    // A body with a hump, symmetric across x = 0 (and z = 0), off-centre along y.
     let mut points = cuboid(Vec3::new(-50.0, 0.0, -30.0), Vec3::new(50.0, 40.0, 30.0)).positions;
     points.extend(cuboid(Vec3::new(-20.0, 40.0, -10.0), Vec3::new(20.0, 60.0, 10.0)).positions);
-    let geometry = cover::build(&points, &CoverParams::default()).unwrap();
+    cover::build(&points, &CoverParams::default()).unwrap()
+}
+
+/// The share of the area whose mirror image lies in the patch its own patch mirrors onto
+/// most: 1 for a perfectly symmetric segmentation. Computed by pairing each face with the
+/// face nearest its mirror image.
+fn mirror_agreement(
+    mesh: &TriMesh,
+    segmentation: &Segmentation,
+    mirror: &coverwright::segment::symmetry::Mirror,
+) -> f32 {
+    let centroids: Vec<Vec3> = (0..mesh.faces.len())
+        .map(|f| mesh.triangle(f).iter().sum::<Vec3>() / 3.0)
+        .collect();
+    let areas: Vec<f32> = (0..mesh.faces.len())
+        .map(|f| coverwright::mesh::triangle_area(mesh.triangle(f)))
+        .collect();
+    let mut votes: HashMap<(PatchId, PatchId), f32> = HashMap::new();
+    for f in 0..mesh.faces.len() {
+        let image = mirror.reflect(centroids[f]);
+        let g = (0..mesh.faces.len())
+            .min_by(|&a, &b| {
+                (centroids[a] - image)
+                    .length_squared()
+                    .total_cmp(&(centroids[b] - image).length_squared())
+            })
+            .unwrap();
+        *votes
+            .entry((segmentation.labels[f], segmentation.labels[g]))
+            .or_default() += areas[f];
+    }
+    let mut best: HashMap<PatchId, f32> = HashMap::new();
+    for (&(a, _), &area) in &votes {
+        let e = best.entry(a).or_default();
+        *e = e.max(area);
+    }
+    best.values().sum::<f32>() / areas.iter().sum::<f32>()
+}
+
+#[test]
+fn a_mirror_symmetric_model_gets_a_mirror_symmetric_segmentation() {
+    use coverwright::segment::symmetry::{find_mirror, symmetrize};
+    let geometry = symmetric_model();
     let mirror =
         find_mirror(&geometry.hull.mesh, Some(0)).expect("the model is symmetric across x");
     assert!(mirror.offset.abs() < 1e-3);
@@ -420,44 +460,11 @@ fn a_mirror_symmetric_model_gets_a_mirror_symmetric_segmentation() {
         .unwrap();
         let symmetric = symmetrize(mesh, &auto, &mirror);
         check_segmentation(&format!("symmetric seed {seed}"), mesh, &symmetric);
-        // Pair each face with the face nearest its mirror image: their patches must pair up
-        // one to one over nearly all of the area.
-        let centroids: Vec<Vec3> = (0..mesh.faces.len())
-            .map(|f| mesh.triangle(f).iter().sum::<Vec3>() / 3.0)
-            .collect();
-        let areas: Vec<f32> = (0..mesh.faces.len())
-            .map(|f| coverwright::mesh::triangle_area(mesh.triangle(f)))
-            .collect();
-        let mut votes: HashMap<(PatchId, PatchId), f32> = HashMap::new();
-        for f in 0..mesh.faces.len() {
-            let image = mirror.reflect(centroids[f]);
-            let g = (0..mesh.faces.len())
-                .min_by(|&a, &b| {
-                    (centroids[a] - image)
-                        .length_squared()
-                        .total_cmp(&(centroids[b] - image).length_squared())
-                })
-                .unwrap();
-            *votes
-                .entry((symmetric.labels[f], symmetric.labels[g]))
-                .or_default() += areas[f];
-        }
-        // For each patch, the share of its area whose mirror lands in its best partner patch.
-        let mut best: HashMap<PatchId, f32> = HashMap::new();
-        let mut total: HashMap<PatchId, f32> = HashMap::new();
-        for (&(a, _), &area) in &votes {
-            *total.entry(a).or_default() += area;
-        }
-        for (&(a, _), &area) in &votes {
-            let e = best.entry(a).or_default();
-            *e = e.max(area);
-        }
-        let agreeing: f32 = best.values().sum();
-        let all: f32 = total.values().sum();
+        let agreement = mirror_agreement(mesh, &symmetric, &mirror);
         assert!(
-            agreeing > 0.95 * all,
+            agreement > 0.95,
             "seed {seed}: only {:.1}% of the area mirrors onto one patch",
-            100.0 * agreeing / all
+            100.0 * agreement
         );
     }
     // The demo camera (lens and grip off-centre) has no mirror plane.
@@ -467,4 +474,42 @@ fn a_mirror_symmetric_model_gets_a_mirror_symmetric_segmentation() {
     )
     .unwrap();
     assert_eq!(find_mirror(&camera.hull.mesh, None), None);
+}
+
+#[test]
+fn hand_edits_are_mirrored_onto_the_other_side() {
+    use coverwright::segment::edit::{draw_seam_mirrored, erase_seam_mirrored};
+    use coverwright::segment::symmetry::{find_mirror, symmetrize};
+    let geometry = symmetric_model();
+    let mirror = find_mirror(&geometry.hull.mesh, Some(0)).unwrap();
+    let mesh = &geometry.target;
+    let start = symmetrize(
+        mesh,
+        &auto_segment(mesh, &AutoOptions::default()).unwrap(),
+        &mirror,
+    );
+    let before = start.patches(mesh).len();
+    // Over the body's top at x = 35, from the front side to the back side.
+    let top = 42.0;
+    let stroke = [
+        Vec3::new(35.0, top - 12.0, 32.0),
+        Vec3::new(35.0, top, 0.0),
+        Vec3::new(35.0, top - 12.0, -32.0),
+    ];
+    let drawn = draw_seam_mirrored(mesh, &start, &stroke, Some(&mirror)).unwrap();
+    check_segmentation("mirrored draw", mesh, &drawn);
+    assert_eq!(
+        drawn.patches(mesh).len(),
+        before + 2,
+        "the seam and its mirror image each cut a patch"
+    );
+    assert!(
+        mirror_agreement(mesh, &drawn, &mirror) > 0.95,
+        "the edit kept the patches symmetric"
+    );
+    // Erasing the new seam erases its twin too.
+    let erased =
+        erase_seam_mirrored(mesh, &drawn, Vec3::new(35.0, top, 0.0), Some(&mirror)).unwrap();
+    assert_eq!(erased.patches(mesh).len(), before);
+    assert!(mirror_agreement(mesh, &erased, &mirror) > 0.95);
 }
