@@ -74,8 +74,56 @@ fn repair(
             break;
         }
     }
+    merge_slivers(mesh, fit, adjacency, &mut labels);
     Segmentation {
         labels: renumber(&labels),
+    }
+}
+
+/// Patches smaller than this share of the total area are slivers, too small to sew.
+const SLIVER_SHARE: f32 = 0.01;
+
+/// Merges each sliver patch into the neighbour it shares the longest seam with, when the
+/// merged patch is still a disk.
+fn merge_slivers(mesh: &TriMesh, fit: &FaceFit, adjacency: &[[u32; 3]], labels: &mut [u32]) {
+    let total: f32 = fit.areas.iter().sum();
+    loop {
+        let mut area: std::collections::BTreeMap<u32, f32> = Default::default();
+        for (f, &l) in labels.iter().enumerate() {
+            *area.entry(l).or_default() += fit.areas[f];
+        }
+        let mut merged = false;
+        for (&sliver, _) in area.iter().filter(|(_, a)| **a < SLIVER_SHARE * total) {
+            // Seam length to each neighbouring patch.
+            let mut shared: std::collections::BTreeMap<u32, f32> = Default::default();
+            for f in (0..labels.len()).filter(|&f| labels[f] == sliver) {
+                let face = mesh.faces[f];
+                for (i, &g) in adjacency[f].iter().enumerate() {
+                    if g != u32::MAX && labels[g as usize] != sliver {
+                        let length = (mesh.positions[face[i] as usize]
+                            - mesh.positions[face[(i + 1) % 3] as usize])
+                            .length();
+                        *shared.entry(labels[g as usize]).or_default() += length;
+                    }
+                }
+            }
+            let Some((&into, _)) = shared.iter().max_by(|a, b| a.1.total_cmp(b.1)) else {
+                continue;
+            };
+            let faces: Vec<u32> = (0..labels.len() as u32)
+                .filter(|&f| labels[f as usize] == sliver || labels[f as usize] == into)
+                .collect();
+            if topology(mesh, &faces) == (1, 1) {
+                for f in &faces {
+                    labels[*f as usize] = into;
+                }
+                merged = true;
+                break; // areas changed: look again
+            }
+        }
+        if !merged {
+            return;
+        }
     }
 }
 

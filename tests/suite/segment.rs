@@ -118,6 +118,11 @@ fn automatic_patches_are_disks_on_every_shape() {
                     count >= k,
                     "{name} {kind:?}: {count} patches for {k} proxies"
                 );
+                assert_no_slivers(
+                    &format!("{name} {kind:?} seed {seed}"),
+                    &mesh,
+                    &segmentation,
+                );
             }
         }
     }
@@ -139,6 +144,7 @@ fn shared_meshes_segment_into_disks() {
             )
             .unwrap();
             check_segmentation(&format!("{file} {kind:?}"), &mesh, &segmentation);
+            assert_no_slivers(&format!("{file} {kind:?}"), &mesh, &segmentation);
         }
     }
 }
@@ -512,4 +518,130 @@ fn hand_edits_are_mirrored_onto_the_other_side() {
         erase_seam_mirrored(mesh, &drawn, Vec3::new(35.0, top, 0.0), Some(&mirror)).unwrap();
     assert_eq!(erased.patches(mesh).len(), before);
     assert!(mirror_agreement(mesh, &erased, &mirror) > 0.95);
+}
+
+#[test]
+fn a_closed_loop_around_a_corner_splits_the_patches_it_crosses_and_erasing_merges_them() {
+    use coverwright::segment::edit::{draw_seam, erase_seam};
+    let mesh = cover_of(
+        &box_points(Vec3::new(120.0, 60.0, 80.0), 5),
+        CoverKind::Wrapping,
+    );
+    let original = auto_segment(
+        &mesh,
+        &AutoOptions {
+            patches: 6,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let max = mesh
+        .positions
+        .iter()
+        .fold(Vec3::splat(f32::NEG_INFINITY), |m, &p| m.max(p));
+    // A closed loop 30 mm around the corner at `max`, over the three sides that meet there.
+    let arc = |a: Vec3, b: Vec3, fixed: Vec3| -> Vec<Vec3> {
+        (0..=8)
+            .map(|i| {
+                let t = std::f32::consts::FRAC_PI_2 * i as f32 / 8.0;
+                fixed + 30.0 * (a * t.cos() + b * t.sin())
+            })
+            .collect()
+    };
+    let mut stroke = arc(-Vec3::X, -Vec3::Y, Vec3::new(max.x, max.y, max.z)); // on the +z side
+    stroke.extend(
+        arc(-Vec3::Y, -Vec3::Z, Vec3::new(max.x, max.y, max.z))
+            .into_iter()
+            .skip(1),
+    ); // +x side
+    stroke.extend(
+        arc(-Vec3::Z, -Vec3::X, Vec3::new(max.x, max.y, max.z))
+            .into_iter()
+            .skip(1),
+    ); // top
+    let drawn = draw_seam(&mesh, &original, &stroke).unwrap();
+    check_segmentation("corner loop", &mesh, &drawn);
+    let before = original.patches(&mesh).len();
+    assert_eq!(
+        drawn.patches(&mesh).len(),
+        before + 3,
+        "each of the three sides loses its corner"
+    );
+    // Erase the three new seams, each between a corner piece and the side it came from.
+    let old: std::collections::HashSet<PatchId> = original.labels.iter().copied().collect();
+    let mut merged = drawn.clone();
+    for piece in drawn
+        .patches(&mesh)
+        .iter()
+        .map(|p| p.id)
+        .filter(|id| !old.contains(id))
+    {
+        let face = drawn.labels.iter().position(|&l| l == piece).unwrap();
+        let parent = original.labels[face];
+        let seam = seams(&mesh, &merged)
+            .into_iter()
+            .find(|s| s.patches == [parent.min(piece), parent.max(piece)])
+            .unwrap();
+        merged = erase_seam(&mesh, &merged, seam.id).unwrap();
+    }
+    assert_eq!(
+        merged, original,
+        "erasing the loop's seams gives the original patches back"
+    );
+}
+
+/// No patch of an automatic segmentation is under 1% of the cover's area.
+fn assert_no_slivers(name: &str, mesh: &TriMesh, segmentation: &Segmentation) {
+    let total = mesh.area();
+    for patch in segmentation.patches(mesh) {
+        let share = patch.area_mm2 / total;
+        assert!(
+            share >= 0.01,
+            "{name}: patch {:?} is a sliver ({:.2}% of the area)",
+            patch.id,
+            100.0 * share
+        );
+    }
+}
+
+#[test]
+fn repairs_merge_slivers_into_their_neighbours() {
+    use coverwright::segment::auto::repair_to_disks;
+    let mesh = cover_of(
+        &box_points(Vec3::new(120.0, 60.0, 80.0), 5),
+        CoverKind::Wrapping,
+    );
+    let sides = auto_segment(
+        &mesh,
+        &AutoOptions {
+            patches: 6,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    // Cut two adjacent faces out of one side as a sliver patch of their own.
+    let mut labels = sides.labels.clone();
+    let first = 0usize;
+    let neighbour = (1..mesh.faces.len())
+        .find(|&g| {
+            labels[g] == labels[first]
+                && mesh.faces[g]
+                    .iter()
+                    .filter(|v| mesh.faces[first].contains(v))
+                    .count()
+                    == 2
+        })
+        .unwrap();
+    labels[first] = PatchId(99);
+    labels[neighbour] = PatchId(99);
+    let with_sliver = Segmentation { labels };
+    validate(&mesh, &with_sliver).unwrap();
+    assert_eq!(with_sliver.patches(&mesh).len(), 7);
+    let repaired = repair_to_disks(&mesh, with_sliver);
+    assert_eq!(
+        repaired.patches(&mesh).len(),
+        6,
+        "the sliver is merged back"
+    );
+    assert_no_slivers("repaired", &mesh, &repaired);
 }
