@@ -233,12 +233,7 @@ fn split_by_cut(
             *best = id as u32;
         }
     }
-    let mut next = segmentation
-        .labels
-        .iter()
-        .map(|l| l.0)
-        .max()
-        .map_or(0, |m| m + 1);
+    let mut next = segmentation.next_free_id();
     let mut new_id: HashMap<u32, PatchId> = HashMap::new();
     for (id, &(label, count)) in sizes.iter().enumerate() {
         let keeper_size = sizes[keeper[&label] as usize].1;

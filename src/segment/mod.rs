@@ -106,6 +106,11 @@ impl Segmentation {
         }
     }
 
+    /// An id no patch uses yet (one past the largest), for patches an edit creates.
+    pub fn next_free_id(&self) -> u32 {
+        self.labels.iter().map(|l| l.0).max().map_or(0, |m| m + 1)
+    }
+
     /// The patches, ordered by id.
     pub fn patches(&self, mesh: &TriMesh) -> Vec<Patch> {
         let mut faces: BTreeMap<PatchId, Vec<u32>> = BTreeMap::new();

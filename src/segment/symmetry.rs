@@ -75,18 +75,20 @@ pub fn symmetrize(mesh: &TriMesh, segmentation: &Segmentation, mirror: &Mirror) 
     let positive: Vec<u32> = (0..mesh.faces.len() as u32)
         .filter(|&f| mirror.side(centroids[f as usize]) >= 0.0)
         .collect();
+    let near_plane = 1e-3 * mesh.area().sqrt();
     // Patches that reach the negative side through the plane stay one patch across it.
     let crossing: std::collections::HashSet<PatchId> = positive
         .iter()
-        .filter(|&&f| mirror.side(centroids[f as usize]).abs() < 1e-3 * mesh.area().sqrt())
+        .filter(|&&f| mirror.side(centroids[f as usize]).abs() < near_plane)
         .map(|&f| segmentation.labels[f as usize])
         .collect();
-    let mut next = segmentation
-        .labels
-        .iter()
-        .map(|l| l.0)
-        .max()
-        .map_or(0, |m| m + 1);
+    let mut next = segmentation.next_free_id();
+    // The face nearest a mirror image, found through a BVH over the positive side's faces.
+    let positive_mesh = TriMesh {
+        positions: mesh.positions.clone(),
+        faces: positive.iter().map(|&f| mesh.faces[f as usize]).collect(),
+    };
+    let positive_side = Surface::new(&positive_mesh).ok();
     let mut twin: HashMap<PatchId, PatchId> = HashMap::new();
     let mut labels = segmentation.labels.clone();
     for f in 0..mesh.faces.len() {
@@ -94,12 +96,12 @@ pub fn symmetrize(mesh: &TriMesh, segmentation: &Segmentation, mirror: &Mirror) 
             continue;
         }
         let image = mirror.reflect(centroids[f]);
-        let source = positive.iter().copied().min_by(|&a, &b| {
-            (centroids[a as usize] - image)
-                .length_squared()
-                .total_cmp(&(centroids[b as usize] - image).length_squared())
-        });
-        let Some(source) = source else { continue };
+        let Some(source) = positive_side
+            .as_ref()
+            .map(|surface| positive[surface.closest_point(image).1 as usize])
+        else {
+            continue;
+        };
         let label = segmentation.labels[source as usize];
         labels[f] = if crossing.contains(&label) {
             label

@@ -23,7 +23,6 @@ use crate::segment::symmetry::Mirror;
 use bevy::prelude::*;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 use bevy_panorbit_camera::{PanOrbitCameraPlugin, PanOrbitCameraSystemSet};
-use glam::Vec3 as GVec3;
 use std::path::PathBuf;
 
 /// How the window was asked to start.
@@ -125,7 +124,7 @@ pub struct Workspace {
     /// How the model file is read.
     pub load: LoadOptions,
     /// The model's points (mm, y up).
-    pub points: Vec<GVec3>,
+    pub points: Vec<Vec3>,
     /// The model's triangles, for display.
     pub triangles: Vec<[u32; 3]>,
     /// Bumped whenever a new model is in place, so the scene reframes.
@@ -176,7 +175,7 @@ impl Workspace {
         &mut self,
         name: String,
         path: Option<PathBuf>,
-        points: Vec<GVec3>,
+        points: Vec<Vec3>,
         triangles: Vec<[u32; 3]>,
     ) {
         self.model_name = name;

@@ -20,7 +20,9 @@ pub fn side_panel(
     mut jobs: ResMut<Jobs>,
     mut width: ResMut<PanelWidth>,
     mut tool: ResMut<Tool>,
+    mut summary: Local<PatchSummary>,
 ) -> Result {
+    summary.refresh(&workspace);
     let ctx = contexts.ctx_mut()?;
     let mut root = egui::Ui::new(
         ctx.clone(),
@@ -40,7 +42,7 @@ pub fn side_panel(
                 ui.separator();
                 cover_section(ui, &mut workspace, &jobs);
                 ui.separator();
-                patches_section(ui, &mut workspace, &mut tool);
+                patches_section(ui, &mut workspace, &mut tool, &summary);
                 ui.separator();
                 view_section(ui, &mut view);
                 if let Some(error) = &workspace.error {
@@ -186,7 +188,42 @@ pub fn default_patches(kind: CoverKind) -> usize {
     }
 }
 
-fn patches_section(ui: &mut egui::Ui, workspace: &mut Workspace, tool: &mut Tool) {
+/// The patches and seams the panel lists, recomputed only when the segmentation changes.
+#[derive(Default)]
+pub struct PatchSummary {
+    generation: Option<u64>,
+    patches: Vec<crate::segment::Patch>,
+    seams: usize,
+    seam_length_mm: f32,
+}
+
+impl PatchSummary {
+    fn refresh(&mut self, workspace: &Workspace) {
+        if self.generation == Some(workspace.segmentation_generation) {
+            return;
+        }
+        self.generation = Some(workspace.segmentation_generation);
+        (self.patches, self.seams, self.seam_length_mm) =
+            match (&workspace.segmentation, &workspace.geometry) {
+                (Some(segmentation), Some(geometry)) => {
+                    let seams = crate::segment::seams(&geometry.target, segmentation);
+                    (
+                        segmentation.patches(&geometry.target),
+                        seams.len(),
+                        seams.iter().map(|s| s.length_mm).sum(),
+                    )
+                }
+                _ => (Vec::new(), 0, 0.0),
+            };
+    }
+}
+
+fn patches_section(
+    ui: &mut egui::Ui,
+    workspace: &mut Workspace,
+    tool: &mut Tool,
+    summary: &PatchSummary,
+) {
     ui.strong("Patches");
     ui.horizontal(|ui| {
         ui.label("Tool");
@@ -230,17 +267,14 @@ fn patches_section(ui: &mut egui::Ui, workspace: &mut Workspace, tool: &mut Tool
         }
         workspace.segmentation_stale = true;
     }
-    if let (Some(segmentation), Some(geometry)) = (&workspace.segmentation, &workspace.geometry) {
-        let patches = segmentation.patches(&geometry.target);
-        let seams = crate::segment::seams(&geometry.target, segmentation);
-        let seam_length: f32 = seams.iter().map(|s| s.length_mm).sum();
+    if !summary.patches.is_empty() {
         ui.label(format!(
             "{} patches, {} seams, {:.0} mm of seams",
-            patches.len(),
-            seams.len(),
-            seam_length
+            summary.patches.len(),
+            summary.seams,
+            summary.seam_length_mm
         ));
-        for patch in &patches {
+        for patch in &summary.patches {
             let [r, g, b, _] = super::scene::patch_colour(patch.id.0)
                 .to_srgba()
                 .to_u8_array();

@@ -237,7 +237,7 @@ pub fn show_model(
             .insert(Mesh3d(meshes.add(flat_mesh(&mesh))));
     }
     if let Some(bbox) = Aabb::of(&workspace.points) {
-        let centre = Vec3::from_array((0.5 * (bbox.min + bbox.max)).to_array());
+        let centre = 0.5 * (bbox.min + bbox.max);
         // Grid lines at a round number of millimetres, about 20 cells across the model.
         let step = 10f32.powf((bbox.diagonal().max(1e-3) / 10.0).log10().floor());
         commands.entity(*grid).insert(Mesh3d(

@@ -65,14 +65,11 @@ pub fn use_tools(
     let hit = window.cursor_position().and_then(|cursor| {
         let (camera, transform) = *camera;
         let ray = camera.viewport_to_world(transform, cursor).ok()?;
-        let (origin, direction) = (
-            glam::Vec3::from_array(ray.origin.to_array()),
-            glam::Vec3::from_array(ray.direction.to_array()),
-        );
+        let (origin, direction) = (ray.origin, *ray.direction);
         let (_, picker) = state.picker.as_ref()?;
         picker
             .ray_hit(origin, direction, f32::MAX)
-            .map(|t| Vec3::from_array((origin + direction * t).to_array()))
+            .map(|t| origin + direction * t)
     });
     match *tool {
         Tool::Draw => {
@@ -92,11 +89,7 @@ pub fn use_tools(
                 }
             }
             if buttons.just_released(MouseButton::Left) && !state.stroke.is_empty() {
-                let stroke: Vec<glam::Vec3> = state
-                    .stroke
-                    .drain(..)
-                    .map(|p| glam::Vec3::from_array(p.to_array()))
-                    .collect();
+                let stroke: Vec<Vec3> = state.stroke.drain(..).collect();
                 let mirror = workspace.mirror;
                 apply(&mut workspace, &mut state.history, |mesh, seg| {
                     draw_seam_mirrored(mesh, seg, &stroke, mirror.as_ref())
@@ -107,7 +100,6 @@ pub fn use_tools(
             if buttons.just_pressed(MouseButton::Left)
                 && let Some(p) = hit
             {
-                let p = glam::Vec3::from_array(p.to_array());
                 let mirror = workspace.mirror;
                 apply(&mut workspace, &mut state.history, |mesh, seg| {
                     erase_seam_mirrored(mesh, seg, p, mirror.as_ref())

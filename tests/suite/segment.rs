@@ -9,6 +9,23 @@ use coverwright::segment::{PatchId, SegmentError, Segmentation, seams, validate}
 use glam::Vec3;
 use std::collections::HashMap;
 
+/// A box's wrapping cover and its automatic six-patch segmentation (one patch per side).
+fn box_sides() -> (TriMesh, Segmentation) {
+    let mesh = cover_of(
+        &box_points(Vec3::new(120.0, 60.0, 80.0), 5),
+        CoverKind::Wrapping,
+    );
+    let sides = auto_segment(
+        &mesh,
+        &AutoOptions {
+            patches: 6,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    (mesh, sides)
+}
+
 fn cover_of(points: &[Vec3], kind: CoverKind) -> TriMesh {
     cover::build(
         points,
@@ -274,18 +291,7 @@ fn rings_and_closed_patches_are_reported() {
 #[test]
 fn drawing_across_a_patch_splits_it_and_erasing_merges_it_back() {
     use coverwright::segment::edit::{History, draw_seam, erase_seam};
-    let mesh = cover_of(
-        &box_points(Vec3::new(120.0, 60.0, 80.0), 5),
-        CoverKind::Wrapping,
-    );
-    let original = auto_segment(
-        &mesh,
-        &AutoOptions {
-            patches: 6,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let (mesh, original) = box_sides();
     let top = mesh
         .positions
         .iter()
@@ -523,18 +529,7 @@ fn hand_edits_are_mirrored_onto_the_other_side() {
 #[test]
 fn a_closed_loop_around_a_corner_splits_the_patches_it_crosses_and_erasing_merges_them() {
     use coverwright::segment::edit::{draw_seam, erase_seam};
-    let mesh = cover_of(
-        &box_points(Vec3::new(120.0, 60.0, 80.0), 5),
-        CoverKind::Wrapping,
-    );
-    let original = auto_segment(
-        &mesh,
-        &AutoOptions {
-            patches: 6,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let (mesh, original) = box_sides();
     let max = mesh
         .positions
         .iter()
@@ -607,18 +602,7 @@ fn assert_no_slivers(name: &str, mesh: &TriMesh, segmentation: &Segmentation) {
 #[test]
 fn repairs_merge_slivers_into_their_neighbours() {
     use coverwright::segment::auto::repair_to_disks;
-    let mesh = cover_of(
-        &box_points(Vec3::new(120.0, 60.0, 80.0), 5),
-        CoverKind::Wrapping,
-    );
-    let sides = auto_segment(
-        &mesh,
-        &AutoOptions {
-            patches: 6,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let (mesh, sides) = box_sides();
     // Cut two adjacent faces out of one side as a sliver patch of their own.
     let mut labels = sides.labels.clone();
     let first = 0usize;
