@@ -5,11 +5,13 @@
 //! - [`mesh`]: triangle meshes, model loading (OBJ, STL, PLY, glTF/GLB, XYZ), the demo model;
 //! - [`cover`]: the convex hull (wrapping or draping), its resampling G and the target cover C0;
 //! - [`segment`]: cloth patches and seams, automatic segmentation by planar proxies;
+//! - [`flatten`]: each patch laid flat, shrink-free (no 2D edge shorter than its 3D edge);
 //! - [`project`]: the saved design document and the report of a run;
 //! - `ui` (feature `gui`): the window, the 3D view and the panels.
 
 pub mod atomic;
 pub mod cover;
+pub mod flatten;
 pub mod mesh;
 pub mod project;
 pub mod segment;

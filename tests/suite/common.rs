@@ -1,6 +1,7 @@
 //! Shapes, meshes and geometric checks the tests share. The checks are computed here, not
 //! taken from the code under test.
 
+use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::io::{LoadOptions, Unit, UpAxis};
 use glam::Vec3;
@@ -212,4 +213,17 @@ pub fn temp_dir(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("temp dir");
     dir
+}
+
+/// The target cover C0 of `points`, with default parameters.
+pub fn cover_of(points: &[Vec3], kind: CoverKind) -> TriMesh {
+    cover::build(
+        points,
+        &CoverParams {
+            kind,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+    .target
 }

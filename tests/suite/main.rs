@@ -3,5 +3,6 @@
 mod cli;
 mod common;
 mod cover;
+mod flatten;
 mod loading;
 mod segment;

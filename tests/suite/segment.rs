@@ -26,18 +26,6 @@ fn box_sides() -> (TriMesh, Segmentation) {
     (mesh, sides)
 }
 
-fn cover_of(points: &[Vec3], kind: CoverKind) -> TriMesh {
-    cover::build(
-        points,
-        &CoverParams {
-            kind,
-            ..Default::default()
-        },
-    )
-    .unwrap()
-    .target
-}
-
 /// Every face in one patch, every patch a disk, and the seams exactly the edges between
 /// patches, each chain joining one pair of patches.
 fn check_segmentation(name: &str, mesh: &TriMesh, segmentation: &Segmentation) {

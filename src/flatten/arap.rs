@@ -1,0 +1,187 @@
+//! As-rigid-as-possible flattening (Liu et al. 2008) with per-edge weights and targets.
+//!
+//! The energy is `sum over faces t, edges (i, j) of t: c_tij w_ij |(u_i - u_j) - R_t g_ij (x_i - x_j)|^2`,
+//! with `x` the triangle laid flat, `c` its cotangent weight, `w` the edge's weight (the
+//! shrink-free refinement raises it on shortened edges), `g` the edge's target scale (1 but
+//! where the refinement lengthens a target) and `R_t` a rotation. One [`Arap::step`] fits the
+//! rotations to the current 2D positions (local step) and then solves for the positions with
+//! the rotations fixed (global step, one sparse Cholesky solve; the matrix's pattern is
+//! analysed once in [`Arap::new`]). Two pinned vertices remove the translation and rotation.
+
+use super::sparse::SpdSystem;
+use super::{Disk, FlattenError};
+use faer::Mat;
+use glam::DVec2;
+
+/// Cotangent weights are kept at least this large so that obtuse triangles cannot make the
+/// system indefinite.
+const MIN_COT: f64 = 0.01;
+
+/// The fixed part of an ARAP problem on one patch.
+pub struct Arap<'a> {
+    disk: &'a Disk,
+    local: &'a [[DVec2; 3]],
+    /// Per face, per corner k: half the cotangent at k, the weight of the opposite edge.
+    cot: Vec<[f64; 3]>,
+    pins: [u32; 2],
+    /// Unknown index per vertex (`usize::MAX` when pinned).
+    free: Vec<usize>,
+    unknowns: usize,
+    system: SpdSystem,
+}
+
+impl<'a> Arap<'a> {
+    /// Sets up the problem with `pins` held where the positions given to [`Arap::step`] have them.
+    pub fn new(
+        disk: &'a Disk,
+        local: &'a [[DVec2; 3]],
+        pins: [u32; 2],
+    ) -> Result<Self, FlattenError> {
+        let n = disk.positions.len();
+        let mut free = vec![usize::MAX; n];
+        let mut unknowns = 0;
+        for (v, slot) in free.iter_mut().enumerate() {
+            if !pins.contains(&(v as u32)) {
+                *slot = unknowns;
+                unknowns += 1;
+            }
+        }
+        let cot = local
+            .iter()
+            .map(|tri| {
+                std::array::from_fn(|k| {
+                    let a = tri[(k + 1) % 3] - tri[k];
+                    let b = tri[(k + 2) % 3] - tri[k];
+                    (0.5 * a.dot(b) / a.perp_dot(b)).max(MIN_COT)
+                })
+            })
+            .collect();
+        let mut arap = Arap {
+            disk,
+            local,
+            cot,
+            pins,
+            free,
+            unknowns,
+            system: SpdSystem::new(0, &[])?,
+        };
+        let mut stamps = Vec::with_capacity(disk.faces.len() * 9);
+        arap.for_each_stamp(|stamp, _, _, _| stamps.push(stamp));
+        arap.system = SpdSystem::new(unknowns, &stamps)?;
+        Ok(arap)
+    }
+
+    /// The pinned vertices.
+    pub fn pins(&self) -> [u32; 2] {
+        self.pins
+    }
+
+    /// One local/global iteration from `uv` with edge weights and target scales; returns the
+    /// new positions (pins unchanged).
+    pub fn step(
+        &self,
+        uv: &[DVec2],
+        weights: &[f64],
+        targets: &[f64],
+    ) -> Result<Vec<DVec2>, FlattenError> {
+        let rotations = self.rotations(uv, weights, targets);
+        let mut values = Vec::with_capacity(self.disk.faces.len() * 9);
+        self.for_each_stamp(|_, t, k, sign| {
+            values.push(sign * self.cot[t][k] * weights[self.disk.face_edges[t][k] as usize])
+        });
+        let mut rhs = Mat::<f64>::zeros(self.unknowns, 2);
+        for (t, face) in self.disk.faces.iter().enumerate() {
+            for k in 0..3 {
+                let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
+                let e = self.disk.face_edges[t][k] as usize;
+                let a = self.cot[t][k] * weights[e];
+                let x = self.local[t][(k + 1) % 3] - self.local[t][(k + 2) % 3];
+                let d = a * rotations[t].rotate(targets[e] * x);
+                // Row i: a (u_i - u_j) = d; a pinned neighbour's term moves to the right.
+                match (self.free[i], self.free[j]) {
+                    (usize::MAX, usize::MAX) => {}
+                    (usize::MAX, fj) => add(&mut rhs, fj, a * uv[i] - d),
+                    (fi, usize::MAX) => add(&mut rhs, fi, a * uv[j] + d),
+                    (fi, fj) => {
+                        add(&mut rhs, fi, d);
+                        add(&mut rhs, fj, -d);
+                    }
+                }
+            }
+        }
+        self.system.solve(&values, &mut rhs)?;
+        Ok((0..uv.len())
+            .map(|v| match self.free[v] {
+                usize::MAX => uv[v],
+                f => DVec2::new(rhs[(f, 0)], rhs[(f, 1)]),
+            })
+            .collect())
+    }
+
+    /// The ARAP energy of `uv` with its best-fitting rotations.
+    pub fn energy(&self, uv: &[DVec2], weights: &[f64], targets: &[f64]) -> f64 {
+        let rotations = self.rotations(uv, weights, targets);
+        let mut energy = 0.0;
+        for (t, face) in self.disk.faces.iter().enumerate() {
+            for k in 0..3 {
+                let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
+                let e = self.disk.face_edges[t][k] as usize;
+                let x = self.local[t][(k + 1) % 3] - self.local[t][(k + 2) % 3];
+                let r = (uv[i] - uv[j]) - rotations[t].rotate(targets[e] * x);
+                energy += self.cot[t][k] * weights[e] * r.length_squared();
+            }
+        }
+        energy
+    }
+
+    /// Local step: per face, the rotation (as a unit complex number) that best maps the
+    /// targets onto the current 2D edges.
+    fn rotations(&self, uv: &[DVec2], weights: &[f64], targets: &[f64]) -> Vec<DVec2> {
+        self.disk
+            .faces
+            .iter()
+            .enumerate()
+            .map(|(t, face)| {
+                // Covariance S = sum a (u_i - u_j)(x_i - x_j)^T; best angle atan2(S10 - S01, S00 + S11).
+                let (mut cos, mut sin) = (0.0, 0.0);
+                for k in 0..3 {
+                    let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
+                    let e = self.disk.face_edges[t][k] as usize;
+                    let a = self.cot[t][k] * weights[e] * targets[e];
+                    let u = uv[i] - uv[j];
+                    let x = self.local[t][(k + 1) % 3] - self.local[t][(k + 2) % 3];
+                    cos += a * u.dot(x);
+                    sin += a * x.perp_dot(u);
+                }
+                DVec2::new(cos, sin).try_normalize().unwrap_or(DVec2::X)
+            })
+            .collect()
+    }
+
+    /// Calls `f(stamp, face, corner, sign)` for every matrix stamp in a fixed order: per face,
+    /// per edge, the diagonal of each free end (sign 1), then the off-diagonal when both ends
+    /// are free (sign -1).
+    fn for_each_stamp(&self, mut f: impl FnMut((usize, usize), usize, usize, f64)) {
+        for (t, face) in self.disk.faces.iter().enumerate() {
+            for k in 0..3 {
+                let fi = self.free[face[(k + 1) % 3] as usize];
+                let fj = self.free[face[(k + 2) % 3] as usize];
+                if fi != usize::MAX {
+                    f((fi, fi), t, k, 1.0);
+                }
+                if fj != usize::MAX {
+                    f((fj, fj), t, k, 1.0);
+                }
+                if fi != usize::MAX && fj != usize::MAX {
+                    f((fi.max(fj), fi.min(fj)), t, k, -1.0);
+                }
+            }
+        }
+    }
+}
+
+/// Adds `v` to row `row` of the two-column right-hand side.
+fn add(rhs: &mut Mat<f64>, row: usize, v: DVec2) {
+    rhs[(row, 0)] += v.x;
+    rhs[(row, 1)] += v.y;
+}

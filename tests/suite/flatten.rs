@@ -1,0 +1,420 @@
+//! Flattening: every patch of every cover is shrink-free to the floor asked for, without
+//! flipped triangles or a boundary crossing itself, the same bit for bit on every run; the
+//! LSCM baseline shortens edges that the shrink-free method keeps; non-disks are refused.
+//! Edge ratios, orientation and crossings are measured here, not taken from the report.
+
+use crate::common::*;
+use coverwright::cover::CoverKind;
+use coverwright::flatten::{
+    FlattenError, FlattenOptions, Method, PAPER_MIN_RATIO, extract_patch, flatten,
+};
+use coverwright::mesh::io::load;
+use coverwright::mesh::{TriMesh, sorted_edge};
+use coverwright::segment::auto::{AutoOptions, auto_segment};
+use coverwright::segment::{Patch, PatchId};
+use glam::{DVec2, Vec3};
+use rand::Rng;
+use std::collections::{HashMap, HashSet};
+
+/// What the test measures of a pattern.
+struct Measured {
+    min_ratio: f64,
+    flipped: usize,
+    crossings: usize,
+}
+
+fn measure(mesh: &TriMesh, uv: &[DVec2]) -> Measured {
+    assert_eq!(uv.len(), mesh.positions.len());
+    let mut min_ratio = f64::INFINITY;
+    for [a, b] in mesh.edges() {
+        let l3 =
+            (mesh.positions[a as usize].as_dvec3()).distance(mesh.positions[b as usize].as_dvec3());
+        let l2 = uv[a as usize].distance(uv[b as usize]);
+        min_ratio = min_ratio.min(l2 / l3);
+    }
+    let flipped = mesh
+        .faces
+        .iter()
+        .filter(|f| {
+            let [a, b, c] = f.map(|v| uv[v as usize]);
+            (b - a).perp_dot(c - a) <= 0.0
+        })
+        .count();
+    Measured {
+        min_ratio,
+        flipped,
+        crossings: boundary_crossings(mesh, uv),
+    }
+}
+
+/// Pairs of boundary edges without a shared vertex that intersect in the pattern.
+fn boundary_crossings(mesh: &TriMesh, uv: &[DVec2]) -> usize {
+    let border = mesh.boundary_edges();
+    let side = |p: DVec2, q: DVec2, r: DVec2| (q - p).perp_dot(r - p);
+    let mut count = 0;
+    for (i, &[a, b]) in border.iter().enumerate() {
+        for &[c, d] in &border[i + 1..] {
+            if a == c || a == d || b == c || b == d {
+                continue;
+            }
+            let [pa, pb, pc, pd] = [a, b, c, d].map(|v| uv[v as usize]);
+            if side(pa, pb, pc) * side(pa, pb, pd) <= 0.0
+                && side(pc, pd, pa) * side(pc, pd, pb) <= 0.0
+            {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+/// Flattens every automatic patch of `mesh` with `options` and checks the floor, flips and
+/// crossings; returns how many patches were checked.
+fn check_all_patches(
+    name: &str,
+    mesh: &TriMesh,
+    auto: &AutoOptions,
+    options: &FlattenOptions,
+) -> usize {
+    let segmentation = auto_segment(mesh, auto).unwrap();
+    let patches = segmentation.patches(mesh);
+    for patch in &patches {
+        let (piece, _) = extract_patch(mesh, patch);
+        let flat =
+            flatten(&piece, options).unwrap_or_else(|e| panic!("{name} patch {:?}: {e}", patch.id));
+        let m = measure(&piece, &flat.uv);
+        let label = format!(
+            "{name} seed {} patch {:?} floor {}",
+            auto.seed, patch.id, options.min_ratio
+        );
+        assert!(
+            m.min_ratio >= options.min_ratio,
+            "{label}: min ratio {}",
+            m.min_ratio
+        );
+        assert_eq!(m.flipped, 0, "{label}: flipped triangles");
+        assert_eq!(m.crossings, 0, "{label}: the boundary crosses itself");
+        assert_eq!(flat.report.shortened_edges, 0, "{label}: report disagrees");
+    }
+    patches.len()
+}
+
+fn floors() -> [FlattenOptions; 2] {
+    [PAPER_MIN_RATIO, 1.0].map(|min_ratio| FlattenOptions {
+        min_ratio,
+        ..Default::default()
+    })
+}
+
+#[test]
+fn generated_covers_flatten_shrink_free() {
+    let shapes = [
+        ("box", box_points(Vec3::new(120.0, 60.0, 80.0), 1)),
+        ("cylinder", cylinder_points(40.0, 100.0, 48)),
+        ("sphere", sphere_points(50.0, 1500, 2)),
+        ("cloud", random_cloud(3000, true, 4)),
+    ];
+    for (name, points) in shapes {
+        for (kind, patches) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
+            let mesh = cover_of(&points, kind);
+            for options in floors() {
+                let auto = AutoOptions {
+                    patches,
+                    ..Default::default()
+                };
+                check_all_patches(&format!("{name} {kind:?}"), &mesh, &auto, &options);
+            }
+        }
+    }
+}
+
+#[test]
+fn shared_mesh_patches_flatten_shrink_free() {
+    let Some(dir) = shared_meshes() else { return };
+    for (file, opts) in shared_mesh_list() {
+        let model = load(&dir.join(file), &opts).unwrap();
+        for (kind, patches) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
+            let mesh = cover_of(&model.points, kind);
+            for seed in [0, 1] {
+                for options in floors() {
+                    let auto = AutoOptions {
+                        patches,
+                        seed,
+                        ..Default::default()
+                    };
+                    check_all_patches(&format!("{file} {kind:?}"), &mesh, &auto, &options);
+                }
+            }
+        }
+    }
+}
+
+/// A random connected set of faces grown from a random face, kept if it is a disk.
+fn random_disk(mesh: &TriMesh, rng: &mut impl Rng) -> Option<TriMesh> {
+    let mut edge_faces: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
+    for (f, face) in mesh.faces.iter().enumerate() {
+        for i in 0..3 {
+            edge_faces
+                .entry(sorted_edge(face[i], face[(i + 1) % 3]))
+                .or_default()
+                .push(f);
+        }
+    }
+    let target = rng.random_range(20..mesh.faces.len() / 2);
+    let mut chosen: Vec<usize> = vec![rng.random_range(0..mesh.faces.len())];
+    let mut inside: HashSet<usize> = chosen.iter().copied().collect();
+    while chosen.len() < target {
+        let f = chosen[rng.random_range(0..chosen.len())];
+        let face = mesh.faces[f];
+        let i = rng.random_range(0..3);
+        for &g in &edge_faces[&sorted_edge(face[i], face[(i + 1) % 3])] {
+            if inside.insert(g) {
+                chosen.push(g);
+            }
+        }
+    }
+    let faces: Vec<u32> = chosen.iter().map(|&f| f as u32).collect();
+    let piece = piece_of(&mesh, faces);
+    let v = piece.positions.len() as i64;
+    let e = piece.edges().len() as i64;
+    let loops = boundary_loop_count(&piece);
+    (v - e + piece.faces.len() as i64 == 1 && loops == 1).then_some(piece)
+}
+
+/// Boundary loops, counted by walking boundary vertices (a pinched vertex fails the walk).
+fn boundary_loop_count(mesh: &TriMesh) -> usize {
+    let border = mesh.boundary_edges();
+    let mut degree: HashMap<u32, usize> = HashMap::new();
+    for &[a, b] in &border {
+        *degree.entry(a).or_default() += 1;
+        *degree.entry(b).or_default() += 1;
+    }
+    if degree.values().any(|&d| d != 2) {
+        return usize::MAX;
+    }
+    let mut parent: HashMap<u32, u32> = degree.keys().map(|&v| (v, v)).collect();
+    fn root(parent: &mut HashMap<u32, u32>, v: u32) -> u32 {
+        let p = parent[&v];
+        if p == v {
+            v
+        } else {
+            let r = root(parent, p);
+            parent.insert(v, r);
+            r
+        }
+    }
+    for &[a, b] in &border {
+        let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+        parent.insert(ra, rb);
+    }
+    let keys: Vec<u32> = parent.keys().copied().collect();
+    keys.into_iter()
+        .filter(|&v| root(&mut parent, v) == v)
+        .count()
+}
+
+#[test]
+fn random_disk_patches_flatten_shrink_free_and_deterministically() {
+    let mut rng = rng(11);
+    let meshes = [
+        cover_of(&sphere_points(60.0, 1200, 5), CoverKind::Wrapping),
+        cover_of(&random_cloud(2000, false, 6), CoverKind::Draping),
+    ];
+    let mut checked = 0;
+    while checked < 24 {
+        let mesh = &meshes[checked % 2];
+        let Some(piece) = random_disk(mesh, &mut rng) else {
+            continue;
+        };
+        let min_ratio = rng.random_range(0.9..=1.0);
+        let options = FlattenOptions {
+            min_ratio,
+            ..Default::default()
+        };
+        let flat = flatten(&piece, &options).unwrap();
+        let m = measure(&piece, &flat.uv);
+        assert!(
+            m.min_ratio >= min_ratio,
+            "disk {checked}: {} < {min_ratio}",
+            m.min_ratio
+        );
+        assert_eq!(m.flipped, 0, "disk {checked}");
+        assert_eq!(m.crossings, 0, "disk {checked}");
+        let again = flatten(&piece, &options).unwrap();
+        let bits = |uv: &[DVec2]| {
+            uv.iter()
+                .flat_map(|p| [p.x.to_bits(), p.y.to_bits()])
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            bits(&flat.uv),
+            bits(&again.uv),
+            "disk {checked}: not deterministic"
+        );
+        checked += 1;
+    }
+}
+
+#[test]
+fn lscm_shortens_edges_that_shrink_free_keeps() {
+    // A cap of a sphere: doubly curved, so an area-preserving map must shorten some edges.
+    let mesh = cover_of(&sphere_points(50.0, 1500, 8), CoverKind::Wrapping);
+    let faces: Vec<u32> = (0..mesh.faces.len() as u32)
+        .filter(|&f| mesh.triangle(f as usize).iter().all(|p| p.y > 20.0))
+        .collect();
+    let cap = piece_of(&mesh, faces);
+    let lscm = flatten(
+        &cap,
+        &FlattenOptions {
+            method: Method::Lscm,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let shrink_free = flatten(&cap, &FlattenOptions::default()).unwrap();
+    let (l, s) = (measure(&cap, &lscm.uv), measure(&cap, &shrink_free.uv));
+    assert!(
+        l.min_ratio < PAPER_MIN_RATIO,
+        "LSCM min ratio {}",
+        l.min_ratio
+    );
+    assert!(lscm.report.shortened_edges > 0);
+    assert!(s.min_ratio >= PAPER_MIN_RATIO);
+    assert!(
+        (lscm.report.area_ratio - 1.0).abs() < 1e-6,
+        "LSCM is scaled to the area"
+    );
+    // The history starts with the shortened edges of the ARAP start and ends at none.
+    assert_eq!(shrink_free.report.history.last(), Some(&0));
+}
+
+#[test]
+fn a_flat_patch_flattens_to_itself() {
+    // A jittered triangulated grid in a tilted plane.
+    let mut rng = rng(9);
+    let (u, v) = (
+        Vec3::new(1.0, 0.5, 0.2).normalize(),
+        Vec3::new(-0.3, 1.0, 0.4),
+    );
+    let v = (v - u * u.dot(v)).normalize();
+    let n = 12;
+    let positions = (0..=n)
+        .flat_map(|i| (0..=n).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            let (x, y) = (
+                i as f32 * 8.0 + rng.random_range(-2.0..2.0),
+                j as f32 * 8.0 + rng.random_range(-2.0..2.0),
+            );
+            u * x + v * y
+        })
+        .collect();
+    let at = |i: u32, j: u32| i * (n + 1) + j;
+    let faces = (0..n)
+        .flat_map(|i| {
+            (0..n).flat_map(move |j| {
+                [
+                    [at(i, j), at(i + 1, j), at(i + 1, j + 1)],
+                    [at(i, j), at(i + 1, j + 1), at(i, j + 1)],
+                ]
+            })
+        })
+        .collect();
+    let grid = TriMesh { positions, faces };
+    for method in [Method::ShrinkFree, Method::Lscm] {
+        let flat = flatten(
+            &grid,
+            &FlattenOptions {
+                method,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        for [a, b] in grid.edges() {
+            let l3 = grid.positions[a as usize]
+                .as_dvec3()
+                .distance(grid.positions[b as usize].as_dvec3());
+            let l2 = flat.uv[a as usize].distance(flat.uv[b as usize]);
+            assert!(
+                (l2 / l3 - 1.0).abs() < 1e-5,
+                "{method:?}: ratio {}",
+                l2 / l3
+            );
+        }
+    }
+}
+
+#[test]
+fn non_disks_are_refused_with_a_reason() {
+    // A closed cover, an open tube and two separate triangles.
+    let closed = cover_of(&sphere_points(30.0, 500, 1), CoverKind::Wrapping);
+    let (around, rows) = (24u32, 5u32);
+    let tube = TriMesh {
+        positions: (0..rows)
+            .flat_map(|r| {
+                (0..around).map(move |a| {
+                    let t = std::f32::consts::TAU * a as f32 / around as f32;
+                    Vec3::new(40.0 * t.cos(), 10.0 * r as f32, 40.0 * t.sin())
+                })
+            })
+            .collect(),
+        faces: (0..rows - 1)
+            .flat_map(|r| {
+                (0..around).flat_map(move |a| {
+                    let at = |r: u32, a: u32| r * around + a % around;
+                    [
+                        [at(r, a), at(r + 1, a), at(r + 1, a + 1)],
+                        [at(r, a), at(r + 1, a + 1), at(r, a + 1)],
+                    ]
+                })
+            })
+            .collect(),
+    };
+    let apart = TriMesh {
+        positions: vec![
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::Y,
+            Vec3::new(5.0, 0.0, 0.0),
+            Vec3::new(6.0, 0.0, 0.0),
+            Vec3::new(5.0, 1.0, 0.0),
+        ],
+        faces: vec![[0, 1, 2], [3, 4, 5]],
+    };
+    for (name, mesh) in [("closed", closed), ("tube", tube), ("apart", apart)] {
+        let Err(err) = flatten(&mesh, &FlattenOptions::default()) else {
+            panic!("{name}: flattened");
+        };
+        assert!(
+            matches!(err, FlattenError::NotADisk { .. }),
+            "{name}: {err}"
+        );
+        assert!(err.to_string().contains("not a disk"), "{name}: {err}");
+    }
+    let flat = TriMesh {
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(2.0, 0.0, 0.0)],
+        faces: vec![[0, 1, 2]],
+    };
+    assert!(matches!(
+        flatten(&flat, &FlattenOptions::default()),
+        Err(FlattenError::Degenerate(_))
+    ));
+    let options = FlattenOptions {
+        min_ratio: 1.2,
+        ..Default::default()
+    };
+    assert!(matches!(
+        flatten(&TriMesh::default(), &options),
+        Err(FlattenError::Options(_))
+    ));
+}
+
+/// The faces `faces` of `mesh` as their own mesh.
+fn piece_of(mesh: &TriMesh, faces: Vec<u32>) -> TriMesh {
+    let patch = Patch {
+        id: PatchId(0),
+        vertices: 0,
+        faces,
+        area_mm2: 0.0,
+    };
+    extract_patch(mesh, &patch).0
+}
