@@ -3,6 +3,7 @@
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use coverwright::cover::{self, CoverKind, CoverParams};
+use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO, extract_patch, flatten};
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, write_obj};
 use coverwright::project::{
@@ -82,10 +83,46 @@ enum Command {
         /// Make the patches mirror-symmetric across the plane normal to this axis.
         #[arg(long, value_enum, conflicts_with = "symmetric")]
         mirror: Option<Axis>,
+        #[command(flatten)]
+        flatten: FlattenArgs,
         /// Output folder (created if missing).
         #[arg(long)]
         out: PathBuf,
     },
+    /// Flatten one patch (an OBJ mesh that is a disk) into a 2D pattern piece.
+    Flatten {
+        /// The patch, an OBJ file (e.g. DIR/patches/patch-0.obj written by `design`).
+        patch: PathBuf,
+        #[command(flatten)]
+        flatten: FlattenArgs,
+        /// The pattern: the input's vertices and faces in the same order, at (u, v, 0).
+        #[arg(long)]
+        out: PathBuf,
+        /// Write the measurements as JSON here.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
+}
+
+/// How patches are flattened.
+#[derive(clap::Args, Debug)]
+struct FlattenArgs {
+    /// Every 2D edge at least this fraction of its 3D edge (0.5 to 1; the paper used 0.94).
+    #[arg(long, default_value_t = PAPER_MIN_RATIO)]
+    min_ratio: f64,
+    /// Shrink-free (the paper's method) or LSCM scaled to the area (the baseline).
+    #[arg(long, value_enum, default_value_t = Method::ShrinkFree)]
+    method: Method,
+}
+
+impl FlattenArgs {
+    fn options(&self) -> FlattenOptions {
+        FlattenOptions {
+            method: self.method,
+            min_ratio: self.min_ratio,
+            ..Default::default()
+        }
+    }
 }
 
 /// A coordinate axis, for `--mirror`.
@@ -133,6 +170,7 @@ pub fn run(args: Args) -> Result<()> {
             seed,
             symmetric,
             mirror,
+            flatten,
             out,
         }) => {
             let params = CoverParams {
@@ -154,8 +192,20 @@ pub fn run(args: Args) -> Result<()> {
                 (true, None) => Some(None),
                 (false, None) => None,
             };
-            design(&model, &load.options(), &params, &auto, symmetry, &out)
+            let choices = Choices {
+                params,
+                auto,
+                symmetry,
+                flatten: flatten.options(),
+            };
+            design(&model, &load.options(), &choices, &out)
         }
+        Some(Command::Flatten {
+            patch,
+            flatten,
+            out,
+            report,
+        }) => flatten_one(&patch, &flatten.options(), &out, report.as_deref()),
         None => open_window(args.window),
     }
 }
@@ -199,16 +249,23 @@ fn info(path: &Path, opts: &LoadOptions) -> Result<()> {
     Ok(())
 }
 
-/// `symmetry`: `None` for none, `Some(None)` for the best mirror plane, `Some(Some(axis))` for
-/// the plane normal to that axis.
-fn design(
-    path: &Path,
-    opts: &LoadOptions,
-    params: &CoverParams,
-    auto: &AutoOptions,
+/// What the user chose for a design.
+struct Choices {
+    params: CoverParams,
+    auto: AutoOptions,
+    /// `None` for no symmetry, `Some(None)` for the best mirror plane, `Some(Some(axis))` for
+    /// the plane normal to that axis.
     symmetry: Option<Option<usize>>,
-    out: &Path,
-) -> Result<()> {
+    flatten: FlattenOptions,
+}
+
+fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Result<()> {
+    let Choices {
+        params,
+        auto,
+        symmetry,
+        flatten: flatten_options,
+    } = choices;
     let started = Instant::now();
     let model = io::load(path, opts)?;
     let load_ms = started.elapsed().as_secs_f64() * 1000.0;
@@ -218,7 +275,7 @@ fn design(
     let started = Instant::now();
     let segmentation =
         auto_segment(&geometry.target, auto).with_context(|| format!("{}", path.display()))?;
-    let mirror = match symmetry {
+    let mirror = match *symmetry {
         None => None,
         Some(axis) => Some(find_mirror(&geometry.hull.mesh, axis).ok_or_else(|| {
             anyhow::anyhow!(
@@ -242,6 +299,25 @@ fn design(
     };
     write_mesh("hull.obj", &geometry.guide.mesh)?;
     write_mesh("cover.obj", &geometry.target)?;
+    std::fs::create_dir_all(out.join("patches"))
+        .with_context(|| format!("{}: cannot create the patches folder", out.display()))?;
+    let started = Instant::now();
+    let mut patch_reports = Vec::with_capacity(patches.len());
+    for patch in &patches {
+        let (mesh, _) = extract_patch(&geometry.target, patch);
+        let flat = flatten(&mesh, flatten_options)
+            .with_context(|| format!("{}: patch {}", path.display(), patch.id.0))?;
+        write_mesh(&format!("patches/patch-{}.obj", patch.id.0), &mesh)?;
+        write_mesh(
+            &format!("patches/patch-{}.flat.obj", patch.id.0),
+            &pattern_mesh(&mesh, &flat.uv),
+        )?;
+        patch_reports.push(PatchReport {
+            flatten: Some(flat.report),
+            ..PatchReport::from(patch)
+        });
+    }
+    geometry.timings.flatten = started.elapsed().as_secs_f64() * 1000.0;
     let design = Design {
         model: Some(path.to_path_buf()),
         load: *opts,
@@ -251,6 +327,7 @@ fn design(
             mirror,
             labels: segmentation.labels.clone(),
         }),
+        flatten: *flatten_options,
         ..Design::default()
     };
     design.save(&out.join("design.json"))?;
@@ -258,15 +335,21 @@ fn design(
         model: ModelReport::new(path, &model),
         cover: CoverReport::new(&geometry, params),
         seams: seams.iter().map(SeamReport::from).collect(),
-        patches: patches.iter().map(PatchReport::from).collect(),
+        patches: patch_reports,
         timings_ms: geometry.timings,
     };
     let report_path = out.join("report.json");
     write_json(&report_path, &report)
         .with_context(|| format!("{}: cannot write", report_path.display()))?;
     let c = &report.cover;
+    let worst = report
+        .patches
+        .iter()
+        .filter_map(|p| p.flatten.as_ref())
+        .map(|f| f.min_ratio)
+        .fold(f64::INFINITY, f64::min);
     println!(
-        "{} cover: {} vertices, {} triangles, min angle {:.1} deg, edge CV {:.3}, hull distance {:.3} mm, {} patches, {} seams -> {}",
+        "{} cover: {} vertices, {} triangles, min angle {:.1} deg, edge CV {:.3}, hull distance {:.3} mm, {} patches (smallest 2D/3D edge ratio {worst:.3}), {} seams -> {}",
         match params.kind {
             CoverKind::Wrapping => "wrapping",
             CoverKind::Draping => "draping",
@@ -283,5 +366,52 @@ fn design(
     if c.vertices == 0 {
         bail!("no cover was produced");
     }
+    Ok(())
+}
+
+/// A pattern as a mesh: the patch's faces over its 2D coordinates, at z = 0.
+fn pattern_mesh(patch: &TriMesh, uv: &[glam::DVec2]) -> TriMesh {
+    TriMesh {
+        positions: uv
+            .iter()
+            .map(|p| glam::Vec3::new(p.x as f32, p.y as f32, 0.0))
+            .collect(),
+        faces: patch.faces.clone(),
+    }
+}
+
+fn flatten_one(
+    path: &Path,
+    options: &FlattenOptions,
+    out: &Path,
+    report: Option<&Path>,
+) -> Result<()> {
+    let mesh = io::load_obj_exact(path)?;
+    let flat = flatten(&mesh, options).with_context(|| format!("{}", path.display()))?;
+    write_obj(out, &pattern_mesh(&mesh, &flat.uv))
+        .with_context(|| format!("{}: cannot write", out.display()))?;
+    if let Some(report_path) = report {
+        write_json(report_path, &flat.report)
+            .with_context(|| format!("{}: cannot write", report_path.display()))?;
+    }
+    let r = &flat.report;
+    println!(
+        "{}: {} vertices, min 2D/3D edge ratio {:.4} (floor {}), {} shortened edges, area ratio {:.4}, L2 stretch {:.4}, {} flipped, {} overlaps, {} iterations, {:.1} ms -> {}",
+        match r.method {
+            Method::ShrinkFree => "shrink-free",
+            Method::Lscm => "lscm",
+        },
+        r.vertices,
+        r.min_ratio,
+        r.floor,
+        r.shortened_edges,
+        r.area_ratio,
+        r.l2_stretch,
+        r.flipped,
+        r.overlaps,
+        r.iterations,
+        r.ms,
+        out.display()
+    );
     Ok(())
 }

@@ -6,6 +6,7 @@
 
 use crate::atomic::write_atomic;
 use crate::cover::{CoverGeometry, CoverKind, CoverParams, StageTimings, metrics};
+use crate::flatten::{FlattenOptions, FlattenReport};
 use crate::mesh::io::{Format, LoadOptions, Model, Unit};
 use crate::mesh::parry_bridge::Surface;
 use crate::segment::auto::AutoOptions;
@@ -32,6 +33,8 @@ pub struct Design {
     pub cover: CoverParams,
     /// How the cover is cut into patches, if it has been.
     pub segmentation: Option<SavedSegmentation>,
+    /// How the patches are flattened.
+    pub flatten: FlattenOptions,
 }
 
 /// The patches of the saved design: the labels of C0's faces, and the automatic run they came
@@ -55,6 +58,7 @@ impl Default for Design {
             load: LoadOptions::default(),
             cover: CoverParams::default(),
             segmentation: None,
+            flatten: FlattenOptions::default(),
         }
     }
 }
@@ -149,6 +153,9 @@ pub struct PatchReport {
     pub vertices: usize,
     /// Area in square millimetres.
     pub area_mm2: f32,
+    /// How its flattening went, once flattened.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flatten: Option<FlattenReport>,
 }
 
 impl From<&Patch> for PatchReport {
@@ -158,6 +165,7 @@ impl From<&Patch> for PatchReport {
             faces: patch.faces.len(),
             vertices: patch.vertices,
             area_mm2: patch.area_mm2,
+            flatten: None,
         }
     }
 }

@@ -65,6 +65,9 @@ pub struct StageTimings {
     /// Segmenting C0 into patches (filled in by the caller that segmented).
     #[serde(default)]
     pub segment: f64,
+    /// Flattening every patch (filled in by the caller that flattened).
+    #[serde(default)]
+    pub flatten: f64,
 }
 
 /// Why a cover could not be built.
@@ -121,7 +124,7 @@ pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, Cov
             hull: hull_ms,
             remesh: remesh_ms,
             offset: offset_ms,
-            segment: 0.0,
+            ..Default::default()
         },
     })
 }

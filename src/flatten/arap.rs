@@ -6,10 +6,10 @@
 //! where the refinement lengthens a target) and `R_t` a rotation. One [`Arap::step`] fits the
 //! rotations to the current 2D positions (local step) and then solves for the positions with
 //! the rotations fixed (global step, one sparse Cholesky solve; the matrix's pattern is
-//! analysed once in [`Arap::new`]). Two pinned vertices remove the translation and rotation.
+//! analysed once in [`Arap::new`], its values factored by [`Arap::factor`] whenever the weights change). Two pinned vertices remove the translation and rotation.
 
-use super::sparse::SpdSystem;
-use super::{Disk, FlattenError};
+use super::sparse::{Factor, SpdSystem};
+use super::{Disk, FlattenError, unknown_indices};
 use faer::Mat;
 use glam::DVec2;
 
@@ -37,15 +37,7 @@ impl<'a> Arap<'a> {
         local: &'a [[DVec2; 3]],
         pins: [u32; 2],
     ) -> Result<Self, FlattenError> {
-        let n = disk.positions.len();
-        let mut free = vec![usize::MAX; n];
-        let mut unknowns = 0;
-        for (v, slot) in free.iter_mut().enumerate() {
-            if !pins.contains(&(v as u32)) {
-                *slot = unknowns;
-                unknowns += 1;
-            }
-        }
+        let (free, unknowns) = unknown_indices(disk.positions.len(), pins);
         let cot = local
             .iter()
             .map(|tri| {
@@ -56,19 +48,18 @@ impl<'a> Arap<'a> {
                 })
             })
             .collect();
-        let mut arap = Arap {
+        let mut stamps = Vec::with_capacity(disk.faces.len() * 9);
+        for_each_stamp(disk, &free, |stamp, _, _, _| stamps.push(stamp));
+        let system = SpdSystem::new(unknowns, &stamps)?;
+        Ok(Arap {
             disk,
             local,
             cot,
             pins,
             free,
             unknowns,
-            system: SpdSystem::new(0, &[])?,
-        };
-        let mut stamps = Vec::with_capacity(disk.faces.len() * 9);
-        arap.for_each_stamp(|stamp, _, _, _| stamps.push(stamp));
-        arap.system = SpdSystem::new(unknowns, &stamps)?;
-        Ok(arap)
+            system,
+        })
     }
 
     /// The pinned vertices.
@@ -76,19 +67,25 @@ impl<'a> Arap<'a> {
         self.pins
     }
 
-    /// One local/global iteration from `uv` with edge weights and target scales; returns the
-    /// new positions (pins unchanged).
+    /// Factors the global step's matrix for these edge weights (reused while they hold).
+    pub fn factor(&self, weights: &[f64]) -> Result<Factor, FlattenError> {
+        let mut values = Vec::with_capacity(self.disk.faces.len() * 9);
+        for_each_stamp(self.disk, &self.free, |_, t, k, sign| {
+            values.push(sign * self.cot[t][k] * weights[self.disk.face_edges[t][k] as usize])
+        });
+        self.system.factor(&values)
+    }
+
+    /// One local/global iteration from `uv` with edge weights (factored in `factor`) and
+    /// target scales; returns the new positions (pins unchanged).
     pub fn step(
         &self,
+        factor: &Factor,
         uv: &[DVec2],
         weights: &[f64],
         targets: &[f64],
     ) -> Result<Vec<DVec2>, FlattenError> {
         let rotations = self.rotations(uv, weights, targets);
-        let mut values = Vec::with_capacity(self.disk.faces.len() * 9);
-        self.for_each_stamp(|_, t, k, sign| {
-            values.push(sign * self.cot[t][k] * weights[self.disk.face_edges[t][k] as usize])
-        });
         let mut rhs = Mat::<f64>::zeros(self.unknowns, 2);
         for (t, face) in self.disk.faces.iter().enumerate() {
             for k in 0..3 {
@@ -109,7 +106,7 @@ impl<'a> Arap<'a> {
                 }
             }
         }
-        self.system.solve(&values, &mut rhs)?;
+        factor.solve(&mut rhs)?;
         Ok((0..uv.len())
             .map(|v| match self.free[v] {
                 usize::MAX => uv[v],
@@ -157,24 +154,28 @@ impl<'a> Arap<'a> {
             })
             .collect()
     }
+}
 
-    /// Calls `f(stamp, face, corner, sign)` for every matrix stamp in a fixed order: per face,
-    /// per edge, the diagonal of each free end (sign 1), then the off-diagonal when both ends
-    /// are free (sign -1).
-    fn for_each_stamp(&self, mut f: impl FnMut((usize, usize), usize, usize, f64)) {
-        for (t, face) in self.disk.faces.iter().enumerate() {
-            for k in 0..3 {
-                let fi = self.free[face[(k + 1) % 3] as usize];
-                let fj = self.free[face[(k + 2) % 3] as usize];
-                if fi != usize::MAX {
-                    f((fi, fi), t, k, 1.0);
-                }
-                if fj != usize::MAX {
-                    f((fj, fj), t, k, 1.0);
-                }
-                if fi != usize::MAX && fj != usize::MAX {
-                    f((fi.max(fj), fi.min(fj)), t, k, -1.0);
-                }
+/// Calls `f(stamp, face, corner, sign)` for every matrix stamp in a fixed order: per face,
+/// per edge, the diagonal of each free end (sign 1), then the off-diagonal when both ends
+/// are free (sign -1).
+fn for_each_stamp(
+    disk: &Disk,
+    free: &[usize],
+    mut f: impl FnMut((usize, usize), usize, usize, f64),
+) {
+    for (t, face) in disk.faces.iter().enumerate() {
+        for k in 0..3 {
+            let fi = free[face[(k + 1) % 3] as usize];
+            let fj = free[face[(k + 2) % 3] as usize];
+            if fi != usize::MAX {
+                f((fi, fi), t, k, 1.0);
+            }
+            if fj != usize::MAX {
+                f((fj, fj), t, k, 1.0);
+            }
+            if fi != usize::MAX && fj != usize::MAX {
+                f((fi.max(fj), fi.min(fj)), t, k, -1.0);
             }
         }
     }

@@ -5,7 +5,7 @@
 //! and weighted by its area; two pinned vertices fix the similarity the energy leaves free.
 
 use super::sparse::SpdSystem;
-use super::{Disk, FlattenError, centre_edge, local_triangles, place_at_origin};
+use super::{Disk, FlattenError, centre_edge, local_triangles, place_at_origin, unknown_indices};
 use faer::Mat;
 use glam::DVec2;
 
@@ -17,15 +17,7 @@ pub fn solve(
     at: [DVec2; 2],
 ) -> Result<Vec<DVec2>, FlattenError> {
     let n = disk.positions.len();
-    // Unknown index of (vertex, coordinate); pinned vertices have none.
-    let mut free = vec![usize::MAX; n];
-    let mut count = 0;
-    for v in 0..n {
-        if !pins.contains(&(v as u32)) {
-            free[v] = count;
-            count += 1;
-        }
-    }
+    let (free, count) = unknown_indices(n, pins);
     let unknown = |v: u32, c: usize| match free[v as usize] {
         usize::MAX => None,
         i => Some(2 * i + c),
@@ -55,7 +47,9 @@ pub fn solve(
             }
         }
     }
-    SpdSystem::new(2 * count, &stamps)?.solve(&values, &mut rhs)?;
+    SpdSystem::new(2 * count, &stamps)?
+        .factor(&values)?
+        .solve(&mut rhs)?;
     Ok((0..n)
         .map(|v| match free[v] {
             usize::MAX => at[if pins[0] == v as u32 { 0 } else { 1 }],

@@ -350,3 +350,17 @@ pub fn place_at_origin(disk: &Disk, uv: &mut [DVec2]) {
         .fold(DVec2::splat(f64::INFINITY), |m, p| m.min(*p));
     uv.iter_mut().for_each(|p| *p -= min);
 }
+
+/// Numbers the vertices that are not pinned 0, 1, 2, ... (`usize::MAX` for the pins); also
+/// returns how many there are.
+fn unknown_indices(n: usize, pins: [u32; 2]) -> (Vec<usize>, usize) {
+    let mut free = vec![usize::MAX; n];
+    let mut count = 0;
+    for (v, slot) in free.iter_mut().enumerate() {
+        if !pins.contains(&(v as u32)) {
+            *slot = count;
+            count += 1;
+        }
+    }
+    (free, count)
+}

@@ -64,9 +64,10 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
     let mut weights = vec![1.0; disk.edges.len()];
     let mut targets = vec![1.0; disk.edges.len()];
 
+    let mut factor = arap.factor(&weights)?;
     let mut energy = arap.energy(&uv, &weights, &targets);
     for _ in 0..ARAP_ITERATIONS {
-        uv = arap.step(&uv, &weights, &targets)?;
+        uv = arap.step(&factor, &uv, &weights, &targets)?;
         let next = arap.energy(&uv, &weights, &targets);
         let settled = energy - next <= ARAP_TOLERANCE * energy;
         energy = next;
@@ -84,13 +85,21 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         if shortened == 0 || iteration == options.max_iterations {
             break;
         }
+        let mut reweighted = false;
         for (e, &r) in ratios.iter().enumerate() {
             if r < floor {
                 targets[e] = (targets[e] * (floor + TARGET_MARGIN) / r).min(MAX_TARGET);
             }
-            weights[e] = weights[e].max(edge_weight(r));
+            let weight = edge_weight(r);
+            if weight > weights[e] {
+                weights[e] = weight;
+                reweighted = true;
+            }
         }
-        uv = arap.step(&uv, &weights, &targets)?;
+        if reweighted {
+            factor = arap.factor(&weights)?;
+        }
+        uv = arap.step(&factor, &uv, &weights, &targets)?;
     }
 
     place_at_origin(disk, &mut uv);

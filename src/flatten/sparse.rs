@@ -36,15 +36,24 @@ impl SpdSystem {
         })
     }
 
-    /// Factors the matrix with one value per stamp and solves it for every column of `rhs`,
-    /// in place.
-    pub fn solve(&self, values: &[f64], rhs: &mut Mat<f64>) -> Result<(), FlattenError> {
+    /// Factors the matrix with one value per stamp.
+    pub fn factor(&self, values: &[f64]) -> Result<Factor, FlattenError> {
         debug_assert_eq!(values.len(), self.stamps);
         let matrix = SparseColMat::new_from_argsort(self.structure.clone(), &self.argsort, values)
             .map_err(|e| FlattenError::Solver(format!("{e:?}")))?;
-        let llt = Llt::try_new_with_symbolic(self.symbolic.clone(), matrix.as_ref(), Side::Lower)
-            .map_err(|e| FlattenError::Solver(format!("{e}")))?;
-        llt.solve_in_place(rhs.as_mut());
+        Llt::try_new_with_symbolic(self.symbolic.clone(), matrix.as_ref(), Side::Lower)
+            .map(Factor)
+            .map_err(|e| FlattenError::Solver(format!("{e}")))
+    }
+}
+
+/// A numeric factorisation of an [`SpdSystem`]'s matrix, reusable for many right-hand sides.
+pub struct Factor(Llt<usize, f64>);
+
+impl Factor {
+    /// Solves for every column of `rhs`, in place.
+    pub fn solve(&self, rhs: &mut Mat<f64>) -> Result<(), FlattenError> {
+        self.0.solve_in_place(rhs.as_mut());
         if rhs
             .col_iter()
             .flat_map(|c| c.iter())

@@ -176,7 +176,34 @@ fn design_writes_meshes_document_and_report() {
             );
             assert_eq!(seam["patches"].as_array().unwrap().len(), 2);
         }
-        for key in ["load", "hull", "remesh", "offset", "segment"] {
+        for patch in patches {
+            let flatten = &patch["flatten"];
+            for key in [
+                "method",
+                "iterations",
+                "ms",
+                "min_ratio",
+                "p05_ratio",
+                "mean_ratio",
+                "max_ratio",
+                "shortened_edges",
+                "area_ratio",
+                "l2_stretch",
+                "linf_stretch",
+                "flipped",
+                "overlaps",
+                "history",
+            ] {
+                assert!(flatten.get(key).is_some(), "flatten.{key} missing");
+            }
+            assert!(flatten["min_ratio"].as_f64().unwrap() >= 0.94);
+            assert_eq!(flatten["flipped"], 0);
+            let id = patch["id"].as_u64().unwrap();
+            let piece = out_dir.join(format!("patches/patch-{id}.obj"));
+            let flat = out_dir.join(format!("patches/patch-{id}.flat.obj"));
+            assert!(piece.is_file() && flat.is_file(), "patch {id}'s meshes");
+        }
+        for key in ["load", "hull", "remesh", "offset", "segment", "flatten"] {
             assert!(
                 report["timings_ms"][key].as_f64().is_some(),
                 "timings_ms.{key} missing"
@@ -260,4 +287,74 @@ fn design_makes_symmetric_patches_or_says_why_not() {
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("no mirror plane"), "{}", stderr(&out));
+}
+
+#[test]
+fn flatten_keeps_the_patch_order_and_reports() {
+    let dir = temp_dir("flatten");
+    let design_dir = dir.join("design");
+    let out = coverwright(&[
+        "design",
+        demo_model().to_str().unwrap(),
+        "--out",
+        design_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let patch = design_dir.join("patches/patch-0.obj");
+    for (method, floor) in [("shrink-free", "1.0"), ("lscm", "0.94")] {
+        let flat = dir.join(format!("{method}.obj"));
+        let report = dir.join(format!("{method}.json"));
+        let out = coverwright(&[
+            "flatten",
+            patch.to_str().unwrap(),
+            "--method",
+            method,
+            "--min-ratio",
+            floor,
+            "--out",
+            flat.to_str().unwrap(),
+            "--report",
+            report.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{method}: {}", stderr(&out));
+        let input = coverwright::mesh::io::load_obj_exact(&patch).unwrap();
+        let output = coverwright::mesh::io::load_obj_exact(&flat).unwrap();
+        assert_eq!(
+            input.faces, output.faces,
+            "{method}: same faces, same order"
+        );
+        assert_eq!(input.positions.len(), output.positions.len());
+        assert!(output.positions.iter().all(|p| p.z == 0.0));
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        assert_eq!(report["method"], method);
+        // The 3D edges measured here against the written 2D pattern.
+        let worst = input
+            .edges()
+            .iter()
+            .map(|&[a, b]| {
+                let (a, b) = (a as usize, b as usize);
+                output.positions[a].distance(output.positions[b]) as f64
+                    / input.positions[a].distance(input.positions[b]) as f64
+            })
+            .fold(f64::INFINITY, f64::min);
+        if method == "shrink-free" {
+            // The file holds f32 coordinates: allow their rounding.
+            assert!(worst >= 1.0 - 1e-5, "{worst}");
+            assert_eq!(report["shortened_edges"], 0);
+        }
+    }
+    let closed = design_dir.join("cover.obj");
+    let out = coverwright(&[
+        "flatten",
+        closed.to_str().unwrap(),
+        "--out",
+        dir.join("x.obj").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("not a disk"), "{}", stderr(&out));
+    assert!(
+        !dir.join("x.obj").exists(),
+        "nothing written for a bad input"
+    );
 }

@@ -174,7 +174,7 @@ fn random_disk(mesh: &TriMesh, rng: &mut impl Rng) -> Option<TriMesh> {
         }
     }
     let faces: Vec<u32> = chosen.iter().map(|&f| f as u32).collect();
-    let piece = piece_of(&mesh, faces);
+    let piece = piece_of(mesh, faces);
     let v = piece.positions.len() as i64;
     let e = piece.edges().len() as i64;
     let loops = boundary_loop_count(&piece);

@@ -12,7 +12,7 @@ mod xyz;
 
 pub use obj::write_obj;
 
-use super::Aabb;
+use super::{Aabb, TriMesh};
 use glam::Vec3;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -250,6 +250,35 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Model, LoadError> {
     };
     let bytes = std::fs::read(path).map_err(|e| err(Problem::Io(e)))?;
     load_bytes(&bytes, path, opts).map_err(err)
+}
+
+/// Reads an OBJ mesh exactly as stored: vertices and faces in file order, nothing welded,
+/// coordinates as written. For `flatten`, whose output must line up with its input.
+pub fn load_obj_exact(path: &Path) -> Result<TriMesh, LoadError> {
+    let err = |problem| LoadError {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let bytes = std::fs::read(path).map_err(|e| err(Problem::Io(e)))?;
+    if bytes.is_empty() {
+        return Err(err(Problem::Empty));
+    }
+    let raw = obj::read(&bytes).map_err(err)?;
+    if let Some((index, p)) = raw.points.iter().enumerate().find(|(_, p)| !p.is_finite()) {
+        return Err(err(Problem::NonFinite {
+            index,
+            x: p.x,
+            y: p.y,
+            z: p.z,
+        }));
+    }
+    if raw.triangles.is_empty() {
+        return Err(err(Problem::NoGeometry("the file holds no faces".into())));
+    }
+    Ok(TriMesh {
+        positions: raw.points,
+        faces: raw.triangles,
+    })
 }
 
 /// Reads a model from bytes; `path` gives the extension and the folder of external glTF buffers.
