@@ -7,6 +7,7 @@
 //! - [`segment`]: cloth patches and seams, automatic segmentation by planar proxies;
 //! - [`flatten`]: each patch laid flat, shrink-free (no 2D edge shorter than its 3D edge);
 //! - [`project`]: the saved design document and the report of a run;
+//! - [`sim`]: the Bevy ECS side without a renderer (background flattening; later the cloth);
 //! - `ui` (feature `gui`): the window, the 3D view and the panels.
 
 pub mod atomic;
@@ -15,5 +16,6 @@ pub mod flatten;
 pub mod mesh;
 pub mod project;
 pub mod segment;
+pub mod sim;
 #[cfg(feature = "gui")]
 pub mod ui;

@@ -6,3 +6,4 @@ mod cover;
 mod flatten;
 mod loading;
 mod segment;
+mod sim;

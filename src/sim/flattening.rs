@@ -1,0 +1,132 @@
+//! Flattening patches in the background: each patch is an entity with a [`PatchPiece`]; insert
+//! a [`FlattenRequest`] and [`start_flattening`] spawns the work on `AsyncComputeTaskPool`;
+//! [`poll_flattening`] stores the result ([`Flattened`] or [`FlattenFailed`]) on the entity and
+//! writes a [`FlattenFinished`] message. Nothing waits for a task: the frame goes on.
+
+use crate::flatten::{FlatPatch, FlattenOptions, extract_patch, flatten};
+use crate::mesh::TriMesh;
+use crate::segment::{PatchId, Segmentation};
+use bevy::app::{App, Plugin, Update};
+use bevy::ecs::prelude::*;
+use bevy::tasks::futures::check_ready;
+use bevy::tasks::{AsyncComputeTaskPool, Task};
+
+/// One patch of the cover as its own mesh.
+#[derive(Component, Clone, Debug)]
+pub struct PatchPiece {
+    /// The patch.
+    pub patch: PatchId,
+    /// Its faces and vertices as a mesh of their own.
+    pub mesh: TriMesh,
+    /// Per vertex of `mesh`, its index in the cover mesh.
+    pub cover_vertices: Vec<u32>,
+}
+
+/// Asks for the patch to be flattened with these options.
+#[derive(Component, Clone, Copy, Debug)]
+pub struct FlattenRequest(pub FlattenOptions);
+
+/// The flattening in flight.
+#[derive(Component)]
+pub struct FlattenTask(Task<Result<FlatPatch, String>>);
+
+/// The patch's pattern piece.
+#[derive(Component, Clone, Debug)]
+pub struct Flattened(pub FlatPatch);
+
+/// Why the patch could not be flattened.
+#[derive(Component, Clone, Debug)]
+pub struct FlattenFailed(pub String);
+
+/// A patch's flattening finished, one way or the other.
+#[derive(Message, Clone, Debug)]
+pub struct FlattenFinished {
+    /// The patch entity.
+    pub entity: Entity,
+    /// The patch.
+    pub patch: PatchId,
+    /// The reason, when it failed.
+    pub error: Option<String>,
+}
+
+/// Adds the flattening message and systems (in `Update`, start before poll).
+pub struct FlattenPlugin;
+
+impl Plugin for FlattenPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_message::<FlattenFinished>()
+            .add_systems(Update, (start_flattening, poll_flattening).chain());
+    }
+}
+
+/// Spawns one entity per patch of `segmentation`, each asking to be flattened with `options`.
+pub fn spawn_patches(
+    commands: &mut Commands,
+    cover: &TriMesh,
+    segmentation: &Segmentation,
+    options: FlattenOptions,
+) -> Vec<Entity> {
+    segmentation
+        .patches(cover)
+        .iter()
+        .map(|patch| {
+            let (mesh, cover_vertices) = extract_patch(cover, patch);
+            let piece = PatchPiece {
+                patch: patch.id,
+                mesh,
+                cover_vertices,
+            };
+            commands.spawn((piece, FlattenRequest(options))).id()
+        })
+        .collect()
+}
+
+/// Starts a task for every new request (a newer request replaces a running one).
+pub fn start_flattening(
+    mut commands: Commands,
+    requests: Query<(Entity, &PatchPiece, &FlattenRequest)>,
+) {
+    let pool = AsyncComputeTaskPool::get();
+    for (entity, piece, request) in &requests {
+        let (mesh, options) = (piece.mesh.clone(), request.0);
+        let task = pool.spawn(async move { flatten(&mesh, &options).map_err(|e| e.to_string()) });
+        commands
+            .entity(entity)
+            .remove::<FlattenRequest>()
+            .insert(FlattenTask(task));
+    }
+}
+
+/// Moves finished results onto their entities and announces them.
+pub fn poll_flattening(
+    mut commands: Commands,
+    mut tasks: Query<(Entity, &PatchPiece, &mut FlattenTask)>,
+    mut finished: MessageWriter<FlattenFinished>,
+) {
+    for (entity, piece, mut task) in &mut tasks {
+        let Some(result) = check_ready(&mut task.0) else {
+            continue;
+        };
+        let mut entity_commands = commands.entity(entity);
+        entity_commands.remove::<FlattenTask>();
+        let error = match result {
+            Ok(flat) => {
+                entity_commands
+                    .remove::<FlattenFailed>()
+                    .insert(Flattened(flat));
+                None
+            }
+            Err(message) => {
+                entity_commands
+                    .remove::<Flattened>()
+                    .insert(FlattenFailed(message.clone()));
+                Some(message)
+            }
+        };
+        finished.write(FlattenFinished {
+            entity,
+            patch: piece.patch,
+            error,
+        });
+    }
+}

@@ -1,0 +1,134 @@
+//! The ECS side without a window: an `App` with `MinimalPlugins`, stepped by hand. Flattening
+//! runs in background tasks, every patch gets its pattern and one `FlattenFinished`, the frame
+//! loop never waits, and a patch that is not a disk gets its reason instead of a pattern.
+
+use crate::common::*;
+use bevy::prelude::*;
+use coverwright::cover::{self, CoverKind, CoverParams};
+use coverwright::flatten::{FlattenOptions, flatten};
+use coverwright::mesh::TriMesh;
+use coverwright::segment::PatchId;
+use coverwright::segment::auto::{AutoOptions, auto_segment};
+use coverwright::sim::SimPlugin;
+use coverwright::sim::flattening::{
+    FlattenFailed, FlattenFinished, FlattenRequest, FlattenTask, Flattened, PatchPiece,
+    spawn_patches,
+};
+
+/// The messages seen so far.
+#[derive(Resource, Default)]
+struct Seen(Vec<FlattenFinished>);
+
+fn collect(mut reader: MessageReader<FlattenFinished>, mut seen: ResMut<Seen>) {
+    seen.0.extend(reader.read().cloned());
+}
+
+fn app() -> App {
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, SimPlugin))
+        .init_resource::<Seen>()
+        .add_systems(Last, collect);
+    app
+}
+
+/// Steps `app` until `count` messages arrived (or a generous cap of frames passed).
+fn run_until(app: &mut App, count: usize) {
+    for _ in 0..20_000 {
+        app.update();
+        if app.world().resource::<Seen>().0.len() >= count {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    panic!(
+        "only {} of {count} flattenings finished",
+        app.world().resource::<Seen>().0.len()
+    );
+}
+
+#[test]
+fn patches_flatten_in_background_tasks_and_announce_it() {
+    // Patches of about 1000 vertices: each takes milliseconds, far longer than a frame here.
+    let params = CoverParams {
+        vertices: 3000,
+        ..Default::default()
+    };
+    let cover = cover::build(&box_points(Vec3::new(120.0, 60.0, 80.0), 2), &params)
+        .unwrap()
+        .target;
+    let auto = AutoOptions {
+        patches: 3,
+        ..Default::default()
+    };
+    let segmentation = auto_segment(&cover, &auto).unwrap();
+    let options = FlattenOptions::default();
+    let mut app = app();
+    let entities = {
+        let world = app.world_mut();
+        let mut commands = world.commands();
+        let entities = spawn_patches(&mut commands, &cover, &segmentation, options);
+        world.flush();
+        entities
+    };
+    app.update();
+    let pending = entities
+        .iter()
+        .filter(|&&e| app.world().entity(e).contains::<FlattenTask>())
+        .count();
+    assert!(pending > 0, "the first frame waited for the flattening");
+    run_until(&mut app, entities.len());
+    let seen = &app.world().resource::<Seen>().0;
+    assert_eq!(seen.len(), entities.len());
+    for &entity in &entities {
+        assert_eq!(seen.iter().filter(|m| m.entity == entity).count(), 1);
+        let e = app.world().entity(entity);
+        let piece = e.get::<PatchPiece>().unwrap();
+        let flat = &e.get::<Flattened>().expect("a pattern").0;
+        // The same as flattening directly, bit for bit.
+        let direct = flatten(&piece.mesh, &options).unwrap();
+        assert_eq!(flat.uv, direct.uv);
+        assert!(flat.report.min_ratio >= options.min_ratio);
+        assert!(e.get::<FlattenRequest>().is_none());
+    }
+}
+
+#[test]
+fn a_patch_that_is_not_a_disk_gets_its_reason() {
+    let closed = cover_of(&sphere_points(30.0, 400, 3), CoverKind::Wrapping);
+    let mut app = app();
+    let entity = app
+        .world_mut()
+        .spawn((
+            PatchPiece {
+                patch: PatchId(7),
+                mesh: closed,
+                cover_vertices: Vec::new(),
+            },
+            FlattenRequest(FlattenOptions::default()),
+        ))
+        .id();
+    let empty = app
+        .world_mut()
+        .spawn((
+            PatchPiece {
+                patch: PatchId(8),
+                mesh: TriMesh::default(),
+                cover_vertices: Vec::new(),
+            },
+            FlattenRequest(FlattenOptions::default()),
+        ))
+        .id();
+    run_until(&mut app, 2);
+    let seen = &app.world().resource::<Seen>().0;
+    for (entity, patch, reason) in [
+        (entity, PatchId(7), "not a disk"),
+        (empty, PatchId(8), "no triangles"),
+    ] {
+        let message = seen.iter().find(|m| m.entity == entity).unwrap();
+        assert_eq!(message.patch, patch);
+        assert!(message.error.as_deref().unwrap().contains(reason));
+        let e = app.world().entity(entity);
+        assert!(e.get::<Flattened>().is_none());
+        assert!(e.get::<FlattenFailed>().unwrap().0.contains(reason));
+    }
+}
