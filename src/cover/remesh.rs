@@ -194,8 +194,12 @@ impl Work {
                 creases.insert(edge);
             }
         }
+        // Hash-set order differs from run to run: walk the creases sorted, so G is the same
+        // for the same hull, bit for bit.
+        let mut sorted_creases: Vec<[u32; 2]> = creases.iter().copied().collect();
+        sorted_creases.sort_unstable();
         let mut crease_dirs: Vec<Vec<Vec3>> = vec![Vec::new(); hull.positions.len()];
-        for &[a, b] in &creases {
+        for &[a, b] in &sorted_creases {
             let d = (hull.positions[b as usize] - hull.positions[a as usize]).normalize_or_zero();
             crease_dirs[a as usize].push(d);
             crease_dirs[b as usize].push(-d);
@@ -215,15 +219,10 @@ impl Work {
                 _ => VertexKind::Corner,
             })
             .collect();
-        let mut segments: Vec<(Vec3, Vec3)> = creases
+        let segments: Vec<(Vec3, Vec3)> = sorted_creases
             .iter()
             .map(|&[a, b]| (hull.positions[a as usize], hull.positions[b as usize]))
             .collect();
-        segments.sort_by(|x, y| {
-            x.0.to_array()
-                .partial_cmp(&y.0.to_array())
-                .unwrap_or(std::cmp::Ordering::Equal)
-        });
         let size = vec![edge; hull.positions.len()];
         let hull_corners = kind.iter().filter(|&&k| k == VertexKind::Corner).count();
         Work {

@@ -499,3 +499,43 @@ fn tiny_and_nearly_flat_clouds_give_a_cover_or_an_error_never_a_panic() {
         }
     }
 }
+
+#[test]
+fn the_same_points_give_the_same_cover_bit_for_bit() {
+    let mut shapes = vec![
+        box_points(Vec3::new(120.0, 60.0, 80.0), 4),
+        cylinder_points(40.0, 100.0, 48),
+        random_cloud(3000, false, 9),
+    ];
+    if let Some(dir) = shared_meshes() {
+        let opts = io::LoadOptions {
+            unit: Some(io::Unit::M),
+            up: io::UpAxis::Y,
+        };
+        shapes.push(io::load(&dir.join("water_bottle.obj"), &opts).unwrap().points);
+    }
+    for (i, points) in shapes.iter().enumerate() {
+        for kind in [CoverKind::Wrapping, CoverKind::Draping] {
+            let params = CoverParams {
+                kind,
+                ..Default::default()
+            };
+            let bits = |g: &CoverGeometry| {
+                let p: Vec<[u32; 3]> = g
+                    .target
+                    .positions
+                    .iter()
+                    .map(|p| p.to_array().map(f32::to_bits))
+                    .collect();
+                (p, g.target.faces.clone())
+            };
+            let first = bits(&cover::build(points, &params).unwrap());
+            for _ in 0..3 {
+                assert!(
+                    first == bits(&cover::build(points, &params).unwrap()),
+                    "shape {i} {kind:?}"
+                );
+            }
+        }
+    }
+}
