@@ -24,9 +24,11 @@ fn main() {
         args.iter().map(|arg| load(arg)).collect()
     };
     println!(
-        "| model | patch | method | vertices | ms | min ratio | p05 | mean | max | shortened | area 2D/3D | L2 | Linf | angle (rad) | flips | overlaps | iterations |"
+        "| model | patch | method | vertices | ms | min ratio | p05 | mean | max | shortened | area 2D/3D | L2 | Linf | angle (rad) | flips | overlaps | iterations | final scale |"
     );
-    println!("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!(
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
     for (name, points) in models {
         for kind in [CoverKind::Wrapping, CoverKind::Draping] {
             let params = CoverParams {
@@ -70,7 +72,7 @@ fn main() {
 /// One table row.
 fn row(model: &str, patch: &str, r: &FlattenReport) {
     println!(
-        "| {model} | {patch} | {:?} | {} | {:.1} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} | {} |",
+        "| {model} | {patch} | {:?} | {} | {:.1} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} | {} | {:.4} |",
         r.method,
         r.vertices,
         r.ms,
@@ -85,7 +87,8 @@ fn row(model: &str, patch: &str, r: &FlattenReport) {
         r.angle_distortion,
         r.flipped,
         r.overlaps,
-        r.iterations
+        r.iterations,
+        r.final_scale
     );
 }
 
@@ -118,6 +121,7 @@ fn combine(reports: &[FlattenReport]) -> FlattenReport {
     all.flipped = reports.iter().map(|r| r.flipped).sum();
     all.overlaps = reports.iter().map(|r| r.overlaps).sum();
     all.iterations = reports.iter().map(|r| r.iterations).max().unwrap_or(0);
+    all.final_scale = reports.iter().map(|r| r.final_scale).fold(1.0, f64::max);
     all
 }
 

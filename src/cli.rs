@@ -30,7 +30,7 @@ pub struct Args {
 }
 
 /// Options of the designer window.
-#[derive(clap::Args, Debug, Default)]
+#[derive(clap::Args, Debug)]
 pub struct WindowArgs {
     /// A model to open instead of the built-in demo camera.
     #[arg(long)]
@@ -44,6 +44,12 @@ pub struct WindowArgs {
     /// The cover to start with.
     #[arg(long, value_enum, default_value_t = CoverKind::Wrapping)]
     pub cover: CoverKind,
+    /// Open the 2D pattern view at start.
+    #[arg(long)]
+    pub pattern: bool,
+    /// How to flatten the patches at start.
+    #[command(flatten)]
+    flatten: FlattenArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -106,7 +112,7 @@ enum Command {
 
 /// How patches are flattened.
 #[derive(clap::Args, Debug)]
-struct FlattenArgs {
+pub struct FlattenArgs {
     /// Every 2D edge at least this fraction of its 3D edge (0.5 to 1; the paper used 0.94).
     #[arg(long, default_value_t = PAPER_MIN_RATIO)]
     min_ratio: f64,
@@ -220,6 +226,8 @@ fn open_window(window: WindowArgs) -> Result<()> {
             kind: window.cover,
             ..Default::default()
         },
+        pattern: window.pattern,
+        flatten: window.flatten.options(),
     });
     Ok(())
 }

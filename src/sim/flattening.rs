@@ -30,6 +30,9 @@ pub struct FlattenRequest(pub FlattenOptions);
 #[derive(Component)]
 pub struct FlattenTask(Task<Result<FlatPatch, String>>);
 
+/// Query filter: patch entities whose flattening is asked for or running.
+pub type StillFlattening = Or<(With<FlattenTask>, With<FlattenRequest>)>;
+
 /// The patch's pattern piece.
 #[derive(Component, Clone, Debug)]
 pub struct Flattened(pub FlatPatch);

@@ -6,20 +6,24 @@
 //! - systems that start background jobs (loading, cover building, the file dialog) on
 //!   `AsyncComputeTaskPool` and poll them, so the window never freezes;
 //! - the scene systems that turn the current cover into meshes, and the panel;
-//! - the seam tools (draw, erase, undo, redo) on the 3D surface.
+//! - the seam tools (draw, erase, undo, redo) on the 3D surface;
+//! - the patch entities of [`crate::sim`], flattened in the background, and the 2D pattern view.
 
 mod jobs;
 mod panel;
+mod pattern;
 mod scene;
 mod screenshot;
 mod tools;
 
 use crate::cover::{CoverGeometry, CoverParams};
+use crate::flatten::FlattenOptions;
 use crate::mesh::io::LoadOptions;
 use crate::project::CoverReport;
 use crate::segment::Segmentation;
 use crate::segment::auto::AutoOptions;
 use crate::segment::symmetry::Mirror;
+use crate::sim::SimPlugin;
 use bevy::prelude::*;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 use bevy_panorbit_camera::{PanOrbitCameraPlugin, PanOrbitCameraSystemSet};
@@ -36,6 +40,10 @@ pub struct Launch {
     pub frames: u32,
     /// The cover parameters to start with.
     pub cover: CoverParams,
+    /// Open the pattern view at start.
+    pub pattern: bool,
+    /// How to flatten the patches at start.
+    pub flatten: FlattenOptions,
 }
 
 /// Opens the designer window and runs until it is closed.
@@ -53,6 +61,7 @@ pub fn run(launch: Launch) {
         .add_plugins((
             EguiPlugin::default(),
             PanOrbitCameraPlugin,
+            SimPlugin,
             UiPlugin { launch },
         ))
         .run();
@@ -72,6 +81,7 @@ impl Plugin for UiPlugin {
                 ..Default::default()
             },
             params: self.launch.cover.clone(),
+            flatten: self.launch.flatten,
             ..Default::default()
         };
         // The demo stays in place if the requested model cannot be opened.
@@ -80,6 +90,8 @@ impl Plugin for UiPlugin {
             workspace.request_open(path.clone());
         }
         app.insert_resource(workspace)
+            .insert_resource(pattern::PatternView::new(self.launch.pattern))
+            .init_resource::<pattern::PatchSync>()
             .init_resource::<ViewOptions>()
             .init_resource::<jobs::Jobs>()
             .add_systems(Startup, scene::setup)
@@ -88,6 +100,8 @@ impl Plugin for UiPlugin {
                 (
                     jobs::start_jobs,
                     jobs::poll_jobs,
+                    pattern::sync_patches,
+                    pattern::report_failures,
                     scene::show_model,
                     scene::show_cover,
                     scene::apply_view_options,
@@ -103,7 +117,10 @@ impl Plugin for UiPlugin {
                     tools::use_tools,
                 ),
             )
-            .add_systems(EguiPrimaryContextPass, panel::side_panel);
+            .add_systems(
+                EguiPrimaryContextPass,
+                (panel::side_panel, pattern::pattern_window).chain(),
+            );
         if let Some(path) = &self.launch.screenshot {
             app.insert_resource(screenshot::ScreenshotPlan::new(
                 path.clone(),
@@ -153,6 +170,8 @@ pub struct Workspace {
     pub segmentation_generation: u64,
     /// The mirror plane patches and hand edits are kept symmetric across, when symmetry is on.
     pub mirror: Option<Mirror>,
+    /// How the patches are flattened.
+    pub flatten: FlattenOptions,
     /// The last error, shown in the panel.
     pub error: Option<String>,
 }

@@ -1,11 +1,13 @@
 //! The side panel: model, cover parameters, view toggles and the cover's measurements.
 
 use super::jobs::Jobs;
+use super::pattern::{FlattenStatus, PatternView, PieceQuery, status};
 use super::scene::PanelWidth;
 use super::tools::Tool;
 use super::{ViewOptions, Workspace};
 use crate::cover::CoverKind;
 use crate::cover::remesh::VERTEX_RANGE;
+use crate::flatten::Method;
 use crate::mesh::Aabb;
 use crate::mesh::io::{Unit, UpAxis};
 use bevy::prelude::*;
@@ -21,6 +23,8 @@ pub fn side_panel(
     mut width: ResMut<PanelWidth>,
     mut tool: ResMut<Tool>,
     mut summary: Local<PatchSummary>,
+    mut pattern_view: ResMut<PatternView>,
+    pieces: PieceQuery,
 ) -> Result {
     summary.refresh(&workspace);
     let ctx = contexts.ctx_mut()?;
@@ -43,6 +47,8 @@ pub fn side_panel(
                 cover_section(ui, &mut workspace, &jobs);
                 ui.separator();
                 patches_section(ui, &mut workspace, &mut tool, &summary);
+                ui.separator();
+                pattern_section(ui, &mut workspace, &mut pattern_view, &status(&pieces));
                 ui.separator();
                 view_section(ui, &mut view);
                 if let Some(error) = &workspace.error {
@@ -288,6 +294,61 @@ fn patches_section(
                 ));
             });
         }
+    }
+}
+
+fn pattern_section(
+    ui: &mut egui::Ui,
+    workspace: &mut Workspace,
+    view: &mut PatternView,
+    status: &FlattenStatus,
+) {
+    ui.strong("Pattern");
+    let mut options = workspace.flatten;
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut options.method, Method::ShrinkFree, "shrink-free")
+            .on_hover_text("No 2D edge shorter than the floor × its 3D edge (the paper's method)");
+        ui.radio_value(&mut options.method, Method::Lscm, "LSCM")
+            .on_hover_text("Conformal map scaled to the patch's area: the baseline");
+    });
+    if options.method == Method::ShrinkFree {
+        ui.add(egui::Slider::new(&mut options.min_ratio, 0.9..=1.0).text("floor (2D / 3D edge)"));
+    }
+    if options != workspace.flatten {
+        workspace.flatten = options;
+    }
+    ui.toggle_value(&mut view.open, "show the pattern view");
+    if status.running > 0 {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label(format!("flattening {} patches…", status.running));
+        });
+    }
+    if !status.done.is_empty() {
+        egui::Grid::new("flatten_stats")
+            .num_columns(4)
+            .striped(true)
+            .show(ui, |ui| {
+                ui.small("patch");
+                ui.small("min ratio");
+                ui.small("area 2D/3D");
+                ui.small("iterations");
+                ui.end_row();
+                for (piece, flat) in &status.done {
+                    let r = &flat.report;
+                    ui.label(piece.patch.0.to_string());
+                    ui.label(format!("{:.3}", r.min_ratio));
+                    ui.label(format!("{:.3}", r.area_ratio));
+                    ui.label(format!("{} ({:.0} ms)", r.iterations, r.ms));
+                    ui.end_row();
+                }
+            });
+    }
+    for (piece, reason) in &status.failed {
+        ui.colored_label(
+            egui::Color32::from_rgb(255, 110, 100),
+            format!("patch {}: {reason}", piece.patch.0),
+        );
     }
 }
 

@@ -3,6 +3,8 @@
 
 use super::Workspace;
 use super::jobs::Jobs;
+use super::pattern::PatchSync;
+use crate::sim::flattening::StillFlattening;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
 use std::path::PathBuf;
@@ -34,6 +36,8 @@ pub fn take_screenshot(
     jobs: Res<Jobs>,
     mut commands: Commands,
     mut exit: MessageWriter<AppExit>,
+    sync: Res<PatchSync>,
+    flattening: Query<(), StillFlattening>,
 ) {
     if let Some(frames_since) = plan.taken_at.as_mut() {
         *frames_since += 1;
@@ -43,7 +47,11 @@ pub fn take_screenshot(
         return;
     }
     plan.frames_left = plan.frames_left.saturating_sub(1);
-    let ready = !jobs.busy() && !workspace.cover_stale && !workspace.segmentation_stale;
+    let ready = !jobs.busy()
+        && !workspace.cover_stale
+        && !workspace.segmentation_stale
+        && sync.generation == Some(workspace.segmentation_generation)
+        && flattening.is_empty();
     if plan.frames_left == 0 && ready {
         let _ = std::fs::remove_file(&plan.path);
         commands

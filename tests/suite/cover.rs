@@ -512,7 +512,11 @@ fn the_same_points_give_the_same_cover_bit_for_bit() {
             unit: Some(io::Unit::M),
             up: io::UpAxis::Y,
         };
-        shapes.push(io::load(&dir.join("water_bottle.obj"), &opts).unwrap().points);
+        shapes.push(
+            io::load(&dir.join("water_bottle.obj"), &opts)
+                .unwrap()
+                .points,
+        );
     }
     for (i, points) in shapes.iter().enumerate() {
         for kind in [CoverKind::Wrapping, CoverKind::Draping] {

@@ -1,0 +1,426 @@
+//! The 2D pattern view: every flattened patch laid out side by side, edges coloured by their
+//! 2D/3D length ratio (shortened red, true length white, stretched blue), patch numbers, a
+//! progress line while flattening runs, and the convergence plot (shortened edges per
+//! refinement iteration, paper Figure 11). Drag to pan, wheel to zoom, "Fit" to see it all.
+//!
+//! [`sync_patches`] keeps one patch entity per patch of the current segmentation (see
+//! [`crate::sim::flattening`]); the flattening itself runs in background tasks.
+
+use super::Workspace;
+use super::scene::patch_colour;
+use crate::flatten::{FlatPatch, FlattenOptions};
+use crate::sim::flattening::{
+    FlattenFailed, FlattenFinished, FlattenRequest, FlattenTask, Flattened, PatchPiece,
+    spawn_patches,
+};
+use bevy::prelude::*;
+use bevy_egui::{EguiContexts, egui};
+use glam::DVec2;
+
+/// The pattern view's state.
+#[derive(Resource, Clone, Debug)]
+pub struct PatternView {
+    /// Whether the view is open.
+    pub open: bool,
+    /// Screen pixels per millimetre.
+    zoom: f32,
+    /// Screen offset of the layout's origin from the canvas centre, in pixels.
+    pan: egui::Vec2,
+    /// Fit the layout into the canvas on the next frame.
+    fit: bool,
+}
+
+impl PatternView {
+    /// A view fitted to the pattern, open or closed.
+    pub fn new(open: bool) -> Self {
+        PatternView {
+            open,
+            zoom: 1.0,
+            pan: egui::Vec2::ZERO,
+            fit: true,
+        }
+    }
+}
+
+/// Which segmentation and options the patch entities were made for.
+#[derive(Resource, Default)]
+pub struct PatchSync {
+    /// The segmentation generation the entities were made for.
+    pub generation: Option<u64>,
+    options: Option<FlattenOptions>,
+}
+
+/// Respawns the patch entities when the segmentation changes and re-requests flattening when
+/// the flatten options change.
+pub fn sync_patches(
+    mut commands: Commands,
+    workspace: Res<Workspace>,
+    mut sync: ResMut<PatchSync>,
+    pieces: Query<Entity, With<PatchPiece>>,
+    mut view: ResMut<PatternView>,
+) {
+    let generation = workspace.segmentation_generation;
+    let options = workspace.flatten;
+    if sync.generation != Some(generation) {
+        pieces.iter().for_each(|e| commands.entity(e).despawn());
+        if let (Some(segmentation), Some(geometry)) = (&workspace.segmentation, &workspace.geometry)
+        {
+            spawn_patches(&mut commands, &geometry.target, segmentation, options);
+            view.fit = true;
+        }
+        sync.generation = Some(generation);
+        sync.options = Some(options);
+    } else if sync.options != Some(options) {
+        for entity in &pieces {
+            commands.entity(entity).insert(FlattenRequest(options));
+        }
+        sync.options = Some(options);
+    }
+}
+
+/// Puts flattening errors where the user sees them.
+pub fn report_failures(
+    mut finished: MessageReader<FlattenFinished>,
+    mut workspace: ResMut<Workspace>,
+) {
+    for message in finished.read() {
+        if let Some(error) = &message.error {
+            workspace.error = Some(format!("patch {}: {error}", message.patch.0));
+        }
+    }
+}
+
+/// What the panel shows of the flattening: per patch, its result if any.
+pub struct FlattenStatus<'a> {
+    /// Patches with a pattern, by patch id.
+    pub done: Vec<(&'a PatchPiece, &'a FlatPatch)>,
+    /// Patches still being flattened.
+    pub running: usize,
+    /// Patches that failed, with the reason.
+    pub failed: Vec<(&'a PatchPiece, &'a str)>,
+}
+
+/// Patch entities with their flattening state, for the panel and the view.
+pub type PieceQuery<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static PatchPiece,
+        Option<&'static Flattened>,
+        Option<&'static FlattenFailed>,
+        Has<FlattenTask>,
+        Has<FlattenRequest>,
+    ),
+>;
+
+/// Gathers the flattening state of all patch entities, ordered by patch id.
+pub fn status<'a>(pieces: &'a PieceQuery) -> FlattenStatus<'a> {
+    let mut status = FlattenStatus {
+        done: Vec::new(),
+        running: 0,
+        failed: Vec::new(),
+    };
+    for (piece, flat, failed, task, request) in pieces {
+        if task || request {
+            status.running += 1;
+        } else if let Some(flat) = flat {
+            status.done.push((piece, &flat.0));
+        } else if let Some(failed) = failed {
+            status.failed.push((piece, &failed.0));
+        }
+    }
+    status.done.sort_by_key(|(p, _)| p.patch);
+    status
+}
+
+/// Draws the pattern window when it is open.
+pub fn pattern_window(
+    mut contexts: EguiContexts,
+    mut view: ResMut<PatternView>,
+    workspace: Res<Workspace>,
+    pieces: PieceQuery,
+) -> Result {
+    if !view.open {
+        return Ok(());
+    }
+    let ctx = contexts.ctx_mut()?;
+    let status = status(&pieces);
+    let mut open = true;
+    let screen = ctx.content_rect();
+    egui::Window::new("Pattern")
+        .open(&mut open)
+        .default_pos(egui::pos2(screen.width() * 0.3, 10.0))
+        .default_size(egui::vec2(screen.width() * 0.66, screen.height() * 0.85))
+        .resizable(true)
+        .show(ctx, |ui| {
+            header(ui, &mut view, &status, workspace.flatten.min_ratio);
+            let plot_height = 120.0;
+            let canvas_size = egui::vec2(
+                ui.available_width(),
+                (ui.available_height() - plot_height - 8.0).max(120.0),
+            );
+            let pieces = layout(&status.done);
+            canvas(
+                ui,
+                &mut view,
+                &pieces,
+                canvas_size,
+                workspace.flatten.min_ratio,
+            );
+            convergence_plot(ui, &status.done, plot_height);
+        });
+    view.open = open;
+    Ok(())
+}
+
+fn header(ui: &mut egui::Ui, view: &mut PatternView, status: &FlattenStatus, floor: f64) {
+    ui.horizontal(|ui| {
+        let total = status.done.len() + status.running + status.failed.len();
+        if status.running > 0 {
+            ui.spinner();
+            ui.label(format!("flattening… {} of {total} done", status.done.len()));
+        } else {
+            let worst = status
+                .done
+                .iter()
+                .map(|(_, f)| f.report.min_ratio)
+                .fold(f64::INFINITY, f64::min);
+            if worst.is_finite() {
+                ui.label(format!(
+                    "{} patches · shortest 2D edge {:.3} × its 3D length (floor {floor})",
+                    status.done.len(),
+                    worst
+                ));
+            }
+        }
+        if ui.button("Fit").clicked() {
+            view.fit = true;
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.small("edge 2D / 3D:");
+        for (label, ratio) in [("0.95", 0.95), ("1.00", 1.0), ("1.05", 1.05)] {
+            ui.colored_label(ratio_colour(ratio), "■");
+            ui.small(label);
+        }
+        ui.small("· drag: pan · wheel: zoom");
+    });
+}
+
+/// A piece placed on the sheet: its pattern moved by `offset` (millimetres).
+struct Placed<'a> {
+    piece: &'a PatchPiece,
+    flat: &'a FlatPatch,
+    offset: DVec2,
+}
+
+/// Shelf layout: pieces left to right in rows about as wide as the square root of their total
+/// bounding-box area times 1.5, 10 mm apart. (The printable layout is the pattern stage's.)
+fn layout<'a>(done: &[(&'a PatchPiece, &'a FlatPatch)]) -> Vec<Placed<'a>> {
+    let gap = 10.0;
+    let sizes: Vec<DVec2> = done
+        .iter()
+        .map(|(_, f)| f.uv.iter().fold(DVec2::ZERO, |m, p| m.max(*p)))
+        .collect();
+    let area: f64 = sizes.iter().map(|s| (s.x + gap) * (s.y + gap)).sum();
+    let row_width = 1.5 * area.sqrt();
+    let (mut x, mut y, mut row_height) = (0.0, 0.0, 0.0f64);
+    done.iter()
+        .zip(&sizes)
+        .map(|(&(piece, flat), size)| {
+            if x > 0.0 && x + size.x > row_width {
+                (x, y, row_height) = (0.0, y + row_height + gap, 0.0);
+            }
+            let offset = DVec2::new(x, y);
+            x += size.x + gap;
+            row_height = row_height.max(size.y);
+            Placed {
+                piece,
+                flat,
+                offset,
+            }
+        })
+        .collect()
+}
+
+fn canvas(
+    ui: &mut egui::Ui,
+    view: &mut PatternView,
+    pieces: &[Placed],
+    size: egui::Vec2,
+    floor: f64,
+) {
+    let (response, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
+    let rect = response.rect;
+    painter.rect_filled(rect, 4.0, egui::Color32::from_gray(28));
+    let extent = pieces.iter().fold(DVec2::ZERO, |m, p| {
+        m.max(p.offset + p.flat.uv.iter().fold(DVec2::ZERO, |m, q| m.max(*q)))
+    });
+    if view.fit && extent.x > 0.0 {
+        view.zoom = 0.92 * (rect.width() / extent.x as f32).min(rect.height() / extent.y as f32);
+        view.pan = egui::Vec2::ZERO;
+        view.fit = false;
+    }
+    if response.dragged() {
+        view.pan += response.drag_delta();
+    }
+    if response.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            let factor = (scroll * 0.002).exp();
+            // Zoom about the pointer: the point under it stays put.
+            if let Some(pointer) = response.hover_pos() {
+                let from_centre = pointer - rect.center() - view.pan;
+                view.pan -= from_centre * (factor - 1.0);
+            }
+            view.zoom *= factor;
+        }
+    }
+    let centre = rect.center() + view.pan;
+    let half = egui::vec2(extent.x as f32, extent.y as f32) * 0.5 * view.zoom;
+    // Pattern y grows upwards, the screen's downwards.
+    let to_screen = |p: DVec2| {
+        egui::pos2(
+            centre.x - half.x + p.x as f32 * view.zoom,
+            centre.y + half.y - p.y as f32 * view.zoom,
+        )
+    };
+    let painter = painter.with_clip_rect(rect);
+    for placed in pieces {
+        let uv: Vec<egui::Pos2> = placed
+            .flat
+            .uv
+            .iter()
+            .map(|p| to_screen(*p + placed.offset))
+            .collect();
+        let [r, g, b, _] = patch_colour(placed.piece.patch.0).to_srgba().to_u8_array();
+        let mut fill = egui::Mesh::default();
+        let colour = egui::Color32::from_rgba_unmultiplied(r, g, b, 70);
+        for p in &uv {
+            fill.colored_vertex(*p, colour);
+        }
+        for f in &placed.piece.mesh.faces {
+            fill.add_triangle(f[0], f[1], f[2]);
+        }
+        painter.add(fill);
+        let mesh = &placed.piece.mesh;
+        let width = (0.35 * view.zoom).clamp(0.5, 1.5);
+        for [a, b] in mesh.edges() {
+            let (a, b) = (a as usize, b as usize);
+            let l3 = mesh.positions[a]
+                .as_dvec3()
+                .distance(mesh.positions[b].as_dvec3());
+            let ratio = placed.flat.uv[a].distance(placed.flat.uv[b]) / l3;
+            let colour = if ratio < floor {
+                egui::Color32::from_rgb(255, 40, 40)
+            } else {
+                ratio_colour(ratio)
+            };
+            painter.line_segment([uv[a], uv[b]], egui::Stroke::new(width, colour));
+        }
+        let centroid = uv.iter().fold(egui::Vec2::ZERO, |s, p| s + p.to_vec2()) / uv.len() as f32;
+        painter.text(
+            centroid.to_pos2(),
+            egui::Align2::CENTER_CENTER,
+            placed.piece.patch.0.to_string(),
+            egui::FontId::proportional(22.0),
+            egui::Color32::WHITE,
+        );
+    }
+    if pieces.is_empty() {
+        painter.text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            "no pattern yet",
+            egui::FontId::proportional(16.0),
+            egui::Color32::GRAY,
+        );
+    }
+}
+
+/// White at a ratio of 1, turning red as an edge shortens (fully at 0.95) and blue as it
+/// stretches (fully at 1.05).
+pub fn ratio_colour(ratio: f64) -> egui::Color32 {
+    let t = ((ratio - 1.0) / 0.05).clamp(-1.0, 1.0) as f32;
+    let mix = |a: f32, b: f32, t: f32| (a + (b - a) * t) as u8;
+    if t < 0.0 {
+        let t = -t;
+        egui::Color32::from_rgb(255, mix(255.0, 60.0, t), mix(255.0, 60.0, t))
+    } else {
+        egui::Color32::from_rgb(mix(255.0, 60.0, t), mix(255.0, 120.0, t), 255)
+    }
+}
+
+/// Shortened edges after the ARAP start and after each refinement iteration, one line per
+/// patch in its colour, on a log scale (the counts fall by orders of magnitude).
+fn convergence_plot(ui: &mut egui::Ui, done: &[(&PatchPiece, &FlatPatch)], height: f32) {
+    ui.small("shortened edges per iteration");
+    let (response, painter) = ui.allocate_painter(
+        egui::vec2(ui.available_width(), height - 16.0),
+        egui::Sense::hover(),
+    );
+    let rect = response.rect.shrink(6.0);
+    painter.rect_filled(response.rect, 4.0, egui::Color32::from_gray(24));
+    let longest = done
+        .iter()
+        .map(|(_, f)| f.report.history.len())
+        .max()
+        .unwrap_or(0);
+    let highest = done
+        .iter()
+        .flat_map(|(_, f)| f.report.history.iter().copied())
+        .max()
+        .unwrap_or(0);
+    if longest < 2 || highest == 0 {
+        painter.text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            "no edge was shortened: nothing to refine",
+            egui::FontId::proportional(13.0),
+            egui::Color32::GRAY,
+        );
+        return;
+    }
+    let axis = egui::Stroke::new(1.0, egui::Color32::from_gray(90));
+    painter.line_segment([rect.left_bottom(), rect.right_bottom()], axis);
+    painter.line_segment([rect.left_bottom(), rect.left_top()], axis);
+    let font = egui::FontId::proportional(11.0);
+    painter.text(
+        rect.left_top(),
+        egui::Align2::LEFT_TOP,
+        highest.to_string(),
+        font.clone(),
+        egui::Color32::GRAY,
+    );
+    painter.text(
+        rect.right_bottom(),
+        egui::Align2::RIGHT_BOTTOM,
+        format!("iteration {}", longest - 1),
+        font,
+        egui::Color32::GRAY,
+    );
+    for (piece, flat) in done {
+        let [r, g, b, _] = patch_colour(piece.patch.0).to_srgba().to_u8_array();
+        let points: Vec<egui::Pos2> = flat
+            .report
+            .history
+            .iter()
+            .enumerate()
+            .map(|(i, &count)| {
+                egui::pos2(
+                    rect.left() + rect.width() * i as f32 / (longest - 1) as f32,
+                    rect.bottom() - rect.height() * log_scale(count) / log_scale(highest),
+                )
+            })
+            .collect();
+        painter.add(egui::Shape::line(
+            points,
+            egui::Stroke::new(2.0, egui::Color32::from_rgb(r, g, b)),
+        ));
+    }
+}
+
+/// Height of `count` on the plot's log scale (0 for none).
+fn log_scale(count: usize) -> f32 {
+    (1.0 + count as f32).ln()
+}
