@@ -6,11 +6,13 @@
 //! - [`cover`]: the convex hull (wrapping or draping), its resampling G and the target cover C0;
 //! - [`segment`]: cloth patches and seams, automatic segmentation by planar proxies;
 //! - [`flatten`]: each patch laid flat, shrink-free (no 2D edge shorter than its 3D edge);
+//! - [`cloth`]: the sewn cover as cloth, relaxed toward its pattern outside the hull;
 //! - [`project`]: the saved design document and the report of a run;
 //! - [`sim`]: the Bevy ECS side without a renderer (background flattening; later the cloth);
 //! - `ui` (feature `gui`): the window, the 3D view and the panels.
 
 pub mod atomic;
+pub mod cloth;
 pub mod cover;
 pub mod flatten;
 pub mod mesh;

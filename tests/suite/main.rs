@@ -1,6 +1,7 @@
 //! Coverwright's integration tests, one binary (each test binary links the whole crate).
 
 mod cli;
+mod cloth;
 mod common;
 mod cover;
 mod flatten;

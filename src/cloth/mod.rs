@@ -1,0 +1,150 @@
+//! The sewn cover as cloth (paper sections 3.4 and 5): the cover mesh C0 with every triangle's
+//! rest shape taken from its pattern piece, relaxed toward those shapes outside the hull G.
+//!
+//! - [`Cloth::sewn`] joins the flattened patches along their seams into one cloth;
+//! - [`relax`] pulls stretched edges back (hard past a maximum stretch, compression allowed),
+//!   keeps triangles near their rest shape, flattens folds except at seams, and pushes
+//!   vertices that entered G back out.
+
+pub mod relax;
+
+use crate::mesh::{TriMesh, sorted_edge};
+use glam::{DVec2, Vec2, Vec3};
+use std::collections::HashMap;
+
+/// One edge of the cloth.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClothEdge {
+    /// Its two vertices, `[low, high]`.
+    pub vertices: [u32; 2],
+    /// Rest length in millimetres: its length in the pattern (on a seam, the shorter of the
+    /// two pieces' lengths, so the test never lets the cloth give more than it has).
+    pub rest: f32,
+    /// The vertex opposite it in each of its faces (`u32::MAX` where there is no second face).
+    pub opposite: [u32; 2],
+    /// True where two patches are sewn together: the cloth may fold there.
+    pub seam: bool,
+}
+
+/// The cover as cloth: current positions, and rest shapes from the pattern.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cloth {
+    /// Current vertex positions (mm).
+    pub positions: Vec<Vec3>,
+    /// Triangles.
+    pub faces: Vec<[u32; 3]>,
+    /// Per face, its rest triangle in the pattern (mm).
+    pub rest: Vec<[Vec2; 3]>,
+    /// Every edge once.
+    pub edges: Vec<ClothEdge>,
+}
+
+/// One flattened patch, as [`Cloth::sewn`] needs it.
+pub struct SewnPiece<'a> {
+    /// The cover faces of the patch, in the order of `local_faces`.
+    pub faces: &'a [u32],
+    /// The same faces in the patch mesh's own vertex numbering.
+    pub local_faces: &'a [[u32; 3]],
+    /// The pattern: 2D coordinates per patch-mesh vertex.
+    pub uv: &'a [DVec2],
+}
+
+/// Why the pieces do not make a cloth of this cover.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SewError {
+    /// A face of the cover is in no piece, or in two.
+    #[error("face {0} of the cover is in {1} pattern pieces (it must be in one)")]
+    Coverage(u32, usize),
+    /// A piece lists a face that is not in the cover, or the counts disagree.
+    #[error("a pattern piece does not match the cover: {0}")]
+    Mismatch(String),
+}
+
+impl Cloth {
+    /// Sews the pieces into one cloth over `cover` (C0), which gives the starting positions.
+    pub fn sewn(cover: &TriMesh, pieces: &[SewnPiece]) -> Result<Cloth, SewError> {
+        let mut rest: Vec<Option<[Vec2; 3]>> = vec![None; cover.faces.len()];
+        let mut patch_of = vec![u32::MAX; cover.faces.len()];
+        for (p, piece) in pieces.iter().enumerate() {
+            if piece.faces.len() != piece.local_faces.len() {
+                return Err(SewError::Mismatch(format!(
+                    "{} faces against {} local faces",
+                    piece.faces.len(),
+                    piece.local_faces.len()
+                )));
+            }
+            for (&f, local) in piece.faces.iter().zip(piece.local_faces) {
+                let slot = rest
+                    .get_mut(f as usize)
+                    .ok_or_else(|| SewError::Mismatch(format!("face {f} is not in the cover")))?;
+                if slot.is_some() {
+                    return Err(SewError::Coverage(f, 2));
+                }
+                let uv = local.map(|v| piece.uv.get(v as usize).copied());
+                let [Some(a), Some(b), Some(c)] = uv else {
+                    return Err(SewError::Mismatch(format!("face {f} has no 2D corner")));
+                };
+                *slot = Some([a, b, c].map(|p| p.as_vec2()));
+                patch_of[f as usize] = p as u32;
+            }
+        }
+        let rest: Vec<[Vec2; 3]> = rest
+            .into_iter()
+            .enumerate()
+            .map(|(f, r)| r.ok_or(SewError::Coverage(f as u32, 0)))
+            .collect::<Result<_, _>>()?;
+        let edges = cloth_edges(&cover.faces, &rest, &patch_of);
+        Ok(Cloth {
+            positions: cover.positions.clone(),
+            faces: cover.faces.clone(),
+            rest,
+            edges,
+        })
+    }
+
+    /// The largest strain over all edges: current length / rest length - 1 (0 at rest,
+    /// negative when every edge is slack).
+    pub fn max_strain(&self) -> f32 {
+        self.edges
+            .iter()
+            .map(|e| {
+                let [a, b] = e.vertices;
+                self.positions[a as usize].distance(self.positions[b as usize]) / e.rest - 1.0
+            })
+            .fold(f32::NEG_INFINITY, f32::max)
+    }
+}
+
+/// The edges of the faces with their rest lengths, opposite vertices and seam flags.
+fn cloth_edges(faces: &[[u32; 3]], rest: &[[Vec2; 3]], patch_of: &[u32]) -> Vec<ClothEdge> {
+    let mut index: HashMap<[u32; 2], usize> = HashMap::with_capacity(faces.len() * 2);
+    let mut edges: Vec<(ClothEdge, u32)> = Vec::with_capacity(faces.len() * 3 / 2);
+    for (f, face) in faces.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b, c) = (face[(k + 1) % 3], face[(k + 2) % 3], face[k]);
+            let length = rest[f][(k + 1) % 3].distance(rest[f][(k + 2) % 3]);
+            let key = sorted_edge(a, b);
+            match index.get(&key) {
+                Some(&e) => {
+                    let (edge, first_patch) = &mut edges[e];
+                    edge.rest = edge.rest.min(length);
+                    edge.opposite[1] = c;
+                    edge.seam = *first_patch != patch_of[f];
+                }
+                None => {
+                    index.insert(key, edges.len());
+                    edges.push((
+                        ClothEdge {
+                            vertices: key,
+                            rest: length,
+                            opposite: [c, u32::MAX],
+                            seam: false,
+                        },
+                        patch_of[f],
+                    ));
+                }
+            }
+        }
+    }
+    edges.into_iter().map(|(e, _)| e).collect()
+}

@@ -1,0 +1,191 @@
+//! Relaxation, after Igarashi and Hughes 2002 as the paper uses it: a few position-based
+//! passes per tick that pull stretched edges back (softly, then hard past `max_stretch`), let
+//! edges shorten freely (the cloth wrinkles instead), keep each triangle close to its rest shape,
+//! and flatten folds between neighbouring triangles except along seams. [`collide`] then
+//! pushes every vertex that entered the hull back onto its surface.
+
+use super::Cloth;
+use crate::mesh::parry_bridge::Surface;
+use glam::{Vec2, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// The relaxation's parameters; the simulation reads them every tick, so they can change while
+/// it runs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct RelaxParams {
+    /// Passes per tick.
+    pub iterations: usize,
+    /// How much of an edge's stretch one pass takes back, 0 to 1.
+    pub stiffness: f32,
+    /// The most an edge may stretch (0.05: 5% past its rest length); enforced hard.
+    pub max_stretch: f32,
+    /// Pull of each triangle toward its rest shape, 0 to 1.
+    pub shape: f32,
+    /// Pull of neighbouring triangles toward a flat fold, 0 to 1 (none along seams).
+    pub bending: f32,
+}
+
+impl Default for RelaxParams {
+    fn default() -> Self {
+        RelaxParams {
+            iterations: 4,
+            stiffness: 0.5,
+            max_stretch: 0.05,
+            shape: 0.2,
+            bending: 0.1,
+        }
+    }
+}
+
+/// Runs `params.iterations` relaxation passes on `cloth`.
+pub fn relax(cloth: &mut Cloth, params: &RelaxParams) {
+    let n = cloth.positions.len();
+    let mut delta = vec![Vec3::ZERO; n];
+    let mut count = vec![0.0f32; n];
+    for _ in 0..params.iterations {
+        delta.iter_mut().for_each(|d| *d = Vec3::ZERO);
+        count.iter_mut().for_each(|c| *c = 0.0);
+        pull_stretched_edges(cloth, params.stiffness, &mut delta, &mut count);
+        pull_toward_rest_shapes(cloth, params.shape, &mut delta, &mut count);
+        flatten_folds(cloth, params.bending, &mut delta, &mut count);
+        for ((p, d), c) in cloth.positions.iter_mut().zip(&delta).zip(&count) {
+            if *c > 0.0 {
+                *p += *d / *c;
+            }
+        }
+        limit_stretch(cloth, params.max_stretch);
+    }
+}
+
+/// Soft: each edge longer than its rest length gives back `stiffness` of the excess.
+fn pull_stretched_edges(cloth: &Cloth, stiffness: f32, delta: &mut [Vec3], count: &mut [f32]) {
+    for e in &cloth.edges {
+        let [a, b] = e.vertices.map(|v| v as usize);
+        let d = cloth.positions[b] - cloth.positions[a];
+        let length = d.length();
+        if length > e.rest {
+            let pull = d * (0.5 * stiffness * (length - e.rest) / length);
+            delta[a] += pull;
+            delta[b] -= pull;
+            count[a] += 1.0;
+            count[b] += 1.0;
+        }
+    }
+}
+
+/// Each triangle's rest shape, fitted rigidly onto it (and shrunk to its size when it is
+/// smaller: compression is free), pulls its corners by `weight`.
+fn pull_toward_rest_shapes(cloth: &Cloth, weight: f32, delta: &mut [Vec3], count: &mut [f32]) {
+    if weight <= 0.0 {
+        return;
+    }
+    for (face, rest) in cloth.faces.iter().zip(&cloth.rest) {
+        let p = face.map(|v| cloth.positions[v as usize]);
+        let Some(targets) = fit_rest_shape(p, rest) else {
+            continue;
+        };
+        for k in 0..3 {
+            let v = face[k] as usize;
+            delta[v] += weight * (targets[k] - p[k]);
+            count[v] += weight;
+        }
+    }
+}
+
+/// Where the rest triangle's corners land when it is laid rigidly onto `p` (centroids matched,
+/// best in-plane rotation), scaled down to `p`'s area if `p` is smaller.
+pub fn fit_rest_shape(p: [Vec3; 3], rest: &[Vec2; 3]) -> Option<[Vec3; 3]> {
+    let centre = (p[0] + p[1] + p[2]) / 3.0;
+    let normal = (p[1] - p[0]).cross(p[2] - p[0]);
+    let area = 0.5 * normal.length();
+    let e1 = (p[1] - p[0]).try_normalize()?;
+    let e2 = normal.try_normalize()?.cross(e1);
+    let rest_centre = (rest[0] + rest[1] + rest[2]) / 3.0;
+    let rest_area = 0.5 * (rest[1] - rest[0]).perp_dot(rest[2] - rest[0]).abs();
+    let scale = if rest_area > area && rest_area > 0.0 {
+        (area / rest_area).sqrt()
+    } else {
+        1.0
+    };
+    let (mut dot, mut cross) = (0.0, 0.0);
+    let local: [Vec2; 3] = p.map(|q| Vec2::new((q - centre).dot(e1), (q - centre).dot(e2)));
+    let centred: [Vec2; 3] = rest.map(|r| (r - rest_centre) * scale);
+    for k in 0..3 {
+        dot += centred[k].dot(local[k]);
+        cross += centred[k].perp_dot(local[k]);
+    }
+    let rotation = Vec2::new(dot, cross).try_normalize()?;
+    Some(centred.map(|r| {
+        let q = rotation.rotate(r);
+        centre + e1 * q.x + e2 * q.y
+    }))
+}
+
+/// Across each edge inside a patch, moves the two opposite corners toward the plane of the
+/// edge and their mean normal (and the edge's ends the other way), by `weight`.
+fn flatten_folds(cloth: &Cloth, weight: f32, delta: &mut [Vec3], count: &mut [f32]) {
+    if weight <= 0.0 {
+        return;
+    }
+    for e in cloth
+        .edges
+        .iter()
+        .filter(|e| !e.seam && e.opposite[1] != u32::MAX)
+    {
+        let [a, b] = e.vertices.map(|v| v as usize);
+        let [c, d] = e.opposite.map(|v| v as usize);
+        let (pa, pb, pc, pd) = (
+            cloth.positions[a],
+            cloth.positions[b],
+            cloth.positions[c],
+            cloth.positions[d],
+        );
+        let n1 = (pb - pa).cross(pc - pa);
+        let n2 = (pd - pa).cross(pb - pa);
+        let Some(normal) = (n1.try_normalize().zip(n2.try_normalize()))
+            .and_then(|(n1, n2)| (n1 + n2).try_normalize())
+        else {
+            continue;
+        };
+        let hc = (pc - pa).dot(normal);
+        let hd = (pd - pa).dot(normal);
+        delta[c] -= weight * hc * normal;
+        delta[d] -= weight * hd * normal;
+        let ends = weight * 0.5 * (hc + hd) * normal;
+        delta[a] += ends;
+        delta[b] += ends;
+        for v in [a, b, c, d] {
+            count[v] += weight;
+        }
+    }
+}
+
+/// Hard: no edge longer than `1 + max_stretch` times its rest length (one Gauss-Seidel sweep).
+fn limit_stretch(cloth: &mut Cloth, max_stretch: f32) {
+    for e in &cloth.edges {
+        let [a, b] = e.vertices.map(|v| v as usize);
+        let d = cloth.positions[b] - cloth.positions[a];
+        let length = d.length();
+        let limit = e.rest * (1.0 + max_stretch);
+        if length > limit {
+            let fix = d * (0.5 * (length - limit) / length);
+            cloth.positions[a] += fix;
+            cloth.positions[b] -= fix;
+        }
+    }
+}
+
+/// Pushes every cloth vertex that lies inside the convex hull G (given as `hull` with its face
+/// normals) out onto its surface; returns how many were pushed.
+pub fn collide(cloth: &mut Cloth, hull: &Surface, face_normals: &[Vec3]) -> usize {
+    let mut pushed = 0;
+    for p in &mut cloth.positions {
+        let (q, face) = hull.closest_point(*p);
+        if (*p - q).dot(face_normals[face as usize]) < 0.0 {
+            *p = q;
+            pushed += 1;
+        }
+    }
+    pushed
+}

@@ -1,0 +1,139 @@
+//! The sewn cover as cloth: sewing the pattern pieces back over C0, and relaxing it outside
+//! the hull: nothing inside G, no edge stretched past the limit, no NaN, the same every run.
+
+use crate::common::*;
+use coverwright::cloth::relax::{RelaxParams, collide, relax};
+use coverwright::cloth::{Cloth, SewError, SewnPiece};
+use coverwright::cover::{self, CoverKind, CoverParams};
+use coverwright::flatten::{FlatPatch, FlattenOptions, extract_patch, flatten};
+use coverwright::mesh::TriMesh;
+use coverwright::mesh::parry_bridge::Surface;
+use coverwright::segment::auto::{AutoOptions, auto_segment};
+use glam::Vec3;
+
+/// A cover's G and C0, its patches' meshes and patterns.
+struct Sewing {
+    guide: TriMesh,
+    target: TriMesh,
+    faces: Vec<Vec<u32>>,
+    pieces: Vec<TriMesh>,
+    flats: Vec<FlatPatch>,
+}
+
+fn sewing(points: &[Vec3], kind: CoverKind) -> Sewing {
+    let geometry = cover::build(
+        points,
+        &CoverParams {
+            kind,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let segmentation = auto_segment(&geometry.target, &AutoOptions::default()).unwrap();
+    let patches = segmentation.patches(&geometry.target);
+    let pieces: Vec<TriMesh> = patches
+        .iter()
+        .map(|p| extract_patch(&geometry.target, p).0)
+        .collect();
+    let flats = pieces
+        .iter()
+        .map(|m| flatten(m, &FlattenOptions::default()).unwrap())
+        .collect();
+    Sewing {
+        guide: geometry.guide.mesh,
+        target: geometry.target,
+        faces: patches.into_iter().map(|p| p.faces).collect(),
+        pieces,
+        flats,
+    }
+}
+
+impl Sewing {
+    fn cloth(&self) -> Result<Cloth, SewError> {
+        let pieces: Vec<SewnPiece> = (0..self.pieces.len())
+            .map(|i| SewnPiece {
+                faces: &self.faces[i],
+                local_faces: &self.pieces[i].faces,
+                uv: &self.flats[i].uv,
+            })
+            .collect();
+        Cloth::sewn(&self.target, &pieces)
+    }
+}
+
+#[test]
+fn the_sewn_cover_relaxes_outside_the_hull_within_its_stretch() {
+    for (name, points) in [
+        ("box", box_points(Vec3::new(120.0, 60.0, 80.0), 3)),
+        ("sphere", sphere_points(50.0, 1500, 4)),
+        ("cylinder", cylinder_points(40.0, 100.0, 48)),
+    ] {
+        let s = sewing(&points, CoverKind::Wrapping);
+        let mut cloth = s.cloth().unwrap();
+        // Sewn from shrink-free pieces, C0 itself stretches no edge past the floor's slack.
+        assert!(
+            cloth.max_strain() <= 1.0 / 0.94 - 1.0 + 1e-4,
+            "{name}: {}",
+            cloth.max_strain()
+        );
+        assert!(
+            cloth.edges.iter().any(|e| e.seam),
+            "{name}: seams are marked"
+        );
+        let hull = Surface::new(&s.guide).unwrap();
+        let normals = s.guide.face_normals();
+        let params = RelaxParams::default();
+        let start = cloth.positions.clone();
+        for _ in 0..60 {
+            relax(&mut cloth, &params);
+            collide(&mut cloth, &hull, &normals);
+        }
+        assert!(cloth.positions.iter().all(|p| p.is_finite()), "{name}: NaN");
+        let inside = cloth
+            .positions
+            .iter()
+            .filter(|p| {
+                winding_number(&s.guide, **p) > 0.5 && distance_to_mesh(&s.guide, **p) > 1e-3
+            })
+            .count();
+        assert_eq!(inside, 0, "{name}: vertices inside G");
+        let strain = cloth.max_strain();
+        assert!(
+            strain <= params.max_stretch + 0.01,
+            "{name}: strain {strain}"
+        );
+        // The preview stays the cover's shape: no vertex wanders far from C0.
+        let moved = start
+            .iter()
+            .zip(&cloth.positions)
+            .map(|(a, b)| a.distance(*b))
+            .fold(0.0, f32::max);
+        assert!(moved < 10.0, "{name}: a vertex moved {moved} mm");
+        // Deterministic.
+        let mut again = s.cloth().unwrap();
+        for _ in 0..60 {
+            relax(&mut again, &params);
+            collide(&mut again, &hull, &normals);
+        }
+        assert!(again == cloth, "{name}: not the same twice");
+    }
+}
+
+#[test]
+fn pieces_must_cover_every_face_once() {
+    let s = sewing(
+        &box_points(Vec3::new(80.0, 80.0, 80.0), 1),
+        CoverKind::Wrapping,
+    );
+    let pieces: Vec<SewnPiece> = (1..s.pieces.len())
+        .map(|i| SewnPiece {
+            faces: &s.faces[i],
+            local_faces: &s.pieces[i].faces,
+            uv: &s.flats[i].uv,
+        })
+        .collect();
+    assert!(matches!(
+        Cloth::sewn(&s.target, &pieces),
+        Err(SewError::Coverage(_, 0))
+    ));
+}
