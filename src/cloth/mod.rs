@@ -2,10 +2,12 @@
 //! rest shape taken from its pattern piece, relaxed toward those shapes outside the hull G.
 //!
 //! - [`Cloth::sewn`] joins the flattened patches along their seams into one cloth;
+//! - [`opening`] picks the seams left open and cuts the cloth along them;
 //! - [`relax`] pulls stretched edges back (hard past a maximum stretch, compression allowed),
 //!   keeps triangles near their rest shape, flattens folds except at seams, and pushes
 //!   vertices that entered G back out.
 
+pub mod opening;
 pub mod relax;
 
 use crate::mesh::{TriMesh, sorted_edge};
@@ -35,6 +37,8 @@ pub struct Cloth {
     pub faces: Vec<[u32; 3]>,
     /// Per face, its rest triangle in the pattern (mm).
     pub rest: Vec<[Vec2; 3]>,
+    /// Per face, the pattern piece it comes from.
+    pub piece: Vec<u32>,
     /// Every edge once.
     pub edges: Vec<ClothEdge>,
 }
@@ -98,8 +102,22 @@ impl Cloth {
             positions: cover.positions.clone(),
             faces: cover.faces.clone(),
             rest,
+            piece: patch_of,
             edges,
         })
+    }
+
+    /// Recomputes the edges after the faces changed (as cutting an opening does).
+    pub fn rebuild_edges(&mut self) {
+        self.edges = cloth_edges(&self.faces, &self.rest, &self.piece);
+    }
+
+    /// The cloth's current shape as a mesh.
+    pub fn mesh(&self) -> TriMesh {
+        TriMesh {
+            positions: self.positions.clone(),
+            faces: self.faces.clone(),
+        }
     }
 
     /// The largest strain over all edges: current length / rest length - 1 (0 at rest,

@@ -38,7 +38,9 @@ impl Default for RelaxParams {
     }
 }
 
-/// Runs `params.iterations` relaxation passes on `cloth`.
+/// Runs `params.iterations` relaxation passes on `cloth`. Within a pass every term adds its
+/// weighted correction to its vertices, and each vertex moves by the mean of what it got
+/// (Jacobi style, so the order of the terms does not matter).
 pub fn relax(cloth: &mut Cloth, params: &RelaxParams) {
     let n = cloth.positions.len();
     let mut delta = vec![Vec3::ZERO; n];
@@ -54,9 +56,14 @@ pub fn relax(cloth: &mut Cloth, params: &RelaxParams) {
                 *p += *d / *c;
             }
         }
-        limit_stretch(cloth, params.max_stretch);
+        for _ in 0..LIMIT_SWEEPS {
+            limit_stretch(cloth, params.max_stretch);
+        }
     }
 }
+
+/// Gauss-Seidel sweeps of the hard stretch limit per pass.
+const LIMIT_SWEEPS: usize = 4;
 
 /// Soft: each edge longer than its rest length gives back `stiffness` of the excess.
 fn pull_stretched_edges(cloth: &Cloth, stiffness: f32, delta: &mut [Vec3], count: &mut [f32]) {
@@ -88,7 +95,7 @@ fn pull_toward_rest_shapes(cloth: &Cloth, weight: f32, delta: &mut [Vec3], count
         for k in 0..3 {
             let v = face[k] as usize;
             delta[v] += weight * (targets[k] - p[k]);
-            count[v] += weight;
+            count[v] += 1.0;
         }
     }
 }
@@ -156,12 +163,13 @@ fn flatten_folds(cloth: &Cloth, weight: f32, delta: &mut [Vec3], count: &mut [f3
         delta[a] += ends;
         delta[b] += ends;
         for v in [a, b, c, d] {
-            count[v] += weight;
+            count[v] += 1.0;
         }
     }
 }
 
-/// Hard: no edge longer than `1 + max_stretch` times its rest length (one Gauss-Seidel sweep).
+/// Hard: no edge longer than `1 + max_stretch` times its rest length (one Gauss-Seidel sweep;
+/// [`relax`] runs [`LIMIT_SWEEPS`]).
 fn limit_stretch(cloth: &mut Cloth, max_stretch: f32) {
     for e in &cloth.edges {
         let [a, b] = e.vertices.map(|v| v as usize);

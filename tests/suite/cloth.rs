@@ -1,13 +1,17 @@
 //! The sewn cover as cloth: sewing the pattern pieces back over C0, and relaxing it outside
-//! the hull: nothing inside G, no edge stretched past the limit, no NaN, the same every run.
+//! the hull: nothing inside G, no edge stretched past the limit, no NaN, the same every run;
+//! openings read from seams and cut into the cloth.
 
 use crate::common::*;
+use coverwright::cloth::opening::{OpenSeam, Opening, cut};
 use coverwright::cloth::relax::{RelaxParams, collide, relax};
 use coverwright::cloth::{Cloth, SewError, SewnPiece};
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlatPatch, FlattenOptions, extract_patch, flatten};
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::parry_bridge::Surface;
+use coverwright::mesh::sorted_edge;
+use coverwright::segment::SeamId;
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use glam::Vec3;
 
@@ -136,4 +140,125 @@ fn pieces_must_cover_every_face_once() {
         Cloth::sewn(&s.target, &pieces),
         Err(SewError::Coverage(_, 0))
     ));
+}
+
+#[test]
+fn openings_are_read_as_seams_or_their_middle_parts() {
+    let seam = |text: &str| text.parse::<OpenSeam>();
+    assert_eq!(
+        seam("3").unwrap(),
+        OpenSeam {
+            seam: SeamId(3),
+            fraction: 1.0
+        }
+    );
+    assert_eq!(
+        seam("3:0.25").unwrap(),
+        OpenSeam {
+            seam: SeamId(3),
+            fraction: 0.25
+        }
+    );
+    for bad in ["x", "3:0", "3:1.5", "3:half", "-1"] {
+        assert!(seam(bad).is_err(), "{bad}");
+    }
+    let s = sewing(
+        &box_points(Vec3::new(120.0, 60.0, 80.0), 3),
+        CoverKind::Wrapping,
+    );
+    let segmentation = auto_segment(&s.target, &AutoOptions::default()).unwrap();
+    let seams = coverwright::segment::seams(&s.target, &segmentation);
+    let longest = seams
+        .iter()
+        .max_by(|a, b| a.length_mm.total_cmp(&b.length_mm))
+        .unwrap();
+    let whole = Opening::from_seams(
+        &s.target.positions,
+        &seams,
+        &[OpenSeam {
+            seam: longest.id,
+            fraction: 1.0,
+        }],
+    )
+    .unwrap();
+    assert_eq!(whole.edges.len(), longest.edges.len());
+    assert!((whole.length_mm - longest.length_mm).abs() < 1e-3);
+    let quarter = Opening::from_seams(
+        &s.target.positions,
+        &seams,
+        &[OpenSeam {
+            seam: longest.id,
+            fraction: 0.25,
+        }],
+    )
+    .unwrap();
+    let edge = longest.length_mm / longest.edges.len() as f32;
+    assert!(
+        (quarter.length_mm - 0.25 * longest.length_mm).abs() <= 2.0 * edge,
+        "{} of {}",
+        quarter.length_mm,
+        longest.length_mm
+    );
+    assert!(quarter.edges.is_subset(&whole.edges));
+    let tiny = Opening::from_seams(
+        &s.target.positions,
+        &seams,
+        &[OpenSeam {
+            seam: longest.id,
+            fraction: 0.001,
+        }],
+    )
+    .unwrap();
+    assert_eq!(tiny.edges.len(), 1, "the smallest opening is one edge");
+    let missing = OpenSeam {
+        seam: SeamId(999),
+        fraction: 1.0,
+    };
+    assert!(
+        Opening::from_seams(&s.target.positions, &seams, &[missing])
+            .unwrap_err()
+            .contains("no seam 999")
+    );
+}
+
+#[test]
+fn cutting_an_opening_parts_the_cloth_there_only() {
+    let s = sewing(
+        &box_points(Vec3::new(120.0, 60.0, 80.0), 3),
+        CoverKind::Wrapping,
+    );
+    let segmentation = auto_segment(&s.target, &AutoOptions::default()).unwrap();
+    let seams = coverwright::segment::seams(&s.target, &segmentation);
+    let seam = &seams[0];
+    let opening = Opening::from_seams(
+        &s.target.positions,
+        &seams,
+        &[OpenSeam {
+            seam: seam.id,
+            fraction: 0.5,
+        }],
+    )
+    .unwrap();
+    let mut cloth = s.cloth().unwrap();
+    let before = cloth.positions.len();
+    assert!(
+        cloth.mesh().boundary_edges().is_empty(),
+        "a wrapping cover is closed"
+    );
+    let origin = cut(&mut cloth, &opening);
+    // An open stretch of k edges inside a seam: its k - 1 inner vertices get a copy, its ends
+    // stay joined, and each open edge becomes two border edges.
+    assert_eq!(cloth.positions.len() - before, opening.edges.len() - 1);
+    let border = cloth.mesh().boundary_edges();
+    assert_eq!(border.len(), 2 * opening.edges.len());
+    for [a, b] in border {
+        let edge = sorted_edge(origin[a as usize], origin[b as usize]);
+        assert!(opening.edges.contains(&edge), "only open edges part");
+    }
+    for (v, &o) in origin.iter().enumerate() {
+        assert_eq!(
+            cloth.positions[v], cloth.positions[o as usize],
+            "a copy starts where its vertex is"
+        );
+    }
 }
