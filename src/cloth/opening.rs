@@ -149,9 +149,10 @@ pub fn cut(cloth: &mut Cloth, opening: &Opening) -> Vec<u32> {
             }
         }
         let mut copy_of_root: HashMap<usize, u32> = HashMap::new();
-        for i in 0..faces.len() {
+        let keeper = root(&mut group, 0);
+        for (i, &f) in faces.iter().enumerate() {
             let r = root(&mut group, i);
-            if r == root(&mut group, 0) {
+            if r == keeper {
                 continue; // the first side keeps the vertex
             }
             let copy = *copy_of_root.entry(r).or_insert_with(|| {
@@ -159,7 +160,7 @@ pub fn cut(cloth: &mut Cloth, opening: &Opening) -> Vec<u32> {
                 origin.push(v);
                 cloth.positions.len() as u32 - 1
             });
-            for corner in cloth.faces[faces[i]].iter_mut() {
+            for corner in cloth.faces[f].iter_mut() {
                 if *corner == v {
                     *corner = copy;
                 }
@@ -170,9 +171,7 @@ pub fn cut(cloth: &mut Cloth, opening: &Opening) -> Vec<u32> {
     origin
 }
 
-/// The other vertex of an edge at `v` that faces `f` and `g` share, if they share one.
+/// The other vertex of an edge at `v` that faces `f` and `g` (both around `v`) share, if any.
 fn shared_edge_at(f: &[u32; 3], g: &[u32; 3], v: u32) -> Option<u32> {
-    f.iter()
-        .copied()
-        .find(|&w| w != v && g.contains(&w) && f.contains(&v) && g.contains(&v))
+    f.iter().copied().find(|&w| w != v && g.contains(&w))
 }
