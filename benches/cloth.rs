@@ -1,0 +1,73 @@
+//! Benchmark of one relaxation tick (the default passes, then the push out of G) on the demo
+//! camera's 2000-vertex sewn cover; the baseline is one pass over the cloth's edges that only
+//! measures their strain, the least any tick must do.
+
+use coverwright::cloth::relax::{RelaxParams, collide, relax};
+use coverwright::cloth::{Cloth, SewnPiece};
+use coverwright::cover::{self, CoverParams};
+use coverwright::flatten::{FlattenOptions, extract_patch, flatten};
+use coverwright::mesh::TriMesh;
+use coverwright::mesh::parry_bridge::Surface;
+use coverwright::segment::auto::{AutoOptions, auto_segment};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+/// The demo camera's sewn cover at `vertices`, and its G.
+fn sewn_cover(vertices: usize) -> (Cloth, TriMesh) {
+    let camera = coverwright::mesh::demo::camera();
+    let params = CoverParams {
+        vertices,
+        ..Default::default()
+    };
+    let geometry = cover::build(&camera.positions, &params).expect("cover");
+    let segmentation = auto_segment(&geometry.target, &AutoOptions::default()).expect("patches");
+    let patches = segmentation.patches(&geometry.target);
+    let pieces: Vec<TriMesh> = patches
+        .iter()
+        .map(|p| extract_patch(&geometry.target, p).0)
+        .collect();
+    let flats: Vec<_> = pieces
+        .iter()
+        .map(|m| flatten(m, &FlattenOptions::default()).expect("flatten"))
+        .collect();
+    let sewn: Vec<SewnPiece> = (0..pieces.len())
+        .map(|i| SewnPiece {
+            faces: &patches[i].faces,
+            local_faces: &pieces[i].faces,
+            uv: &flats[i].uv,
+        })
+        .collect();
+    let cloth = Cloth::sewn(&geometry.target, &sewn).expect("sewn");
+    (cloth, geometry.guide.mesh)
+}
+
+fn bench_tick(c: &mut Criterion) {
+    let (cloth, guide) = sewn_cover(2000);
+    eprintln!("cloth: {} vertices", cloth.positions.len());
+    let hull = Surface::new(&guide).expect("hull");
+    let normals = guide.face_normals();
+    let params = RelaxParams::default();
+    let mut group = c.benchmark_group("relax_2000");
+    group.bench_function("strain_pass_baseline", |b| {
+        b.iter(|| black_box(&cloth).max_strain())
+    });
+    group.bench_function("tick", |b| {
+        let mut moving = cloth.clone();
+        b.iter(|| {
+            relax(&mut moving, &params);
+            collide(&mut moving, &hull, &normals)
+        })
+    });
+    group.bench_function("relax_only", |b| {
+        let mut moving = cloth.clone();
+        b.iter(|| relax(&mut moving, &params))
+    });
+    group.bench_function("collide_only", |b| {
+        let mut moving = cloth.clone();
+        b.iter(|| collide(&mut moving, &hull, &normals))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_tick);
+criterion_main!(benches);
