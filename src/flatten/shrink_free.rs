@@ -10,8 +10,9 @@
 //! The paper also stops when every problem edge already has the full weight; least squares then
 //! leaves them a little short of their 3D length. To reach floors up to 1.0 we instead lengthen
 //! such an edge's target by the ratio it misses (capped at [`MAX_TARGET`]), so its neighbours
-//! make room for it. If the iteration cap is reached first, the pattern is scaled up uniformly
-//! just enough to meet the floor, so the floor holds on every patch.
+//! make room for it. Once the shortest edge is within [`FINISH_SLACK`] of the floor (or at the
+//! iteration cap), the pattern is scaled up uniformly just enough to meet the floor, so the
+//! floor holds on every patch.
 
 use super::arap::Arap;
 use super::{Disk, FlattenError, FlattenOptions, centre_edge, local_triangles, place_at_origin};
@@ -25,6 +26,10 @@ pub const FULL_WEIGHT_BELOW: f64 = 0.97;
 const ARAP_ITERATIONS: usize = 20;
 /// ARAP stops early when an iteration lowers the energy by less than this fraction.
 const ARAP_TOLERANCE: f64 = 1e-4;
+/// The refinement stops once the shortest edge is within this fraction of the floor; the final
+/// uniform scale (at most 1 / (1 - this)) closes the gap. The last few edges otherwise take
+/// dozens of solves to creep up, and their lengthened targets stretch the patch around them.
+const FINISH_SLACK: f64 = 0.002;
 /// A lengthened target is at most this multiple of the 3D length.
 const MAX_TARGET: f64 = 1.1;
 /// Lengthened targets aim this much past the floor, so one solve usually clears it.
@@ -82,7 +87,9 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         let ratios = edge_ratios(disk, &uv, &lengths);
         let shortened = ratios.iter().filter(|&&r| r < floor).count();
         history.push(shortened);
-        if shortened == 0 || iteration == options.max_iterations {
+        let worst = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+        let close_enough = worst >= floor * (1.0 - FINISH_SLACK);
+        if shortened == 0 || close_enough || iteration == options.max_iterations {
             break;
         }
         let mut reweighted = false;
