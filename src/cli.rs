@@ -277,6 +277,9 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     let started = Instant::now();
     let model = io::load(path, opts)?;
     let load_ms = started.elapsed().as_secs_f64() * 1000.0;
+    if let Some(warning) = cover::play_warning(&model.points, params.play_mm) {
+        eprintln!("warning: {}: {warning}", path.display());
+    }
     let mut geometry =
         cover::build(&model.points, params).with_context(|| format!("{}", path.display()))?;
     geometry.timings.load = load_ms;

@@ -84,6 +84,18 @@ pub enum CoverError {
     Play(f32),
 }
 
+/// A warning when the play is large against the model (over 5% of its bounding-box diagonal):
+/// usually a model read in the wrong unit. The cover is still built, but it barely follows the
+/// model, and its patches flatten poorly.
+pub fn play_warning(points: &[Vec3], play_mm: f32) -> Option<String> {
+    let diagonal = crate::mesh::Aabb::of(points)?.diagonal();
+    (play_mm > 0.05 * diagonal).then(|| {
+        format!(
+            "the play ({play_mm} mm) is large against the model ({diagonal:.3} mm across): is its unit right?"
+        )
+    })
+}
+
 /// Builds hull, G and C0 for the model `points`.
 pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, CoverError> {
     if !(params.play_mm.is_finite() && params.play_mm >= 0.0) {

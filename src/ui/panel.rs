@@ -150,6 +150,9 @@ fn cover_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &Jobs) {
         workspace.params = params;
         workspace.cover_stale = true;
     }
+    if let Some(warning) = crate::cover::play_warning(&workspace.points, workspace.params.play_mm) {
+        ui.colored_label(egui::Color32::from_rgb(240, 190, 80), warning);
+    }
     if jobs.busy() || workspace.cover_stale {
         ui.horizontal(|ui| {
             ui.spinner();

@@ -358,3 +358,39 @@ fn flatten_keeps_the_patch_order_and_reports() {
         "nothing written for a bad input"
     );
 }
+
+#[test]
+fn a_play_large_against_the_model_is_warned_about() {
+    let dir = temp_dir("play-warning");
+    // A 0.1 mm cube (a model read in the wrong unit, say) with the default 2 mm play gets a
+    // warning, and the design is still written; the 130 mm demo camera gets none.
+    let cube = dir.join("tiny.obj");
+    std::fs::write(
+        &cube,
+        "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nv 0.1 0.1 0\nv 0.1 0 0.1\nv 0 0.1 0.1\nv 0.1 0.1 0.1\n",
+    )
+    .unwrap();
+    let out = coverwright(&[
+        "design",
+        cube.to_str().unwrap(),
+        "--vertices",
+        "200",
+        "--out",
+        dir.join("tiny").to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("is its unit right?"),
+        "{}",
+        stderr(&out)
+    );
+    let out = coverwright(&[
+        "design",
+        demo_model().to_str().unwrap(),
+        "--vertices",
+        "200",
+        "--out",
+        dir.join("camera").to_str().unwrap(),
+    ]);
+    assert!(!stderr(&out).contains("warning"), "{}", stderr(&out));
+}
