@@ -5,7 +5,7 @@ use clap::{Parser, Subcommand};
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO, extract_patch, flatten};
 use coverwright::mesh::TriMesh;
-use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, write_obj};
+use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, write_obj, write_pattern_obj};
 use coverwright::project::{
     CoverReport, Design, ModelReport, PatchReport, Report, SavedSegmentation, SeamReport,
     write_json,
@@ -277,11 +277,11 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     let started = Instant::now();
     let model = io::load(path, opts)?;
     let load_ms = started.elapsed().as_secs_f64() * 1000.0;
+    let mut geometry =
+        cover::build(&model.points, params).with_context(|| format!("{}", path.display()))?;
     if let Some(warning) = cover::play_warning(&model.points, params.play_mm) {
         eprintln!("warning: {}: {warning}", path.display());
     }
-    let mut geometry =
-        cover::build(&model.points, params).with_context(|| format!("{}", path.display()))?;
     geometry.timings.load = load_ms;
     let started = Instant::now();
     let segmentation =
@@ -319,10 +319,9 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
         let flat = flatten(&mesh, flatten_options)
             .with_context(|| format!("{}: patch {}", path.display(), patch.id.0))?;
         write_mesh(&format!("patches/patch-{}.obj", patch.id.0), &mesh)?;
-        write_mesh(
-            &format!("patches/patch-{}.flat.obj", patch.id.0),
-            &pattern_mesh(&mesh, &flat.uv),
-        )?;
+        let flat_file = out.join(format!("patches/patch-{}.flat.obj", patch.id.0));
+        write_pattern_obj(&flat_file, &flat.uv, &mesh.faces)
+            .with_context(|| format!("{}: cannot write", flat_file.display()))?;
         patch_reports.push(PatchReport {
             flatten: Some(flat.report),
             ..PatchReport::from(patch)
@@ -380,17 +379,6 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     Ok(())
 }
 
-/// A pattern as a mesh: the patch's faces over its 2D coordinates, at z = 0.
-fn pattern_mesh(patch: &TriMesh, uv: &[glam::DVec2]) -> TriMesh {
-    TriMesh {
-        positions: uv
-            .iter()
-            .map(|p| glam::Vec3::new(p.x as f32, p.y as f32, 0.0))
-            .collect(),
-        faces: patch.faces.clone(),
-    }
-}
-
 fn flatten_one(
     path: &Path,
     options: &FlattenOptions,
@@ -399,7 +387,7 @@ fn flatten_one(
 ) -> Result<()> {
     let mesh = io::load_obj_exact(path)?;
     let flat = flatten(&mesh, options).with_context(|| format!("{}", path.display()))?;
-    write_obj(out, &pattern_mesh(&mesh, &flat.uv))
+    write_pattern_obj(out, &flat.uv, &mesh.faces)
         .with_context(|| format!("{}: cannot write", out.display()))?;
     if let Some(report_path) = report {
         write_json(report_path, &flat.report)

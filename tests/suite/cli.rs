@@ -328,19 +328,29 @@ fn flatten_keeps_the_patch_order_and_reports() {
         let report: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
         assert_eq!(report["method"], method);
-        // The 3D edges measured here against the written 2D pattern.
+        // The 3D edges measured here against the written 2D pattern, read at full precision.
+        let uv: Vec<(f64, f64)> = std::fs::read_to_string(&flat)
+            .unwrap()
+            .lines()
+            .filter_map(|l| l.strip_prefix("v "))
+            .map(|l| {
+                let mut c = l.split_whitespace().map(|x| x.parse::<f64>().unwrap());
+                (c.next().unwrap(), c.next().unwrap())
+            })
+            .collect();
         let worst = input
             .edges()
             .iter()
             .map(|&[a, b]| {
                 let (a, b) = (a as usize, b as usize);
-                output.positions[a].distance(output.positions[b]) as f64
-                    / input.positions[a].distance(input.positions[b]) as f64
+                let l2 = (uv[a].0 - uv[b].0).hypot(uv[a].1 - uv[b].1);
+                l2 / input.positions[a]
+                    .as_dvec3()
+                    .distance(input.positions[b].as_dvec3())
             })
             .fold(f64::INFINITY, f64::min);
         if method == "shrink-free" {
-            // The file holds f32 coordinates: allow their rounding.
-            assert!(worst >= 1.0 - 1e-5, "{worst}");
+            assert!(worst >= 1.0, "{worst}");
             assert_eq!(report["shortened_edges"], 0);
         }
     }

@@ -10,7 +10,7 @@ mod ply;
 mod stl;
 mod xyz;
 
-pub use obj::write_obj;
+pub use obj::{write_obj, write_pattern_obj};
 
 use super::{Aabb, TriMesh};
 use glam::Vec3;

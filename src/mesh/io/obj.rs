@@ -66,7 +66,27 @@ pub fn write_obj(path: &Path, mesh: &TriMesh) -> std::io::Result<()> {
     for p in &mesh.positions {
         let _ = writeln!(text, "v {} {} {}", p.x, p.y, p.z);
     }
-    for f in &mesh.faces {
+    write_faces(path, text, &mesh.faces)
+}
+
+/// Writes a 2D pattern as OBJ at full (f64) precision: vertex i at (u, v, 0), then the faces,
+/// atomically.
+pub fn write_pattern_obj(
+    path: &Path,
+    uv: &[glam::DVec2],
+    faces: &[[u32; 3]],
+) -> std::io::Result<()> {
+    let mut text = String::with_capacity(uv.len() * 48 + faces.len() * 24);
+    text.push_str("# pattern written by Coverwright (millimetres, z = 0)\n");
+    for p in uv {
+        let _ = writeln!(text, "v {} {} 0", p.x, p.y);
+    }
+    write_faces(path, text, faces)
+}
+
+/// Appends the faces to `text` (1-based indices) and writes it atomically.
+fn write_faces(path: &Path, mut text: String, faces: &[[u32; 3]]) -> std::io::Result<()> {
+    for f in faces {
         let _ = writeln!(text, "f {} {} {}", f[0] + 1, f[1] + 1, f[2] + 1);
     }
     write_atomic(path, text.as_bytes())
