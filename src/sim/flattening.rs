@@ -16,6 +16,8 @@ use bevy::tasks::{AsyncComputeTaskPool, Task};
 pub struct PatchPiece {
     /// The patch.
     pub patch: PatchId,
+    /// Its faces in the cover mesh, in the order of `mesh`'s faces.
+    pub faces: Vec<u32>,
     /// Its faces and vertices as a mesh of their own.
     pub mesh: TriMesh,
     /// Per vertex of `mesh`, its index in the cover mesh.
@@ -76,6 +78,7 @@ pub fn spawn_patches(
             let (mesh, cover_vertices) = extract_patch(cover, patch);
             let piece = PatchPiece {
                 patch: patch.id,
+                faces: patch.faces.clone(),
                 mesh,
                 cover_vertices,
             };
@@ -132,4 +135,21 @@ pub fn poll_flattening(
             error,
         });
     }
+}
+
+/// The sewn cloth of `cover` from its flattened patch entities, once every patch has its
+/// pattern (`None` before, or when a piece does not fit the cover).
+pub fn sew_pieces<'a>(
+    cover: &TriMesh,
+    pieces: impl IntoIterator<Item = (&'a PatchPiece, Option<&'a Flattened>)>,
+) -> Option<crate::cloth::Cloth> {
+    let mut sewn = Vec::new();
+    for (piece, flat) in pieces {
+        sewn.push(crate::cloth::SewnPiece {
+            faces: &piece.faces,
+            local_faces: &piece.mesh.faces,
+            uv: &flat?.0.uv,
+        });
+    }
+    crate::cloth::Cloth::sewn(cover, &sewn).ok()
 }

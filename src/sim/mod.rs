@@ -4,8 +4,10 @@
 //!
 //! - [`flattening`]: one entity per patch; a [`flattening::FlattenRequest`] on it starts the
 //!   flattening on `AsyncComputeTaskPool`, and a [`flattening::FlattenFinished`] message says
-//!   when its result is in place.
+//!   when its result is in place;
+//! - [`cloth`]: the sewn cover relaxing against the hull every `FixedUpdate` tick.
 
+pub mod cloth;
 pub mod flattening;
 
 use bevy::app::{App, Plugin};
@@ -15,6 +17,6 @@ pub struct SimPlugin;
 
 impl Plugin for SimPlugin {
     fn build(&self, app: &mut App) {
-        app.add_plugins(flattening::FlattenPlugin);
+        app.add_plugins((flattening::FlattenPlugin, cloth::ClothPlugin));
     }
 }

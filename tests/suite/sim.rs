@@ -4,14 +4,16 @@
 
 use crate::common::*;
 use bevy::prelude::*;
+use coverwright::cloth::relax::RelaxParams;
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten};
 use coverwright::mesh::TriMesh;
 use coverwright::segment::PatchId;
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::sim::SimPlugin;
+use coverwright::sim::cloth::{ClothStats, CoverMesh, HullCollider, RelaxSettings};
 use coverwright::sim::flattening::{
-    FlattenFailed, FlattenFinished, FlattenRequest, FlattenTask, Flattened, PatchPiece,
+    FlattenFailed, FlattenFinished, FlattenRequest, FlattenTask, Flattened, PatchPiece, sew_pieces,
     spawn_patches,
 };
 
@@ -101,6 +103,7 @@ fn a_patch_that_is_not_a_disk_gets_its_reason() {
         .spawn((
             PatchPiece {
                 patch: PatchId(7),
+                faces: Vec::new(),
                 mesh: closed,
                 cover_vertices: Vec::new(),
             },
@@ -112,6 +115,7 @@ fn a_patch_that_is_not_a_disk_gets_its_reason() {
         .spawn((
             PatchPiece {
                 patch: PatchId(8),
+                faces: Vec::new(),
                 mesh: TriMesh::default(),
                 cover_vertices: Vec::new(),
             },
@@ -131,4 +135,77 @@ fn a_patch_that_is_not_a_disk_gets_its_reason() {
         assert!(e.get::<Flattened>().is_none());
         assert!(e.get::<FlattenFailed>().unwrap().0.contains(reason));
     }
+}
+
+/// An app whose every update runs exactly one `FixedUpdate` tick.
+fn ticking_app() -> App {
+    let mut app = app();
+    app.insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1));
+    app
+}
+
+#[test]
+fn the_sewn_cover_relaxes_tick_by_tick_with_settings_changed_live() {
+    let geometry = cover::build(&sphere_points(50.0, 1500, 6), &CoverParams::default()).unwrap();
+    let segmentation = auto_segment(&geometry.target, &AutoOptions::default()).unwrap();
+    let mut app = ticking_app();
+    {
+        let world = app.world_mut();
+        let mut commands = world.commands();
+        spawn_patches(
+            &mut commands,
+            &geometry.target,
+            &segmentation,
+            FlattenOptions::default(),
+        );
+        world.flush();
+    }
+    let patches = segmentation.patches(&geometry.target).len();
+    run_until(&mut app, patches);
+    let mut query = app.world_mut().query::<(&PatchPiece, Option<&Flattened>)>();
+    let cloth =
+        sew_pieces(&geometry.target, query.iter(app.world())).expect("every piece flattened");
+    let start = cloth.positions.clone();
+    let entity = app.world_mut().spawn(CoverMesh(cloth)).id();
+    app.world_mut()
+        .spawn(HullCollider::new(&geometry.guide.mesh).unwrap());
+    // No passes: the cloth stays put, but the ticks count.
+    app.insert_resource(RelaxSettings(RelaxParams {
+        iterations: 0,
+        ..Default::default()
+    }));
+    let ticks_before = app.world().resource::<ClothStats>().ticks;
+    for _ in 0..5 {
+        app.update();
+    }
+    let stats = *app.world().resource::<ClothStats>();
+    assert_eq!(stats.ticks - ticks_before, 5, "one tick per update");
+    assert_eq!(
+        app.world().get::<CoverMesh>(entity).unwrap().0.positions,
+        start
+    );
+    // The default passes, switched on while it runs: the cloth moves, stays out of G and within
+    // its stretch.
+    app.insert_resource(RelaxSettings::default());
+    for _ in 0..30 {
+        app.update();
+    }
+    let cloth = &app.world().get::<CoverMesh>(entity).unwrap().0;
+    assert_ne!(cloth.positions, start);
+    assert!(cloth.positions.iter().all(|p| p.is_finite()));
+    let stats = *app.world().resource::<ClothStats>();
+    assert!(
+        stats.max_strain <= RelaxParams::default().max_stretch + 0.01,
+        "{}",
+        stats.max_strain
+    );
+    let inside = cloth
+        .positions
+        .iter()
+        .filter(|p| {
+            winding_number(&geometry.guide.mesh, **p) > 0.5
+                && distance_to_mesh(&geometry.guide.mesh, **p) > 1e-3
+        })
+        .count();
+    assert_eq!(inside, 0);
 }
