@@ -50,6 +50,9 @@ pub struct WindowArgs {
     /// How to flatten the patches at start.
     #[command(flatten)]
     flatten: FlattenArgs,
+    /// Show the sewn cover relaxing (the preview) at start.
+    #[arg(long)]
+    pub preview: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -228,6 +231,7 @@ fn open_window(window: WindowArgs) -> Result<()> {
         },
         pattern: window.pattern,
         flatten: window.flatten.options(),
+        preview: window.preview,
     });
     Ok(())
 }

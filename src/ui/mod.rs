@@ -7,11 +7,13 @@
 //!   `AsyncComputeTaskPool` and poll them, so the window never freezes;
 //! - the scene systems that turn the current cover into meshes, and the panel;
 //! - the seam tools (draw, erase, undo, redo) on the 3D surface;
-//! - the patch entities of [`crate::sim`], flattened in the background, and the 2D pattern view.
+//! - the patch entities of [`crate::sim`], flattened in the background, and the 2D pattern view;
+//! - the sewn-cover preview: the patterns sewn into cloth that relaxes every fixed tick.
 
 mod jobs;
 mod panel;
 mod pattern;
+mod preview;
 mod scene;
 mod screenshot;
 mod tools;
@@ -44,6 +46,8 @@ pub struct Launch {
     pub pattern: bool,
     /// How to flatten the patches at start.
     pub flatten: FlattenOptions,
+    /// Show the sewn-cover preview at start.
+    pub preview: bool,
 }
 
 /// Opens the designer window and runs until it is closed.
@@ -82,6 +86,7 @@ impl Plugin for UiPlugin {
             },
             params: self.launch.cover.clone(),
             flatten: self.launch.flatten,
+            preview: self.launch.preview,
             ..Default::default()
         };
         // The demo stays in place if the requested model cannot be opened.
@@ -92,6 +97,7 @@ impl Plugin for UiPlugin {
         app.insert_resource(workspace)
             .insert_resource(pattern::PatternView::new(self.launch.pattern))
             .init_resource::<pattern::PatchSync>()
+            .init_resource::<preview::PreviewSync>()
             .init_resource::<ViewOptions>()
             .init_resource::<jobs::Jobs>()
             .add_systems(Startup, scene::setup)
@@ -102,8 +108,10 @@ impl Plugin for UiPlugin {
                     jobs::poll_jobs,
                     pattern::sync_patches,
                     pattern::report_failures,
+                    preview::sync_preview,
                     scene::show_model,
                     scene::show_cover,
+                    preview::show_preview,
                     scene::apply_view_options,
                 )
                     .chain(),
@@ -172,6 +180,8 @@ pub struct Workspace {
     pub mirror: Option<Mirror>,
     /// How the patches are flattened.
     pub flatten: FlattenOptions,
+    /// Show the sewn cover relaxing instead of C0.
+    pub preview: bool,
     /// The last error, shown in the panel.
     pub error: Option<String>,
 }

@@ -2,17 +2,33 @@
 
 use super::jobs::Jobs;
 use super::pattern::{FlattenStatus, PatternView, PieceQuery, status};
+use super::preview::PreviewSync;
 use super::scene::PanelWidth;
 use super::tools::Tool;
 use super::{ViewOptions, Workspace};
+use crate::cloth::relax::RelaxParams;
 use crate::cover::CoverKind;
 use crate::cover::remesh::VERTEX_RANGE;
 use crate::flatten::Method;
 use crate::mesh::Aabb;
 use crate::mesh::io::{Unit, UpAxis};
+use crate::sim::cloth::{ClothStats, RelaxSettings};
+use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 use std::path::PathBuf;
+
+/// What the patches, pattern and sewn-cover sections show and change.
+#[derive(SystemParam)]
+pub struct Downstream<'w, 's> {
+    tool: ResMut<'w, Tool>,
+    summary: Local<'s, PatchSummary>,
+    pattern_view: ResMut<'w, PatternView>,
+    pieces: PieceQuery<'w, 's>,
+    relax: ResMut<'w, RelaxSettings>,
+    stats: Res<'w, ClothStats>,
+    preview_sync: ResMut<'w, PreviewSync>,
+}
 
 /// Draws the side panel and applies what the user changes.
 pub fn side_panel(
@@ -21,12 +37,9 @@ pub fn side_panel(
     mut view: ResMut<ViewOptions>,
     mut jobs: ResMut<Jobs>,
     mut width: ResMut<PanelWidth>,
-    mut tool: ResMut<Tool>,
-    mut summary: Local<PatchSummary>,
-    mut pattern_view: ResMut<PatternView>,
-    pieces: PieceQuery,
+    mut downstream: Downstream,
 ) -> Result {
-    summary.refresh(&workspace);
+    downstream.summary.refresh(&workspace);
     let ctx = contexts.ctx_mut()?;
     let mut root = egui::Ui::new(
         ctx.clone(),
@@ -46,9 +59,18 @@ pub fn side_panel(
                 ui.separator();
                 cover_section(ui, &mut workspace, &jobs);
                 ui.separator();
-                patches_section(ui, &mut workspace, &mut tool, &summary);
+                let d = &mut downstream;
+                patches_section(ui, &mut workspace, &mut d.tool, &d.summary);
                 ui.separator();
-                pattern_section(ui, &mut workspace, &mut pattern_view, &status(&pieces));
+                pattern_section(ui, &mut workspace, &mut d.pattern_view, &status(&d.pieces));
+                ui.separator();
+                preview_section(
+                    ui,
+                    &mut workspace,
+                    &mut d.relax,
+                    &d.stats,
+                    &mut d.preview_sync,
+                );
                 ui.separator();
                 view_section(ui, &mut view);
                 if let Some(error) = &workspace.error {
@@ -277,26 +299,30 @@ fn patches_section(
         workspace.segmentation_stale = true;
     }
     if !summary.patches.is_empty() {
-        ui.label(format!(
+        let title = format!(
             "{} patches, {} seams, {:.0} mm of seams",
             summary.patches.len(),
             summary.seams,
             summary.seam_length_mm
-        ));
-        for patch in &summary.patches {
-            let [r, g, b, _] = super::scene::patch_colour(patch.id.0)
-                .to_srgba()
-                .to_u8_array();
-            ui.horizontal(|ui| {
-                ui.colored_label(egui::Color32::from_rgb(r, g, b), "■");
-                ui.label(format!(
-                    "patch {}: {:.0} cm², {} vertices",
-                    patch.id.0,
-                    patch.area_mm2 / 100.0,
-                    patch.vertices
-                ));
+        );
+        egui::CollapsingHeader::new(title)
+            .id_salt("patch_list")
+            .show(ui, |ui| {
+                for patch in &summary.patches {
+                    let [r, g, b, _] = super::scene::patch_colour(patch.id.0)
+                        .to_srgba()
+                        .to_u8_array();
+                    ui.horizontal(|ui| {
+                        ui.colored_label(egui::Color32::from_rgb(r, g, b), "■");
+                        ui.label(format!(
+                            "patch {}: {:.0} cm², {} vertices",
+                            patch.id.0,
+                            patch.area_mm2 / 100.0,
+                            patch.vertices
+                        ));
+                    });
+                }
             });
-        }
     }
 }
 
@@ -328,23 +354,37 @@ fn pattern_section(
         });
     }
     if !status.done.is_empty() {
-        egui::Grid::new("flatten_stats")
-            .num_columns(4)
-            .striped(true)
+        let worst = status
+            .done
+            .iter()
+            .map(|(_, f)| f.report.min_ratio)
+            .fold(f64::INFINITY, f64::min);
+        let title = format!(
+            "{} pieces, shortest edge {:.3} × its 3D length",
+            status.done.len(),
+            worst
+        );
+        egui::CollapsingHeader::new(title)
+            .id_salt("flatten_stats")
             .show(ui, |ui| {
-                ui.small("patch");
-                ui.small("min ratio");
-                ui.small("area 2D/3D");
-                ui.small("iterations");
-                ui.end_row();
-                for (piece, flat) in &status.done {
-                    let r = &flat.report;
-                    ui.label(piece.patch.0.to_string());
-                    ui.label(format!("{:.3}", r.min_ratio));
-                    ui.label(format!("{:.3}", r.area_ratio));
-                    ui.label(format!("{} ({:.0} ms)", r.iterations, r.ms));
-                    ui.end_row();
-                }
+                egui::Grid::new("flatten_grid")
+                    .num_columns(4)
+                    .striped(true)
+                    .show(ui, |ui| {
+                        ui.small("patch");
+                        ui.small("min ratio");
+                        ui.small("area 2D/3D");
+                        ui.small("iterations");
+                        ui.end_row();
+                        for (piece, flat) in &status.done {
+                            let r = &flat.report;
+                            ui.label(piece.patch.0.to_string());
+                            ui.label(format!("{:.3}", r.min_ratio));
+                            ui.label(format!("{:.3}", r.area_ratio));
+                            ui.label(format!("{} ({:.0} ms)", r.iterations, r.ms));
+                            ui.end_row();
+                        }
+                    });
             });
     }
     for (piece, reason) in &status.failed {
@@ -352,6 +392,52 @@ fn pattern_section(
             egui::Color32::from_rgb(255, 110, 100),
             format!("patch {}: {reason}", piece.patch.0),
         );
+    }
+}
+
+fn preview_section(
+    ui: &mut egui::Ui,
+    workspace: &mut Workspace,
+    relax: &mut RelaxSettings,
+    stats: &ClothStats,
+    sync: &mut PreviewSync,
+) {
+    ui.strong("Sewn cover");
+    ui.checkbox(&mut workspace.preview, "preview (relax the sewn patterns)")
+        .on_hover_text("The patterns sewn back together, relaxing against the hull");
+    if !workspace.preview {
+        return;
+    }
+    let mut params = relax.0;
+    ui.add(egui::Slider::new(&mut params.iterations, 0..=20).text("passes per tick"));
+    ui.add(egui::Slider::new(&mut params.stiffness, 0.0..=1.0).text("stiffness"));
+    ui.add(egui::Slider::new(&mut params.max_stretch, 0.0..=0.3).text("max stretch"));
+    ui.add(egui::Slider::new(&mut params.shape, 0.0..=1.0).text("shape"));
+    ui.add(egui::Slider::new(&mut params.bending, 0.0..=1.0).text("bending"));
+    if params != relax.0 {
+        relax.0 = params; // read by the next tick
+    }
+    ui.horizontal(|ui| {
+        if ui.button("Defaults").clicked() {
+            relax.0 = RelaxParams::default();
+        }
+        if ui
+            .button("Restart")
+            .on_hover_text("Sew anew from C0")
+            .clicked()
+        {
+            sync.restart = true;
+        }
+    });
+    if stats.ticks > 0 {
+        ui.label(format!(
+            "tick {} · largest strain {:+.1}% · {} pushed out of the hull",
+            stats.ticks,
+            100.0 * stats.max_strain,
+            stats.pushed
+        ));
+    } else {
+        ui.label("waiting for the patterns…");
     }
 }
 

@@ -255,7 +255,7 @@ pub fn show_model(
 /// with the seams drawn, once segmented.
 pub fn show_cover(
     workspace: Res<Workspace>,
-    mut seen: Local<(u64, u64)>,
+    mut seen: Local<(u64, u64, bool)>,
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
     materials: Res<CoverMaterials>,
@@ -263,9 +263,11 @@ pub fn show_cover(
     wireframe: Single<Entity, With<CoverWireframe>>,
     seam_lines: Single<Entity, With<SeamLines>>,
 ) {
+    // The preview draws the cloth over these meshes; turning it off redraws C0.
     let now = (
         workspace.cover_generation,
         workspace.segmentation_generation,
+        workspace.preview,
     );
     if *seen == now {
         return;

@@ -4,6 +4,7 @@
 use super::Workspace;
 use super::jobs::Jobs;
 use super::pattern::PatchSync;
+use crate::sim::cloth::ClothStats;
 use crate::sim::flattening::StillFlattening;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
@@ -28,6 +29,9 @@ impl ScreenshotPlan {
     }
 }
 
+/// With the preview on, the screenshot waits for this many relaxation ticks.
+const PREVIEW_TICKS: u64 = 120;
+
 /// Counts frames down, takes the screenshot when the cover is ready, and exits a few frames
 /// later, once it has been written.
 pub fn take_screenshot(
@@ -38,6 +42,7 @@ pub fn take_screenshot(
     mut exit: MessageWriter<AppExit>,
     sync: Res<PatchSync>,
     flattening: Query<(), StillFlattening>,
+    cloth: Res<ClothStats>,
 ) {
     if let Some(frames_since) = plan.taken_at.as_mut() {
         *frames_since += 1;
@@ -51,7 +56,8 @@ pub fn take_screenshot(
         && !workspace.cover_stale
         && !workspace.segmentation_stale
         && sync.generation == Some(workspace.segmentation_generation)
-        && flattening.is_empty();
+        && flattening.is_empty()
+        && (!workspace.preview || cloth.ticks >= PREVIEW_TICKS);
     if plan.frames_left == 0 && ready {
         let _ = std::fs::remove_file(&plan.path);
         commands

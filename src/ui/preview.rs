@@ -1,0 +1,130 @@
+//! The sewn-cover preview: once every patch is flattened, the patterns are sewn back into one
+//! cloth ([`crate::sim::cloth`]) that relaxes against the hull every fixed tick, and the 3D
+//! view shows it in place of C0. The panel tunes the relaxation live.
+
+use super::Workspace;
+use super::scene::{CoverSurface, CoverWireframe, SeamLines, edge_lines, lines, patch_mesh};
+use crate::sim::cloth::{ClothStats, CoverMesh, HullCollider};
+use crate::sim::flattening::{FlattenFinished, Flattened, PatchPiece, StillFlattening, sew_pieces};
+use bevy::ecs::system::SystemParam;
+use bevy::prelude::*;
+
+/// The seam edges of the previewed cloth, for drawing them where the cloth is.
+#[derive(Component)]
+pub struct PreviewSeams(Vec<[u32; 2]>);
+
+/// Which patterns the preview was sewn from.
+#[derive(Resource, Default)]
+pub struct PreviewSync {
+    /// Bumped whenever a flattening finishes.
+    patterns: u64,
+    /// The (segmentation generation, patterns) the current cloth was sewn from.
+    sewn: Option<(u64, u64)>,
+    /// Set by the panel's reset button: sew anew from C0.
+    pub restart: bool,
+}
+
+/// The patch entities, as the preview reads them.
+#[derive(SystemParam)]
+pub struct Patterns<'w, 's> {
+    finished: MessageReader<'w, 's, FlattenFinished>,
+    pieces: Query<'w, 's, (&'static PatchPiece, Option<&'static Flattened>)>,
+    pending: Query<'w, 's, (), StillFlattening>,
+}
+
+/// The preview's own entities: the cloth and the hull collider.
+type PreviewEntities<'w, 's> = Query<'w, 's, Entity, Or<(With<CoverMesh>, With<HullCollider>)>>;
+
+/// Sews the cloth when the preview is on and the patterns are ready (again after any
+/// change), and removes it when the preview is off.
+pub fn sync_preview(
+    mut commands: Commands,
+    workspace: Res<Workspace>,
+    mut sync: ResMut<PreviewSync>,
+    mut patterns: Patterns,
+    existing: PreviewEntities,
+    mut stats: ResMut<ClothStats>,
+) {
+    let Patterns {
+        finished,
+        pieces,
+        pending,
+    } = &mut patterns;
+    if finished.read().count() > 0 {
+        sync.patterns += 1;
+    }
+    let wanted = (workspace.segmentation_generation, sync.patterns);
+    let current = workspace.preview && sync.sewn == Some(wanted) && !sync.restart;
+    if current {
+        return;
+    }
+    if sync.sewn.is_some() {
+        existing.iter().for_each(|e| commands.entity(e).despawn());
+        sync.sewn = None;
+    }
+    let ready = pending.is_empty() && !pieces.is_empty();
+    if !workspace.preview || !ready {
+        return;
+    }
+    let (Some(geometry), Some(segmentation)) = (&workspace.geometry, &workspace.segmentation)
+    else {
+        return;
+    };
+    let Some(cloth) = sew_pieces(&geometry.target, pieces.iter()) else {
+        return;
+    };
+    let Ok(collider) = HullCollider::new(&geometry.guide.mesh) else {
+        return;
+    };
+    let seams = crate::segment::seams(&geometry.target, segmentation)
+        .into_iter()
+        .flat_map(|s| s.edges)
+        .collect();
+    commands.spawn((CoverMesh(cloth), PreviewSeams(seams)));
+    commands.spawn(collider);
+    *stats = ClothStats::default();
+    sync.sewn = Some(wanted);
+    sync.restart = false;
+}
+
+/// The cover's mesh entities: surface, wireframe and seam lines.
+type CoverLayers<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static Mesh3d,
+        Has<CoverSurface>,
+        Has<CoverWireframe>,
+        Has<SeamLines>,
+    ),
+>;
+
+/// Draws the relaxing cloth in place of C0 (the cover's surface, wireframe and seams follow
+/// it every frame).
+pub fn show_preview(
+    workspace: Res<Workspace>,
+    cloth: Option<Single<(&CoverMesh, &PreviewSeams)>>,
+    mut meshes: ResMut<Assets<Mesh>>,
+    layers: CoverLayers,
+) {
+    let (Some(cloth), Some(segmentation)) = (cloth, &workspace.segmentation) else {
+        return;
+    };
+    let (CoverMesh(cloth), PreviewSeams(seams)) = *cloth;
+    let mesh = cloth.mesh();
+    if mesh.faces.len() != segmentation.labels.len() {
+        return;
+    }
+    for (handle, surface, wireframe, seam_lines) in &layers {
+        let Some(mut asset) = meshes.get_mut(&handle.0) else {
+            continue;
+        };
+        if surface {
+            *asset = patch_mesh(&mesh, segmentation);
+        } else if wireframe {
+            *asset = edge_lines(&mesh);
+        } else if seam_lines {
+            *asset = lines(&mesh, seams);
+        }
+    }
+}
