@@ -2,12 +2,11 @@
 //! camera's 2000-vertex sewn cover; the baseline is one pass over the cloth's edges that only
 //! measures their strain, the least any tick must do.
 
-use coverwright::cloth::relax::{RelaxParams, collide, relax};
+use coverwright::cloth::relax::{Hull, RelaxParams, relax};
 use coverwright::cloth::{Cloth, SewnPiece};
 use coverwright::cover::{self, CoverParams};
 use coverwright::flatten::{FlattenOptions, extract_patch, flatten};
 use coverwright::mesh::TriMesh;
-use coverwright::mesh::parry_bridge::Surface;
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -44,18 +43,17 @@ fn sewn_cover(vertices: usize) -> (Cloth, TriMesh) {
 fn bench_tick(c: &mut Criterion) {
     let (cloth, guide) = sewn_cover(2000);
     eprintln!("cloth: {} vertices", cloth.positions.len());
-    let hull = Surface::new(&guide).expect("hull");
-    let normals = guide.face_normals();
+    let hull = Hull::new(&guide).expect("hull");
     let params = RelaxParams::default();
     let mut group = c.benchmark_group("relax_2000");
     group.bench_function("strain_pass_baseline", |b| {
         b.iter(|| black_box(&cloth).max_strain())
     });
     group.bench_function("tick", |b| {
-        let mut moving = cloth.clone();
+        let (mut moving, mut witness) = (cloth.clone(), Vec::new());
         b.iter(|| {
             relax(&mut moving, &params);
-            collide(&mut moving, &hull, &normals)
+            hull.push_out(&mut moving, &mut witness)
         })
     });
     group.bench_function("relax_only", |b| {
@@ -63,8 +61,8 @@ fn bench_tick(c: &mut Criterion) {
         b.iter(|| relax(&mut moving, &params))
     });
     group.bench_function("collide_only", |b| {
-        let mut moving = cloth.clone();
-        b.iter(|| collide(&mut moving, &hull, &normals))
+        let (mut moving, mut witness) = (cloth.clone(), Vec::new());
+        b.iter(|| hull.push_out(&mut moving, &mut witness))
     });
     group.finish();
 }

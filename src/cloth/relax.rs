@@ -1,11 +1,12 @@
 //! Relaxation, after Igarashi and Hughes 2002 as the paper uses it: a few position-based
 //! passes per tick that pull stretched edges back (softly, then hard past `max_stretch`), let
 //! edges shorten freely (the cloth wrinkles instead), keep each triangle close to its rest shape,
-//! and flatten folds between neighbouring triangles except along seams. [`collide`] then
-//! pushes every vertex that entered the hull back onto its surface.
+//! and flatten folds between neighbouring triangles except along seams. [`Hull::push_out`]
+//! then pushes every vertex that entered the hull back onto its surface.
 
 use super::Cloth;
-use crate::mesh::parry_bridge::Surface;
+use crate::mesh::TriMesh;
+use crate::mesh::parry_bridge::{Surface, SurfaceError};
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -184,16 +185,47 @@ fn limit_stretch(cloth: &mut Cloth, max_stretch: f32) {
     }
 }
 
-/// Pushes every cloth vertex that lies inside the convex hull G (given as `hull` with its face
-/// normals) out onto its surface; returns how many were pushed.
-pub fn collide(cloth: &mut Cloth, hull: &Surface, face_normals: &[Vec3]) -> usize {
-    let mut pushed = 0;
-    for p in &mut cloth.positions {
-        let (q, face) = hull.closest_point(*p);
-        if (*p - q).dot(face_normals[face as usize]) < 0.0 {
-            *p = q;
-            pushed += 1;
-        }
+/// G as the cloth's obstacle: closest points, and per face a corner and the outward normal.
+pub struct Hull {
+    surface: Surface,
+    normals: Vec<Vec3>,
+    corners: Vec<Vec3>,
+}
+
+impl Hull {
+    /// The obstacle for the convex hull mesh `guide`.
+    pub fn new(guide: &TriMesh) -> Result<Hull, SurfaceError> {
+        Ok(Hull {
+            surface: Surface::new(guide)?,
+            normals: guide.face_normals(),
+            corners: guide
+                .faces
+                .iter()
+                .map(|f| guide.positions[f[0] as usize])
+                .collect(),
+        })
     }
-    pushed
+
+    /// Pushes every cloth vertex that lies inside G out onto its surface; returns how many.
+    ///
+    /// `witness` caches, per vertex, a face whose plane the vertex was outside of: for a convex
+    /// G one such plane proves a point outside, so a vertex that stays out costs one dot
+    /// product instead of a closest-point query.
+    pub fn push_out(&self, cloth: &mut Cloth, witness: &mut Vec<u32>) -> usize {
+        witness.resize(cloth.positions.len(), u32::MAX);
+        let mut pushed = 0;
+        for (p, w) in cloth.positions.iter_mut().zip(witness.iter_mut()) {
+            let f = *w as usize;
+            if *w != u32::MAX && (*p - self.corners[f]).dot(self.normals[f]) > 0.0 {
+                continue;
+            }
+            let (q, face) = self.surface.closest_point(*p);
+            *w = face;
+            if (*p - q).dot(self.normals[face as usize]) < 0.0 {
+                *p = q;
+                pushed += 1;
+            }
+        }
+        pushed
+    }
 }

@@ -5,31 +5,39 @@
 //! the opening, drag, detect) to the same chain.
 
 use crate::cloth::Cloth;
-use crate::cloth::relax::{RelaxParams, collide, relax};
+use crate::cloth::relax::{Hull, RelaxParams, relax};
 use crate::mesh::TriMesh;
-use crate::mesh::parry_bridge::{Surface, SurfaceError};
+use crate::mesh::parry_bridge::SurfaceError;
 use bevy::app::{App, FixedUpdate, Plugin};
 use bevy::ecs::prelude::*;
-use glam::Vec3;
 
-/// The cover as cloth.
+/// The cover as cloth, with its contact cache against the hull.
 #[derive(Component, Clone, Debug)]
-pub struct CoverMesh(pub Cloth);
+pub struct CoverMesh {
+    /// The cloth.
+    pub cloth: Cloth,
+    /// Per vertex, a hull face it was last outside of (see [`Hull::push_out`]).
+    witness: Vec<u32>,
+}
+
+impl CoverMesh {
+    /// The cloth as a component.
+    pub fn new(cloth: Cloth) -> Self {
+        CoverMesh {
+            cloth,
+            witness: Vec::new(),
+        }
+    }
+}
 
 /// The hull G the cloth may not enter.
 #[derive(Component)]
-pub struct HullCollider {
-    surface: Surface,
-    face_normals: Vec<Vec3>,
-}
+pub struct HullCollider(pub Hull);
 
 impl HullCollider {
     /// The collider of G.
     pub fn new(guide: &TriMesh) -> Result<Self, SurfaceError> {
-        Ok(HullCollider {
-            surface: Surface::new(guide)?,
-            face_normals: guide.face_normals(),
-        })
+        Hull::new(guide).map(HullCollider)
     }
 }
 
@@ -84,7 +92,7 @@ impl Plugin for ClothPlugin {
 /// Relaxes every cloth with the current settings.
 pub fn relax_cloth(settings: Res<RelaxSettings>, mut cloths: Query<&mut CoverMesh>) {
     for mut cloth in &mut cloths {
-        relax(&mut cloth.0, &settings.0);
+        relax(&mut cloth.cloth, &settings.0);
     }
 }
 
@@ -97,7 +105,10 @@ pub fn collide_cloth(
     let Some(hull) = hull else { return };
     stats.pushed = cloths
         .iter_mut()
-        .map(|mut cloth| collide(&mut cloth.0, &hull.surface, &hull.face_normals))
+        .map(|mut cover| {
+            let CoverMesh { cloth, witness } = &mut *cover;
+            hull.0.push_out(cloth, witness)
+        })
         .sum();
 }
 
@@ -106,6 +117,6 @@ pub fn measure_cloth(cloths: Query<&CoverMesh>, mut stats: ResMut<ClothStats>) {
     stats.ticks += 1;
     stats.max_strain = cloths
         .iter()
-        .map(|c| c.0.max_strain())
+        .map(|c| c.cloth.max_strain())
         .fold(f32::NEG_INFINITY, f32::max);
 }

@@ -80,7 +80,7 @@ pub fn sync_preview(
         .into_iter()
         .flat_map(|s| s.edges)
         .collect();
-    commands.spawn((CoverMesh(cloth), PreviewSeams(seams)));
+    commands.spawn((CoverMesh::new(cloth), PreviewSeams(seams)));
     commands.spawn(collider);
     *stats = ClothStats::default();
     sync.sewn = Some(wanted);
@@ -110,8 +110,8 @@ pub fn show_preview(
     let (Some(cloth), Some(segmentation)) = (cloth, &workspace.segmentation) else {
         return;
     };
-    let (CoverMesh(cloth), PreviewSeams(seams)) = *cloth;
-    let mesh = cloth.mesh();
+    let (cover, PreviewSeams(seams)) = *cloth;
+    let mesh = cover.cloth.mesh();
     if mesh.faces.len() != segmentation.labels.len() {
         return;
     }

@@ -4,12 +4,11 @@
 
 use crate::common::*;
 use coverwright::cloth::opening::{OpenSeam, Opening, cut};
-use coverwright::cloth::relax::{RelaxParams, collide, relax};
+use coverwright::cloth::relax::{Hull, RelaxParams, relax};
 use coverwright::cloth::{Cloth, SewError, SewnPiece};
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlatPatch, FlattenOptions, extract_patch, flatten};
 use coverwright::mesh::TriMesh;
-use coverwright::mesh::parry_bridge::Surface;
 use coverwright::mesh::sorted_edge;
 use coverwright::segment::SeamId;
 use coverwright::segment::auto::{AutoOptions, auto_segment};
@@ -84,13 +83,13 @@ fn the_sewn_cover_relaxes_outside_the_hull_within_its_stretch() {
             cloth.edges.iter().any(|e| e.seam),
             "{name}: seams are marked"
         );
-        let hull = Surface::new(&s.guide).unwrap();
-        let normals = s.guide.face_normals();
+        let hull = Hull::new(&s.guide).unwrap();
+        let mut witness = Vec::new();
         let params = RelaxParams::default();
         let start = cloth.positions.clone();
         for _ in 0..60 {
             relax(&mut cloth, &params);
-            collide(&mut cloth, &hull, &normals);
+            hull.push_out(&mut cloth, &mut witness);
         }
         assert!(cloth.positions.iter().all(|p| p.is_finite()), "{name}: NaN");
         let inside = cloth
@@ -114,10 +113,10 @@ fn the_sewn_cover_relaxes_outside_the_hull_within_its_stretch() {
             .fold(0.0, f32::max);
         assert!(moved < 10.0, "{name}: a vertex moved {moved} mm");
         // Deterministic.
-        let mut again = s.cloth().unwrap();
+        let (mut again, mut again_witness) = (s.cloth().unwrap(), Vec::new());
         for _ in 0..60 {
             relax(&mut again, &params);
-            collide(&mut again, &hull, &normals);
+            hull.push_out(&mut again, &mut again_witness);
         }
         assert!(again == cloth, "{name}: not the same twice");
     }

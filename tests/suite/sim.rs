@@ -166,7 +166,7 @@ fn the_sewn_cover_relaxes_tick_by_tick_with_settings_changed_live() {
     let cloth =
         sew_pieces(&geometry.target, query.iter(app.world())).expect("every piece flattened");
     let start = cloth.positions.clone();
-    let entity = app.world_mut().spawn(CoverMesh(cloth)).id();
+    let entity = app.world_mut().spawn(CoverMesh::new(cloth)).id();
     app.world_mut()
         .spawn(HullCollider::new(&geometry.guide.mesh).unwrap());
     // No passes: the cloth stays put, but the ticks count.
@@ -181,7 +181,11 @@ fn the_sewn_cover_relaxes_tick_by_tick_with_settings_changed_live() {
     let stats = *app.world().resource::<ClothStats>();
     assert_eq!(stats.ticks - ticks_before, 5, "one tick per update");
     assert_eq!(
-        app.world().get::<CoverMesh>(entity).unwrap().0.positions,
+        app.world()
+            .get::<CoverMesh>(entity)
+            .unwrap()
+            .cloth
+            .positions,
         start
     );
     // The default passes, switched on while it runs: the cloth moves, stays out of G and within
@@ -190,7 +194,7 @@ fn the_sewn_cover_relaxes_tick_by_tick_with_settings_changed_live() {
     for _ in 0..30 {
         app.update();
     }
-    let cloth = &app.world().get::<CoverMesh>(entity).unwrap().0;
+    let cloth = &app.world().get::<CoverMesh>(entity).unwrap().cloth;
     assert_ne!(cloth.positions, start);
     assert!(cloth.positions.iter().all(|p| p.is_finite()));
     let stats = *app.world().resource::<ClothStats>();
