@@ -135,7 +135,7 @@ fn shared_mesh_patches_flatten_shrink_free() {
         let model = load(&dir.join(file), &opts).unwrap();
         for (kind, patches) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
             let mesh = cover_of(&model.points, kind);
-            for seed in [0, 1] {
+            for seed in [0, 1, 2] {
                 for options in floors() {
                     let auto = AutoOptions {
                         patches,
