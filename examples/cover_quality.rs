@@ -3,20 +3,13 @@
 //! to the hull. Each argument is `FILE` or `FILE:UNIT` or `FILE:UNIT:UP`, e.g. `teapot.stl:cm:z`.
 
 use coverwright::cover::{self, CoverKind, CoverParams, VertexKind, metrics};
-use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis};
 use coverwright::mesh::{Aabb, corner_angle};
-use std::path::PathBuf;
+
+mod common;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let models: Vec<(String, Vec<glam::Vec3>)> = if args.is_empty() {
-        vec![(
-            "demo camera".into(),
-            coverwright::mesh::demo::camera().positions,
-        )]
-    } else {
-        args.iter().filter_map(|arg| load(arg)).collect()
-    };
+    let models = common::models(&args);
     println!(
         "| model | cover | vertices | min angle | >=30 deg | <15 deg (not at a corner) | edge CV | hull distance / diagonal |"
     );
@@ -58,29 +51,6 @@ fn main() {
                 q.edge_length_cv,
                 100.0 * distance / diagonal
             );
-        }
-    }
-}
-
-/// Loads `FILE[:UNIT[:UP]]`, printing the error and skipping the file when it cannot be read.
-fn load(arg: &str) -> Option<(String, Vec<glam::Vec3>)> {
-    let mut parts = arg.split(':');
-    let path = PathBuf::from(parts.next().unwrap_or_default());
-    let unit = parts
-        .next()
-        .and_then(|u| <Unit as clap::ValueEnum>::from_str(u, true).ok());
-    let up = parts
-        .next()
-        .and_then(|a| <UpAxis as clap::ValueEnum>::from_str(a, true).ok())
-        .unwrap_or_default();
-    let name = path
-        .file_name()
-        .map_or(arg.to_string(), |n| n.to_string_lossy().into_owned());
-    match io::load(&path, &LoadOptions { unit, up }) {
-        Ok(model) => Some((name, model.points)),
-        Err(e) => {
-            eprintln!("{e}");
-            None
         }
     }
 }

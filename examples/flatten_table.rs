@@ -6,23 +6,16 @@
 
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, FlattenReport, Method, extract_patch, flatten};
-use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis};
 use coverwright::segment::auto::{AutoOptions, auto_segment};
-use std::path::PathBuf;
+
+mod common;
 
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let min_ratio = take_option(&mut args, "--min-ratio").map_or(0.94, |v| v.parse().unwrap());
     let vertices = take_option(&mut args, "--vertices").map_or(1000, |v| v.parse().unwrap());
     let summary = take_flag(&mut args, "--summary");
-    let models: Vec<(String, Vec<glam::Vec3>)> = if args.is_empty() {
-        vec![(
-            "demo camera".into(),
-            coverwright::mesh::demo::camera().positions,
-        )]
-    } else {
-        args.iter().map(|arg| load(arg)).collect()
-    };
+    let models = common::models(&args);
     println!(
         "| model | patch | method | vertices | ms | min ratio | p05 | mean | max | shortened | area 2D/3D | L2 | Linf | angle (rad) | flips | overlaps | iterations | final scale |"
     );
@@ -135,22 +128,4 @@ fn take_flag(args: &mut Vec<String>, name: &str) -> bool {
     let found = args.iter().any(|a| a == name);
     args.retain(|a| a != name);
     found
-}
-
-fn load(arg: &str) -> (String, Vec<glam::Vec3>) {
-    let mut parts = arg.split(':');
-    let path = PathBuf::from(parts.next().unwrap());
-    let unit = parts.next().map(|u| match u {
-        "cm" => Unit::Cm,
-        "m" => Unit::M,
-        "in" => Unit::In,
-        _ => Unit::Mm,
-    });
-    let up = match parts.next() {
-        Some("z") => UpAxis::Z,
-        _ => UpAxis::Y,
-    };
-    let model = io::load(&path, &LoadOptions { unit, up }).expect("load");
-    let name = path.file_name().unwrap().to_string_lossy().into_owned();
-    (name, model.points)
 }
