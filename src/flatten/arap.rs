@@ -23,7 +23,6 @@ pub struct Arap<'a> {
     local: &'a [[DVec2; 3]],
     /// Per face, per corner k: half the cotangent at k, the weight of the opposite edge.
     cot: Vec<[f64; 3]>,
-    pins: [u32; 2],
     /// Unknown index per vertex (`usize::MAX` when pinned).
     free: Vec<usize>,
     unknowns: usize,
@@ -55,16 +54,10 @@ impl<'a> Arap<'a> {
             disk,
             local,
             cot,
-            pins,
             free,
             unknowns,
             system,
         })
-    }
-
-    /// The pinned vertices.
-    pub fn pins(&self) -> [u32; 2] {
-        self.pins
     }
 
     /// Factors the global step's matrix for these edge weights (reused while they hold).
