@@ -87,9 +87,10 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         let ratios = edge_ratios(disk, &uv, &lengths);
         let shortened = ratios.iter().filter(|&&r| r < floor).count();
         history.push(shortened);
+        // Also true when nothing is shortened.
         let worst = ratios.iter().copied().fold(f64::INFINITY, f64::min);
         let close_enough = worst >= floor * (1.0 - FINISH_SLACK);
-        if shortened == 0 || close_enough || iteration == options.max_iterations {
+        if close_enough || iteration == options.max_iterations {
             break;
         }
         let mut reweighted = false;
