@@ -106,9 +106,13 @@ fn pull_toward_rest_shapes(cloth: &Cloth, weight: f32, delta: &mut [Vec3], count
 pub fn fit_rest_shape(p: [Vec3; 3], rest: &[Vec2; 3]) -> Option<[Vec3; 3]> {
     let centre = (p[0] + p[1] + p[2]) / 3.0;
     let normal = (p[1] - p[0]).cross(p[2] - p[0]);
-    let area = 0.5 * normal.length();
+    let twice_area = normal.length();
+    let area = 0.5 * twice_area;
     let e1 = (p[1] - p[0]).try_normalize()?;
-    let e2 = normal.try_normalize()?.cross(e1);
+    if twice_area <= f32::MIN_POSITIVE {
+        return None;
+    }
+    let e2 = (normal / twice_area).cross(e1);
     let rest_centre = (rest[0] + rest[1] + rest[2]) / 3.0;
     let rest_area = 0.5 * (rest[1] - rest[0]).perp_dot(rest[2] - rest[0]).abs();
     let scale = if rest_area > area && rest_area > 0.0 {
@@ -149,11 +153,10 @@ fn flatten_folds(cloth: &Cloth, weight: f32, delta: &mut [Vec3], count: &mut [f3
             cloth.positions[c],
             cloth.positions[d],
         );
+        // The mean of the two faces' normals, weighted by their areas.
         let n1 = (pb - pa).cross(pc - pa);
         let n2 = (pd - pa).cross(pb - pa);
-        let Some(normal) = (n1.try_normalize().zip(n2.try_normalize()))
-            .and_then(|(n1, n2)| (n1 + n2).try_normalize())
-        else {
+        let Some(normal) = (n1 + n2).try_normalize() else {
             continue;
         };
         let hc = (pc - pa).dot(normal);
