@@ -354,13 +354,6 @@ pub fn ratio_colour(ratio: f64) -> egui::Color32 {
 /// Shortened edges after the ARAP start and after each refinement iteration, one line per
 /// patch in its colour, on a log scale (the counts fall by orders of magnitude).
 fn convergence_plot(ui: &mut egui::Ui, done: &[(&PatchPiece, &FlatPatch)], height: f32) {
-    ui.small("shortened edges per iteration");
-    let (response, painter) = ui.allocate_painter(
-        egui::vec2(ui.available_width(), height - 16.0),
-        egui::Sense::hover(),
-    );
-    let rect = response.rect.shrink(6.0);
-    painter.rect_filled(response.rect, 4.0, egui::Color32::from_gray(24));
     let longest = done
         .iter()
         .map(|(_, f)| f.report.history.len())
@@ -371,6 +364,17 @@ fn convergence_plot(ui: &mut egui::Ui, done: &[(&PatchPiece, &FlatPatch)], heigh
         .flat_map(|(_, f)| f.report.history.iter().copied())
         .max()
         .unwrap_or(0);
+    ui.small(if highest > 0 {
+        format!("shortened edges per iteration (log scale, top {highest})")
+    } else {
+        "shortened edges per iteration".to_string()
+    });
+    let (response, painter) = ui.allocate_painter(
+        egui::vec2(ui.available_width(), height - 16.0),
+        egui::Sense::hover(),
+    );
+    let rect = response.rect.shrink(6.0);
+    painter.rect_filled(response.rect, 4.0, egui::Color32::from_gray(24));
     if longest < 2 || highest == 0 {
         painter.text(
             rect.center(),
@@ -385,13 +389,6 @@ fn convergence_plot(ui: &mut egui::Ui, done: &[(&PatchPiece, &FlatPatch)], heigh
     painter.line_segment([rect.left_bottom(), rect.right_bottom()], axis);
     painter.line_segment([rect.left_bottom(), rect.left_top()], axis);
     let font = egui::FontId::proportional(11.0);
-    painter.text(
-        rect.left_top(),
-        egui::Align2::LEFT_TOP,
-        highest.to_string(),
-        font.clone(),
-        egui::Color32::GRAY,
-    );
     painter.text(
         rect.right_bottom(),
         egui::Align2::RIGHT_BOTTOM,
