@@ -64,7 +64,8 @@ enum Command {
         #[command(flatten)]
         load: LoadArgs,
     },
-    /// Build the cover geometry of a model and write hull.obj, cover.obj, design.json, report.json.
+    /// Build the cover of a model, cut it into patches and flatten them: writes hull.obj,
+    /// cover.obj, patches/, design.json and report.json.
     Design {
         /// The model file (OBJ, STL, PLY, glTF/GLB, XYZ).
         model: PathBuf,
