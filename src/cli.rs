@@ -391,7 +391,21 @@ fn flatten_one(
     report: Option<&Path>,
 ) -> Result<()> {
     let mesh = io::load_obj_exact(path)?;
-    let flat = flatten(&mesh, options).with_context(|| format!("{}", path.display()))?;
+    let flat = flatten(&mesh, options).map_err(|e| {
+        // Exporters often split vertices at texture seams: say so, it is the likely cause.
+        let mut seen = std::collections::HashSet::new();
+        let copies = mesh
+            .positions
+            .iter()
+            .filter(|p| !seen.insert(p.to_array().map(f32::to_bits)))
+            .count();
+        let hint = if copies > 0 {
+            format!(" ({copies} vertices repeat an earlier one's position: weld them first)")
+        } else {
+            String::new()
+        };
+        anyhow::anyhow!("{}: {e}{hint}", path.display())
+    })?;
     write_pattern_obj(out, &flat.uv, &mesh.faces)
         .with_context(|| format!("{}: cannot write", out.display()))?;
     if let Some(report_path) = report {

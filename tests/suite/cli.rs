@@ -354,6 +354,21 @@ fn flatten_keeps_the_patch_order_and_reports() {
             assert_eq!(report["shortened_edges"], 0);
         }
     }
+    // Two triangles that share an edge only by position: a seam split, as exporters write it.
+    let split = dir.join("split.obj");
+    std::fs::write(
+        &split,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 4 5 6\n",
+    )
+    .unwrap();
+    let out = coverwright(&[
+        "flatten",
+        split.to_str().unwrap(),
+        "--out",
+        dir.join("y.obj").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("weld them"), "{}", stderr(&out));
     let closed = design_dir.join("cover.obj");
     let out = coverwright(&[
         "flatten",
