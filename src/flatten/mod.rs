@@ -75,7 +75,8 @@ pub enum FlattenError {
     Empty,
     /// Not a topological disk: only a disk lies flat without cuts.
     #[error(
-        "the patch is not a disk ({components} pieces, {boundaries} boundary loops, Euler characteristic {euler}): cut it with a seam"
+        "the patch is not a disk ({components} pieces, {boundaries} boundary loops, Euler characteristic {euler}): {}",
+        disk_advice(*.components, *.boundaries)
     )]
     NotADisk {
         /// Connected pieces.
@@ -94,6 +95,15 @@ pub enum FlattenError {
     /// The linear solver failed (should not happen on a valid disk).
     #[error("the linear solve failed: {0}")]
     Solver(String),
+}
+
+/// What to do with a patch that is not a disk.
+fn disk_advice(components: usize, boundaries: usize) -> &'static str {
+    match (components, boundaries) {
+        (c, _) if c > 1 => "it is in several pieces: make each its own patch",
+        (_, 0) => "it is closed: cut it open with a seam",
+        _ => "it is a ring or has holes: cut it with a seam from one border to another",
+    }
 }
 
 /// Flattens one patch mesh (a disk). Deterministic: same mesh and options, same result.
