@@ -1,8 +1,10 @@
 //! Benchmark of one relaxation tick (the default passes, then the push out of G) on the demo
-//! camera's 2000-vertex sewn cover; the baseline is one pass over the cloth's edges that only
-//! measures their strain, the least any tick must do.
+//! camera's 2000-vertex sewn cover, and a whole uncovering test on it; the baseline is one pass
+//! over the cloth's edges that only measures their strain, the least any tick must do.
 
 use coverwright::cloth::relax::{Hull, RelaxParams, relax};
+use coverwright::cloth::opening::{OpenSeam, Opening};
+use coverwright::cloth::uncover::{Uncover, UncoverParams};
 use coverwright::cloth::{Cloth, SewnPiece};
 use coverwright::cover::{self, CoverParams};
 use coverwright::flatten::{FlattenOptions, extract_patch, flatten};
@@ -11,8 +13,8 @@ use coverwright::segment::auto::{AutoOptions, auto_segment};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
-/// The demo camera's sewn cover at `vertices`, and its G.
-fn sewn_cover(vertices: usize) -> (Cloth, TriMesh) {
+/// The demo camera's sewn cover at `vertices`, its G, and its seams.
+fn sewn_cover(vertices: usize) -> (Cloth, TriMesh, Vec<coverwright::segment::Seam>) {
     let camera = coverwright::mesh::demo::camera();
     let params = CoverParams {
         vertices,
@@ -37,11 +39,12 @@ fn sewn_cover(vertices: usize) -> (Cloth, TriMesh) {
         })
         .collect();
     let cloth = Cloth::sewn(&geometry.target, &sewn).expect("sewn");
-    (cloth, geometry.guide.mesh)
+    let seams = coverwright::segment::seams(&geometry.target, &segmentation);
+    (cloth, geometry.guide.mesh, seams)
 }
 
 fn bench_tick(c: &mut Criterion) {
-    let (cloth, guide) = sewn_cover(2000);
+    let (cloth, guide, seams) = sewn_cover(2000);
     eprintln!("cloth: {} vertices", cloth.positions.len());
     let hull = Hull::new(&guide).expect("hull");
     let params = RelaxParams::default();
@@ -63,6 +66,21 @@ fn bench_tick(c: &mut Criterion) {
     group.bench_function("collide_only", |b| {
         let (mut moving, mut witness) = (cloth.clone(), Vec::new());
         b.iter(|| hull.push_out(&mut moving, &mut witness))
+    });
+    // A whole uncovering test: every seam of the first patch open.
+    let open: Vec<OpenSeam> = seams
+        .iter()
+        .filter(|s| s.patches.contains(&seams[0].patches[0]))
+        .map(|s| OpenSeam { seam: s.id, fraction: 1.0 })
+        .collect();
+    let opening = Opening::from_seams(&cloth.positions, &seams, &open).expect("opening");
+    let uncover_params = UncoverParams::default();
+    group.sample_size(10);
+    group.bench_function("uncover_one_patch_open", |b| {
+        b.iter(|| {
+            let mut test = Uncover::new(cloth.clone(), &opening, &guide).expect("test");
+            test.run(&uncover_params).expect("verdict")
+        })
     });
     group.finish();
 }

@@ -9,6 +9,7 @@
 
 pub mod opening;
 pub mod relax;
+pub mod uncover;
 
 use crate::mesh::{TriMesh, sorted_edge};
 use glam::{DVec2, Vec2, Vec3};
@@ -118,6 +119,23 @@ impl Cloth {
             positions: self.positions.clone(),
             faces: self.faces.clone(),
         }
+    }
+
+    /// The `q` quantile (0 to 1) of the edges' strains.
+    pub fn strain_quantile(&self, q: f32) -> f32 {
+        let mut strains: Vec<f32> = self
+            .edges
+            .iter()
+            .map(|e| {
+                let [a, b] = e.vertices;
+                self.positions[a as usize].distance(self.positions[b as usize]) / e.rest - 1.0
+            })
+            .collect();
+        if strains.is_empty() {
+            return 0.0;
+        }
+        let k = ((strains.len() - 1) as f32 * q.clamp(0.0, 1.0)).round() as usize;
+        *strains.select_nth_unstable_by(k, f32::total_cmp).1
     }
 
     /// The largest strain over all edges: current length / rest length - 1 (0 at rest,

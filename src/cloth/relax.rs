@@ -209,6 +209,11 @@ impl Hull {
         })
     }
 
+    /// The outward normal of the face of G nearest to `p`.
+    pub fn normal_near(&self, p: Vec3) -> Vec3 {
+        self.normals[self.surface.closest_point(p).1 as usize]
+    }
+
     /// Pushes every cloth vertex that lies inside G out onto its surface; returns how many.
     ///
     /// `witness` caches, per vertex, a face whose plane the vertex was outside of: for a convex

@@ -5,6 +5,7 @@
 use crate::common::*;
 use coverwright::cloth::opening::{OpenSeam, Opening, cut};
 use coverwright::cloth::relax::{Hull, RelaxParams, relax};
+use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict};
 use coverwright::cloth::{Cloth, SewError, SewnPiece};
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlatPatch, FlattenOptions, extract_patch, flatten};
@@ -260,4 +261,101 @@ fn cutting_an_opening_parts_the_cloth_there_only() {
             "a copy starts where its vertex is"
         );
     }
+}
+
+/// A 100 mm cube's cover in its six faces, sewn, with the seams of its top face.
+fn cube_with_top_seams() -> (Sewing, Vec<coverwright::segment::Seam>, Vec<SeamId>) {
+    let points = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
+    let s = sewing(&points, CoverKind::Wrapping);
+    let segmentation = auto_segment(&s.target, &AutoOptions::default()).unwrap();
+    let patches = segmentation.patches(&s.target);
+    let height = |p: &coverwright::segment::Patch| {
+        p.faces
+            .iter()
+            .map(|&f| s.target.triangle(f as usize)[0].y)
+            .sum::<f32>()
+            / p.faces.len() as f32
+    };
+    let top = patches
+        .iter()
+        .max_by(|a, b| height(a).total_cmp(&height(b)))
+        .unwrap()
+        .id;
+    let seams = coverwright::segment::seams(&s.target, &segmentation);
+    let around_top = seams
+        .iter()
+        .filter(|s| s.patches.contains(&top))
+        .map(|s| s.id)
+        .collect();
+    (s, seams, around_top)
+}
+
+fn uncover(s: &Sewing, seams: &[coverwright::segment::Seam], open: &[OpenSeam]) -> Uncover {
+    let opening = Opening::from_seams(&s.target.positions, seams, open).unwrap();
+    let mut test = Uncover::new(s.cloth().unwrap(), &opening, &s.guide).unwrap();
+    test.run(&UncoverParams::default()).unwrap();
+    test
+}
+
+#[test]
+fn an_open_box_comes_off_and_a_slit_is_stuck() {
+    let (s, seams, around_top) = cube_with_top_seams();
+    assert_eq!(
+        seams.len(),
+        12,
+        "a cube's six faces meet along twelve seams"
+    );
+    assert_eq!(around_top.len(), 4);
+    let whole = |id| OpenSeam {
+        seam: id,
+        fraction: 1.0,
+    };
+    let open_box = uncover(
+        &s,
+        &seams,
+        &around_top.iter().map(|&id| whole(id)).collect::<Vec<_>>(),
+    );
+    assert_eq!(
+        open_box.verdict,
+        Some((Verdict::Success, None)),
+        "covered {:?}",
+        open_box.covered_history
+    );
+    let slit = uncover(
+        &s,
+        &seams,
+        &[OpenSeam {
+            seam: around_top[0],
+            fraction: 0.1,
+        }],
+    );
+    assert_eq!(
+        slit.verdict.map(|v| v.0),
+        Some(Verdict::Stuck),
+        "covered {:?}",
+        slit.covered_history
+    );
+    for test in [&open_box, &slit] {
+        assert!(test.cloth.positions.iter().all(|p| p.is_finite()), "no NaN");
+        // Coverage never rises by more than noise.
+        for w in test.covered_history.windows(2) {
+            assert!(
+                w[1] <= w[0] + w[0] / 50 + 2,
+                "coverage rose: {:?}",
+                test.covered_history
+            );
+        }
+    }
+    // The same input, the same verdict and history, bit for bit.
+    let again = uncover(
+        &s,
+        &seams,
+        &[OpenSeam {
+            seam: around_top[0],
+            fraction: 0.1,
+        }],
+    );
+    assert_eq!(again.verdict, slit.verdict);
+    assert_eq!(again.covered_history, slit.covered_history);
+    assert_eq!(again.cloth, slit.cloth);
 }
