@@ -18,7 +18,8 @@
 //! (a real cloth would not give that much: the verdict errs on the safe side), or the
 //! iteration cap is reached. A patch whose seams are all open falls away before the test.
 //!
-//! Status: right on the cases the tests check (an open box comes off, a slit is stuck); not
+//! Status: right on the cases the tests check (an open box comes off, a slit is stuck), but on
+//! most shared meshes it still says stuck where a top patch's seams are all open, so it is not
 //! yet run by the ECS, the CLI or the window.
 
 use super::Cloth;
