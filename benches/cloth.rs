@@ -2,8 +2,8 @@
 //! camera's 2000-vertex sewn cover, and a whole uncovering test on it; the baseline is one pass
 //! over the cloth's edges that only measures their strain, the least any tick must do.
 
-use coverwright::cloth::relax::{Hull, RelaxParams, relax};
 use coverwright::cloth::opening::{OpenSeam, Opening};
+use coverwright::cloth::relax::{Hull, RelaxParams, relax};
 use coverwright::cloth::uncover::{Uncover, UncoverParams};
 use coverwright::cloth::{Cloth, SewnPiece};
 use coverwright::cover::{self, CoverParams};
@@ -71,7 +71,10 @@ fn bench_tick(c: &mut Criterion) {
     let open: Vec<OpenSeam> = seams
         .iter()
         .filter(|s| s.patches.contains(&seams[0].patches[0]))
-        .map(|s| OpenSeam { seam: s.id, fraction: 1.0 })
+        .map(|s| OpenSeam {
+            seam: s.id,
+            fraction: 1.0,
+        })
         .collect();
     let opening = Opening::from_seams(&cloth.positions, &seams, &open).expect("opening");
     let uncover_params = UncoverParams::default();
