@@ -6,6 +6,7 @@
 
 use super::Cloth;
 use crate::mesh::sorted_edge;
+use crate::mesh::union_find::UnionFind;
 use crate::segment::{Seam, SeamId};
 use std::collections::{BTreeSet, HashMap};
 
@@ -129,29 +130,21 @@ pub fn cut(cloth: &mut Cloth, opening: &Opening) -> Vec<u32> {
         let faces = &around[&v];
         // Group the faces around v: two faces stay together when they share an edge at v
         // that is not open.
-        let mut group: Vec<usize> = (0..faces.len()).collect();
-        fn root(group: &mut [usize], mut i: usize) -> usize {
-            while group[i] != i {
-                group[i] = group[group[i]];
-                i = group[i];
-            }
-            i
-        }
+        let mut group = UnionFind::new(faces.len());
         for i in 0..faces.len() {
             for j in i + 1..faces.len() {
                 let shared = shared_edge_at(&cloth.faces[faces[i]], &cloth.faces[faces[j]], v);
                 if let Some(w) = shared
                     && !opening.edges.contains(&sorted_edge(v, w))
                 {
-                    let (ri, rj) = (root(&mut group, i), root(&mut group, j));
-                    group[ri.max(rj)] = ri.min(rj);
+                    group.union(i, j);
                 }
             }
         }
         let mut copy_of_root: HashMap<usize, u32> = HashMap::new();
-        let keeper = root(&mut group, 0);
+        let keeper = group.find(0);
         for (i, &f) in faces.iter().enumerate() {
-            let r = root(&mut group, i);
+            let r = group.find(i);
             if r == keeper {
                 continue; // the first side keeps the vertex
             }

@@ -26,6 +26,7 @@ use super::Cloth;
 use super::opening::{Opening, cut};
 use super::relax::{Hull, RelaxParams, relax};
 use crate::mesh::parry_bridge::{Surface, SurfaceError};
+use crate::mesh::union_find::UnionFind;
 use crate::mesh::{TriMesh, sorted_edge};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -415,22 +416,14 @@ impl PartialOrd for Entry {
 /// Drops every part of the cloth that the opening cut loose (a patch whose seams are all open
 /// is not sewn to anything: it falls away), keeping the largest connected part.
 fn keep_largest_piece(cloth: &mut Cloth) {
-    let mut parent: Vec<usize> = (0..cloth.faces.len()).collect();
-    fn root(parent: &mut [usize], mut i: usize) -> usize {
-        while parent[i] != i {
-            parent[i] = parent[parent[i]];
-            i = parent[i];
-        }
-        i
-    }
+    let mut pieces = UnionFind::new(cloth.faces.len());
     let mut first_face: std::collections::HashMap<[u32; 2], usize> =
         std::collections::HashMap::new();
     for (f, face) in cloth.faces.iter().enumerate() {
         for k in 0..3 {
             let key = sorted_edge(face[k], face[(k + 1) % 3]);
             if let Some(&g) = first_face.get(&key) {
-                let (a, b) = (root(&mut parent, f), root(&mut parent, g));
-                parent[a.max(b)] = a.min(b);
+                pieces.union(f, g);
             } else {
                 first_face.insert(key, f);
             }
@@ -438,7 +431,7 @@ fn keep_largest_piece(cloth: &mut Cloth) {
     }
     let mut size = vec![0usize; cloth.faces.len()];
     for f in 0..cloth.faces.len() {
-        size[root(&mut parent, f)] += 1;
+        size[pieces.find(f)] += 1;
     }
     let Some(largest) = (0..size.len()).max_by_key(|&r| (size[r], std::cmp::Reverse(r))) else {
         return;
@@ -447,7 +440,7 @@ fn keep_largest_piece(cloth: &mut Cloth) {
         return;
     }
     let keep: Vec<bool> = (0..cloth.faces.len())
-        .map(|f| root(&mut parent, f) == largest)
+        .map(|f| pieces.find(f) == largest)
         .collect();
     let kept = |f: &usize| keep[*f];
     let faces: Vec<usize> = (0..cloth.faces.len()).filter(kept).collect();

@@ -13,6 +13,7 @@ pub mod metrics;
 pub mod shrink_free;
 mod sparse;
 
+use crate::mesh::union_find::UnionFind;
 use crate::mesh::{TriMesh, sorted_edge};
 use crate::segment::Patch;
 use glam::{DVec2, DVec3};
@@ -241,20 +242,12 @@ impl Disk {
 
 /// Connected pieces among the used vertices, joined by edges.
 fn components(mesh: &TriMesh, edges: &[[u32; 2]], used: &[bool]) -> usize {
-    let mut parent: Vec<u32> = (0..mesh.positions.len() as u32).collect();
-    fn root(parent: &mut [u32], mut v: u32) -> u32 {
-        while parent[v as usize] != v {
-            parent[v as usize] = parent[parent[v as usize] as usize];
-            v = parent[v as usize];
-        }
-        v
-    }
+    let mut sets = UnionFind::new(mesh.positions.len());
     for &[a, b] in edges {
-        let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
-        parent[ra.max(rb) as usize] = ra.min(rb);
+        sets.union(a as usize, b as usize);
     }
-    (0..parent.len() as u32)
-        .filter(|&v| used[v as usize] && root(&mut parent, v) == v)
+    (0..mesh.positions.len())
+        .filter(|&v| used[v] && sets.find(v) == v)
         .count()
 }
 

@@ -7,6 +7,7 @@
 pub mod demo;
 pub mod io;
 pub mod parry_bridge;
+pub mod union_find;
 
 use glam::Vec3;
 

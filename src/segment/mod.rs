@@ -11,6 +11,7 @@ pub mod auto;
 pub mod edit;
 pub mod symmetry;
 
+use crate::mesh::union_find::UnionFind;
 use crate::mesh::{TriMesh, sorted_edge, triangle_area};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
@@ -329,27 +330,16 @@ pub(crate) fn topology(mesh: &TriMesh, faces: &[u32]) -> (usize, i64) {
         .filter(|&(_, n)| *n == 1)
         .map(|(&e, _)| e)
         .collect();
-    let mut degree: HashMap<u32, usize> = HashMap::new();
-    for &[a, b] in &border {
-        *degree.entry(a).or_default() += 1;
-        *degree.entry(b).or_default() += 1;
-    }
     // Count border loops as connected components of the border edges.
-    let mut parent: HashMap<u32, u32> = degree.keys().map(|&v| (v, v)).collect();
-    fn root(parent: &mut HashMap<u32, u32>, mut v: u32) -> u32 {
-        while parent[&v] != v {
-            v = parent[&v];
-        }
-        v
-    }
+    let mut sets = UnionFind::new(mesh.positions.len());
     for &[a, b] in &border {
-        let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
-        if ra != rb {
-            parent.insert(ra.max(rb), ra.min(rb));
-        }
+        sets.union(a as usize, b as usize);
     }
-    let keys: Vec<u32> = parent.keys().copied().collect();
-    let mut roots: Vec<u32> = keys.into_iter().map(|v| root(&mut parent, v)).collect();
+    let mut roots: Vec<usize> = border
+        .iter()
+        .flatten()
+        .map(|&v| sets.find(v as usize))
+        .collect();
     roots.sort_unstable();
     roots.dedup();
     (roots.len(), euler)
