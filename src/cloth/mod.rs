@@ -121,16 +121,17 @@ impl Cloth {
         }
     }
 
+    /// Each edge's strain: current length / rest length - 1 (0 at rest, negative when slack).
+    pub fn edge_strains(&self) -> impl Iterator<Item = f32> + '_ {
+        self.edges.iter().map(|e| {
+            let [a, b] = e.vertices;
+            self.positions[a as usize].distance(self.positions[b as usize]) / e.rest - 1.0
+        })
+    }
+
     /// The `q` quantile (0 to 1) of the edges' strains.
     pub fn strain_quantile(&self, q: f32) -> f32 {
-        let mut strains: Vec<f32> = self
-            .edges
-            .iter()
-            .map(|e| {
-                let [a, b] = e.vertices;
-                self.positions[a as usize].distance(self.positions[b as usize]) / e.rest - 1.0
-            })
-            .collect();
+        let mut strains: Vec<f32> = self.edge_strains().collect();
         if strains.is_empty() {
             return 0.0;
         }
@@ -138,16 +139,9 @@ impl Cloth {
         *strains.select_nth_unstable_by(k, f32::total_cmp).1
     }
 
-    /// The largest strain over all edges: current length / rest length - 1 (0 at rest,
-    /// negative when every edge is slack).
+    /// The largest strain over all edges (negative when every edge is slack).
     pub fn max_strain(&self) -> f32 {
-        self.edges
-            .iter()
-            .map(|e| {
-                let [a, b] = e.vertices;
-                self.positions[a as usize].distance(self.positions[b as usize]) / e.rest - 1.0
-            })
-            .fold(f32::NEG_INFINITY, f32::max)
+        self.edge_strains().fold(f32::NEG_INFINITY, f32::max)
     }
 }
 

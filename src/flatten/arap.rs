@@ -20,7 +20,6 @@ const MIN_COT: f64 = 0.01;
 /// The fixed part of an ARAP problem on one patch.
 pub struct Arap<'a> {
     disk: &'a Disk,
-    local: &'a [[DVec2; 3]],
     /// Per face, per corner k: half the cotangent at k, the weight of the opposite edge.
     cot: Vec<[f64; 3]>,
     /// Unknown index per vertex (`usize::MAX` when pinned).
@@ -31,13 +30,10 @@ pub struct Arap<'a> {
 
 impl<'a> Arap<'a> {
     /// Sets up the problem with `pins` held where the positions given to [`Arap::step`] have them.
-    pub fn new(
-        disk: &'a Disk,
-        local: &'a [[DVec2; 3]],
-        pins: [u32; 2],
-    ) -> Result<Self, FlattenError> {
+    pub fn new(disk: &'a Disk, pins: [u32; 2]) -> Result<Self, FlattenError> {
         let (free, unknowns) = unknown_indices(disk.positions.len(), pins);
-        let cot = local
+        let cot = disk
+            .local
             .iter()
             .map(|tri| {
                 std::array::from_fn(|k| {
@@ -52,7 +48,6 @@ impl<'a> Arap<'a> {
         let system = SpdSystem::new(unknowns, &stamps)?;
         Ok(Arap {
             disk,
-            local,
             cot,
             free,
             unknowns,
@@ -85,7 +80,7 @@ impl<'a> Arap<'a> {
                 let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
                 let e = self.disk.face_edges[t][k] as usize;
                 let a = self.cot[t][k] * weights[e];
-                let x = self.local[t][(k + 1) % 3] - self.local[t][(k + 2) % 3];
+                let x = self.disk.local[t][(k + 1) % 3] - self.disk.local[t][(k + 2) % 3];
                 let d = a * rotations[t].rotate(targets[e] * x);
                 // Row i: a (u_i - u_j) = d; a pinned neighbour's term moves to the right.
                 match (self.free[i], self.free[j]) {
@@ -116,7 +111,7 @@ impl<'a> Arap<'a> {
             for k in 0..3 {
                 let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
                 let e = self.disk.face_edges[t][k] as usize;
-                let x = self.local[t][(k + 1) % 3] - self.local[t][(k + 2) % 3];
+                let x = self.disk.local[t][(k + 1) % 3] - self.disk.local[t][(k + 2) % 3];
                 let r = (uv[i] - uv[j]) - rotations[t].rotate(targets[e] * x);
                 energy += self.cot[t][k] * weights[e] * r.length_squared();
             }
@@ -139,7 +134,7 @@ impl<'a> Arap<'a> {
                     let e = self.disk.face_edges[t][k] as usize;
                     let a = self.cot[t][k] * weights[e] * targets[e];
                     let u = uv[i] - uv[j];
-                    let x = self.local[t][(k + 1) % 3] - self.local[t][(k + 2) % 3];
+                    let x = self.disk.local[t][(k + 1) % 3] - self.disk.local[t][(k + 2) % 3];
                     cos += a * u.dot(x);
                     sin += a * x.perp_dot(u);
                 }

@@ -5,17 +5,12 @@
 //! and weighted by its area; two pinned vertices fix the similarity the energy leaves free.
 
 use super::sparse::SpdSystem;
-use super::{Disk, FlattenError, centre_edge, local_triangles, place_at_origin, unknown_indices};
+use super::{Disk, FlattenError, centre_edge, place_at_origin, unknown_indices};
 use faer::Mat;
 use glam::DVec2;
 
 /// The conformal map with vertex `pins[i]` at `at[i]`.
-pub fn solve(
-    disk: &Disk,
-    local: &[[DVec2; 3]],
-    pins: [u32; 2],
-    at: [DVec2; 2],
-) -> Result<Vec<DVec2>, FlattenError> {
+pub fn solve(disk: &Disk, pins: [u32; 2], at: [DVec2; 2]) -> Result<Vec<DVec2>, FlattenError> {
     let n = disk.positions.len();
     let (free, count) = unknown_indices(n, pins);
     let unknown = |v: u32, c: usize| match free[v as usize] {
@@ -29,7 +24,7 @@ pub fn solve(
     let mut stamps = Vec::with_capacity(disk.faces.len() * 21);
     let mut values = Vec::with_capacity(disk.faces.len() * 21);
     let mut rhs = Mat::<f64>::zeros(2 * count, 1);
-    for (face, tri) in disk.faces.iter().zip(local) {
+    for (face, tri) in disk.faces.iter().zip(&disk.local) {
         let m = conformal_matrix(tri);
         for a in 0..6 {
             let (va, ca) = (face[a / 2], a % 2);
@@ -60,11 +55,10 @@ pub fn solve(
 
 /// The baseline: the conformal map, scaled so its area equals the patch's 3D area.
 pub fn flatten_area_scaled(disk: &Disk) -> Result<Vec<DVec2>, FlattenError> {
-    let local = local_triangles(disk);
     let pins = centre_edge(disk);
     let length = disk.positions[pins[0] as usize].distance(disk.positions[pins[1] as usize]);
-    let mut uv = solve(disk, &local, pins, [DVec2::ZERO, DVec2::new(length, 0.0)])?;
-    let area_3d: f64 = local.iter().map(|t| signed_area(*t)).sum();
+    let mut uv = solve(disk, pins, [DVec2::ZERO, DVec2::new(length, 0.0)])?;
+    let area_3d: f64 = disk.local.iter().map(|t| signed_area(*t)).sum();
     let area_2d: f64 = disk
         .faces
         .iter()

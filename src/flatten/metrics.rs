@@ -2,7 +2,7 @@
 
 use super::lscm::signed_area;
 use super::shrink_free::edge_ratios;
-use super::{Disk, FlattenOptions, Method, local_triangles};
+use super::{Disk, FlattenOptions, Method};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -58,11 +58,10 @@ pub fn measure(
     final_scale: f64,
     ms: f64,
 ) -> FlattenReport {
-    let lengths: Vec<f64> = (0..disk.edges.len()).map(|e| disk.length_3d(e)).collect();
-    let mut ratios = edge_ratios(disk, uv, &lengths);
+    let mut ratios = edge_ratios(disk, uv);
     ratios.sort_unstable_by(f64::total_cmp);
     let count = ratios.len() as f64;
-    let local = local_triangles(disk);
+    let local = &disk.local;
     let area_3d: f64 = local.iter().map(|t| signed_area(*t)).sum();
     let flat: Vec<[DVec2; 3]> = disk
         .faces
@@ -70,7 +69,7 @@ pub fn measure(
         .map(|f| f.map(|v| uv[v as usize]))
         .collect();
     let area_2d: f64 = flat.iter().map(|t| signed_area(*t)).sum();
-    let (l2, linf) = stretch(&local, &flat, area_3d, area_2d);
+    let (l2, linf) = stretch(local, &flat, area_3d, area_2d);
     let angle_error: f64 = local
         .iter()
         .zip(&flat)

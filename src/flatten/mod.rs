@@ -162,6 +162,11 @@ pub struct Disk {
     pub face_edges: Vec<[u32; 3]>,
     /// The boundary loop, in order.
     pub boundary: Vec<u32>,
+    /// Per face, the triangle laid flat in its own plane: corner 0 at the origin, corner 1 on
+    /// +x, corner 2 above the x axis (counter-clockwise).
+    pub local: Vec<[DVec2; 3]>,
+    /// Per edge, its 3D length.
+    pub lengths: Vec<f64>,
 }
 
 impl Disk {
@@ -224,19 +229,20 @@ impl Disk {
                 euler,
             });
         }
+        let local = flat_triangles(&positions, &mesh.faces);
+        let lengths = edges
+            .iter()
+            .map(|&[a, b]| positions[a as usize].distance(positions[b as usize]))
+            .collect();
         Ok(Disk {
             positions,
             faces: mesh.faces.clone(),
             edges,
             face_edges,
             boundary: loops.into_iter().next().unwrap_or_default(),
+            local,
+            lengths,
         })
-    }
-
-    /// 3D length of edge `e`.
-    pub fn length_3d(&self, e: usize) -> f64 {
-        let [a, b] = self.edges[e];
-        self.positions[a as usize].distance(self.positions[b as usize])
     }
 }
 
@@ -284,13 +290,12 @@ fn boundary_loops(edges: &[[u32; 2]]) -> Vec<Vec<u32>> {
     loops
 }
 
-/// Per face, the triangle laid flat in its own plane: corner 0 at the origin, corner 1 on +x,
-/// corner 2 above the x axis (counter-clockwise).
-pub fn local_triangles(disk: &Disk) -> Vec<[DVec2; 3]> {
-    disk.faces
+/// Per face, the triangle laid flat in its own plane (see [`Disk::local`]).
+fn flat_triangles(positions: &[DVec3], faces: &[[u32; 3]]) -> Vec<[DVec2; 3]> {
+    faces
         .iter()
         .map(|face| {
-            let [a, b, c] = face.map(|v| disk.positions[v as usize]);
+            let [a, b, c] = face.map(|v| positions[v as usize]);
             let x = (b - a).normalize();
             let n = x.cross(c - a).normalize();
             let y = n.cross(x);

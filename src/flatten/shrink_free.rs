@@ -15,7 +15,7 @@
 //! floor holds on every patch.
 
 use super::arap::Arap;
-use super::{Disk, FlattenError, FlattenOptions, centre_edge, local_triangles, place_at_origin};
+use super::{Disk, FlattenError, FlattenOptions, centre_edge, place_at_origin};
 use glam::DVec2;
 
 /// The weight of a badly shortened edge (paper: 1000).
@@ -55,17 +55,10 @@ pub fn edge_weight(ratio: f64) -> f64 {
 
 /// Flattens `disk` shrink-free to `options.min_ratio`.
 pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, FlattenError> {
-    let local = local_triangles(disk);
     let pins = centre_edge(disk);
     let pin_length = disk.positions[pins[0] as usize].distance(disk.positions[pins[1] as usize]);
-    let mut uv = super::lscm::solve(
-        disk,
-        &local,
-        pins,
-        [DVec2::ZERO, DVec2::new(pin_length, 0.0)],
-    )?;
-    let arap = Arap::new(disk, &local, pins)?;
-    let lengths: Vec<f64> = (0..disk.edges.len()).map(|e| disk.length_3d(e)).collect();
+    let mut uv = super::lscm::solve(disk, pins, [DVec2::ZERO, DVec2::new(pin_length, 0.0)])?;
+    let arap = Arap::new(disk, pins)?;
     let mut weights = vec![1.0; disk.edges.len()];
     let mut targets = vec![1.0; disk.edges.len()];
 
@@ -84,7 +77,7 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
     let floor = options.min_ratio;
     let mut history = Vec::new();
     for iteration in 0..=options.max_iterations {
-        let ratios = edge_ratios(disk, &uv, &lengths);
+        let ratios = edge_ratios(disk, &uv);
         let shortened = ratios.iter().filter(|&&r| r < floor).count();
         history.push(shortened);
         // Also true when nothing is shortened.
@@ -111,7 +104,7 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
     }
 
     place_at_origin(disk, &mut uv);
-    let worst = edge_ratios(disk, &uv, &lengths)
+    let worst = edge_ratios(disk, &uv)
         .into_iter()
         .fold(f64::INFINITY, f64::min);
     // The tiny excess keeps rounding from leaving the worst edge a hair under the floor.
@@ -129,10 +122,10 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
 }
 
 /// 2D length / 3D length per edge.
-pub fn edge_ratios(disk: &Disk, uv: &[DVec2], lengths: &[f64]) -> Vec<f64> {
+pub fn edge_ratios(disk: &Disk, uv: &[DVec2]) -> Vec<f64> {
     disk.edges
         .iter()
-        .zip(lengths)
+        .zip(&disk.lengths)
         .map(|(&[a, b], &l)| uv[a as usize].distance(uv[b as usize]) / l)
         .collect()
 }

@@ -22,6 +22,31 @@ pub struct PatchPiece {
     pub mesh: TriMesh,
     /// Per vertex of `mesh`, its index in the cover mesh.
     pub cover_vertices: Vec<u32>,
+    /// The edges of `mesh` with their 3D lengths, worked out once for whoever draws the
+    /// pattern's length ratios every frame.
+    pub edges: Vec<([u32; 2], f64)>,
+}
+
+impl PatchPiece {
+    /// Patch `patch`: its cover faces, its own mesh (faces in the same order) and, per mesh
+    /// vertex, the cover vertex.
+    pub fn new(patch: PatchId, faces: Vec<u32>, mesh: TriMesh, cover_vertices: Vec<u32>) -> Self {
+        let edges = mesh
+            .edges()
+            .into_iter()
+            .map(|[a, b]| {
+                let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
+                ([a, b], pa.as_dvec3().distance(pb.as_dvec3()))
+            })
+            .collect();
+        PatchPiece {
+            patch,
+            faces,
+            mesh,
+            cover_vertices,
+            edges,
+        }
+    }
 }
 
 /// Asks for the patch to be flattened with these options.
@@ -76,12 +101,7 @@ pub fn spawn_patches(
         .iter()
         .map(|patch| {
             let (mesh, cover_vertices) = extract_patch(cover, patch);
-            let piece = PatchPiece {
-                patch: patch.id,
-                faces: patch.faces.clone(),
-                mesh,
-                cover_vertices,
-            };
+            let piece = PatchPiece::new(patch.id, patch.faces.clone(), mesh, cover_vertices);
             commands.spawn((piece, FlattenRequest(options))).id()
         })
         .collect()

@@ -354,15 +354,10 @@ fn pattern_section(
         });
     }
     if !status.done.is_empty() {
-        let worst = status
-            .done
-            .iter()
-            .map(|(_, f)| f.report.min_ratio)
-            .fold(f64::INFINITY, f64::min);
         let title = format!(
             "{} pieces, shortest edge {:.3} × its 3D length",
             status.done.len(),
-            worst
+            status.shortest_ratio()
         );
         egui::CollapsingHeader::new(title)
             .id_salt("flatten_stats")

@@ -100,6 +100,16 @@ pub struct FlattenStatus<'a> {
     pub failed: Vec<(&'a PatchPiece, &'a str)>,
 }
 
+impl FlattenStatus<'_> {
+    /// The smallest 2D/3D edge ratio over the finished patterns (infinite when there are none).
+    pub fn shortest_ratio(&self) -> f64 {
+        self.done
+            .iter()
+            .map(|(_, f)| f.report.min_ratio)
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
 /// Patch entities with their flattening state, for the panel and the view.
 pub type PieceQuery<'w, 's> = Query<
     'w,
@@ -180,11 +190,7 @@ fn header(ui: &mut egui::Ui, view: &mut PatternView, status: &FlattenStatus, flo
             ui.spinner();
             ui.label(format!("flattening… {} of {total} done", status.done.len()));
         } else {
-            let worst = status
-                .done
-                .iter()
-                .map(|(_, f)| f.report.min_ratio)
-                .fold(f64::INFINITY, f64::min);
+            let worst = status.shortest_ratio();
             if worst.is_finite() {
                 ui.label(format!(
                     "{} patches · shortest 2D edge {:.3} × its 3D length (floor {floor})",
@@ -303,13 +309,9 @@ fn canvas(
             fill.add_triangle(f[0], f[1], f[2]);
         }
         painter.add(fill);
-        let mesh = &placed.piece.mesh;
         let width = (0.35 * view.zoom).clamp(0.5, 1.5);
-        for [a, b] in mesh.edges() {
+        for &([a, b], l3) in &placed.piece.edges {
             let (a, b) = (a as usize, b as usize);
-            let l3 = mesh.positions[a]
-                .as_dvec3()
-                .distance(mesh.positions[b].as_dvec3());
             let ratio = placed.flat.uv[a].distance(placed.flat.uv[b]) / l3;
             let colour = if ratio < floor {
                 egui::Color32::from_rgb(255, 40, 40)
@@ -328,14 +330,19 @@ fn canvas(
         );
     }
     if pieces.is_empty() {
-        painter.text(
-            rect.center(),
-            egui::Align2::CENTER_CENTER,
-            "no pattern yet",
-            egui::FontId::proportional(16.0),
-            egui::Color32::GRAY,
-        );
+        placeholder(&painter, rect, "no pattern yet");
     }
+}
+
+/// A grey line of text in the middle of an empty drawing.
+fn placeholder(painter: &egui::Painter, rect: egui::Rect, text: &str) {
+    painter.text(
+        rect.center(),
+        egui::Align2::CENTER_CENTER,
+        text,
+        egui::FontId::proportional(14.0),
+        egui::Color32::GRAY,
+    );
 }
 
 /// White at a ratio of 1, turning red as an edge shortens (fully at 0.95) and blue as it
@@ -376,13 +383,7 @@ fn convergence_plot(ui: &mut egui::Ui, done: &[(&PatchPiece, &FlatPatch)], heigh
     let rect = response.rect.shrink(6.0);
     painter.rect_filled(response.rect, 4.0, egui::Color32::from_gray(24));
     if longest < 2 || highest == 0 {
-        painter.text(
-            rect.center(),
-            egui::Align2::CENTER_CENTER,
-            "no edge was shortened: nothing to refine",
-            egui::FontId::proportional(13.0),
-            egui::Color32::GRAY,
-        );
+        placeholder(&painter, rect, "no edge was shortened: nothing to refine");
         return;
     }
     let axis = egui::Stroke::new(1.0, egui::Color32::from_gray(90));

@@ -3,15 +3,18 @@
 //! view shows it in place of C0. The panel tunes the relaxation live.
 
 use super::Workspace;
-use super::scene::{CoverSurface, CoverWireframe, SeamLines, edge_lines, lines, patch_mesh};
+use super::scene::{CoverSurface, CoverWireframe, SeamLines, lines, patch_mesh};
 use crate::sim::cloth::{ClothStats, CoverMesh, HullCollider};
 use crate::sim::flattening::{FlattenFinished, Flattened, PatchPiece, StillFlattening, sew_pieces};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 
-/// The seam edges of the previewed cloth, for drawing them where the cloth is.
+/// The previewed cloth's edges and its seam edges, for drawing them where the cloth is.
 #[derive(Component)]
-pub struct PreviewSeams(Vec<[u32; 2]>);
+pub struct PreviewLines {
+    edges: Vec<[u32; 2]>,
+    seams: Vec<[u32; 2]>,
+}
 
 /// Which patterns the preview was sewn from.
 #[derive(Resource, Default)]
@@ -80,7 +83,8 @@ pub fn sync_preview(
         .into_iter()
         .flat_map(|s| s.edges)
         .collect();
-    commands.spawn((CoverMesh::new(cloth), PreviewSeams(seams)));
+    let edges = cloth.edges.iter().map(|e| e.vertices).collect();
+    commands.spawn((CoverMesh::new(cloth), PreviewLines { edges, seams }));
     commands.spawn(collider);
     *stats = ClothStats::default();
     sync.sewn = Some(wanted);
@@ -103,14 +107,14 @@ type CoverLayers<'w, 's> = Query<
 /// it every frame).
 pub fn show_preview(
     workspace: Res<Workspace>,
-    cloth: Option<Single<(&CoverMesh, &PreviewSeams)>>,
+    cloth: Option<Single<(&CoverMesh, &PreviewLines)>>,
     mut meshes: ResMut<Assets<Mesh>>,
     layers: CoverLayers,
 ) {
     let (Some(cloth), Some(segmentation)) = (cloth, &workspace.segmentation) else {
         return;
     };
-    let (cover, PreviewSeams(seams)) = *cloth;
+    let (cover, lines_of) = *cloth;
     let mesh = cover.cloth.mesh();
     if mesh.faces.len() != segmentation.labels.len() {
         return;
@@ -122,9 +126,9 @@ pub fn show_preview(
         if surface {
             *asset = patch_mesh(&mesh, segmentation);
         } else if wireframe {
-            *asset = edge_lines(&mesh);
+            *asset = lines(&mesh, &lines_of.edges);
         } else if seam_lines {
-            *asset = lines(&mesh, seams);
+            *asset = lines(&mesh, &lines_of.seams);
         }
     }
 }

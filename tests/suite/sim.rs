@@ -101,24 +101,14 @@ fn a_patch_that_is_not_a_disk_gets_its_reason() {
     let entity = app
         .world_mut()
         .spawn((
-            PatchPiece {
-                patch: PatchId(7),
-                faces: Vec::new(),
-                mesh: closed,
-                cover_vertices: Vec::new(),
-            },
+            PatchPiece::new(PatchId(7), Vec::new(), closed, Vec::new()),
             FlattenRequest(FlattenOptions::default()),
         ))
         .id();
     let empty = app
         .world_mut()
         .spawn((
-            PatchPiece {
-                patch: PatchId(8),
-                faces: Vec::new(),
-                mesh: TriMesh::default(),
-                cover_vertices: Vec::new(),
-            },
+            PatchPiece::new(PatchId(8), Vec::new(), TriMesh::default(), Vec::new()),
             FlattenRequest(FlattenOptions::default()),
         ))
         .id();
