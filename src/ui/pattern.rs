@@ -176,6 +176,7 @@ pub fn pattern_window(
                 &pieces,
                 canvas_size,
                 workspace.flatten.min_ratio,
+                status.running == 0,
             );
             convergence_plot(ui, &status.done, plot_height);
         });
@@ -255,6 +256,7 @@ fn canvas(
     pieces: &[Placed],
     size: egui::Vec2,
     floor: f64,
+    settled: bool,
 ) {
     let (response, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
     let rect = response.rect;
@@ -265,7 +267,8 @@ fn canvas(
     if view.fit && extent.x > 0.0 {
         view.zoom = 0.92 * (rect.width() / extent.x as f32).min(rect.height() / extent.y as f32);
         view.pan = egui::Vec2::ZERO;
-        view.fit = false;
+        // While pieces are still arriving, fit again when they do.
+        view.fit = !settled;
     }
     if response.dragged() {
         view.pan += response.drag_delta();
