@@ -81,8 +81,10 @@ fn bench_tick(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("uncover_one_patch_open", |b| {
         b.iter(|| {
-            let mut test = Uncover::new(cloth.clone(), &opening, &guide).expect("test");
-            test.run(&uncover_params).expect("verdict")
+            let mut moving = cloth.clone();
+            let mut test = Uncover::new(&mut moving, &opening, &guide).expect("test");
+            test.run(&mut moving, &hull, &uncover_params, &params)
+                .expect("verdict")
         })
     });
     group.finish();

@@ -1,26 +1,28 @@
 //! The uncovering test (paper 5.1): virtually pull the object (its hull G) out of the cover
 //! through the opening and say whether it comes out or gets stuck.
 //!
-//! Each [`Uncover::step`]:
-//! 1. moves every vertex on the opening along G, perpendicular to the opening and away from
-//!    it (the opening widens);
-//! 2. moves every other cover vertex by the displacement of its nearest opening vertex (nearest
-//!    through the cut cloth, so each side follows its own edge of the opening), an
-//!    unconstrained 3D vector as the paper chose, but fading with the distance (the paper's
-//!    full-strength drag tears the cloth where neighbours follow different opening vertices);
-//! 3. relaxes the cloth ([`super::relax`]) and pushes it out of G after every pass;
-//! 4. counts the G vertices still covered: a ray from each along its normal that hits the
-//!    cloth within a few edge lengths.
+//! Each iteration:
+//! 1. [`Uncover::advance_opening`]: every vertex on the opening moves along G, perpendicular
+//!    to the opening and away from it (the opening widens);
+//! 2. [`Uncover::drag`]: every other cover vertex moves by the displacement of its nearest
+//!    opening vertex (nearest through the cut cloth, so each side follows its own edge of the
+//!    opening), an unconstrained 3D vector as the paper chose, but fading with the distance
+//!    (the paper's full-strength drag tears the cloth where neighbours follow different
+//!    opening vertices);
+//! 3. the cloth relaxes ([`super::relax`]) and is pushed out of G ([`Hull::push_out`]);
+//! 4. [`Uncover::detect`] counts the G vertices still covered: a ray from each along its
+//!    normal that hits the cloth within a few edge lengths.
 //!
 //! Success: every covered vertex's normal within 90 degrees of their mean (the cloth lies on
 //! one side of G), or none covered. Stuck: the covered count has not dropped for
-//! `stuck_window` iterations, or the cloth stayed stretched past the maximum stretch that long
-//! (a real cloth would not give that much: the verdict errs on the safe side), or the
-//! iteration cap is reached. A patch whose seams are all open falls away before the test.
+//! `stuck_window` iterations, or the iteration cap is reached, or the cloth stays stretched
+//! past the relaxation's maximum stretch: when an iteration leaves it so, the opening waits
+//! (up to `settle_ticks` ticks of relaxation alone, as a person pulls slowly where the cloth is
+//! tight) and, if the cloth still cannot give, a real cloth would not either: the verdict errs
+//! on the safe side. A patch whose seams are all open falls away before the test.
 //!
-//! Status: right on the cases the tests check (an open box comes off, a slit is stuck), but on
-//! most shared meshes it still says stuck where a top patch's seams are all open, so it is not
-//! yet run by the ECS, the CLI or the window.
+//! The steps are separate so that the ECS ([`crate::sim::uncover`]) can run each in its own
+//! system set; [`Uncover::step`] runs one whole tick for plain callers.
 
 use super::Cloth;
 use super::opening::{Opening, cut};
@@ -32,7 +34,8 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use std::collections::BinaryHeap;
 
-/// The test's parameters; read every iteration, so they can change while it runs.
+/// The test's parameters; read every tick, so they can change while it runs. The relaxation's
+/// own parameters ([`RelaxParams`]) are separate: the preview and the test share them.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct UncoverParams {
@@ -47,14 +50,15 @@ pub struct UncoverParams {
     /// Which quantile of the edge strains judges plausibility (1: the largest); a lower one
     /// lets a few edges at the ends of the opening, where the strain gathers, stretch more.
     pub strain_quantile: f32,
+    /// Ticks of relaxation alone the opening waits for a cloth stretched too far to give,
+    /// before the test calls it stuck.
+    pub settle_ticks: usize,
     /// Covered normals may be this much (in cosine) past 90 degrees from their mean and still
     /// count as one side: a box's side faces are exactly at 90 degrees from its bottom.
     pub side_tolerance: f32,
     /// How far the drag reaches into the cloth, as a fraction of the cover's size: a vertex
     /// this far from the opening (through the cloth) moves with it by exp(-1).
     pub drag_radius: f32,
-    /// The relaxation run in each iteration.
-    pub relax: RelaxParams,
 }
 
 impl Default for UncoverParams {
@@ -64,10 +68,10 @@ impl Default for UncoverParams {
             stuck_window: 10,
             max_iterations: 600,
             strain_tolerance: 0.05,
-            side_tolerance: 0.05,
             strain_quantile: 1.0,
+            settle_ticks: 30,
+            side_tolerance: 0.05,
             drag_radius: 0.3,
-            relax: RelaxParams::default(),
         }
     }
 }
@@ -79,7 +83,17 @@ pub enum Verdict {
     /// The object comes out.
     Success,
     /// The object is stuck: make the opening larger.
-    Stuck,
+    Stuck(StuckReason),
+}
+
+impl Verdict {
+    /// `success` or `stuck`, as reports name it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Success => "success",
+            Verdict::Stuck(_) => "stuck",
+        }
+    }
 }
 
 /// Why the test said stuck.
@@ -94,10 +108,20 @@ pub enum StuckReason {
     IterationCap,
 }
 
-/// A running uncovering test.
+impl std::fmt::Display for StuckReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            StuckReason::NoProgress => "the cover stopped coming off",
+            StuckReason::Overstretched => "the cloth would have to stretch too far",
+            StuckReason::IterationCap => "the iteration cap was reached",
+        })
+    }
+}
+
+/// A running uncovering test: everything but the cloth it moves (which lives with the
+/// simulation, see [`Uncover::new`]).
+#[derive(Clone, Debug)]
 pub struct Uncover {
-    /// The cut cloth as it moves.
-    pub cloth: Cloth,
     /// Per cloth vertex, the cover vertex it came from.
     pub origin: Vec<u32>,
     /// Vertices on the opening (both sides).
@@ -109,11 +133,11 @@ pub struct Uncover {
     /// The judged strain (see [`UncoverParams::strain_quantile`]) after each iteration.
     pub strain_history: Vec<f32>,
     /// The verdict, once reached.
-    pub verdict: Option<(Verdict, Option<StuckReason>)>,
+    pub verdict: Option<Verdict>,
+    /// Ticks run so far (iterations and the ticks spent waiting for the cloth to give).
+    pub ticks: usize,
     guide: TriMesh,
     guide_normals: Vec<Vec3>,
-    obstacle: Hull,
-    witness: Vec<u32>,
     /// Per cloth vertex, the opening vertex it follows.
     leader: Vec<u32>,
     /// Per cloth vertex, its distance to that vertex through the cloth.
@@ -124,20 +148,23 @@ pub struct Uncover {
     is_opening: Vec<bool>,
     /// The opening's edges in the cut cloth, each with the corner of its face across it.
     open_edges: Vec<[u32; 3]>,
-    /// Per opening vertex, the sum of the directions away from the opening (scratch).
-    away: Vec<Vec3>,
+    /// Per cloth vertex, this tick's move of the opening vertices (scratch).
+    moved: Vec<Vec3>,
+    /// Ticks in a row the cloth has been stretched too far; the opening waits meanwhile.
+    settling: usize,
     step_mm: f32,
 }
 
 impl Uncover {
-    /// Cuts `cloth` open along `opening` and sets the test up against G (`guide`).
+    /// Cuts `cloth` open along `opening` (in place: it becomes the cut cloth the test moves)
+    /// and sets the test up against G (`guide`).
     pub fn new(
-        mut cloth: Cloth,
+        cloth: &mut Cloth,
         opening: &Opening,
         guide: &TriMesh,
     ) -> Result<Uncover, SurfaceError> {
-        let origin = cut(&mut cloth, opening);
-        keep_largest_piece(&mut cloth);
+        let origin = cut(cloth, opening);
+        keep_largest_piece(cloth);
         // The cut cloth's border edges that come from the opening, with the corner across each.
         let open_edges: Vec<[u32; 3]> = cloth
             .edges
@@ -155,92 +182,174 @@ impl Uncover {
         opening_vertices.dedup();
         let mean_edge =
             cloth.edges.iter().map(|e| e.rest).sum::<f32>() / cloth.edges.len().max(1) as f32;
-        let (leader, distance) = nearest_through_cloth(&cloth, &opening_vertices);
+        let (leader, distance) = nearest_through_cloth(cloth, &opening_vertices);
         let size_mm = crate::mesh::Aabb::of(&cloth.positions).map_or(1.0, |b| b.diagonal());
         let mut is_opening = vec![false; cloth.positions.len()];
         opening_vertices
             .iter()
             .for_each(|&v| is_opening[v as usize] = true);
         let mut test = Uncover {
-            away: vec![Vec3::ZERO; cloth.positions.len()],
+            moved: vec![Vec3::ZERO; cloth.positions.len()],
             is_opening,
             open_edges,
-            cloth,
             origin,
             opening_vertices,
             opening_length_mm: opening.length_mm,
             covered_history: Vec::new(),
             strain_history: Vec::new(),
             verdict: None,
+            ticks: 0,
             guide: guide.clone(),
             guide_normals: guide.vertex_normals(),
-            obstacle: Hull::new(guide)?,
-            witness: Vec::new(),
             leader,
             distance,
             size_mm,
+            settling: 0,
             step_mm: mean_edge,
         };
-        let covered = test.covered()?;
+        let covered = test.covered(cloth)?;
         test.covered_history.push(covered.len());
         Ok(test)
     }
 
-    /// One iteration; returns the verdict once there is one (and does nothing after).
+    /// One whole tick on `cloth` (advance, drag, relax, push out of `hull`, detect); returns
+    /// the verdict once there is one (and does nothing after).
     pub fn step(
         &mut self,
+        cloth: &mut Cloth,
+        hull: &Hull,
+        witness: &mut Vec<u32>,
         params: &UncoverParams,
-    ) -> Result<Option<(Verdict, Option<StuckReason>)>, SurfaceError> {
-        if self.verdict.is_some() {
-            return Ok(self.verdict);
+        relaxation: &RelaxParams,
+    ) -> Result<Option<Verdict>, SurfaceError> {
+        if self.verdict.is_none() {
+            self.advance_opening(cloth, hull, params);
+            self.drag(cloth, params);
         }
-        self.advance_opening(params.step * self.step_mm, params.drag_radius);
-        let one_pass = RelaxParams {
+        let one = RelaxParams {
             iterations: 1,
-            ..params.relax
+            ..*relaxation
         };
-        for _ in 0..params.relax.iterations {
-            relax(&mut self.cloth, &one_pass);
-            self.obstacle.push_out(&mut self.cloth, &mut self.witness);
+        for _ in 0..relaxation.iterations {
+            relax(cloth, &one);
+            hull.push_out(cloth, witness);
         }
-        let strain = self.cloth.strain_quantile(params.strain_quantile);
-        self.strain_history.push(strain);
-        let covered = self.covered()?;
-        self.covered_history.push(covered.len());
-        self.verdict = self.judge(&covered, params);
-        Ok(self.verdict)
+        self.detect(cloth, params, relaxation)
     }
 
     /// Runs to a verdict.
     pub fn run(
         &mut self,
+        cloth: &mut Cloth,
+        hull: &Hull,
         params: &UncoverParams,
-    ) -> Result<(Verdict, Option<StuckReason>), SurfaceError> {
+        relaxation: &RelaxParams,
+    ) -> Result<Verdict, SurfaceError> {
+        let mut witness = Vec::new();
         loop {
-            if let Some(verdict) = self.step(params)? {
+            if let Some(verdict) = self.step(cloth, hull, &mut witness, params, relaxation)? {
                 return Ok(verdict);
             }
         }
     }
 
-    /// Iterations run so far.
+    /// Iterations run so far (ticks that moved the opening).
     pub fn iterations(&self) -> usize {
         self.covered_history.len() - 1
     }
 
-    fn judge(
-        &self,
-        covered: &[u32],
-        params: &UncoverParams,
-    ) -> Option<(Verdict, Option<StuckReason>)> {
-        let limit = params.relax.max_stretch + params.strain_tolerance;
-        let recent = &self.strain_history[self
-            .strain_history
-            .len()
-            .saturating_sub(params.stuck_window)..];
-        if recent.len() == params.stuck_window && recent.iter().all(|&s| s > limit) {
-            return Some((Verdict::Stuck, Some(StuckReason::Overstretched)));
+    /// Whether this tick moves the opening: not once there is a verdict, nor while the cloth is
+    /// given time to give.
+    fn advancing(&self) -> bool {
+        self.verdict.is_none() && self.settling == 0
+    }
+
+    /// Step 1: the opening's vertices move along G, away from the opening, by `params.step`
+    /// mean edge lengths.
+    pub fn advance_opening(&mut self, cloth: &mut Cloth, hull: &Hull, params: &UncoverParams) {
+        self.moved.iter_mut().for_each(|a| *a = Vec3::ZERO);
+        if !self.advancing() {
+            return;
         }
+        // Away from the opening: into the faces along it, across the open edges.
+        let mut away = vec![Vec3::ZERO; cloth.positions.len()];
+        for &[a, b, c] in &self.open_edges {
+            let [pa, pb, pc] = [a, b, c].map(|v| cloth.positions[v as usize]);
+            let along = (pb - pa).normalize_or_zero();
+            let inward = ((pc - pa) - along * (pc - pa).dot(along)).normalize_or_zero();
+            away[a as usize] += inward;
+            away[b as usize] += inward;
+        }
+        let distance = params.step * self.step_mm;
+        for &v in &self.opening_vertices {
+            let p = &mut cloth.positions[v as usize];
+            let n = hull.normal_near(*p);
+            let a = away[v as usize].normalize_or_zero();
+            // Along G: the direction lies in the cloth, which lies on G; only a part pointing
+            // into G is taken out (at a crease the nearest face's plane is the wrong one to
+            // project onto: it would turn a move down the side into one off the edge).
+            let along = (a - n * a.dot(n)).normalize_or_zero();
+            self.moved[v as usize] = along * distance;
+            *p += self.moved[v as usize];
+        }
+    }
+
+    /// Step 2: every other vertex moves with the opening vertex it follows, fading with its
+    /// distance from it and smoothed over the cloth.
+    pub fn drag(&mut self, cloth: &mut Cloth, params: &UncoverParams) {
+        if !self.advancing() {
+            return;
+        }
+        let reach = params.drag_radius * self.size_mm;
+        let mut field: Vec<Vec3> = self
+            .leader
+            .iter()
+            .zip(&self.distance)
+            .map(|(&l, &d)| {
+                if l == u32::MAX {
+                    Vec3::ZERO
+                } else {
+                    self.moved[l as usize] * (-(d / reach).powi(2)).exp()
+                }
+            })
+            .collect();
+        smooth_field(cloth, &mut field, &self.is_opening, SMOOTHING_PASSES);
+        for ((p, d), &fixed) in cloth.positions.iter_mut().zip(&field).zip(&self.is_opening) {
+            if !fixed {
+                *p += *d;
+            }
+        }
+    }
+
+    /// Step 4, after relaxing and pushing out: measures the cloth and judges it; returns the
+    /// verdict once there is one.
+    pub fn detect(
+        &mut self,
+        cloth: &Cloth,
+        params: &UncoverParams,
+        relaxation: &RelaxParams,
+    ) -> Result<Option<Verdict>, SurfaceError> {
+        if self.verdict.is_some() {
+            return Ok(self.verdict);
+        }
+        self.ticks += 1;
+        let strain = cloth.strain_quantile(params.strain_quantile);
+        if strain > relaxation.max_stretch + params.strain_tolerance {
+            self.settling += 1;
+            if self.settling > params.settle_ticks {
+                self.verdict = Some(Verdict::Stuck(StuckReason::Overstretched));
+            }
+            return Ok(self.verdict);
+        }
+        self.settling = 0;
+        self.strain_history.push(strain);
+        let covered = self.covered(cloth)?;
+        self.covered_history.push(covered.len());
+        self.verdict = self.judge(&covered, params);
+        Ok(self.verdict)
+    }
+
+    fn judge(&self, covered: &[u32], params: &UncoverParams) -> Option<Verdict> {
         let mean: Vec3 = covered
             .iter()
             .map(|&v| self.guide_normals[v as usize])
@@ -252,75 +361,27 @@ impl Uncover {
                     .all(|&v| self.guide_normals[v as usize].dot(m) > -params.side_tolerance)
             });
         if one_side {
-            return Some((Verdict::Success, None));
+            return Some(Verdict::Success);
         }
         let history = &self.covered_history;
         let n = history.len();
         if n > params.stuck_window {
-            let best_before = history[..n - params.stuck_window]
-                .iter()
-                .min()
-                .copied()
-                .unwrap_or(usize::MAX);
-            let best_since = history[n - params.stuck_window..]
-                .iter()
-                .min()
-                .copied()
-                .unwrap_or(usize::MAX);
-            if best_since >= best_before {
-                return Some((Verdict::Stuck, Some(StuckReason::NoProgress)));
+            let best = |h: &[usize]| h.iter().min().copied().unwrap_or(usize::MAX);
+            if best(&history[n - params.stuck_window..])
+                >= best(&history[..n - params.stuck_window])
+            {
+                return Some(Verdict::Stuck(StuckReason::NoProgress));
             }
         }
         if self.iterations() >= params.max_iterations {
-            return Some((Verdict::Stuck, Some(StuckReason::IterationCap)));
+            return Some(Verdict::Stuck(StuckReason::IterationCap));
         }
         None
     }
 
-    /// Steps 1 and 2: the opening's vertices move along G away from the opening, every other
-    /// vertex with the one it follows.
-    fn advance_opening(&mut self, distance: f32, radius: f32) {
-        self.away.iter_mut().for_each(|a| *a = Vec3::ZERO);
-        // Away from the opening: into the faces along it, across the open edges.
-        for &[a, b, c] in &self.open_edges {
-            let [pa, pb, pc] = [a, b, c].map(|v| self.cloth.positions[v as usize]);
-            let along = (pb - pa).normalize_or_zero();
-            let inward = ((pc - pa) - along * (pc - pa).dot(along)).normalize_or_zero();
-            self.away[a as usize] += inward;
-            self.away[b as usize] += inward;
-        }
-        let mut moved = vec![Vec3::ZERO; self.cloth.positions.len()];
-        for &v in &self.opening_vertices {
-            let n = self.obstacle.normal_near(self.cloth.positions[v as usize]);
-            let a = self.away[v as usize].normalize_or_zero();
-            // Along G: the direction lies in the cloth, which lies on G; only a part pointing
-            // into G is taken out (at a crease the nearest face's plane is the wrong one to
-            // project onto: it would turn a move down the side into one off the edge).
-            let along = (a - n * a.dot(n)).normalize_or_zero();
-            moved[v as usize] = along * distance;
-        }
-        let reach = radius * self.size_mm;
-        let mut field: Vec<Vec3> = self
-            .leader
-            .iter()
-            .zip(&self.distance)
-            .map(|(&l, &d)| {
-                if l == u32::MAX {
-                    Vec3::ZERO
-                } else {
-                    moved[l as usize] * (-(d / reach).powi(2)).exp()
-                }
-            })
-            .collect();
-        smooth_field(&self.cloth, &mut field, &self.is_opening, SMOOTHING_PASSES);
-        for (p, d) in self.cloth.positions.iter_mut().zip(&field) {
-            *p += *d;
-        }
-    }
-
     /// The G vertices the cloth still lies over.
-    fn covered(&self) -> Result<Vec<u32>, SurfaceError> {
-        let surface = Surface::new(&self.cloth.mesh())?;
+    fn covered(&self, cloth: &Cloth) -> Result<Vec<u32>, SurfaceError> {
+        let surface = Surface::new(&cloth.mesh())?;
         let reach = 4.0 * self.step_mm;
         Ok((0..self.guide.positions.len() as u32)
             .filter(|&v| {

@@ -290,11 +290,24 @@ fn cube_with_top_seams() -> (Sewing, Vec<coverwright::segment::Seam>, Vec<SeamId
     (s, seams, around_top)
 }
 
-fn uncover(s: &Sewing, seams: &[coverwright::segment::Seam], open: &[OpenSeam]) -> Uncover {
+/// A finished uncovering test and the cloth it left.
+fn uncover(
+    s: &Sewing,
+    seams: &[coverwright::segment::Seam],
+    open: &[OpenSeam],
+) -> (Uncover, Cloth) {
     let opening = Opening::from_seams(&s.target.positions, seams, open).unwrap();
-    let mut test = Uncover::new(s.cloth().unwrap(), &opening, &s.guide).unwrap();
-    test.run(&UncoverParams::default()).unwrap();
-    test
+    let mut cloth = s.cloth().unwrap();
+    let mut test = Uncover::new(&mut cloth, &opening, &s.guide).unwrap();
+    let hull = Hull::new(&s.guide).unwrap();
+    test.run(
+        &mut cloth,
+        &hull,
+        &UncoverParams::default(),
+        &RelaxParams::default(),
+    )
+    .unwrap();
+    (test, cloth)
 }
 
 #[test]
@@ -310,18 +323,18 @@ fn an_open_box_comes_off_and_a_slit_is_stuck() {
         seam: id,
         fraction: 1.0,
     };
-    let open_box = uncover(
+    let (open_box, open_cloth) = uncover(
         &s,
         &seams,
         &around_top.iter().map(|&id| whole(id)).collect::<Vec<_>>(),
     );
     assert_eq!(
         open_box.verdict,
-        Some((Verdict::Success, None)),
+        Some(Verdict::Success),
         "covered {:?}",
         open_box.covered_history
     );
-    let slit = uncover(
+    let (slit, slit_cloth) = uncover(
         &s,
         &seams,
         &[OpenSeam {
@@ -330,13 +343,13 @@ fn an_open_box_comes_off_and_a_slit_is_stuck() {
         }],
     );
     assert_eq!(
-        slit.verdict.map(|v| v.0),
-        Some(Verdict::Stuck),
+        slit.verdict.map(|v| v.name()),
+        Some("stuck"),
         "covered {:?}",
         slit.covered_history
     );
-    for test in [&open_box, &slit] {
-        assert!(test.cloth.positions.iter().all(|p| p.is_finite()), "no NaN");
+    for (test, cloth) in [(&open_box, &open_cloth), (&slit, &slit_cloth)] {
+        assert!(cloth.positions.iter().all(|p| p.is_finite()), "no NaN");
         // Coverage never rises by more than noise.
         for w in test.covered_history.windows(2) {
             assert!(
@@ -347,7 +360,7 @@ fn an_open_box_comes_off_and_a_slit_is_stuck() {
         }
     }
     // The same input, the same verdict and history, bit for bit.
-    let again = uncover(
+    let (again, again_cloth) = uncover(
         &s,
         &seams,
         &[OpenSeam {
@@ -357,5 +370,5 @@ fn an_open_box_comes_off_and_a_slit_is_stuck() {
     );
     assert_eq!(again.verdict, slit.verdict);
     assert_eq!(again.covered_history, slit.covered_history);
-    assert_eq!(again.cloth, slit.cloth);
+    assert_eq!(again_cloth, slit_cloth);
 }
