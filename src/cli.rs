@@ -2,19 +2,22 @@
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
+use coverwright::cloth::Cloth;
+use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cover::{self, CoverKind, CoverParams};
-use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO, extract_patch, flatten};
+use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO, flatten, flatten_patches};
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, write_obj, write_pattern_obj};
 use coverwright::project::{
     CoverReport, Design, ModelReport, PatchReport, Report, SavedSegmentation, SeamReport,
-    write_json,
+    UncoverReport, write_json,
 };
 use coverwright::segment::symmetry::{find_mirror, symmetrize};
 use coverwright::segment::{
     self,
     auto::{AutoOptions, auto_segment},
 };
+use coverwright::sim::uncover::{PREVIEW_TICKS, run_headless};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -98,6 +101,22 @@ enum Command {
         /// Output folder (created if missing).
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Test whether the object comes out of the cover `design` made, through an opening of
+    /// seams: sews the patterns, cuts the opening and virtually pulls the object out.
+    Uncover {
+        /// The folder `design` wrote.
+        dir: PathBuf,
+        /// A seam to leave open (its number in report.json), or `SEAM:F` for its middle
+        /// fraction F by length; repeat for more.
+        #[arg(long = "open", required = true, value_name = "SEAM[:F]")]
+        open: Vec<OpenSeam>,
+        /// Give up after this many iterations.
+        #[arg(long)]
+        max_iterations: Option<usize>,
+        /// Where to write the result as JSON (default DIR/uncover.json).
+        #[arg(long)]
+        report: Option<PathBuf>,
     },
     /// Flatten one patch (an OBJ mesh that is a disk) into a 2D pattern piece.
     Flatten {
@@ -216,6 +235,15 @@ pub fn run(args: Args) -> Result<()> {
             out,
             report,
         }) => flatten_one(&patch, &flatten.options(), &out, report.as_deref()),
+        Some(Command::Uncover {
+            dir,
+            open,
+            max_iterations,
+            report,
+        }) => {
+            let report = report.unwrap_or_else(|| dir.join("uncover.json"));
+            uncover(&dir, &open, max_iterations, &report)
+        }
         None => open_window(args.window),
     }
 }
@@ -305,7 +333,6 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
         None => segmentation,
     };
     geometry.timings.segment = started.elapsed().as_secs_f64() * 1000.0;
-    let patches = segmentation.patches(&geometry.target);
     let seams = segment::seams(&geometry.target, &segmentation);
     std::fs::create_dir_all(out)
         .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
@@ -318,21 +345,25 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     std::fs::create_dir_all(out.join("patches"))
         .with_context(|| format!("{}: cannot create the patches folder", out.display()))?;
     let started = Instant::now();
-    let mut patch_reports = Vec::with_capacity(patches.len());
-    for patch in &patches {
-        let (mesh, _) = extract_patch(&geometry.target, patch);
-        let flat = flatten(&mesh, flatten_options)
-            .with_context(|| format!("{}: patch {}", path.display(), patch.id.0))?;
-        write_mesh(&format!("patches/patch-{}.obj", patch.id.0), &mesh)?;
+    let patterns = flatten_patches(&geometry.target, &segmentation, flatten_options)
+        .with_context(|| format!("{}", path.display()))?;
+    geometry.timings.flatten = started.elapsed().as_secs_f64() * 1000.0;
+    let mut patch_reports = Vec::with_capacity(patterns.patches.len());
+    for ((patch, mesh), flat) in patterns
+        .patches
+        .iter()
+        .zip(&patterns.meshes)
+        .zip(&patterns.flats)
+    {
+        write_mesh(&format!("patches/patch-{}.obj", patch.id.0), mesh)?;
         let flat_file = out.join(format!("patches/patch-{}.flat.obj", patch.id.0));
         write_pattern_obj(&flat_file, &flat.uv, &mesh.faces)
             .with_context(|| format!("{}: cannot write", flat_file.display()))?;
         patch_reports.push(PatchReport {
-            flatten: Some(flat.report),
+            flatten: Some(flat.report.clone()),
             ..PatchReport::from(patch)
         });
     }
-    geometry.timings.flatten = started.elapsed().as_secs_f64() * 1000.0;
     let design = Design {
         model: Some(path.to_path_buf()),
         load: *opts,
@@ -430,6 +461,115 @@ fn flatten_one(
         r.iterations,
         r.ms,
         out.display()
+    );
+    Ok(())
+}
+
+/// The points of the model a saved design names (as written, else beside the design's
+/// folder; none names the demo camera).
+fn design_points(design: &Design, dir: &Path) -> Result<Vec<glam::Vec3>> {
+    let Some(path) = &design.model else {
+        return Ok(coverwright::mesh::demo::camera().positions);
+    };
+    let found = [path.clone(), dir.join(path)]
+        .into_iter()
+        .find(|p| p.exists())
+        .with_context(|| {
+            format!(
+                "{}: the design's model {} is not there",
+                dir.join("design.json").display(),
+                path.display()
+            )
+        })?;
+    Ok(io::load(&found, &design.load)?.points)
+}
+
+fn uncover(
+    dir: &Path,
+    open: &[OpenSeam],
+    max_iterations: Option<usize>,
+    report_path: &Path,
+) -> Result<()> {
+    let design_path = dir.join("design.json");
+    let mut design = Design::open(&design_path)?;
+    let points = design_points(&design, dir)?;
+    let geometry = cover::build(&points, &design.cover)
+        .with_context(|| format!("{}", design_path.display()))?;
+    let labels = design
+        .segmentation
+        .as_ref()
+        .map(|s| s.labels.clone())
+        .with_context(|| format!("{}: the design has no patches", design_path.display()))?;
+    if labels.len() != geometry.target.faces.len() {
+        bail!(
+            "{}: the design's patches ({} faces) do not match its rebuilt cover ({} faces)",
+            design_path.display(),
+            labels.len(),
+            geometry.target.faces.len()
+        );
+    }
+    let segmentation = segment::Segmentation { labels };
+    let seams = segment::seams(&geometry.target, &segmentation);
+    let opening = Opening::from_seams(&geometry.target.positions, &seams, open)
+        .map_err(|e| anyhow::anyhow!("{}: --open: {e}", design_path.display()))?;
+    if let Some(n) = max_iterations {
+        design.uncover.max_iterations = n;
+    }
+    design.opening = open.to_vec();
+    if design.cover.kind == CoverKind::Draping {
+        println!(
+            "a draping cover needs no uncovering test: it comes off through its open bottom -> {}",
+            report_path.display()
+        );
+        let report = UncoverReport {
+            verdict: "success".into(),
+            reason: None,
+            needed: false,
+            iterations: 0,
+            ticks: 0,
+            covered_history: Vec::new(),
+            strain_history: Vec::new(),
+            ms: 0.0,
+            opening_length_mm: opening.length_mm,
+            opening: open.to_vec(),
+        };
+        return write_json(report_path, &report)
+            .with_context(|| format!("{}: cannot write", report_path.display()));
+    }
+    let patterns = flatten_patches(&geometry.target, &segmentation, &design.flatten)
+        .with_context(|| format!("{}", design_path.display()))?;
+    let cloth = Cloth::from_patterns(&geometry.target, &patterns)
+        .with_context(|| format!("{}", design_path.display()))?;
+    let started = Instant::now();
+    let (test, _) = run_headless(
+        cloth,
+        &geometry.guide.mesh,
+        opening,
+        PREVIEW_TICKS,
+        design.uncover,
+        design.relax,
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", design_path.display()))?;
+    let ms = started.elapsed().as_secs_f64() * 1000.0;
+    let report = UncoverReport::new(&test, open, ms);
+    write_json(report_path, &report)
+        .with_context(|| format!("{}: cannot write", report_path.display()))?;
+    design.save(&design_path)?;
+    let covered = &test.covered_history;
+    println!(
+        "{}{}: {} iterations ({} ticks, {ms:.0} ms), {:.0} mm open, covered {} -> {} of {} hull vertices -> {}",
+        report.verdict,
+        report
+            .reason
+            .map(|r| format!(" ({r}: make the opening larger)"))
+            .unwrap_or_default(),
+        report.iterations,
+        report.ticks,
+        report.opening_length_mm,
+        covered.first().unwrap_or(&0),
+        covered.last().unwrap_or(&0),
+        geometry.guide.mesh.positions.len(),
+        report_path.display()
     );
     Ok(())
 }

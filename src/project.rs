@@ -5,6 +5,9 @@
 //! so old files keep loading.
 
 use crate::atomic::write_atomic;
+use crate::cloth::opening::OpenSeam;
+use crate::cloth::relax::RelaxParams;
+use crate::cloth::uncover::{StuckReason, Uncover, UncoverParams};
 use crate::cover::{CoverGeometry, CoverKind, CoverParams, StageTimings, metrics};
 use crate::flatten::{FlattenOptions, FlattenReport};
 use crate::mesh::io::{Format, LoadOptions, Model, Unit};
@@ -35,6 +38,12 @@ pub struct Design {
     pub segmentation: Option<SavedSegmentation>,
     /// How the patches are flattened.
     pub flatten: FlattenOptions,
+    /// The seams (or middle parts of seams) left open to take the cover off.
+    pub opening: Vec<OpenSeam>,
+    /// The cloth relaxation's parameters (preview and uncovering test).
+    pub relax: RelaxParams,
+    /// The uncovering test's parameters.
+    pub uncover: UncoverParams,
 }
 
 /// The patches of the saved design: the labels of C0's faces, and the automatic run they came
@@ -59,6 +68,9 @@ impl Default for Design {
             cover: CoverParams::default(),
             segmentation: None,
             flatten: FlattenOptions::default(),
+            opening: Vec::new(),
+            relax: RelaxParams::default(),
+            uncover: UncoverParams::default(),
         }
     }
 }
@@ -140,6 +152,53 @@ pub struct Report {
     pub seams: Vec<SeamReport>,
     /// Milliseconds per stage.
     pub timings_ms: StageTimings,
+}
+
+/// What `coverwright uncover` measured: its report file.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct UncoverReport {
+    /// `success` or `stuck`.
+    pub verdict: String,
+    /// Why stuck, when it is.
+    pub reason: Option<StuckReason>,
+    /// False for a draping cover: it comes off through its open bottom, without a test.
+    pub needed: bool,
+    /// Iterations of the test (ticks that moved the opening).
+    pub iterations: usize,
+    /// Ticks, including those spent waiting for a tight cloth to give.
+    pub ticks: usize,
+    /// G vertices still covered, before the first iteration and after each.
+    pub covered_history: Vec<usize>,
+    /// The judged strain after each iteration.
+    pub strain_history: Vec<f32>,
+    /// Milliseconds the test took (cutting the opening included, building the cover not).
+    pub ms: f64,
+    /// The opening's length in millimetres.
+    pub opening_length_mm: f32,
+    /// The opening as chosen.
+    pub opening: Vec<OpenSeam>,
+}
+
+impl UncoverReport {
+    /// The report of a finished test.
+    pub fn new(test: &Uncover, opening: &[OpenSeam], ms: f64) -> Self {
+        let verdict = test.verdict;
+        UncoverReport {
+            verdict: verdict.map_or("unfinished", |v| v.name()).to_string(),
+            reason: match verdict {
+                Some(crate::cloth::uncover::Verdict::Stuck(reason)) => Some(reason),
+                _ => None,
+            },
+            needed: true,
+            iterations: test.iterations(),
+            ticks: test.ticks,
+            covered_history: test.covered_history.clone(),
+            strain_history: test.strain_history.clone(),
+            ms,
+            opening_length_mm: test.opening_length_mm,
+            opening: opening.to_vec(),
+        }
+    }
 }
 
 /// A patch as report.json gives it.

@@ -66,6 +66,25 @@ pub enum SewError {
 }
 
 impl Cloth {
+    /// Sews every flattened patch of `cover` (C0) into one cloth.
+    pub fn from_patterns(
+        cover: &TriMesh,
+        patterns: &crate::flatten::Patterns,
+    ) -> Result<Cloth, SewError> {
+        let pieces: Vec<SewnPiece> = patterns
+            .patches
+            .iter()
+            .zip(&patterns.meshes)
+            .zip(&patterns.flats)
+            .map(|((patch, mesh), flat)| SewnPiece {
+                faces: &patch.faces,
+                local_faces: &mesh.faces,
+                uv: &flat.uv,
+            })
+            .collect();
+        Cloth::sewn(cover, &pieces)
+    }
+
     /// Sews the pieces into one cloth over `cover` (C0), which gives the starting positions.
     pub fn sewn(cover: &TriMesh, pieces: &[SewnPiece]) -> Result<Cloth, SewError> {
         let mut rest: Vec<Option<[Vec2; 3]>> = vec![None; cover.faces.len()];

@@ -2,7 +2,8 @@
 //! passes per tick that pull stretched edges back (softly, then hard past `max_stretch`), let
 //! edges shorten freely (the cloth wrinkles instead), keep each triangle close to its rest shape,
 //! and flatten folds between neighbouring triangles except along seams. [`Hull::push_out`]
-//! then pushes every vertex that entered the hull back onto its surface.
+//! then pushes every vertex that entered the hull back onto its surface ([`relax_outside`]
+//! does so after every pass).
 
 use super::Cloth;
 use crate::mesh::TriMesh;
@@ -61,6 +62,27 @@ pub fn relax(cloth: &mut Cloth, params: &RelaxParams) {
             limit_stretch(cloth, params.max_stretch);
         }
     }
+}
+
+/// [`relax`] against the hull: every pass ends with the cloth pushed out of G, as a cloth
+/// cannot pass through the object between passes. Returns how many vertices the last pass
+/// pushed out.
+pub fn relax_outside(
+    cloth: &mut Cloth,
+    params: &RelaxParams,
+    hull: &Hull,
+    witness: &mut Vec<u32>,
+) -> usize {
+    let one_pass = RelaxParams {
+        iterations: 1,
+        ..*params
+    };
+    let mut pushed = 0;
+    for _ in 0..params.iterations {
+        relax(cloth, &one_pass);
+        pushed = hull.push_out(cloth, witness);
+    }
+    pushed
 }
 
 /// Gauss-Seidel sweeps of the hard stretch limit per pass.

@@ -9,7 +9,7 @@
 //!    opening), an unconstrained 3D vector as the paper chose, but fading with the distance
 //!    (the paper's full-strength drag tears the cloth where neighbours follow different
 //!    opening vertices);
-//! 3. the cloth relaxes ([`super::relax`]) and is pushed out of G ([`Hull::push_out`]);
+//! 3. the cloth relaxes ([`relax_outside`]), pushed out of G after every pass;
 //! 4. [`Uncover::detect`] counts the G vertices still covered: a ray from each along its
 //!    normal that hits the cloth within a few edge lengths.
 //!
@@ -26,7 +26,7 @@
 
 use super::Cloth;
 use super::opening::{Opening, cut};
-use super::relax::{Hull, RelaxParams, relax};
+use super::relax::{Hull, RelaxParams, relax_outside};
 use crate::mesh::parry_bridge::{Surface, SurfaceError};
 use crate::mesh::union_find::UnionFind;
 use crate::mesh::{TriMesh, sorted_edge};
@@ -54,7 +54,8 @@ pub struct UncoverParams {
     /// before the test calls it stuck.
     pub settle_ticks: usize,
     /// Covered normals may be this much (in cosine) past 90 degrees from their mean and still
-    /// count as one side: a box's side faces are exactly at 90 degrees from its bottom.
+    /// count as one side: a box's side faces are exactly at 90 degrees from its bottom, and
+    /// the vertex normals along a sphere's equator scatter by a few degrees (0.09: 5 degrees).
     pub side_tolerance: f32,
     /// How far the drag reaches into the cloth, as a fraction of the cover's size: a vertex
     /// this far from the opening (through the cloth) moves with it by exp(-1).
@@ -70,7 +71,7 @@ impl Default for UncoverParams {
             strain_tolerance: 0.05,
             strain_quantile: 1.0,
             settle_ticks: 30,
-            side_tolerance: 0.05,
+            side_tolerance: 0.09,
             drag_radius: 0.3,
         }
     }
@@ -136,8 +137,11 @@ pub struct Uncover {
     pub verdict: Option<Verdict>,
     /// Ticks run so far (iterations and the ticks spent waiting for the cloth to give).
     pub ticks: usize,
-    guide: TriMesh,
     guide_normals: Vec<Vec3>,
+    /// Per G vertex, where its coverage ray starts: just inside G, and a little toward the
+    /// middle of a face at the vertex, so the ray does not pass exactly through the cover's
+    /// own vertex above it (C0 stands off G along the same normals), where a hit is a toss-up.
+    ray_origins: Vec<Vec3>,
     /// Per cloth vertex, the opening vertex it follows.
     leader: Vec<u32>,
     /// Per cloth vertex, its distance to that vertex through the cloth.
@@ -188,6 +192,27 @@ impl Uncover {
         opening_vertices
             .iter()
             .for_each(|&v| is_opening[v as usize] = true);
+        let guide_normals = guide.vertex_normals();
+        let mut toward_face = vec![Vec3::ZERO; guide.positions.len()];
+        for face in &guide.faces {
+            let centre = face
+                .map(|v| guide.positions[v as usize])
+                .iter()
+                .sum::<Vec3>()
+                / 3.0;
+            for &v in face {
+                if toward_face[v as usize] == Vec3::ZERO {
+                    toward_face[v as usize] = centre - guide.positions[v as usize];
+                }
+            }
+        }
+        let ray_origins = guide
+            .positions
+            .iter()
+            .zip(&guide_normals)
+            .zip(&toward_face)
+            .map(|((&p, &n), &t)| p + 0.01 * t - n * (0.05 * mean_edge))
+            .collect();
         let mut test = Uncover {
             moved: vec![Vec3::ZERO; cloth.positions.len()],
             is_opening,
@@ -199,8 +224,8 @@ impl Uncover {
             strain_history: Vec::new(),
             verdict: None,
             ticks: 0,
-            guide: guide.clone(),
-            guide_normals: guide.vertex_normals(),
+            guide_normals,
+            ray_origins,
             leader,
             distance,
             size_mm,
@@ -225,14 +250,7 @@ impl Uncover {
         if self.verdict.is_none() {
             self.advance_opening(cloth, hull, params);
             self.drag(cloth, params);
-        }
-        let one = RelaxParams {
-            iterations: 1,
-            ..*relaxation
-        };
-        for _ in 0..relaxation.iterations {
-            relax(cloth, &one);
-            hull.push_out(cloth, witness);
+            relax_outside(cloth, relaxation, hull, witness);
         }
         self.detect(cloth, params, relaxation)
     }
@@ -251,6 +269,11 @@ impl Uncover {
                 return Ok(verdict);
             }
         }
+    }
+
+    /// How many G vertices the coverage test casts a ray from (all of them).
+    pub fn ray_count(&self) -> usize {
+        self.ray_origins.len()
     }
 
     /// Iterations run so far (ticks that moved the opening).
@@ -380,14 +403,15 @@ impl Uncover {
     }
 
     /// The G vertices the cloth still lies over.
-    fn covered(&self, cloth: &Cloth) -> Result<Vec<u32>, SurfaceError> {
+    pub fn covered(&self, cloth: &Cloth) -> Result<Vec<u32>, SurfaceError> {
         let surface = Surface::new(&cloth.mesh())?;
         let reach = 4.0 * self.step_mm;
-        Ok((0..self.guide.positions.len() as u32)
+        Ok((0..self.ray_origins.len() as u32)
             .filter(|&v| {
                 let n = self.guide_normals[v as usize];
-                let origin = self.guide.positions[v as usize] - n * (0.05 * self.step_mm);
-                surface.ray_hit(origin, n, reach).is_some()
+                surface
+                    .ray_hit(self.ray_origins[v as usize], n, reach)
+                    .is_some()
             })
             .collect())
     }

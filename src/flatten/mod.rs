@@ -129,6 +129,53 @@ pub fn flatten(mesh: &TriMesh, options: &FlattenOptions) -> Result<FlatPatch, Fl
     Ok(FlatPatch { uv, report })
 }
 
+/// Every patch of a segmented cover, cut out and flattened: what the sewn cover, the pattern
+/// and the uncovering test start from.
+#[derive(Clone, Debug)]
+pub struct Patterns {
+    /// The patches.
+    pub patches: Vec<Patch>,
+    /// Each patch as its own mesh ([`extract_patch`]).
+    pub meshes: Vec<TriMesh>,
+    /// Each patch's pattern.
+    pub flats: Vec<FlatPatch>,
+}
+
+/// A patch that could not be flattened.
+#[derive(Debug, thiserror::Error)]
+#[error("patch {patch}: {source}")]
+pub struct PatchFlattenError {
+    /// The patch's id.
+    pub patch: u32,
+    /// Why.
+    pub source: FlattenError,
+}
+
+/// Cuts out and flattens every patch of `segmentation` on `cover`, in patch order.
+pub fn flatten_patches(
+    cover: &TriMesh,
+    segmentation: &crate::segment::Segmentation,
+    options: &FlattenOptions,
+) -> Result<Patterns, PatchFlattenError> {
+    let patches = segmentation.patches(cover);
+    let meshes: Vec<TriMesh> = patches.iter().map(|p| extract_patch(cover, p).0).collect();
+    let flats = patches
+        .iter()
+        .zip(&meshes)
+        .map(|(patch, mesh)| {
+            flatten(mesh, options).map_err(|source| PatchFlattenError {
+                patch: patch.id.0,
+                source,
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(Patterns {
+        patches,
+        meshes,
+        flats,
+    })
+}
+
 /// Cuts one patch out of the cover mesh as its own mesh; also returns, per patch vertex, its
 /// index in the cover mesh.
 pub fn extract_patch(mesh: &TriMesh, patch: &Patch) -> (TriMesh, Vec<u32>) {

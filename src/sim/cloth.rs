@@ -1,11 +1,11 @@
 //! The sewn cover relaxing in the ECS: an entity with a [`CoverMesh`] (the cloth) and one with
-//! the [`HullCollider`] (G); every `FixedUpdate` tick runs the chained [`ClothSet`]s: relax
-//! with the [`RelaxSettings`] of that moment (so the UI can change them while it runs), push
-//! out of G, then measure into [`ClothStats`]. The uncovering test will add its sets (advance
-//! the opening, drag, detect) to the same chain.
+//! the [`HullCollider`] (G); every `FixedUpdate` tick relaxes the cloth with the
+//! [`RelaxSettings`] of that moment (so the UI can change them while it runs), pushed out of G
+//! after every pass, then measures it into [`ClothStats`]. [`super::SimPlugin`] chains these
+//! sets with the uncovering test's in one place; [`SimControl`] pauses and steps them all.
 
 use crate::cloth::Cloth;
-use crate::cloth::relax::{Hull, RelaxParams, relax};
+use crate::cloth::relax::{Hull, RelaxParams, relax, relax_outside};
 use crate::mesh::TriMesh;
 use crate::mesh::parry_bridge::SurfaceError;
 use bevy::app::{App, FixedUpdate, Plugin};
@@ -17,7 +17,7 @@ pub struct CoverMesh {
     /// The cloth.
     pub cloth: Cloth,
     /// Per vertex, a hull face it was last outside of (see [`Hull::push_out`]).
-    witness: Vec<u32>,
+    pub witness: Vec<u32>,
 }
 
 impl CoverMesh {
@@ -30,20 +30,50 @@ impl CoverMesh {
     }
 }
 
-/// The hull G the cloth may not enter.
+/// The hull G the cloth may not enter, with G's mesh (the uncovering test casts its coverage
+/// rays from G's vertices).
 #[derive(Component)]
-pub struct HullCollider(pub Hull);
+pub struct HullCollider {
+    /// The obstacle.
+    pub hull: Hull,
+    /// G.
+    pub guide: TriMesh,
+}
 
 impl HullCollider {
     /// The collider of G.
     pub fn new(guide: &TriMesh) -> Result<Self, SurfaceError> {
-        Hull::new(guide).map(HullCollider)
+        Ok(HullCollider {
+            hull: Hull::new(guide)?,
+            guide: guide.clone(),
+        })
     }
 }
 
 /// The relaxation's parameters, read every tick.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
 pub struct RelaxSettings(pub RelaxParams);
+
+/// Pause and single-step the simulation: while paused, a tick runs only for each pending step.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct SimControl {
+    /// No ticks run (but pending steps).
+    pub paused: bool,
+    /// Ticks still to run while paused.
+    pub steps: u32,
+}
+
+impl SimControl {
+    /// Whether this tick runs.
+    pub fn ticking(&self) -> bool {
+        !self.paused || self.steps > 0
+    }
+}
+
+/// The run condition of every simulation set.
+pub fn sim_ticking(control: Res<SimControl>) -> bool {
+    control.ticking()
+}
 
 /// What the last tick measured.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
@@ -52,17 +82,15 @@ pub struct ClothStats {
     pub ticks: u64,
     /// Largest edge strain (length / rest length - 1) after the tick.
     pub max_strain: f32,
-    /// Cloth vertices pushed back out of G in the tick.
+    /// Cloth vertices pushed back out of G by the tick's last pass.
     pub pushed: usize,
 }
 
-/// The steps of a cloth tick, chained in this order in `FixedUpdate`.
+/// The cloth's steps of a tick, in the order [`super::SimPlugin`] chains them in `FixedUpdate`.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ClothSet {
-    /// Pull the cloth toward its rest shapes.
+    /// Pull the cloth toward its rest shapes, out of G after every pass.
     Relax,
-    /// Push it out of G.
-    Collide,
     /// Measure it.
     Measure,
 }
@@ -74,40 +102,35 @@ impl Plugin for ClothPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<RelaxSettings>()
             .init_resource::<ClothStats>()
-            .configure_sets(
-                FixedUpdate,
-                (ClothSet::Relax, ClothSet::Collide, ClothSet::Measure).chain(),
-            )
+            .init_resource::<SimControl>()
             .add_systems(
                 FixedUpdate,
                 (
                     relax_cloth.in_set(ClothSet::Relax),
-                    collide_cloth.in_set(ClothSet::Collide),
                     measure_cloth.in_set(ClothSet::Measure),
                 ),
             );
     }
 }
 
-/// Relaxes every cloth with the current settings.
-pub fn relax_cloth(settings: Res<RelaxSettings>, mut cloths: Query<&mut CoverMesh>) {
-    for mut cloth in &mut cloths {
-        relax(&mut cloth.cloth, &settings.0);
-    }
-}
-
-/// Pushes every cloth out of the hull (there is one hull; without it nothing happens).
-pub fn collide_cloth(
+/// Relaxes every cloth with the current settings, against the hull where there is one.
+pub fn relax_cloth(
+    settings: Res<RelaxSettings>,
     hull: Option<Single<&HullCollider>>,
     mut cloths: Query<&mut CoverMesh>,
     mut stats: ResMut<ClothStats>,
 ) {
-    let Some(hull) = hull else { return };
     stats.pushed = cloths
         .iter_mut()
         .map(|mut cover| {
             let CoverMesh { cloth, witness } = &mut *cover;
-            hull.0.push_out(cloth, witness)
+            match &hull {
+                Some(hull) => relax_outside(cloth, &settings.0, &hull.hull, witness),
+                None => {
+                    relax(cloth, &settings.0);
+                    0
+                }
+            }
         })
         .sum();
 }
@@ -119,4 +142,11 @@ pub fn measure_cloth(cloths: Query<&CoverMesh>, mut stats: ResMut<ClothStats>) {
         .iter()
         .map(|c| c.cloth.max_strain())
         .fold(f32::NEG_INFINITY, f32::max);
+}
+
+/// Uses up a pending single step once a paused tick has run (the last system of a tick).
+pub fn use_up_step(mut control: ResMut<SimControl>) {
+    if control.paused {
+        control.steps = control.steps.saturating_sub(1);
+    }
 }

@@ -5,18 +5,44 @@
 //! - [`flattening`]: one entity per patch; a [`flattening::FlattenRequest`] on it starts the
 //!   flattening on `AsyncComputeTaskPool`, and a [`flattening::FlattenFinished`] message says
 //!   when its result is in place;
-//! - [`cloth`]: the sewn cover relaxing against the hull every `FixedUpdate` tick.
+//! - [`cloth`]: the sewn cover relaxing against the hull every `FixedUpdate` tick;
+//! - [`uncover`]: the uncovering test, run by the same ticks.
+//!
+//! A tick's sets, chained here in one place: start tests, advance openings, drag the cloth,
+//! relax it, measure it, detect verdicts; then a paused single step is used up.
 
 pub mod cloth;
 pub mod flattening;
+pub mod uncover;
 
-use bevy::app::{App, Plugin};
+use bevy::app::{App, FixedUpdate, Plugin};
+use bevy::ecs::prelude::*;
+use cloth::{ClothSet, sim_ticking, use_up_step};
+use uncover::UncoverSet;
 
 /// Everything in [`sim`](self).
 pub struct SimPlugin;
 
 impl Plugin for SimPlugin {
     fn build(&self, app: &mut App) {
-        app.add_plugins((flattening::FlattenPlugin, cloth::ClothPlugin));
+        app.add_plugins((
+            flattening::FlattenPlugin,
+            cloth::ClothPlugin,
+            uncover::UncoverPlugin,
+        ))
+        .configure_sets(
+            FixedUpdate,
+            (
+                UncoverSet::Start,
+                UncoverSet::Advance,
+                UncoverSet::Drag,
+                ClothSet::Relax,
+                ClothSet::Measure,
+                UncoverSet::Detect,
+            )
+                .chain()
+                .run_if(sim_ticking),
+        )
+        .add_systems(FixedUpdate, use_up_step.after(UncoverSet::Detect));
     }
 }

@@ -419,3 +419,117 @@ fn a_play_large_against_the_model_is_warned_about() {
     ]);
     assert!(!stderr(&out).contains("warning"), "{}", stderr(&out));
 }
+
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn uncover_tells_a_large_opening_from_a_slit() {
+    let dir = temp_dir("uncover");
+    let design_dir = dir.join("camera");
+    let out = coverwright(&[
+        "design",
+        demo_model().to_str().unwrap(),
+        "--out",
+        design_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let design = design_dir.to_str().unwrap();
+    // Every seam around patch 0, from the report, against a tenth of one of them.
+    let report = read_json(&design_dir.join("report.json"));
+    let around: Vec<String> = report["seams"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["patches"].as_array().unwrap().contains(&0.into()))
+        .map(|s| s["id"].to_string())
+        .collect();
+    assert!(around.len() >= 3, "patch 0 has {} seams", around.len());
+    let run = |open: &[String], report: &Path| {
+        let mut args = vec!["uncover", design];
+        for seam in open {
+            args.extend(["--open", seam]);
+        }
+        args.extend(["--report", report.to_str().unwrap()]);
+        coverwright(&args)
+    };
+    let large = dir.join("large.json");
+    let out = run(&around, &large);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let large = read_json(&large);
+    assert_eq!(large["verdict"], "success", "{large}");
+    let slit = dir.join("slit.json");
+    let out = run(&[format!("{}:0.1", around[0])], &slit);
+    assert!(
+        out.status.success(),
+        "a stuck verdict still exits 0: {}",
+        stderr(&out)
+    );
+    let slit = read_json(&slit);
+    assert_eq!(slit["verdict"], "stuck", "{slit}");
+    for r in [&large, &slit] {
+        for key in ["iterations", "covered_history", "ms", "opening_length_mm"] {
+            assert!(r.get(key).is_some(), "{key} missing from {r}");
+        }
+        let history = r["covered_history"].as_array().unwrap();
+        assert_eq!(history.len() as u64, r["iterations"].as_u64().unwrap() + 1);
+    }
+    assert!(
+        large["opening_length_mm"].as_f64() > slit["opening_length_mm"].as_f64(),
+        "the seams around a patch are longer than a tenth of one"
+    );
+    // The design keeps the last opening tested.
+    let saved = coverwright::project::Design::open(&design_dir.join("design.json")).unwrap();
+    assert_eq!(saved.opening.len(), 1);
+    assert_eq!(saved.opening[0].fraction, 0.1);
+    // Bad openings and folders: one line naming the problem, exit 2.
+    for (args, expected) in [
+        (vec!["uncover", design, "--open", "99"], "no seam 99"),
+        (vec!["uncover", design, "--open", "1:1.5"], "not in (0, 1]"),
+        (
+            vec![
+                "uncover",
+                dir.join("nowhere").to_str().unwrap(),
+                "--open",
+                "1",
+            ],
+            "design.json",
+        ),
+    ] {
+        let out = coverwright(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(
+            stderr(&out).contains(expected),
+            "{args:?}: {}",
+            stderr(&out)
+        );
+    }
+}
+
+#[test]
+fn a_draping_cover_needs_no_uncovering_test() {
+    let dir = temp_dir("uncover-draping");
+    let out = coverwright(&[
+        "design",
+        demo_model().to_str().unwrap(),
+        "--cover",
+        "draping",
+        "--vertices",
+        "600",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let report = dir.join("uncover.json");
+    let out = coverwright(&["uncover", dir.to_str().unwrap(), "--open", "0"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("needs no uncovering test"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let report = read_json(&report);
+    assert_eq!(report["needed"], false);
+    assert_eq!(report["verdict"], "success");
+}

@@ -5,23 +5,20 @@
 use crate::common::*;
 use coverwright::cloth::opening::{OpenSeam, Opening, cut};
 use coverwright::cloth::relax::{Hull, RelaxParams, relax};
-use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict};
 use coverwright::cloth::{Cloth, SewError, SewnPiece};
 use coverwright::cover::{self, CoverKind, CoverParams};
-use coverwright::flatten::{FlatPatch, FlattenOptions, extract_patch, flatten};
+use coverwright::flatten::{FlattenOptions, Patterns, flatten_patches};
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::sorted_edge;
 use coverwright::segment::SeamId;
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use glam::Vec3;
 
-/// A cover's G and C0, its patches' meshes and patterns.
+/// A cover's G and C0 and its patches' patterns.
 struct Sewing {
     guide: TriMesh,
     target: TriMesh,
-    faces: Vec<Vec<u32>>,
-    pieces: Vec<TriMesh>,
-    flats: Vec<FlatPatch>,
+    patterns: Patterns,
 }
 
 fn sewing(points: &[Vec3], kind: CoverKind) -> Sewing {
@@ -34,34 +31,18 @@ fn sewing(points: &[Vec3], kind: CoverKind) -> Sewing {
     )
     .unwrap();
     let segmentation = auto_segment(&geometry.target, &AutoOptions::default()).unwrap();
-    let patches = segmentation.patches(&geometry.target);
-    let pieces: Vec<TriMesh> = patches
-        .iter()
-        .map(|p| extract_patch(&geometry.target, p).0)
-        .collect();
-    let flats = pieces
-        .iter()
-        .map(|m| flatten(m, &FlattenOptions::default()).unwrap())
-        .collect();
+    let patterns =
+        flatten_patches(&geometry.target, &segmentation, &FlattenOptions::default()).unwrap();
     Sewing {
         guide: geometry.guide.mesh,
         target: geometry.target,
-        faces: patches.into_iter().map(|p| p.faces).collect(),
-        pieces,
-        flats,
+        patterns,
     }
 }
 
 impl Sewing {
     fn cloth(&self) -> Result<Cloth, SewError> {
-        let pieces: Vec<SewnPiece> = (0..self.pieces.len())
-            .map(|i| SewnPiece {
-                faces: &self.faces[i],
-                local_faces: &self.pieces[i].faces,
-                uv: &self.flats[i].uv,
-            })
-            .collect();
-        Cloth::sewn(&self.target, &pieces)
+        Cloth::from_patterns(&self.target, &self.patterns)
     }
 }
 
@@ -129,11 +110,12 @@ fn pieces_must_cover_every_face_once() {
         &box_points(Vec3::new(80.0, 80.0, 80.0), 1),
         CoverKind::Wrapping,
     );
-    let pieces: Vec<SewnPiece> = (1..s.pieces.len())
+    let p = &s.patterns;
+    let pieces: Vec<SewnPiece> = (1..p.patches.len())
         .map(|i| SewnPiece {
-            faces: &s.faces[i],
-            local_faces: &s.pieces[i].faces,
-            uv: &s.flats[i].uv,
+            faces: &p.patches[i].faces,
+            local_faces: &p.meshes[i].faces,
+            uv: &p.flats[i].uv,
         })
         .collect();
     assert!(matches!(
@@ -261,114 +243,4 @@ fn cutting_an_opening_parts_the_cloth_there_only() {
             "a copy starts where its vertex is"
         );
     }
-}
-
-/// A 100 mm cube's cover in its six faces, sewn, with the seams of its top face.
-fn cube_with_top_seams() -> (Sewing, Vec<coverwright::segment::Seam>, Vec<SeamId>) {
-    let points = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
-    let s = sewing(&points, CoverKind::Wrapping);
-    let segmentation = auto_segment(&s.target, &AutoOptions::default()).unwrap();
-    let patches = segmentation.patches(&s.target);
-    let height = |p: &coverwright::segment::Patch| {
-        p.faces
-            .iter()
-            .map(|&f| s.target.triangle(f as usize)[0].y)
-            .sum::<f32>()
-            / p.faces.len() as f32
-    };
-    let top = patches
-        .iter()
-        .max_by(|a, b| height(a).total_cmp(&height(b)))
-        .unwrap()
-        .id;
-    let seams = coverwright::segment::seams(&s.target, &segmentation);
-    let around_top = seams
-        .iter()
-        .filter(|s| s.patches.contains(&top))
-        .map(|s| s.id)
-        .collect();
-    (s, seams, around_top)
-}
-
-/// A finished uncovering test and the cloth it left.
-fn uncover(
-    s: &Sewing,
-    seams: &[coverwright::segment::Seam],
-    open: &[OpenSeam],
-) -> (Uncover, Cloth) {
-    let opening = Opening::from_seams(&s.target.positions, seams, open).unwrap();
-    let mut cloth = s.cloth().unwrap();
-    let mut test = Uncover::new(&mut cloth, &opening, &s.guide).unwrap();
-    let hull = Hull::new(&s.guide).unwrap();
-    test.run(
-        &mut cloth,
-        &hull,
-        &UncoverParams::default(),
-        &RelaxParams::default(),
-    )
-    .unwrap();
-    (test, cloth)
-}
-
-#[test]
-fn an_open_box_comes_off_and_a_slit_is_stuck() {
-    let (s, seams, around_top) = cube_with_top_seams();
-    assert_eq!(
-        seams.len(),
-        12,
-        "a cube's six faces meet along twelve seams"
-    );
-    assert_eq!(around_top.len(), 4);
-    let whole = |id| OpenSeam {
-        seam: id,
-        fraction: 1.0,
-    };
-    let (open_box, open_cloth) = uncover(
-        &s,
-        &seams,
-        &around_top.iter().map(|&id| whole(id)).collect::<Vec<_>>(),
-    );
-    assert_eq!(
-        open_box.verdict,
-        Some(Verdict::Success),
-        "covered {:?}",
-        open_box.covered_history
-    );
-    let (slit, slit_cloth) = uncover(
-        &s,
-        &seams,
-        &[OpenSeam {
-            seam: around_top[0],
-            fraction: 0.1,
-        }],
-    );
-    assert_eq!(
-        slit.verdict.map(|v| v.name()),
-        Some("stuck"),
-        "covered {:?}",
-        slit.covered_history
-    );
-    for (test, cloth) in [(&open_box, &open_cloth), (&slit, &slit_cloth)] {
-        assert!(cloth.positions.iter().all(|p| p.is_finite()), "no NaN");
-        // Coverage never rises by more than noise.
-        for w in test.covered_history.windows(2) {
-            assert!(
-                w[1] <= w[0] + w[0] / 50 + 2,
-                "coverage rose: {:?}",
-                test.covered_history
-            );
-        }
-    }
-    // The same input, the same verdict and history, bit for bit.
-    let (again, again_cloth) = uncover(
-        &s,
-        &seams,
-        &[OpenSeam {
-            seam: around_top[0],
-            fraction: 0.1,
-        }],
-    );
-    assert_eq!(again.verdict, slit.verdict);
-    assert_eq!(again.covered_history, slit.covered_history);
-    assert_eq!(again_cloth, slit_cloth);
 }

@@ -8,3 +8,4 @@ mod flatten;
 mod loading;
 mod segment;
 mod sim;
+mod uncover;

@@ -1,0 +1,341 @@
+//! The uncovering test, plain and as the ECS runs it: large openings come off, slits and
+//! openings too small to pass stay stuck, on generated shapes and the shared meshes; the ECS
+//! gives the plain function's result bit for bit and announces it; pause and step.
+
+use crate::common::*;
+use bevy::prelude::*;
+use coverwright::cloth::Cloth;
+use coverwright::cloth::opening::{OpenSeam, Opening};
+use coverwright::cloth::relax::{Hull, RelaxParams};
+use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict};
+use coverwright::cover::{self, CoverGeometry, CoverParams};
+use coverwright::flatten::{FlattenOptions, flatten_patches};
+use coverwright::mesh::io::{self};
+use coverwright::segment::auto::{AutoOptions, auto_segment};
+use coverwright::segment::{self, PatchId, Seam};
+use coverwright::sim::SimPlugin;
+use coverwright::sim::cloth::{CoverMesh, HullCollider, SimControl};
+use coverwright::sim::uncover::{
+    OpenCover, UncoverStuck, UncoverSucceeded, Uncovering, run_headless,
+};
+
+/// A wrapping cover sewn from its patterns, with its seams and its top patch.
+struct Sewn {
+    geometry: CoverGeometry,
+    seams: Vec<Seam>,
+    cloth: Cloth,
+    top: PatchId,
+}
+
+fn sewn(points: &[Vec3]) -> Sewn {
+    let geometry = cover::build(points, &CoverParams::default()).unwrap();
+    let segmentation = auto_segment(&geometry.target, &AutoOptions::default()).unwrap();
+    let patterns =
+        flatten_patches(&geometry.target, &segmentation, &FlattenOptions::default()).unwrap();
+    let cloth = Cloth::from_patterns(&geometry.target, &patterns).unwrap();
+    let height = |faces: &[u32]| {
+        faces
+            .iter()
+            .map(|&f| geometry.target.triangle(f as usize)[0].y)
+            .sum::<f32>()
+            / faces.len() as f32
+    };
+    let top = patterns
+        .patches
+        .iter()
+        .max_by(|a, b| height(&a.faces).total_cmp(&height(&b.faces)))
+        .unwrap()
+        .id;
+    Sewn {
+        seams: segment::seams(&geometry.target, &segmentation),
+        geometry,
+        cloth,
+        top,
+    }
+}
+
+fn whole(seam: &Seam) -> OpenSeam {
+    OpenSeam {
+        seam: seam.id,
+        fraction: 1.0,
+    }
+}
+
+impl Sewn {
+    /// Every seam around the top patch.
+    fn around_top(&self) -> Vec<OpenSeam> {
+        let around = self.seams.iter().filter(|s| s.patches.contains(&self.top));
+        around.map(whole).collect()
+    }
+
+    /// The first half of the seams.
+    fn half(&self) -> Vec<OpenSeam> {
+        self.seams[..self.seams.len() / 2]
+            .iter()
+            .map(whole)
+            .collect()
+    }
+
+    /// The middle tenth of the top patch's first seam.
+    fn slit(&self) -> Vec<OpenSeam> {
+        vec![OpenSeam {
+            fraction: 0.1,
+            ..self.around_top()[0]
+        }]
+    }
+
+    fn opening(&self, open: &[OpenSeam]) -> Opening {
+        Opening::from_seams(&self.geometry.target.positions, &self.seams, open).unwrap()
+    }
+
+    /// The plain test, run to its verdict.
+    fn test(&self, open: &[OpenSeam]) -> (Uncover, Cloth) {
+        let mut cloth = self.cloth.clone();
+        let guide = &self.geometry.guide.mesh;
+        let mut test = Uncover::new(&mut cloth, &self.opening(open), guide).unwrap();
+        let hull = Hull::new(guide).unwrap();
+        test.run(
+            &mut cloth,
+            &hull,
+            &UncoverParams::default(),
+            &RelaxParams::default(),
+        )
+        .unwrap();
+        (test, cloth)
+    }
+}
+
+/// What every finished test must show: no NaN, coverage that never rises by more than noise
+/// (2% of G's vertices between iterations: rays along the opening's rim graze the cloth's
+/// edge and flip with the slightest move), and, when it succeeded, a cloth that never
+/// stretched past the plausible limit.
+fn check_sound(name: &str, test: &Uncover, cloth: &Cloth) {
+    let noise = test.ray_count() / 50;
+    assert!(
+        cloth.positions.iter().all(|p| p.is_finite()),
+        "{name}: NaN in the cloth"
+    );
+    for w in test.covered_history.windows(2) {
+        assert!(
+            w[1] <= w[0] + noise,
+            "{name}: coverage rose: {:?}",
+            test.covered_history
+        );
+    }
+    if test.verdict == Some(Verdict::Success) {
+        let limit = RelaxParams::default().max_stretch + UncoverParams::default().strain_tolerance;
+        let worst = test.strain_history.iter().fold(0.0f32, |a, &b| a.max(b));
+        assert!(
+            worst <= limit,
+            "{name}: came out only by stretching {worst:.3} (limit {limit})"
+        );
+    }
+}
+
+#[test]
+fn large_openings_come_off_and_slits_stay_stuck() {
+    let cube = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
+    let shapes: [(&str, Vec<Vec3>, bool); 4] = [
+        ("cube", cube, true),
+        ("box", box_points(Vec3::new(120.0, 60.0, 80.0), 3), true),
+        ("cylinder", cylinder_points(40.0, 100.0, 48), true),
+        // A sphere's top patch is too small to pass its equator: half the seams instead.
+        ("sphere", sphere_points(50.0, 1500, 4), false),
+    ];
+    for (name, points, top) in shapes {
+        let s = sewn(&points);
+        let large = if top { s.around_top() } else { s.half() };
+        let (test, cloth) = s.test(&large);
+        assert_eq!(
+            test.verdict,
+            Some(Verdict::Success),
+            "{name}: covered {:?}",
+            test.covered_history
+        );
+        check_sound(name, &test, &cloth);
+        let (slit, slit_cloth) = s.test(&s.slit());
+        assert!(
+            matches!(slit.verdict, Some(Verdict::Stuck(_))),
+            "{name}: a {:.0} mm slit let it out: covered {:?}",
+            slit.opening_length_mm,
+            slit.covered_history
+        );
+        check_sound(name, &slit, &slit_cloth);
+    }
+}
+
+#[test]
+fn an_opening_too_small_to_pass_is_stuck() {
+    // A cut of length L opens into a hole whose rim is 2 L long. Seams around the sphere's top
+    // patch whose rim is shorter than the equator of G cannot pass over it without stretching
+    // the cloth, so the test must not let the sphere out, however it pulls.
+    let s = sewn(&sphere_points(50.0, 1500, 4));
+    let equator = s
+        .geometry
+        .guide
+        .mesh
+        .positions
+        .iter()
+        .map(|p| Vec2::new(p.x, p.z).length())
+        .fold(0.0f32, f32::max)
+        * std::f32::consts::TAU;
+    let mut open = Vec::new();
+    for seam in s.around_top() {
+        let mut more = open.clone();
+        more.push(seam);
+        if 2.0 * s.opening(&more).length_mm >= 0.9 * equator {
+            break;
+        }
+        open = more;
+    }
+    assert!(
+        !open.is_empty(),
+        "one seam of the top patch is already too long"
+    );
+    let (test, cloth) = s.test(&open);
+    assert!(
+        matches!(test.verdict, Some(Verdict::Stuck(_))),
+        "a {:.0} mm cut (a {:.0} mm rim) passed a {equator:.0} mm equator: covered {:?}",
+        test.opening_length_mm,
+        2.0 * test.opening_length_mm,
+        test.covered_history
+    );
+    check_sound("sphere", &test, &cloth);
+}
+
+/// Shared meshes where no large opening gets the object out yet (the cloth jams on the
+/// truck's wheel arches and cab); listed so the test says when that changes.
+const KNOWN_STUCK: &[&str] = &["cesium_milk_truck.glb"];
+
+#[test]
+fn shared_meshes_come_out_of_a_large_opening_and_not_a_slit() {
+    let Some(dir) = shared_meshes() else { return };
+    let mut failures = Vec::new();
+    for (name, opts) in shared_mesh_list() {
+        let model = io::load(&dir.join(name), &opts).unwrap();
+        let s = sewn(&model.points);
+        let (top, top_cloth) = s.test(&s.around_top());
+        check_sound(name, &top, &top_cloth);
+        let (half, half_cloth) = s.test(&s.half());
+        check_sound(name, &half, &half_cloth);
+        let out = [&top, &half]
+            .iter()
+            .any(|t| t.verdict == Some(Verdict::Success));
+        match (out, KNOWN_STUCK.contains(&name)) {
+            (true, true) => failures.push(format!("{name} comes out now: take it off KNOWN_STUCK")),
+            (false, false) => failures.push(format!(
+                "{name}: stuck with the top patch open ({:?}) and with half the seams ({:?})",
+                top.verdict, half.verdict
+            )),
+            (false, true) => eprintln!("known shortfall: {name} stays stuck"),
+            (true, false) => {}
+        }
+        let (slit, slit_cloth) = s.test(&s.slit());
+        check_sound(name, &slit, &slit_cloth);
+        if !matches!(slit.verdict, Some(Verdict::Stuck(_))) {
+            failures.push(format!(
+                "{name}: a {:.0} mm slit let it out",
+                slit.opening_length_mm
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
+fn the_ecs_gives_the_plain_verdict_bit_for_bit() {
+    let cube = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
+    let s = sewn(&cube);
+    for open in [s.around_top(), s.slit()] {
+        let (plain, plain_cloth) = s.test(&open);
+        let (ecs, ecs_cloth) = run_headless(
+            s.cloth.clone(),
+            &s.geometry.guide.mesh,
+            s.opening(&open),
+            0,
+            UncoverParams::default(),
+            RelaxParams::default(),
+        )
+        .unwrap();
+        assert_eq!(ecs.verdict, plain.verdict);
+        assert_eq!(ecs.covered_history, plain.covered_history);
+        assert_eq!(ecs.strain_history, plain.strain_history);
+        assert_eq!(ecs_cloth, plain_cloth);
+        // And again: the same input, the same result.
+        let (again, again_cloth) = s.test(&open);
+        assert_eq!(again.covered_history, plain.covered_history);
+        assert_eq!(again_cloth, plain_cloth);
+    }
+}
+
+/// The verdict messages seen so far.
+#[derive(Resource, Default)]
+struct Verdicts(Vec<(Entity, Verdict)>);
+
+fn collect(
+    mut succeeded: MessageReader<UncoverSucceeded>,
+    mut stuck: MessageReader<UncoverStuck>,
+    mut seen: ResMut<Verdicts>,
+) {
+    let ok = succeeded.read().map(|m| (m.entity, Verdict::Success));
+    let stuck = stuck.read().map(|m| (m.entity, Verdict::Stuck(m.reason)));
+    let all: Vec<_> = ok.chain(stuck).collect();
+    seen.0.extend(all);
+}
+
+#[test]
+fn the_verdict_is_announced_once_and_pause_holds_the_test() {
+    let cube = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
+    let s = sewn(&cube);
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, SimPlugin))
+        .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
+        .init_resource::<Verdicts>()
+        .add_systems(Last, collect);
+    app.world_mut()
+        .spawn(HullCollider::new(&s.geometry.guide.mesh).unwrap());
+    let cover = app
+        .world_mut()
+        .spawn((
+            CoverMesh::new(s.cloth.clone()),
+            OpenCover(s.opening(&s.slit())),
+        ))
+        .id();
+    let ticks = |app: &App| app.world().get::<Uncovering>(cover).map(|t| t.0.ticks);
+    while ticks(&app).is_none() {
+        app.update();
+    }
+    assert_eq!(
+        ticks(&app),
+        Some(1),
+        "the test starts in the tick the opening arrives"
+    );
+    // Paused, nothing moves; a single step runs exactly one tick.
+    app.world_mut().resource_mut::<SimControl>().paused = true;
+    let before = app.world().get::<CoverMesh>(cover).unwrap().cloth.clone();
+    for _ in 0..5 {
+        app.update();
+    }
+    assert_eq!(ticks(&app), Some(1));
+    assert_eq!(app.world().get::<CoverMesh>(cover).unwrap().cloth, before);
+    app.world_mut().resource_mut::<SimControl>().steps = 1;
+    app.update();
+    app.update();
+    assert_eq!(ticks(&app), Some(2));
+    app.world_mut().resource_mut::<SimControl>().paused = false;
+    for _ in 0..2000 {
+        app.update();
+        if !app.world().resource::<Verdicts>().0.is_empty() {
+            break;
+        }
+    }
+    for _ in 0..10 {
+        app.update();
+    }
+    let seen = &app.world().resource::<Verdicts>().0;
+    assert_eq!(seen.len(), 1, "one message per verdict: {seen:?}");
+    assert_eq!(seen[0].0, cover);
+    assert!(matches!(seen[0].1, Verdict::Stuck(_)));
+    let test = &app.world().get::<Uncovering>(cover).unwrap().0;
+    assert_eq!(Some(seen[0].1), test.verdict);
+}
