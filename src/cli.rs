@@ -56,6 +56,12 @@ pub struct WindowArgs {
     /// Show the sewn cover relaxing (the preview) at start.
     #[arg(long)]
     pub preview: bool,
+    /// Seams of the first patches to leave open, `SEAM` or `SEAM:F` (repeatable).
+    #[arg(long = "open", value_name = "SEAM[:F]")]
+    pub open: Vec<OpenSeam>,
+    /// Run the uncovering test at start (with a screenshot: taken at its verdict).
+    #[arg(long, requires = "open")]
+    pub uncover: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -261,6 +267,8 @@ fn open_window(window: WindowArgs) -> Result<()> {
         pattern: window.pattern,
         flatten: window.flatten.options(),
         preview: window.preview,
+        open: window.open,
+        uncover: window.uncover,
     });
     Ok(())
 }

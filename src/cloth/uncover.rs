@@ -125,6 +125,8 @@ impl std::fmt::Display for StuckReason {
 pub struct Uncover {
     /// Per cloth vertex, the cover vertex it came from.
     pub origin: Vec<u32>,
+    /// Per cloth face, the cover face it came from (a patch cut loose is gone).
+    pub face_origin: Vec<u32>,
     /// Vertices on the opening (both sides).
     pub opening_vertices: Vec<u32>,
     /// The opening's length in millimetres.
@@ -168,7 +170,7 @@ impl Uncover {
         guide: &TriMesh,
     ) -> Result<Uncover, SurfaceError> {
         let origin = cut(cloth, opening);
-        keep_largest_piece(cloth);
+        let face_origin = keep_largest_piece(cloth);
         // The cut cloth's border edges that come from the opening, with the corner across each.
         let open_edges: Vec<[u32; 3]> = cloth
             .edges
@@ -218,6 +220,7 @@ impl Uncover {
             is_opening,
             open_edges,
             origin,
+            face_origin,
             opening_vertices,
             opening_length_mm: opening.length_mm,
             covered_history: Vec::new(),
@@ -269,6 +272,11 @@ impl Uncover {
                 return Ok(verdict);
             }
         }
+    }
+
+    /// The opening's edges in the cut cloth (both sides).
+    pub fn opening_edges(&self) -> impl Iterator<Item = [u32; 2]> + '_ {
+        self.open_edges.iter().map(|&[a, b, _]| [a, b])
     }
 
     /// How many G vertices the coverage test casts a ray from (all of them).
@@ -500,7 +508,8 @@ impl PartialOrd for Entry {
 
 /// Drops every part of the cloth that the opening cut loose (a patch whose seams are all open
 /// is not sewn to anything: it falls away), keeping the largest connected part.
-fn keep_largest_piece(cloth: &mut Cloth) {
+/// Returns, per face left, the face it was.
+fn keep_largest_piece(cloth: &mut Cloth) -> Vec<u32> {
     let mut pieces = UnionFind::new(cloth.faces.len());
     let mut first_face: std::collections::HashMap<[u32; 2], usize> =
         std::collections::HashMap::new();
@@ -518,11 +527,12 @@ fn keep_largest_piece(cloth: &mut Cloth) {
     for f in 0..cloth.faces.len() {
         size[pieces.find(f)] += 1;
     }
+    let all = || (0..cloth.faces.len() as u32).collect();
     let Some(largest) = (0..size.len()).max_by_key(|&r| (size[r], std::cmp::Reverse(r))) else {
-        return;
+        return all();
     };
     if size[largest] == cloth.faces.len() {
-        return;
+        return all();
     }
     let keep: Vec<bool> = (0..cloth.faces.len())
         .map(|f| pieces.find(f) == largest)
@@ -533,4 +543,5 @@ fn keep_largest_piece(cloth: &mut Cloth) {
     cloth.rest = faces.iter().map(|&f| cloth.rest[f]).collect();
     cloth.piece = faces.iter().map(|&f| cloth.piece[f]).collect();
     cloth.rebuild_edges();
+    faces.into_iter().map(|f| f as u32).collect()
 }

@@ -8,9 +8,11 @@
 //! - the scene systems that turn the current cover into meshes, and the panel;
 //! - the seam tools (draw, erase, undo, redo) on the 3D surface;
 //! - the patch entities of [`crate::sim`], flattened in the background, and the 2D pattern view;
-//! - the sewn-cover preview: the patterns sewn into cloth that relaxes every fixed tick.
+//! - the sewn-cover preview: the patterns sewn into cloth that relaxes every fixed tick;
+//! - the opening (picked on the seams) and the uncovering test run on the sewn cover.
 
 mod jobs;
+mod opening;
 mod panel;
 mod pattern;
 mod preview;
@@ -48,6 +50,10 @@ pub struct Launch {
     pub flatten: FlattenOptions,
     /// Show the sewn-cover preview at start.
     pub preview: bool,
+    /// The opening to start with (seams of the first patches).
+    pub open: Vec<crate::cloth::opening::OpenSeam>,
+    /// Run the uncovering test at start.
+    pub uncover: bool,
 }
 
 /// Opens the designer window and runs until it is closed.
@@ -86,7 +92,7 @@ impl Plugin for UiPlugin {
             },
             params: self.launch.cover.clone(),
             flatten: self.launch.flatten,
-            preview: self.launch.preview,
+            preview: self.launch.preview || self.launch.uncover,
             ..Default::default()
         };
         // The demo stays in place if the requested model cannot be opened.
@@ -95,12 +101,16 @@ impl Plugin for UiPlugin {
             workspace.request_open(path.clone());
         }
         app.insert_resource(workspace)
+            .insert_resource(opening::OpeningPanel::at_launch(
+                &self.launch.open,
+                self.launch.uncover,
+            ))
             .insert_resource(pattern::PatternView::new(self.launch.pattern))
             .init_resource::<pattern::PatchSync>()
             .init_resource::<preview::PreviewSync>()
             .init_resource::<ViewOptions>()
             .init_resource::<jobs::Jobs>()
-            .add_systems(Startup, scene::setup)
+            .add_systems(Startup, (scene::setup, opening::configure_gizmos))
             .add_systems(
                 Update,
                 (
@@ -109,9 +119,13 @@ impl Plugin for UiPlugin {
                     pattern::sync_patches,
                     pattern::report_failures,
                     preview::sync_preview,
+                    opening::follow_patches,
+                    opening::start_requested_test,
+                    opening::read_verdicts,
                     scene::show_model,
                     scene::show_cover,
                     preview::show_preview,
+                    opening::draw_opening,
                     scene::apply_view_options,
                 )
                     .chain(),
@@ -133,6 +147,7 @@ impl Plugin for UiPlugin {
             app.insert_resource(screenshot::ScreenshotPlan::new(
                 path.clone(),
                 self.launch.frames,
+                self.launch.uncover,
             ))
             .add_systems(Update, screenshot::take_screenshot);
         }

@@ -1,6 +1,7 @@
 //! The side panel: model, cover parameters, view toggles and the cover's measurements.
 
 use super::jobs::Jobs;
+use super::opening::{OpeningPanel, opening_section, status_overlay, stuck_alert, uncover_section};
 use super::pattern::{FlattenStatus, PatternView, PieceQuery, status};
 use super::preview::PreviewSync;
 use super::scene::PanelWidth;
@@ -12,7 +13,8 @@ use crate::cover::remesh::VERTEX_RANGE;
 use crate::flatten::Method;
 use crate::mesh::Aabb;
 use crate::mesh::io::{Unit, UpAxis};
-use crate::sim::cloth::{ClothStats, RelaxSettings};
+use crate::sim::cloth::{ClothStats, RelaxSettings, SimControl};
+use crate::sim::uncover::{UncoverSettings, Uncovering};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
@@ -28,6 +30,10 @@ pub struct Downstream<'w, 's> {
     relax: ResMut<'w, RelaxSettings>,
     stats: Res<'w, ClothStats>,
     preview_sync: ResMut<'w, PreviewSync>,
+    opening: ResMut<'w, OpeningPanel>,
+    uncover: ResMut<'w, UncoverSettings>,
+    control: ResMut<'w, SimControl>,
+    running: Query<'w, 's, &'static Uncovering>,
 }
 
 /// Draws the side panel and applies what the user changes.
@@ -72,6 +78,18 @@ pub fn side_panel(
                     &mut d.preview_sync,
                 );
                 ui.separator();
+                opening_section(ui, &mut d.opening, &workspace);
+                ui.separator();
+                uncover_section(
+                    ui,
+                    &mut d.opening,
+                    &workspace,
+                    &mut d.uncover,
+                    &mut d.control,
+                    &mut d.preview_sync,
+                    d.running.single().ok().map(|u| &u.0),
+                );
+                ui.separator();
                 view_section(ui, &mut view);
                 if let Some(error) = &workspace.error {
                     ui.separator();
@@ -80,6 +98,9 @@ pub fn side_panel(
             });
         });
     width.0 = response.response.rect.width();
+    let d = &mut downstream;
+    status_overlay(ctx, &d.opening, d.running.single().ok().map(|u| &u.0));
+    stuck_alert(ctx, &mut d.opening);
     Ok(())
 }
 
@@ -181,34 +202,43 @@ fn cover_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &Jobs) {
             ui.label("building the cover…");
         });
     }
-    if let Some(r) = &workspace.report {
-        egui::Grid::new("cover_stats")
-            .num_columns(2)
-            .show(ui, |ui| {
-                let mut row = |name: &str, value: String| {
-                    ui.label(name);
-                    ui.label(value);
-                    ui.end_row();
-                };
-                row("vertices", r.vertices.to_string());
-                row("triangles", r.triangles.to_string());
-                row("min angle", format!("{:.1}°", r.min_angle_deg));
-                row(
-                    "angles ≥ 30°",
-                    format!("{:.1}% of triangles", 100.0 * r.share_all_angles_30),
-                );
-                row("mean edge", format!("{:.2} mm", r.mean_edge_mm));
-                row("edge spread (CV)", format!("{:.3}", r.edge_length_cv));
-                row("off the hull", format!("{:.2} mm", r.max_hull_distance_mm));
-            });
-        if let Some(g) = &workspace.geometry {
-            let t = g.timings;
-            ui.small(format!(
-                "hull {:.0} ms · remesh {:.0} ms · offset {:.1} ms",
-                t.hull, t.remesh, t.offset
-            ));
-        }
-    }
+    let Some(r) = &workspace.report else {
+        return;
+    };
+    let summary = format!(
+        "{} vertices, min angle {:.1}°, edge CV {:.3}",
+        r.vertices, r.min_angle_deg, r.edge_length_cv
+    );
+    egui::CollapsingHeader::new(summary)
+        .id_salt("cover measurements")
+        .show(ui, |ui| {
+            egui::Grid::new("cover_stats")
+                .num_columns(2)
+                .show(ui, |ui| {
+                    let mut row = |name: &str, value: String| {
+                        ui.label(name);
+                        ui.label(value);
+                        ui.end_row();
+                    };
+                    row("vertices", r.vertices.to_string());
+                    row("triangles", r.triangles.to_string());
+                    row("min angle", format!("{:.1}°", r.min_angle_deg));
+                    row(
+                        "angles ≥ 30°",
+                        format!("{:.1}% of triangles", 100.0 * r.share_all_angles_30),
+                    );
+                    row("mean edge", format!("{:.2} mm", r.mean_edge_mm));
+                    row("edge spread (CV)", format!("{:.3}", r.edge_length_cv));
+                    row("off the hull", format!("{:.2} mm", r.max_hull_distance_mm));
+                });
+            if let Some(g) = &workspace.geometry {
+                let t = g.timings;
+                ui.small(format!(
+                    "hull {:.0} ms · remesh {:.0} ms · offset {:.1} ms",
+                    t.hull, t.remesh, t.offset
+                ));
+            }
+        });
 }
 
 /// The automatic segmentation's proxy count for a kind of cover (the paper's choice).
@@ -264,6 +294,8 @@ fn patches_section(
             .on_hover_text("Drag across a patch, seam to seam");
         ui.selectable_value(tool, Tool::Erase, "erase seam")
             .on_hover_text("Click a seam to join its two patches");
+        ui.selectable_value(tool, Tool::Open, "opening")
+            .on_hover_text("Click a seam to open or close it");
     });
     ui.small("Ctrl+Z undo · Ctrl+Shift+Z redo");
     let mut auto = workspace.auto.clone();
@@ -403,26 +435,28 @@ fn preview_section(
     if !workspace.preview {
         return;
     }
-    let mut params = relax.0;
-    ui.add(egui::Slider::new(&mut params.iterations, 0..=20).text("passes per tick"));
-    ui.add(egui::Slider::new(&mut params.stiffness, 0.0..=1.0).text("stiffness"));
-    ui.add(egui::Slider::new(&mut params.max_stretch, 0.0..=0.3).text("max stretch"));
-    ui.add(egui::Slider::new(&mut params.shape, 0.0..=1.0).text("shape"));
-    ui.add(egui::Slider::new(&mut params.bending, 0.0..=1.0).text("bending"));
-    if params != relax.0 {
-        relax.0 = params; // read by the next tick
-    }
-    ui.horizontal(|ui| {
-        if ui.button("Defaults").clicked() {
-            relax.0 = RelaxParams::default();
+    egui::CollapsingHeader::new("relaxation").show(ui, |ui| {
+        let mut params = relax.0;
+        ui.add(egui::Slider::new(&mut params.iterations, 0..=20).text("passes per tick"));
+        ui.add(egui::Slider::new(&mut params.stiffness, 0.0..=1.0).text("stiffness"));
+        ui.add(egui::Slider::new(&mut params.max_stretch, 0.0..=0.3).text("max stretch"));
+        ui.add(egui::Slider::new(&mut params.shape, 0.0..=1.0).text("shape"));
+        ui.add(egui::Slider::new(&mut params.bending, 0.0..=1.0).text("bending"));
+        if params != relax.0 {
+            relax.0 = params; // read by the next tick
         }
-        if ui
-            .button("Restart")
-            .on_hover_text("Sew anew from C0")
-            .clicked()
-        {
-            sync.restart = true;
-        }
+        ui.horizontal(|ui| {
+            if ui.button("Defaults").clicked() {
+                relax.0 = RelaxParams::default();
+            }
+            if ui
+                .button("Restart")
+                .on_hover_text("Sew anew from C0")
+                .clicked()
+            {
+                sync.restart = true;
+            }
+        });
     });
     if stats.ticks > 0 {
         ui.label(format!(

@@ -6,15 +6,9 @@ use super::Workspace;
 use super::scene::{CoverSurface, CoverWireframe, SeamLines, lines, patch_mesh};
 use crate::sim::cloth::{ClothStats, CoverMesh, HullCollider};
 use crate::sim::flattening::{FlattenFinished, Flattened, PatchPiece, StillFlattening, sew_pieces};
+use crate::sim::uncover::Uncovering;
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
-
-/// The previewed cloth's edges and its seam edges, for drawing them where the cloth is.
-#[derive(Component)]
-pub struct PreviewLines {
-    edges: Vec<[u32; 2]>,
-    seams: Vec<[u32; 2]>,
-}
 
 /// Which patterns the preview was sewn from.
 #[derive(Resource, Default)]
@@ -69,7 +63,10 @@ pub fn sync_preview(
     if !workspace.preview || !ready {
         return;
     }
-    let (Some(geometry), Some(segmentation)) = (&workspace.geometry, &workspace.segmentation)
+    let Some(geometry) = workspace
+        .geometry
+        .as_ref()
+        .filter(|_| workspace.segmentation.is_some())
     else {
         return;
     };
@@ -79,12 +76,7 @@ pub fn sync_preview(
     let Ok(collider) = HullCollider::new(&geometry.guide.mesh) else {
         return;
     };
-    let seams = crate::segment::seams(&geometry.target, segmentation)
-        .into_iter()
-        .flat_map(|s| s.edges)
-        .collect();
-    let edges = cloth.edges.iter().map(|e| e.vertices).collect();
-    commands.spawn((CoverMesh::new(cloth), PreviewLines { edges, seams }));
+    commands.spawn(CoverMesh::new(cloth));
     commands.spawn(collider);
     *stats = ClothStats::default();
     sync.sewn = Some(wanted);
@@ -104,31 +96,48 @@ type CoverLayers<'w, 's> = Query<
 >;
 
 /// Draws the relaxing cloth in place of C0 (the cover's surface, wireframe and seams follow
-/// it every frame).
+/// it every frame); once a test has cut it, each face keeps the colour of the patch it came
+/// from.
 pub fn show_preview(
     workspace: Res<Workspace>,
-    cloth: Option<Single<(&CoverMesh, &PreviewLines)>>,
+    cloth: Option<Single<(&CoverMesh, Option<&Uncovering>)>>,
     mut meshes: ResMut<Assets<Mesh>>,
     layers: CoverLayers,
 ) {
     let (Some(cloth), Some(segmentation)) = (cloth, &workspace.segmentation) else {
         return;
     };
-    let (cover, lines_of) = *cloth;
-    let mesh = cover.cloth.mesh();
-    if mesh.faces.len() != segmentation.labels.len() {
-        return;
-    }
+    let (cover, test) = *cloth;
+    let cloth = &cover.cloth;
+    let labels = &segmentation.labels;
+    let face_labels: Vec<_> = match test {
+        Some(test) => test
+            .0
+            .face_origin
+            .iter()
+            .map(|&f| labels[f as usize])
+            .collect(),
+        None if cloth.faces.len() == labels.len() => labels.clone(),
+        None => return,
+    };
+    let mesh = cloth.mesh();
     for (handle, surface, wireframe, seam_lines) in &layers {
         let Some(mut asset) = meshes.get_mut(&handle.0) else {
             continue;
         };
         if surface {
-            *asset = patch_mesh(&mesh, segmentation);
+            *asset = patch_mesh(&mesh, face_labels.iter().copied());
         } else if wireframe {
-            *asset = lines(&mesh, &lines_of.edges);
+            let edges: Vec<[u32; 2]> = cloth.edges.iter().map(|e| e.vertices).collect();
+            *asset = lines(&mesh, &edges);
         } else if seam_lines {
-            *asset = lines(&mesh, &lines_of.seams);
+            let seams: Vec<[u32; 2]> = cloth
+                .edges
+                .iter()
+                .filter(|e| e.seam)
+                .map(|e| e.vertices)
+                .collect();
+            *asset = lines(&mesh, &seams);
         }
     }
 }

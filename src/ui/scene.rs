@@ -2,6 +2,7 @@
 
 use super::{ViewOptions, Workspace};
 use crate::mesh::{Aabb, TriMesh};
+use crate::segment::PatchId;
 use bevy::asset::RenderAssetUsages;
 use bevy::camera::visibility::RenderLayers;
 use bevy::camera::{CameraOutputMode, ClearColorConfig, Viewport};
@@ -286,7 +287,7 @@ pub fn show_cover(
     match &workspace.segmentation {
         Some(segmentation) => {
             commands.entity(*surface).insert((
-                Mesh3d(meshes.add(patch_mesh(cover, segmentation))),
+                Mesh3d(meshes.add(patch_mesh(cover, segmentation.labels.iter().copied()))),
                 MeshMaterial3d(materials.patches.clone()),
             ));
             let seams = crate::segment::seams(cover, segmentation);
@@ -326,10 +327,9 @@ pub fn patch_colour(index: u32) -> Color {
 }
 
 /// The cover flat-shaded with each face in its patch's colour.
-pub fn patch_mesh(mesh: &TriMesh, segmentation: &crate::segment::Segmentation) -> Mesh {
-    let colours: Vec<[f32; 4]> = segmentation
-        .labels
-        .iter()
+pub fn patch_mesh(mesh: &TriMesh, labels: impl IntoIterator<Item = PatchId>) -> Mesh {
+    let colours: Vec<[f32; 4]> = labels
+        .into_iter()
         .flat_map(|label| [patch_colour(label.0).to_linear().to_f32_array(); 3])
         .collect();
     flat_mesh(mesh).with_inserted_attribute(Mesh::ATTRIBUTE_COLOR, colours)

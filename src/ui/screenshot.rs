@@ -1,8 +1,9 @@
-//! `--screenshot PATH`: after a number of frames (and once the cover is built), save the
-//! window to a PNG and quit. Used for the README and to check the GUI under Xvfb.
+//! `--screenshot PATH`: after a number of frames (and once the cover is built, and with
+//! `--uncover` once the test has its verdict), save the window to a PNG and quit. Used for the README and to check the GUI under Xvfb.
 
 use super::Workspace;
 use super::jobs::Jobs;
+use super::opening::OpeningPanel;
 use super::pattern::PatchSync;
 use crate::sim::cloth::ClothStats;
 use crate::sim::flattening::StillFlattening;
@@ -16,15 +17,18 @@ pub struct ScreenshotPlan {
     path: PathBuf,
     frames_left: u32,
     taken_at: Option<u32>,
+    /// Wait for the uncovering test's verdict.
+    verdict: bool,
 }
 
 impl ScreenshotPlan {
-    /// A screenshot to `path` after `frames` frames.
-    pub fn new(path: PathBuf, frames: u32) -> Self {
+    /// A screenshot to `path` after `frames` frames (and the test's verdict, if `verdict`).
+    pub fn new(path: PathBuf, frames: u32, verdict: bool) -> Self {
         ScreenshotPlan {
             path,
             frames_left: frames,
             taken_at: None,
+            verdict,
         }
     }
 }
@@ -43,6 +47,7 @@ pub fn take_screenshot(
     sync: Res<PatchSync>,
     flattening: Query<(), StillFlattening>,
     cloth: Res<ClothStats>,
+    opening: Res<OpeningPanel>,
 ) {
     if let Some(frames_since) = plan.taken_at.as_mut() {
         *frames_since += 1;
@@ -57,7 +62,9 @@ pub fn take_screenshot(
         && !workspace.segmentation_stale
         && sync.generation == Some(workspace.segmentation_generation)
         && flattening.is_empty()
-        && (!workspace.preview || cloth.ticks >= PREVIEW_TICKS);
+        && (!workspace.preview || cloth.ticks >= PREVIEW_TICKS)
+        && !opening.run_requested
+        && (!plan.verdict || opening.verdict.is_some());
     if plan.frames_left == 0 && ready {
         let _ = std::fs::remove_file(&plan.path);
         commands

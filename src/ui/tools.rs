@@ -1,9 +1,10 @@
 //! The seam tools on the 3D surface: draw a seam with a left-drag stroke, erase the seam
-//! nearest a click (both mirrored when symmetry is on), undo (Ctrl+Z) and redo (Ctrl+Shift+Z
-//! or Ctrl+Y). The camera stays still
+//! nearest a click (both mirrored when symmetry is on), open or close the seam nearest a click
+//! for the opening, undo (Ctrl+Z) and redo (Ctrl+Shift+Z or Ctrl+Y). The camera stays still
 //! while a tool is active, and nothing happens while the pointer is over a panel.
 
 use super::Workspace;
+use super::opening::OpeningPanel;
 use crate::mesh::parry_bridge::Surface;
 use crate::segment::edit::{History, draw_seam_mirrored, erase_seam_mirrored};
 use bevy::prelude::*;
@@ -21,6 +22,8 @@ pub enum Tool {
     Draw,
     /// Erase the seam nearest the click.
     Erase,
+    /// Open (or close again) the seam nearest the click.
+    Open,
 }
 
 /// The seam tools' working state: the stroke in progress, the undo history, and the cover's
@@ -44,6 +47,7 @@ pub fn use_tools(
     wants: Option<Res<EguiWantsInput>>,
     window: Single<&Window, With<PrimaryWindow>>,
     camera: Single<(&Camera, &GlobalTransform), With<PanOrbitCamera>>,
+    mut opening: ResMut<OpeningPanel>,
 ) {
     undo_redo(&keys, &mut state, &mut workspace);
     let over_panel = wants.is_some_and(|w| w.wants_pointer_input() || w.is_pointer_over_area());
@@ -104,6 +108,19 @@ pub fn use_tools(
                 apply(&mut workspace, &mut state.history, |mesh, seg| {
                     erase_seam_mirrored(mesh, seg, p, mirror.as_ref())
                 });
+            }
+        }
+        Tool::Open => {
+            if buttons.just_pressed(MouseButton::Left)
+                && let Some(p) = hit
+            {
+                let reach = workspace
+                    .report
+                    .as_ref()
+                    .map_or(5.0, |r| 2.0 * r.mean_edge_mm);
+                if let Some(seam) = opening.seam_near(&geometry.target.positions, p, reach) {
+                    opening.toggle(seam);
+                }
             }
         }
         Tool::Orbit => {}
