@@ -1,20 +1,24 @@
-//! Benchmark of one relaxation tick (the default passes, then the push out of G) on the demo
-//! camera's 2000-vertex sewn cover, and a whole uncovering test on it; the baseline is one pass
-//! over the cloth's edges that only measures their strain, the least any tick must do.
+//! Benchmarks of the sewn cover on the demo camera's 2000-vertex cover: one relaxation tick
+//! (the default passes, each pushed out of G, as the ECS ticks), one tick of the uncovering
+//! test, and whole tests (a large opening that comes off, a slit that is stuck, and the large
+//! opening run through the headless ECS). The baseline is one pass over the cloth's edges that
+//! only measures their strain, the least any tick must do.
 
+use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
-use coverwright::cloth::relax::{Hull, RelaxParams, relax};
+use coverwright::cloth::relax::{Hull, RelaxParams, relax, relax_outside};
 use coverwright::cloth::uncover::{Uncover, UncoverParams};
-use coverwright::cloth::{Cloth, SewnPiece};
 use coverwright::cover::{self, CoverParams};
-use coverwright::flatten::{FlattenOptions, extract_patch, flatten};
+use coverwright::flatten::{FlattenOptions, flatten_patches};
 use coverwright::mesh::TriMesh;
+use coverwright::segment::Seam;
 use coverwright::segment::auto::{AutoOptions, auto_segment};
+use coverwright::sim::uncover::run_headless;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 /// The demo camera's sewn cover at `vertices`, its G, and its seams.
-fn sewn_cover(vertices: usize) -> (Cloth, TriMesh, Vec<coverwright::segment::Seam>) {
+fn sewn_cover(vertices: usize) -> (Cloth, TriMesh, Vec<Seam>) {
     let camera = coverwright::mesh::demo::camera();
     let params = CoverParams {
         vertices,
@@ -22,23 +26,9 @@ fn sewn_cover(vertices: usize) -> (Cloth, TriMesh, Vec<coverwright::segment::Sea
     };
     let geometry = cover::build(&camera.positions, &params).expect("cover");
     let segmentation = auto_segment(&geometry.target, &AutoOptions::default()).expect("patches");
-    let patches = segmentation.patches(&geometry.target);
-    let pieces: Vec<TriMesh> = patches
-        .iter()
-        .map(|p| extract_patch(&geometry.target, p).0)
-        .collect();
-    let flats: Vec<_> = pieces
-        .iter()
-        .map(|m| flatten(m, &FlattenOptions::default()).expect("flatten"))
-        .collect();
-    let sewn: Vec<SewnPiece> = (0..pieces.len())
-        .map(|i| SewnPiece {
-            faces: &patches[i].faces,
-            local_faces: &pieces[i].faces,
-            uv: &flats[i].uv,
-        })
-        .collect();
-    let cloth = Cloth::sewn(&geometry.target, &sewn).expect("sewn");
+    let patterns = flatten_patches(&geometry.target, &segmentation, &FlattenOptions::default())
+        .expect("flatten");
+    let cloth = Cloth::from_patterns(&geometry.target, &patterns).expect("sewn");
     let seams = coverwright::segment::seams(&geometry.target, &segmentation);
     (cloth, geometry.guide.mesh, seams)
 }
@@ -48,16 +38,30 @@ fn bench_tick(c: &mut Criterion) {
     eprintln!("cloth: {} vertices", cloth.positions.len());
     let hull = Hull::new(&guide).expect("hull");
     let params = RelaxParams::default();
+    let uncover_params = UncoverParams::default();
+    // Every seam of the first patch open (it comes off), and a tenth of one (stuck).
+    let around: Vec<OpenSeam> = seams
+        .iter()
+        .filter(|s| s.patches.contains(&seams[0].patches[0]))
+        .map(|s| OpenSeam {
+            seam: s.id,
+            fraction: 1.0,
+        })
+        .collect();
+    let slit = [OpenSeam {
+        fraction: 0.1,
+        ..around[0]
+    }];
+    let opening =
+        |open: &[OpenSeam]| Opening::from_seams(&cloth.positions, &seams, open).expect("opening");
+    let (large, small) = (opening(&around), opening(&slit));
     let mut group = c.benchmark_group("relax_2000");
     group.bench_function("strain_pass_baseline", |b| {
         b.iter(|| black_box(&cloth).max_strain())
     });
     group.bench_function("tick", |b| {
         let (mut moving, mut witness) = (cloth.clone(), Vec::new());
-        b.iter(|| {
-            relax(&mut moving, &params);
-            hull.push_out(&mut moving, &mut witness)
-        })
+        b.iter(|| relax_outside(&mut moving, &params, &hull, &mut witness))
     });
     group.bench_function("relax_only", |b| {
         let mut moving = cloth.clone();
@@ -67,24 +71,41 @@ fn bench_tick(c: &mut Criterion) {
         let (mut moving, mut witness) = (cloth.clone(), Vec::new());
         b.iter(|| hull.push_out(&mut moving, &mut witness))
     });
-    // A whole uncovering test: every seam of the first patch open.
-    let open: Vec<OpenSeam> = seams
-        .iter()
-        .filter(|s| s.patches.contains(&seams[0].patches[0]))
-        .map(|s| OpenSeam {
-            seam: s.id,
-            fraction: 1.0,
-        })
-        .collect();
-    let opening = Opening::from_seams(&cloth.positions, &seams, &open).expect("opening");
-    let uncover_params = UncoverParams::default();
-    group.sample_size(10);
-    group.bench_function("uncover_one_patch_open", |b| {
+    group.bench_function("uncover_tick", |b| {
+        let mut moving = cloth.clone();
+        let mut test = Uncover::new(&mut moving, &large, &guide).expect("test");
+        let mut witness = Vec::new();
+        // Each tick advances a little further; keep the test from ending mid-measurement.
+        let endless = UncoverParams {
+            max_iterations: usize::MAX,
+            stuck_window: usize::MAX,
+            ..uncover_params
+        };
         b.iter(|| {
-            let mut moving = cloth.clone();
-            let mut test = Uncover::new(&mut moving, &opening, &guide).expect("test");
-            test.run(&mut moving, &hull, &uncover_params, &params)
-                .expect("verdict")
+            test.verdict = None;
+            test.step(&mut moving, &hull, &mut witness, &endless, &params)
+        })
+    });
+    group.sample_size(10);
+    let whole = |opening: &Opening| {
+        let mut moving = cloth.clone();
+        let mut test = Uncover::new(&mut moving, opening, &guide).expect("test");
+        test.run(&mut moving, &hull, &uncover_params, &params)
+            .expect("verdict")
+    };
+    group.bench_function("uncover_one_patch_open", |b| b.iter(|| whole(&large)));
+    group.bench_function("uncover_slit", |b| b.iter(|| whole(&small)));
+    group.bench_function("uncover_one_patch_open_ecs", |b| {
+        b.iter(|| {
+            run_headless(
+                cloth.clone(),
+                &guide,
+                large.clone(),
+                0,
+                uncover_params,
+                params,
+            )
+            .expect("verdict")
         })
     });
     group.finish();
