@@ -13,8 +13,9 @@
 //! 4. [`Uncover::detect`] counts the G vertices still covered: a ray from each along its
 //!    normal that hits the cloth within a few edge lengths.
 //!
-//! Success: every covered vertex's normal within 90 degrees of their mean (the cloth lies on
-//! one side of G), or none covered. Stuck: the covered count has not dropped for
+//! Success: every covered vertex's normal within 90 degrees of one direction (their mean, as
+//! the paper checks, or one found from it: see [`one_side`]), so the cloth lies on one side of
+//! G, or none covered. Stuck: the covered count has not dropped for
 //! `stuck_window` iterations, or the iteration cap is reached, or the cloth stays stretched
 //! past the relaxation's maximum stretch: when an iteration leaves it so, the opening waits
 //! (up to `settle_ticks` ticks of relaxation alone, as a person pulls slowly where the cloth is
@@ -381,17 +382,11 @@ impl Uncover {
     }
 
     fn judge(&self, covered: &[u32], params: &UncoverParams) -> Option<Verdict> {
-        let mean: Vec3 = covered
+        let normals: Vec<Vec3> = covered
             .iter()
             .map(|&v| self.guide_normals[v as usize])
-            .sum();
-        let one_side = covered.is_empty()
-            || mean.try_normalize().is_some_and(|m| {
-                covered
-                    .iter()
-                    .all(|&v| self.guide_normals[v as usize].dot(m) > -params.side_tolerance)
-            });
-        if one_side {
+            .collect();
+        if one_side(&normals, params.side_tolerance) {
             return Some(Verdict::Success);
         }
         let history = &self.covered_history;
@@ -424,6 +419,36 @@ impl Uncover {
             .collect())
     }
 }
+
+/// Whether some direction lies within 90 degrees (plus `tolerance` in cosine) of every normal:
+/// the covered part of G then lies on one side, and the object comes out that way. The
+/// paper tries the normals' mean; a cap left over one end of a box is one-sided too, but its
+/// mean leans toward whichever sides it covers more of, so the direction is refined from the
+/// mean toward the worst normal (subgradient ascent on the smallest dot product).
+pub fn one_side(normals: &[Vec3], tolerance: f32) -> bool {
+    let Some(mut direction) = normals.iter().sum::<Vec3>().try_normalize() else {
+        return normals.is_empty();
+    };
+    for k in 0..SIDE_SEARCH_STEPS {
+        let worst = normals
+            .iter()
+            .copied()
+            .min_by(|a, b| a.dot(direction).total_cmp(&b.dot(direction)))
+            .unwrap_or(direction);
+        if worst.dot(direction) > -tolerance {
+            return true;
+        }
+        let toward = worst - direction * worst.dot(direction);
+        match (direction + toward * (0.5 / (k + 1) as f32)).try_normalize() {
+            Some(next) => direction = next,
+            None => return false,
+        }
+    }
+    false
+}
+
+/// Refinement steps of [`one_side`]'s search for a direction.
+const SIDE_SEARCH_STEPS: usize = 32;
 
 /// Passes of neighbour averaging over the followers' displacements, so that where two parts
 /// of the cloth follow differently moving stretches of the opening, the cloth bends rather than

@@ -7,7 +7,7 @@ use bevy::prelude::*;
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cloth::relax::{Hull, RelaxParams};
-use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict};
+use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, one_side};
 use coverwright::cover::{self, CoverGeometry, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
 use coverwright::mesh::io::{self};
@@ -203,10 +203,6 @@ fn an_opening_too_small_to_pass_is_stuck() {
     check_sound("sphere", &test, &cloth);
 }
 
-/// Shared meshes where no large opening gets the object out yet (the cloth jams on the
-/// truck's wheel arches and cab); listed so the test says when that changes.
-const KNOWN_STUCK: &[&str] = &["cesium_milk_truck.glb"];
-
 #[test]
 fn shared_meshes_come_out_of_a_large_opening_and_not_a_slit() {
     let Some(dir) = shared_meshes() else { return };
@@ -221,14 +217,11 @@ fn shared_meshes_come_out_of_a_large_opening_and_not_a_slit() {
         let out = [&top, &half]
             .iter()
             .any(|t| t.verdict == Some(Verdict::Success));
-        match (out, KNOWN_STUCK.contains(&name)) {
-            (true, true) => failures.push(format!("{name} comes out now: take it off KNOWN_STUCK")),
-            (false, false) => failures.push(format!(
+        if !out {
+            failures.push(format!(
                 "{name}: stuck with the top patch open ({:?}) and with half the seams ({:?})",
                 top.verdict, half.verdict
-            )),
-            (false, true) => eprintln!("known shortfall: {name} stays stuck"),
-            (true, false) => {}
+            ));
         }
         let (slit, slit_cloth) = s.test(&s.slit());
         check_sound(name, &slit, &slit_cloth);
@@ -240,6 +233,41 @@ fn shared_meshes_come_out_of_a_large_opening_and_not_a_slit() {
         }
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+#[test]
+fn one_side_finds_a_way_out_where_the_mean_does_not() {
+    // A cap left over the +x end of a box, with more of its top covered than its bottom: the
+    // mean leans up, the bottom's normal is past 90 degrees from it, yet +x clears them all.
+    let mut cap = vec![Vec3::X; 10];
+    cap.extend([Vec3::Y; 30]);
+    cap.extend([Vec3::NEG_Y; 5]);
+    cap.extend([Vec3::Z, Vec3::NEG_Z]);
+    let mean = cap.iter().sum::<Vec3>().normalize();
+    assert!(
+        Vec3::NEG_Y.dot(mean) < -0.09,
+        "the mean alone would say stuck"
+    );
+    assert!(one_side(&cap, 0.05));
+    // Every direction covered: no way out.
+    let all = [
+        Vec3::X,
+        Vec3::NEG_X,
+        Vec3::Y,
+        Vec3::NEG_Y,
+        Vec3::Z,
+        Vec3::NEG_Z,
+    ];
+    assert!(!one_side(&all, 0.09));
+    // A band around the equator, however the mean falls: no way out either.
+    let band: Vec<Vec3> = (0..36)
+        .map(|i| {
+            let t = i as f32 * std::f32::consts::TAU / 36.0;
+            Vec3::new(t.cos(), 0.0, t.sin())
+        })
+        .collect();
+    assert!(!one_side(&band, 0.09));
+    assert!(one_side(&[], 0.0), "nothing covered: it is out");
 }
 
 #[test]

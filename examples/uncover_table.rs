@@ -1,0 +1,99 @@
+//! The uncovering test on the given models (or the demo camera): for each model's wrapping
+//! cover, three openings (every seam around the top patch, the first half of the seams, and
+//! the middle tenth of one seam of the top patch), one Markdown row each with the opening's
+//! length, the verdict, iterations, ticks, covered hull vertices before and after, the
+//! largest judged strain and the time. Each argument is `FILE`, `FILE:UNIT` or `FILE:UNIT:UP`.
+
+use coverwright::cloth::Cloth;
+use coverwright::cloth::opening::{OpenSeam, Opening};
+use coverwright::cloth::relax::{Hull, RelaxParams};
+use coverwright::cloth::uncover::{Uncover, UncoverParams};
+use coverwright::cover::{self, CoverParams};
+use coverwright::flatten::{FlattenOptions, flatten_patches};
+use coverwright::segment::auto::{AutoOptions, auto_segment};
+use coverwright::segment::{self, Seam};
+use std::time::Instant;
+
+mod common;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    println!(
+        "| model | opening | length (mm) | verdict | iterations | ticks | covered before → after | largest strain | ms |"
+    );
+    println!("|---|---|---:|---|---:|---:|---|---:|---:|");
+    for (name, points) in common::models(&args) {
+        let geometry = cover::build(&points, &CoverParams::default()).expect("cover");
+        let segmentation =
+            auto_segment(&geometry.target, &AutoOptions::default()).expect("segmentation");
+        let patterns = flatten_patches(&geometry.target, &segmentation, &FlattenOptions::default())
+            .expect("flatten");
+        let cloth = Cloth::from_patterns(&geometry.target, &patterns).expect("sewn");
+        let seams = segment::seams(&geometry.target, &segmentation);
+        let height = |faces: &[u32]| {
+            let sum: f32 = faces
+                .iter()
+                .map(|&f| geometry.target.triangle(f as usize)[0].y)
+                .sum();
+            sum / faces.len() as f32
+        };
+        let top = patterns
+            .patches
+            .iter()
+            .max_by(|a, b| height(&a.faces).total_cmp(&height(&b.faces)))
+            .expect("patches")
+            .id;
+        let whole = |s: &Seam| OpenSeam {
+            seam: s.id,
+            fraction: 1.0,
+        };
+        let around_top: Vec<OpenSeam> = seams
+            .iter()
+            .filter(|s| s.patches.contains(&top))
+            .map(whole)
+            .collect();
+        let half: Vec<OpenSeam> = seams[..seams.len() / 2].iter().map(whole).collect();
+        let slit = vec![OpenSeam {
+            fraction: 0.1,
+            ..around_top[0]
+        }];
+        let hull = Hull::new(&geometry.guide.mesh).expect("hull");
+        for (what, open) in [
+            ("around the top patch", around_top),
+            ("half the seams", half),
+            ("a tenth of one seam", slit),
+        ] {
+            let opening =
+                Opening::from_seams(&geometry.target.positions, &seams, &open).expect("opening");
+            let started = Instant::now();
+            let mut moving = cloth.clone();
+            let mut test = Uncover::new(&mut moving, &opening, &geometry.guide.mesh).expect("test");
+            let verdict = test
+                .run(
+                    &mut moving,
+                    &hull,
+                    &UncoverParams::default(),
+                    &RelaxParams::default(),
+                )
+                .expect("verdict");
+            let ms = started.elapsed().as_secs_f64() * 1000.0;
+            let covered = &test.covered_history;
+            let strain = test.strain_history.iter().fold(0.0f32, |a, &b| a.max(b));
+            println!(
+                "| {name} | {what} | {:.0} | {} | {} | {} | {} → {} of {} | {:+.1}% | {ms:.0} |",
+                opening.length_mm,
+                match verdict {
+                    coverwright::cloth::uncover::Verdict::Success => "success".to_string(),
+                    coverwright::cloth::uncover::Verdict::Stuck(reason) =>
+                        format!("stuck: {reason}"),
+                },
+                test.iterations(),
+                test.ticks,
+                covered[0],
+                covered[covered.len() - 1],
+                test.ray_count(),
+                100.0 * strain
+            );
+        }
+    }
+}
