@@ -20,6 +20,21 @@ fn demo_model() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/camera.obj")
 }
 
+/// Runs `design` on the demo model with `options` into `out`; returns `out`.
+fn design_demo(out: &Path, options: &[&str]) -> PathBuf {
+    let model = demo_model();
+    let mut args = vec!["design", model.to_str().unwrap()];
+    args.extend(options);
+    args.extend(["--out", out.to_str().unwrap()]);
+    let run = coverwright(&args);
+    assert!(run.status.success(), "{}", stderr(&run));
+    out.to_path_buf()
+}
+
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
 /// A binary STL header announcing `count` triangles.
 fn stl_header(count: u32) -> Vec<u8> {
     let mut b = vec![0u8; 80];
@@ -292,14 +307,7 @@ fn design_makes_symmetric_patches_or_says_why_not() {
 #[test]
 fn flatten_keeps_the_patch_order_and_reports() {
     let dir = temp_dir("flatten");
-    let design_dir = dir.join("design");
-    let out = coverwright(&[
-        "design",
-        demo_model().to_str().unwrap(),
-        "--out",
-        design_dir.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    let design_dir = design_demo(&dir.join("design"), &[]);
     let patch = design_dir.join("patches/patch-0.obj");
     for (method, floor) in [("shrink-free", "1.0"), ("lscm", "0.94")] {
         let flat = dir.join(format!("{method}.obj"));
@@ -420,21 +428,10 @@ fn a_play_large_against_the_model_is_warned_about() {
     assert!(!stderr(&out).contains("warning"), "{}", stderr(&out));
 }
 
-fn read_json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 #[test]
 fn uncover_tells_a_large_opening_from_a_slit() {
     let dir = temp_dir("uncover");
-    let design_dir = dir.join("camera");
-    let out = coverwright(&[
-        "design",
-        demo_model().to_str().unwrap(),
-        "--out",
-        design_dir.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    let design_dir = design_demo(&dir.join("camera"), &[]);
     let design = design_dir.to_str().unwrap();
     // Every seam around patch 0, from the report, against a tenth of one of them.
     let report = read_json(&design_dir.join("report.json"));
@@ -509,18 +506,10 @@ fn uncover_tells_a_large_opening_from_a_slit() {
 
 #[test]
 fn a_draping_cover_needs_no_uncovering_test() {
-    let dir = temp_dir("uncover-draping");
-    let out = coverwright(&[
-        "design",
-        demo_model().to_str().unwrap(),
-        "--cover",
-        "draping",
-        "--vertices",
-        "600",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    let dir = design_demo(
+        &temp_dir("uncover-draping"),
+        &["--cover", "draping", "--vertices", "600"],
+    );
     let report = dir.join("uncover.json");
     let out = coverwright(&["uncover", dir.to_str().unwrap(), "--open", "0"]);
     assert!(out.status.success(), "{}", stderr(&out));
