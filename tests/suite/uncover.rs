@@ -1,6 +1,6 @@
-//! The uncovering test, plain and as the ECS runs it: large openings come off, slits and
-//! openings too small to pass stay stuck, on generated shapes and the shared meshes; the ECS
-//! gives the plain function's result bit for bit and announces it; pause and step.
+//! The uncovering test as the window runs it (the headless ECS): large openings come off,
+//! slits and openings too small to pass stay stuck, on generated shapes and the shared meshes;
+//! the ECS gives the plain function's result bit for bit and announces it; pause and step.
 
 use crate::common::*;
 use bevy::prelude::*;
@@ -88,8 +88,21 @@ impl Sewn {
         Opening::from_seams(&self.geometry.target.positions, &self.seams, open).unwrap()
     }
 
-    /// The plain test, run to its verdict.
+    /// The test as the window runs it (the headless ECS), to its verdict.
     fn test(&self, open: &[OpenSeam]) -> (Uncover, Cloth) {
+        run_headless(
+            self.cloth.clone(),
+            &self.geometry.guide.mesh,
+            self.opening(open),
+            0,
+            UncoverParams::default(),
+            RelaxParams::default(),
+        )
+        .unwrap()
+    }
+
+    /// The plain function, run to its verdict.
+    fn plain(&self, open: &[OpenSeam]) -> (Uncover, Cloth) {
         let mut cloth = self.cloth.clone();
         let guide = &self.geometry.guide.mesh;
         let mut test = Uncover::new(&mut cloth, &self.opening(open), guide).unwrap();
@@ -275,16 +288,8 @@ fn the_ecs_gives_the_plain_verdict_bit_for_bit() {
     let cube = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
     let s = sewn(&cube);
     for open in [s.around_top(), s.slit()] {
-        let (plain, plain_cloth) = s.test(&open);
-        let (ecs, ecs_cloth) = run_headless(
-            s.cloth.clone(),
-            &s.geometry.guide.mesh,
-            s.opening(&open),
-            0,
-            UncoverParams::default(),
-            RelaxParams::default(),
-        )
-        .unwrap();
+        let (plain, plain_cloth) = s.plain(&open);
+        let (ecs, ecs_cloth) = s.test(&open);
         assert_eq!(ecs.verdict, plain.verdict);
         assert_eq!(ecs.covered_history, plain.covered_history);
         assert_eq!(ecs.strain_history, plain.strain_history);
