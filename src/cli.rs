@@ -8,9 +8,10 @@ use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO, flatten, flatten_patches};
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, write_obj, write_pattern_obj};
+use coverwright::pattern::{self, PatternOptions};
 use coverwright::project::{
-    CoverReport, Design, ModelReport, PatchReport, Report, SavedSegmentation, SeamReport,
-    UncoverReport, write_json,
+    CoverReport, Design, ModelReport, PatchReport, PatternReport, Report, SavedSegmentation,
+    SeamReport, UncoverReport, write_json,
 };
 use coverwright::segment::symmetry::{find_mirror, symmetrize};
 use coverwright::segment::{
@@ -104,6 +105,9 @@ enum Command {
         mirror: Option<Axis>,
         #[command(flatten)]
         flatten: FlattenArgs,
+        /// The pattern's seam allowance: the cut line this far outside the stitch line (mm).
+        #[arg(long, default_value_t = 10.0)]
+        seam_allowance: f64,
         /// Output folder (created if missing).
         #[arg(long)]
         out: PathBuf,
@@ -124,6 +128,24 @@ enum Command {
         #[arg(long)]
         report: Option<PathBuf>,
     },
+    /// Export the pattern of the design `design` wrote, laid out at true scale, with the
+    /// saved opening's edges as hems.
+    Export {
+        /// The folder `design` wrote.
+        dir: PathBuf,
+        /// The file format.
+        #[arg(long, value_enum, default_value_t = ExportFormat::Svg)]
+        format: ExportFormat,
+        /// The cut line this far outside the stitch line (mm; default: the design's).
+        #[arg(long)]
+        seam_allowance: Option<f64>,
+        /// The width of the fabric or paper the pieces are laid out on (mm).
+        #[arg(long)]
+        sheet_width: Option<f64>,
+        /// The file to write.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Flatten one patch (an OBJ mesh that is a disk) into a 2D pattern piece.
     Flatten {
         /// The patch, an OBJ file (e.g. DIR/patches/patch-0.obj written by `design`).
@@ -137,6 +159,13 @@ enum Command {
         #[arg(long)]
         report: Option<PathBuf>,
     },
+}
+
+/// What `export` writes.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum ExportFormat {
+    /// SVG at true scale (width and height in millimetres, one unit = 1 mm).
+    Svg,
 }
 
 /// How patches are flattened.
@@ -206,6 +235,7 @@ pub fn run(args: Args) -> Result<()> {
             symmetric,
             mirror,
             flatten,
+            seam_allowance,
             out,
         }) => {
             let params = CoverParams {
@@ -232,6 +262,7 @@ pub fn run(args: Args) -> Result<()> {
                 auto,
                 symmetry,
                 flatten: flatten.options(),
+                seam_allowance,
             };
             design(&model, &load.options(), &choices, &out)
         }
@@ -250,6 +281,13 @@ pub fn run(args: Args) -> Result<()> {
             let report = report.unwrap_or_else(|| dir.join("uncover.json"));
             uncover(&dir, &open, max_iterations, &report)
         }
+        Some(Command::Export {
+            dir,
+            format: ExportFormat::Svg,
+            seam_allowance,
+            sheet_width,
+            out,
+        }) => export(&dir, seam_allowance, sheet_width, &out),
         None => open_window(args.window),
     }
 }
@@ -306,6 +344,8 @@ struct Choices {
     /// the plane normal to that axis.
     symmetry: Option<Option<usize>>,
     flatten: FlattenOptions,
+    /// The pattern's seam allowance (mm).
+    seam_allowance: f64,
 }
 
 fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Result<()> {
@@ -314,6 +354,7 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
         auto,
         symmetry,
         flatten: flatten_options,
+        ..
     } = choices;
     let started = Instant::now();
     let model = io::load(path, opts)?;
@@ -356,6 +397,19 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     let patterns = flatten_patches(&geometry.target, &segmentation, flatten_options)
         .with_context(|| format!("{}", path.display()))?;
     geometry.timings.flatten = started.elapsed().as_secs_f64() * 1000.0;
+    let pattern_options = PatternOptions {
+        seam_allowance_mm: choices.seam_allowance,
+        ..PatternOptions::default()
+    };
+    let pattern = pattern::build(
+        &geometry.target,
+        &patterns,
+        &seams,
+        &Default::default(),
+        &pattern_options,
+    )
+    .with_context(|| format!("{}", path.display()))?;
+    write_svg(&out.join("pattern.svg"), &pattern)?;
     let mut patch_reports = Vec::with_capacity(patterns.patches.len());
     for ((patch, mesh), flat) in patterns
         .patches
@@ -382,6 +436,7 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
             labels: segmentation.labels.clone(),
         }),
         flatten: *flatten_options,
+        pattern: pattern_options,
         ..Design::default()
     };
     design.save(&out.join("design.json"))?;
@@ -390,6 +445,7 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
         cover: CoverReport::new(&geometry, params),
         seams: seams.iter().map(SeamReport::from).collect(),
         patches: patch_reports,
+        pattern: Some(PatternReport::new(&pattern, &pattern_options)),
         timings_ms: geometry.timings,
     };
     let report_path = out.join("report.json");
@@ -492,34 +548,74 @@ fn design_points(design: &Design, dir: &Path) -> Result<Vec<glam::Vec3>> {
     Ok(io::load(&found, &design.load)?.points)
 }
 
+/// A saved design rebuilt: the cover from its parameters, its patches from the saved labels.
+struct Rebuilt {
+    design_path: PathBuf,
+    design: Design,
+    geometry: cover::CoverGeometry,
+    segmentation: segment::Segmentation,
+    seams: Vec<segment::Seam>,
+}
+
+impl Rebuilt {
+    /// Reads `DIR/design.json` and rebuilds what it describes.
+    fn open(dir: &Path) -> Result<Rebuilt> {
+        let design_path = dir.join("design.json");
+        let design = Design::open(&design_path)?;
+        let points = design_points(&design, dir)?;
+        let geometry = cover::build(&points, &design.cover)
+            .with_context(|| format!("{}", design_path.display()))?;
+        let labels = design
+            .segmentation
+            .as_ref()
+            .map(|s| s.labels.clone())
+            .with_context(|| format!("{}: the design has no patches", design_path.display()))?;
+        if labels.len() != geometry.target.faces.len() {
+            bail!(
+                "{}: the design's patches ({} faces) do not match its rebuilt cover ({} faces)",
+                design_path.display(),
+                labels.len(),
+                geometry.target.faces.len()
+            );
+        }
+        let segmentation = segment::Segmentation { labels };
+        let seams = segment::seams(&geometry.target, &segmentation);
+        Ok(Rebuilt {
+            design_path,
+            design,
+            geometry,
+            segmentation,
+            seams,
+        })
+    }
+
+    /// The opening `open` names on this cover.
+    fn opening(&self, open: &[OpenSeam]) -> Result<Opening> {
+        Opening::from_seams(&self.geometry.target.positions, &self.seams, open)
+            .map_err(|e| anyhow::anyhow!("{}: --open: {e}", self.design_path.display()))
+    }
+
+    /// Every patch flattened with the design's options.
+    fn patterns(&self) -> Result<coverwright::flatten::Patterns> {
+        flatten_patches(
+            &self.geometry.target,
+            &self.segmentation,
+            &self.design.flatten,
+        )
+        .with_context(|| format!("{}", self.design_path.display()))
+    }
+}
+
 fn uncover(
     dir: &Path,
     open: &[OpenSeam],
     max_iterations: Option<usize>,
     report_path: &Path,
 ) -> Result<()> {
-    let design_path = dir.join("design.json");
-    let mut design = Design::open(&design_path)?;
-    let points = design_points(&design, dir)?;
-    let geometry = cover::build(&points, &design.cover)
-        .with_context(|| format!("{}", design_path.display()))?;
-    let labels = design
-        .segmentation
-        .as_ref()
-        .map(|s| s.labels.clone())
-        .with_context(|| format!("{}: the design has no patches", design_path.display()))?;
-    if labels.len() != geometry.target.faces.len() {
-        bail!(
-            "{}: the design's patches ({} faces) do not match its rebuilt cover ({} faces)",
-            design_path.display(),
-            labels.len(),
-            geometry.target.faces.len()
-        );
-    }
-    let segmentation = segment::Segmentation { labels };
-    let seams = segment::seams(&geometry.target, &segmentation);
-    let opening = Opening::from_seams(&geometry.target.positions, &seams, open)
-        .map_err(|e| anyhow::anyhow!("{}: --open: {e}", design_path.display()))?;
+    let rebuilt = Rebuilt::open(dir)?;
+    let opening = rebuilt.opening(open)?;
+    let mut design = rebuilt.design.clone();
+    let (design_path, geometry) = (&rebuilt.design_path, &rebuilt.geometry);
     if let Some(n) = max_iterations {
         design.uncover.max_iterations = n;
     }
@@ -544,8 +640,7 @@ fn uncover(
         return write_json(report_path, &report)
             .with_context(|| format!("{}: cannot write", report_path.display()));
     }
-    let patterns = flatten_patches(&geometry.target, &segmentation, &design.flatten)
-        .with_context(|| format!("{}", design_path.display()))?;
+    let patterns = rebuilt.patterns()?;
     let cloth = Cloth::from_patterns(&geometry.target, &patterns)
         .with_context(|| format!("{}", design_path.display()))?;
     let started = Instant::now();
@@ -562,7 +657,7 @@ fn uncover(
     let report = UncoverReport::new(&test, open, ms);
     write_json(report_path, &report)
         .with_context(|| format!("{}: cannot write", report_path.display()))?;
-    design.save(&design_path)?;
+    design.save(design_path)?;
     let covered = &test.covered_history;
     println!(
         "{}{}: {} iterations ({} ticks, {ms:.0} ms), {:.0} mm open, covered {} -> {} of {} hull vertices -> {}",
@@ -578,6 +673,51 @@ fn uncover(
         covered.last().unwrap_or(&0),
         geometry.guide.mesh.positions.len(),
         report_path.display()
+    );
+    Ok(())
+}
+
+/// Writes the pattern as SVG, atomically.
+fn write_svg(path: &Path, pattern: &pattern::Pattern) -> Result<()> {
+    coverwright::atomic::write_atomic(path, pattern::svg::to_svg(pattern).as_bytes())
+        .with_context(|| format!("{}: cannot write", path.display()))
+}
+
+fn export(
+    dir: &Path,
+    seam_allowance: Option<f64>,
+    sheet_width: Option<f64>,
+    out: &Path,
+) -> Result<()> {
+    let rebuilt = Rebuilt::open(dir)?;
+    let mut options = rebuilt.design.pattern;
+    if let Some(mm) = seam_allowance {
+        options.seam_allowance_mm = mm;
+    }
+    if let Some(mm) = sheet_width {
+        options.sheet_width_mm = mm;
+    }
+    let opening = rebuilt.opening(&rebuilt.design.opening)?;
+    let patterns = rebuilt.patterns()?;
+    let pattern = pattern::build(
+        &rebuilt.geometry.target,
+        &patterns,
+        &rebuilt.seams,
+        &opening.edges,
+        &options,
+    )
+    .with_context(|| format!("{}", rebuilt.design_path.display()))?;
+    write_svg(out, &pattern)?;
+    let eased = pattern.seams.iter().filter(|s| s.easing).count();
+    println!(
+        "{} pieces on a {:.0} mm wide sheet, {:.0} mm long ({:.0}% used), {} of {} seams to ease -> {}",
+        pattern.pieces.len(),
+        pattern.sheet_mm.x,
+        pattern.sheet_mm.y,
+        100.0 * pattern.utilisation,
+        eased,
+        pattern.seams.len(),
+        out.display()
     );
     Ok(())
 }

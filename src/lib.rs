@@ -16,6 +16,7 @@ pub mod cloth;
 pub mod cover;
 pub mod flatten;
 pub mod mesh;
+pub mod pattern;
 pub mod project;
 pub mod segment;
 pub mod sim;

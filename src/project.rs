@@ -12,6 +12,7 @@ use crate::cover::{CoverGeometry, CoverKind, CoverParams, StageTimings, metrics}
 use crate::flatten::{FlattenOptions, FlattenReport};
 use crate::mesh::io::{Format, LoadOptions, Model, Unit};
 use crate::mesh::parry_bridge::Surface;
+use crate::pattern::{Pattern, PatternOptions, SeamMatch};
 use crate::segment::auto::AutoOptions;
 use crate::segment::symmetry::Mirror;
 use crate::segment::{Patch, PatchId, Seam, SeamId};
@@ -44,6 +45,8 @@ pub struct Design {
     pub relax: RelaxParams,
     /// The uncovering test's parameters.
     pub uncover: UncoverParams,
+    /// How the pattern is drawn and laid out.
+    pub pattern: PatternOptions,
 }
 
 /// The patches of the saved design: the labels of C0's faces, and the automatic run they came
@@ -71,6 +74,7 @@ impl Default for Design {
             opening: Vec::new(),
             relax: RelaxParams::default(),
             uncover: UncoverParams::default(),
+            pattern: PatternOptions::default(),
         }
     }
 }
@@ -150,8 +154,41 @@ pub struct Report {
     pub patches: Vec<PatchReport>,
     /// The seams between them.
     pub seams: Vec<SeamReport>,
+    /// The laid-out pattern.
+    pub pattern: Option<PatternReport>,
     /// Milliseconds per stage.
     pub timings_ms: StageTimings,
+}
+
+/// The pattern as report.json gives it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PatternReport {
+    /// The sheet used: its width and the length the layout needs (mm).
+    pub sheet_mm: [f64; 2],
+    /// Number of pieces.
+    pub pieces: usize,
+    /// Area of the cut pieces over the sheet area used.
+    pub utilisation: f64,
+    /// The fabric length needed at this width (mm).
+    pub fabric_length_mm: f64,
+    /// The seam allowance (mm).
+    pub seam_allowance_mm: f64,
+    /// Each seam's two sides on the pattern.
+    pub seams: Vec<SeamMatch>,
+}
+
+impl PatternReport {
+    /// The report of a laid-out pattern.
+    pub fn new(pattern: &Pattern, options: &PatternOptions) -> Self {
+        PatternReport {
+            sheet_mm: pattern.sheet_mm.to_array(),
+            pieces: pattern.pieces.len(),
+            utilisation: pattern.utilisation,
+            fabric_length_mm: pattern.sheet_mm.y,
+            seam_allowance_mm: options.seam_allowance_mm,
+            seams: pattern.seams.clone(),
+        }
+    }
 }
 
 /// What `coverwright uncover` measured: its report file.

@@ -151,7 +151,13 @@ fn design_writes_meshes_document_and_report() {
             out_dir.to_str().unwrap(),
         ]);
         assert!(out.status.success(), "{}", stderr(&out));
-        for file in ["hull.obj", "cover.obj", "design.json", "report.json"] {
+        for file in [
+            "hull.obj",
+            "cover.obj",
+            "design.json",
+            "report.json",
+            "pattern.svg",
+        ] {
             assert!(out_dir.join(file).is_file(), "{cover}: {file} missing");
         }
         let report: serde_json::Value =
@@ -171,6 +177,23 @@ fn design_writes_meshes_document_and_report() {
             "play_mm",
         ] {
             assert!(report["cover"].get(key).is_some(), "cover.{key} missing");
+        }
+        for key in [
+            "sheet_mm",
+            "pieces",
+            "utilisation",
+            "fabric_length_mm",
+            "seams",
+        ] {
+            assert!(
+                report["pattern"].get(key).is_some(),
+                "pattern.{key} missing"
+            );
+        }
+        for seam in report["pattern"]["seams"].as_array().unwrap() {
+            for key in ["id", "length_a_mm", "length_b_mm", "mismatch"] {
+                assert!(seam.get(key).is_some(), "pattern.seams[].{key} missing");
+            }
         }
         let expected_patches = if cover == "wrapping" { 6 } else { 5 };
         let patches = report["patches"].as_array().unwrap();
@@ -521,4 +544,60 @@ fn a_draping_cover_needs_no_uncovering_test() {
     let report = read_json(&report);
     assert_eq!(report["needed"], false);
     assert_eq!(report["verdict"], "success");
+}
+
+#[test]
+fn export_lays_the_pattern_out_on_the_sheet_asked_for() {
+    let dir = temp_dir("export");
+    let design_dir = design_demo(&dir.join("camera"), &["--vertices", "600"]);
+    let out = dir.join("narrow.svg");
+    let run = coverwright(&[
+        "export",
+        design_dir.to_str().unwrap(),
+        "--format",
+        "svg",
+        "--sheet-width",
+        "400",
+        "--seam-allowance",
+        "15",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("the SVG parses");
+    assert_eq!(doc.root_element().attribute("width"), Some("400.000mm"));
+    // Too narrow for a piece, and a folder without a design: one line, exit 2.
+    for (args, expected) in [
+        (
+            vec![
+                "export",
+                design_dir.to_str().unwrap(),
+                "--sheet-width",
+                "40",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "does not fit",
+        ),
+        (
+            vec![
+                "export",
+                dir.join("nowhere").to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "design.json",
+        ),
+    ] {
+        let run = coverwright(&args);
+        assert_eq!(run.status.code(), Some(2), "{args:?}");
+        assert!(
+            stderr(&run).contains(expected),
+            "{args:?}: {}",
+            stderr(&run)
+        );
+    }
+    // The failed export left the earlier file whole.
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), text);
 }

@@ -6,6 +6,7 @@ mod common;
 mod cover;
 mod flatten;
 mod loading;
+mod pattern;
 mod segment;
 mod sim;
 mod uncover;

@@ -1,0 +1,465 @@
+//! The printable pattern (paper 3.6): every flattened patch as a piece someone can cut and
+//! sew. Each [`Piece`] has its stitch line (the flattened boundary), its cut line (the stitch
+//! line offset outward by the seam allowance), its number, and along its boundary the runs of
+//! each seam (numbered the same on both pieces that meet there, with match notches at the same
+//! fractions of its length) and of hems (the cover's open border and the opening: not sewn).
+//! [`layout`] places the pieces on a sheet of a given width; [`svg`] writes it at true scale.
+//!
+//! Pieces are shown right side up: the cover's outside faces the viewer.
+
+pub mod font;
+pub mod layout;
+pub mod svg;
+
+use crate::flatten::{Patterns, extract_patch};
+use crate::mesh::{TriMesh, sorted_edge};
+use crate::segment::{PatchId, Seam, SeamId};
+use geo::{Buffer, InteriorPoint};
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeSet, HashMap};
+
+/// How the pattern is drawn and laid out.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PatternOptions {
+    /// Seam allowance: how far the cut line stands outside the stitch line (mm).
+    pub seam_allowance_mm: f64,
+    /// Width of the fabric (or paper) the pieces are laid out on (mm).
+    pub sheet_width_mm: f64,
+    /// Space between neighbouring cut lines (mm).
+    pub gap_mm: f64,
+    /// About how far apart the match notches along a seam are (mm of its 3D length).
+    pub notch_spacing_mm: f64,
+}
+
+impl Default for PatternOptions {
+    fn default() -> Self {
+        PatternOptions {
+            seam_allowance_mm: 10.0,
+            sheet_width_mm: 1400.0,
+            gap_mm: 5.0,
+            notch_spacing_mm: 60.0,
+        }
+    }
+}
+
+/// What a run of a piece's boundary is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EdgeKind {
+    /// Sewn to the piece across this seam.
+    Seam(SeamId),
+    /// Not sewn: the cover's open border or the opening.
+    Hem,
+}
+
+/// A stretch of a piece's stitch line of one kind: stitch vertices `from` to `to` (wrapping).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Run {
+    /// Seam or hem.
+    pub kind: EdgeKind,
+    /// First stitch-line vertex.
+    pub from: usize,
+    /// Last stitch-line vertex (after `from` going round, possibly past the end).
+    pub to: usize,
+    /// Its length on the pattern (mm).
+    pub length_mm: f64,
+}
+
+/// A match mark: a short cut into the allowance, across the stitch line.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Notch {
+    /// Where it crosses the stitch line.
+    pub at: DVec2,
+    /// Its direction, outward across the stitch line (unit).
+    pub outward: DVec2,
+    /// The seam it belongs to.
+    pub seam: SeamId,
+}
+
+/// A number drawn on a piece.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Label {
+    /// The text (digits and capitals, see [`font`]).
+    pub text: String,
+    /// Where its centre goes.
+    pub at: DVec2,
+    /// Its letter height (mm).
+    pub height: f64,
+    /// The seam it names, if it names one.
+    pub seam: Option<SeamId>,
+}
+
+/// One pattern piece, in sheet coordinates (mm, y up).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Piece {
+    /// The patch it is cut for.
+    pub patch: PatchId,
+    /// The stitch line, counter-clockwise, one point per boundary vertex of the patch.
+    pub stitch: Vec<DVec2>,
+    /// The cut line, counter-clockwise.
+    pub cut: Vec<DVec2>,
+    /// The stitch line's runs of seams and hems, in order round it.
+    pub runs: Vec<Run>,
+    /// Match notches.
+    pub notches: Vec<Notch>,
+    /// The piece's number and its seams' numbers.
+    pub labels: Vec<Label>,
+}
+
+/// How the two sides of one seam compare on the pattern.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SeamMatch {
+    /// The seam.
+    pub id: SeamId,
+    /// Its length on the piece of the smaller patch id (mm).
+    pub length_a_mm: f64,
+    /// Its length on the other piece (mm).
+    pub length_b_mm: f64,
+    /// |a - b| / max(a, b).
+    pub mismatch: f64,
+    /// The longer side must be eased in (mismatch over 1%).
+    pub easing: bool,
+}
+
+/// The whole pattern, laid out.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Pattern {
+    /// The pieces, in patch order.
+    pub pieces: Vec<Piece>,
+    /// The sheet used: the given width, and the length the layout needs (mm).
+    pub sheet_mm: DVec2,
+    /// Area of the cut pieces over the sheet area used.
+    pub utilisation: f64,
+    /// Every seam's two sides.
+    pub seams: Vec<SeamMatch>,
+}
+
+/// Why a pattern could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PatternError {
+    /// A patch's boundary is not one loop.
+    #[error("patch {0}: its boundary is not one loop")]
+    Boundary(u32),
+    /// A piece is wider than the sheet whichever way it is turned.
+    #[error("piece {patch} ({width:.0} x {height:.0} mm) does not fit a {sheet:.0} mm wide sheet")]
+    TooWide {
+        /// The patch.
+        patch: u32,
+        /// Its smaller extent with the allowance (mm).
+        width: f64,
+        /// Its larger extent (mm).
+        height: f64,
+        /// The sheet width (mm).
+        sheet: f64,
+    },
+    /// Options out of range.
+    #[error("{0}")]
+    Options(String),
+}
+
+/// Mismatch past which a seam is marked for easing.
+pub const EASING_MISMATCH: f64 = 0.01;
+
+/// Makes the pattern of the cover `cover` (C0) cut into `patterns`' patches along `seams`,
+/// with the `opening`'s edges (cover vertex pairs) left as hems, laid out by `options`.
+pub fn build(
+    cover: &TriMesh,
+    patterns: &Patterns,
+    seams: &[Seam],
+    opening: &BTreeSet<[u32; 2]>,
+    options: &PatternOptions,
+) -> Result<Pattern, PatternError> {
+    if !(options.seam_allowance_mm >= 0.0
+        && options.sheet_width_mm > 0.0
+        && options.gap_mm >= 0.0
+        && options.notch_spacing_mm > 0.0)
+    {
+        return Err(PatternError::Options(format!(
+            "seam allowance {} mm, sheet width {} mm, gap {} mm and notch spacing {} mm must be positive",
+            options.seam_allowance_mm,
+            options.sheet_width_mm,
+            options.gap_mm,
+            options.notch_spacing_mm
+        )));
+    }
+    let seam_of: HashMap<[u32; 2], &Seam> = seams
+        .iter()
+        .flat_map(|s| s.edges.iter().map(move |&[a, b]| (sorted_edge(a, b), s)))
+        .collect();
+    let mut pieces = Vec::with_capacity(patterns.patches.len());
+    for ((patch, mesh), flat) in patterns
+        .patches
+        .iter()
+        .zip(&patterns.meshes)
+        .zip(&patterns.flats)
+    {
+        let (_, global) = extract_patch(cover, patch);
+        let uv = &flat.uv;
+        let loop_ = boundary_loop(mesh).ok_or(PatternError::Boundary(patch.id.0))?;
+        let mut kinds: Vec<EdgeKind> = (0..loop_.len())
+            .map(|i| {
+                let [a, b] = [loop_[i], loop_[(i + 1) % loop_.len()]];
+                let edge = sorted_edge(global[a as usize], global[b as usize]);
+                match seam_of.get(&edge) {
+                    Some(seam) if !opening.contains(&edge) => EdgeKind::Seam(seam.id),
+                    _ => EdgeKind::Hem,
+                }
+            })
+            .collect();
+        let mut stitch: Vec<DVec2> = loop_.iter().map(|&v| uv[v as usize]).collect();
+        // The loop follows the faces' orientation: clockwise on the pattern means the
+        // flattening mirrored the patch, and the piece would show its inside.
+        if signed_area(&stitch) < 0.0 {
+            stitch.iter_mut().for_each(|p| p.x = -p.x);
+        }
+        // Start the loop where its kind changes, so no run wraps past the start.
+        if let Some(start) =
+            (0..kinds.len()).find(|&i| kinds[i] != kinds[(i + kinds.len() - 1) % kinds.len()])
+        {
+            stitch.rotate_left(start);
+            kinds.rotate_left(start);
+        }
+        let mut piece = Piece {
+            patch: patch.id,
+            stitch,
+            cut: Vec::new(),
+            runs: runs(&kinds),
+            notches: Vec::new(),
+            labels: Vec::new(),
+        };
+        for run in &mut piece.runs {
+            run.length_mm = run_length(&piece.stitch, run);
+        }
+        piece.cut = cut_line(&piece.stitch, options.seam_allowance_mm);
+        pieces.push(piece);
+    }
+    let lengths_3d: HashMap<SeamId, f64> =
+        seams.iter().map(|s| (s.id, s.length_mm as f64)).collect();
+    for piece in &mut pieces {
+        add_notches(piece, &lengths_3d, options);
+    }
+    let sheet_mm = layout::lay_out(&mut pieces, options)?;
+    pieces.iter_mut().for_each(add_labels);
+    let cut_area: f64 = pieces.iter().map(|p| polygon_area(&p.cut)).sum();
+    let utilisation = cut_area / (sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
+    let seams = match_seams(&pieces, seams);
+    Ok(Pattern {
+        pieces,
+        sheet_mm,
+        utilisation,
+        seams,
+    })
+}
+
+/// The boundary of a disk-shaped patch mesh as one loop of vertices, following its faces'
+/// orientation; `None` unless there is exactly one loop.
+pub fn boundary_loop(mesh: &TriMesh) -> Option<Vec<u32>> {
+    let mut directed: HashMap<[u32; 2], usize> = HashMap::new();
+    for face in &mesh.faces {
+        for k in 0..3 {
+            *directed.entry([face[k], face[(k + 1) % 3]]).or_default() += 1;
+        }
+    }
+    let mut next: HashMap<u32, u32> = HashMap::new();
+    for &[a, b] in directed.keys() {
+        if !directed.contains_key(&[b, a]) && next.insert(a, b).is_some() {
+            return None; // two boundary edges leave one vertex
+        }
+    }
+    let start = *next.keys().min()?;
+    let mut loop_ = vec![start];
+    let mut v = next[&start];
+    while v != start {
+        loop_.push(v);
+        v = *next.get(&v)?;
+        if loop_.len() > next.len() {
+            return None;
+        }
+    }
+    (loop_.len() == next.len()).then_some(loop_)
+}
+
+/// Groups consecutive boundary edges of one kind into runs (lengths filled in later).
+fn runs(kinds: &[EdgeKind]) -> Vec<Run> {
+    let mut runs: Vec<Run> = Vec::new();
+    for (i, &kind) in kinds.iter().enumerate() {
+        match runs.last_mut() {
+            Some(run) if run.kind == kind => run.to = i + 1,
+            _ => runs.push(Run {
+                kind,
+                from: i,
+                to: i + 1,
+                length_mm: 0.0,
+            }),
+        }
+    }
+    runs
+}
+
+/// The points of a run, from its first vertex to its last.
+pub fn run_points<'a>(stitch: &'a [DVec2], run: &Run) -> impl Iterator<Item = DVec2> + 'a {
+    let n = stitch.len();
+    (run.from..=run.to).map(move |i| stitch[i % n])
+}
+
+fn run_length(stitch: &[DVec2], run: &Run) -> f64 {
+    let points: Vec<DVec2> = run_points(stitch, run).collect();
+    points.windows(2).map(|w| w[0].distance(w[1])).sum()
+}
+
+/// Twice the signed area of a closed polygon (positive counter-clockwise).
+pub fn signed_area(polygon: &[DVec2]) -> f64 {
+    let n = polygon.len();
+    (0..n)
+        .map(|i| polygon[i].perp_dot(polygon[(i + 1) % n]))
+        .sum::<f64>()
+        * 0.5
+}
+
+/// The area of a closed polygon.
+pub fn polygon_area(polygon: &[DVec2]) -> f64 {
+    signed_area(polygon).abs()
+}
+
+fn to_geo(polygon: &[DVec2]) -> geo::Polygon<f64> {
+    let ring: Vec<geo::Coord<f64>> = polygon
+        .iter()
+        .map(|p| geo::coord! { x: p.x, y: p.y })
+        .collect();
+    geo::Polygon::new(geo::LineString::new(ring), Vec::new())
+}
+
+/// The stitch line offset outward by `allowance` (rounded at convex corners), the outline of
+/// the largest part, counter-clockwise.
+fn cut_line(stitch: &[DVec2], allowance: f64) -> Vec<DVec2> {
+    if allowance <= 0.0 {
+        return stitch.to_vec();
+    }
+    let grown = to_geo(stitch).buffer(allowance);
+    let largest = grown
+        .0
+        .iter()
+        .max_by(|a, b| geo::Area::unsigned_area(*a).total_cmp(&geo::Area::unsigned_area(*b)));
+    let Some(outline) = largest else {
+        return stitch.to_vec();
+    };
+    let mut points: Vec<DVec2> = outline
+        .exterior()
+        .coords()
+        .map(|c| DVec2::new(c.x, c.y))
+        .collect();
+    points.pop(); // geo closes the ring by repeating the first point
+    if signed_area(&points) < 0.0 {
+        points.reverse();
+    }
+    points
+}
+
+/// Notches along every seam run at the fractions k / (n + 1) of its length, n from the seam's
+/// 3D length: both sides of a seam get the same number at the same fractions.
+fn add_notches(piece: &mut Piece, lengths_3d: &HashMap<SeamId, f64>, options: &PatternOptions) {
+    for run in &piece.runs {
+        let EdgeKind::Seam(seam) = run.kind else {
+            continue;
+        };
+        let length = lengths_3d.get(&seam).copied().unwrap_or(run.length_mm);
+        let count = ((length / options.notch_spacing_mm).floor() as usize).max(1);
+        let points: Vec<DVec2> = run_points(&piece.stitch, run).collect();
+        for k in 1..=count {
+            let target = run.length_mm * k as f64 / (count + 1) as f64;
+            if let Some((at, along)) = point_at(&points, target) {
+                // Counter-clockwise outline: outward is to the right of the direction.
+                let outward = DVec2::new(along.y, -along.x);
+                piece.notches.push(Notch { at, outward, seam });
+            }
+        }
+    }
+}
+
+/// The point `distance` along a polyline, and the unit direction there.
+fn point_at(points: &[DVec2], distance: f64) -> Option<(DVec2, DVec2)> {
+    let mut left = distance;
+    for w in points.windows(2) {
+        let l = w[0].distance(w[1]);
+        if l > 0.0 && left <= l {
+            let along = (w[1] - w[0]) / l;
+            return Some((w[0] + along * left, along));
+        }
+        left -= l;
+    }
+    let n = points.len();
+    (n >= 2).then(|| {
+        (
+            points[n - 1],
+            (points[n - 1] - points[n - 2]).normalize_or_zero(),
+        )
+    })
+}
+
+/// Letter height of a piece's number and of its seams' numbers (mm).
+const PIECE_NUMBER_MM: f64 = 20.0;
+const SEAM_NUMBER_MM: f64 = 6.0;
+
+/// The piece number inside the piece, each seam's number (and "H" on hems) just inside the
+/// stitch line at the middle of its run.
+fn add_labels(piece: &mut Piece) {
+    let inside = to_geo(&piece.stitch)
+        .interior_point()
+        .map_or_else(|| centroid(&piece.stitch), |p| DVec2::new(p.x(), p.y()));
+    piece.labels.push(Label {
+        text: (piece.patch.0 + 1).to_string(),
+        at: inside,
+        height: PIECE_NUMBER_MM,
+        seam: None,
+    });
+    for run in &piece.runs {
+        let points: Vec<DVec2> = run_points(&piece.stitch, run).collect();
+        let Some((at, along)) = point_at(&points, 0.5 * run.length_mm) else {
+            continue;
+        };
+        let inward = DVec2::new(-along.y, along.x);
+        let (text, seam) = match run.kind {
+            EdgeKind::Seam(id) => ((id.0 + 1).to_string(), Some(id)),
+            EdgeKind::Hem => ("H".to_string(), None),
+        };
+        piece.labels.push(Label {
+            text,
+            at: at + inward * (SEAM_NUMBER_MM * 1.2),
+            height: SEAM_NUMBER_MM,
+            seam,
+        });
+    }
+}
+
+fn centroid(points: &[DVec2]) -> DVec2 {
+    points.iter().sum::<DVec2>() / points.len().max(1) as f64
+}
+
+/// Every seam's lengths on its two pieces.
+fn match_seams(pieces: &[Piece], seams: &[Seam]) -> Vec<SeamMatch> {
+    seams
+        .iter()
+        .map(|seam| {
+            let side = |patch: PatchId| {
+                pieces
+                    .iter()
+                    .filter(|p| p.patch == patch)
+                    .flat_map(|p| &p.runs)
+                    .filter(|r| r.kind == EdgeKind::Seam(seam.id))
+                    .map(|r| r.length_mm)
+                    .sum::<f64>()
+            };
+            let (a, b) = (side(seam.patches[0]), side(seam.patches[1]));
+            let mismatch = (a - b).abs() / a.max(b).max(f64::MIN_POSITIVE);
+            SeamMatch {
+                id: seam.id,
+                length_a_mm: a,
+                length_b_mm: b,
+                mismatch,
+                easing: mismatch > EASING_MISMATCH,
+            }
+        })
+        .collect()
+}

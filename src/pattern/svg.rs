@@ -1,0 +1,144 @@
+//! The pattern as SVG at true scale: the document's width and height are given in
+//! millimetres and one user unit is one millimetre, so it prints at size. Each piece is a
+//! group with its cut line (solid), its stitch line (dashed along seams, dash-dotted along
+//! hems), its notches and its numbers drawn as paths. A 50 mm square above the pieces checks
+//! the print's scale.
+
+use super::font::strokes;
+use super::{EdgeKind, Pattern, run_points};
+use glam::DVec2;
+use std::fmt::Write;
+
+/// Side of the calibration square (mm).
+pub const CALIBRATION_MM: f64 = 50.0;
+
+/// Height of the strip above the pieces that holds the calibration square (mm).
+const STRIP_MM: f64 = CALIBRATION_MM + 25.0;
+
+/// The SVG document of `pattern`.
+pub fn to_svg(pattern: &Pattern) -> String {
+    let width = pattern.sheet_mm.x;
+    let height = pattern.sheet_mm.y + STRIP_MM;
+    // Sheet coordinates have y up; SVG's go down.
+    let at = |p: DVec2| DVec2::new(p.x, height - p.y);
+    let mut svg = String::new();
+    let _ = writeln!(svg, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.3}mm" height="{height:.3}mm" viewBox="0 0 {width:.3} {height:.3}">"#
+    );
+    let _ = writeln!(svg, "<title>Coverwright pattern</title>");
+    let _ = writeln!(
+        svg,
+        r#"<rect class="sheet" x="0" y="0" width="{width:.3}" height="{height:.3}" fill="white" stroke="silver" stroke-width="0.3"/>"#
+    );
+    for piece in &pattern.pieces {
+        let _ = writeln!(
+            svg,
+            r#"<g class="piece" id="piece-{}" data-patch="{}">"#,
+            piece.patch.0 + 1,
+            piece.patch.0
+        );
+        let _ = writeln!(
+            svg,
+            r#"<path class="cut" d="{}" fill="none" stroke="black" stroke-width="0.4"/>"#,
+            path(piece.cut.iter().copied().map(at), true)
+        );
+        for run in &piece.runs {
+            let (kind, seam, style) = match run.kind {
+                EdgeKind::Seam(id) => (
+                    "seam",
+                    Some(id),
+                    r#"stroke="dimgray" stroke-dasharray="3 1.5""#,
+                ),
+                EdgeKind::Hem => (
+                    "hem",
+                    None,
+                    r#"stroke="royalblue" stroke-dasharray="6 1.5 1 1.5""#,
+                ),
+            };
+            let seam = seam.map_or(String::new(), |id| format!(r#" data-seam="{}""#, id.0));
+            let _ = writeln!(
+                svg,
+                r#"<path class="stitch" data-kind="{kind}"{seam} d="{}" fill="none" {style} stroke-width="0.3"/>"#,
+                path(run_points(&piece.stitch, run).map(at), false)
+            );
+        }
+        for notch in &piece.notches {
+            let (a, b) = (
+                notch.at - notch.outward * 2.0,
+                notch.at + notch.outward * 6.0,
+            );
+            let _ = writeln!(
+                svg,
+                r#"<path class="notch" data-seam="{}" d="{}" stroke="black" stroke-width="0.4"/>"#,
+                notch.seam.0,
+                path([a, b].map(at), false)
+            );
+        }
+        for label in &piece.labels {
+            let (class, seam) = match label.seam {
+                Some(id) => ("seam-number", format!(r#" data-seam="{}""#, id.0)),
+                None if label.text == "H" => ("hem-mark", String::new()),
+                None => ("piece-number", String::new()),
+            };
+            let _ = write!(
+                svg,
+                r#"<g class="{class}" data-text="{}"{seam} fill="none" stroke="black" stroke-width="{:.2}">"#,
+                label.text,
+                (label.height * 0.08).max(0.25)
+            );
+            for line in strokes(&label.text, label.at, label.height) {
+                let _ = write!(
+                    svg,
+                    r#"<path d="{}"/>"#,
+                    path(line.into_iter().map(at), false)
+                );
+            }
+            let _ = writeln!(svg, "</g>");
+        }
+        let _ = writeln!(svg, "</g>");
+    }
+    calibration(&mut svg);
+    let _ = writeln!(svg, "</svg>");
+    svg
+}
+
+/// The 50 mm calibration square and its label, in the strip above the pieces.
+fn calibration(svg: &mut String) {
+    let (x, y) = (10.0, 10.0);
+    let _ = writeln!(
+        svg,
+        r#"<rect class="calibration" x="{x:.3}" y="{y:.3}" width="{CALIBRATION_MM:.3}" height="{CALIBRATION_MM:.3}" fill="none" stroke="black" stroke-width="0.3"/>"#
+    );
+    let centre = DVec2::new(x + CALIBRATION_MM + 30.0, y + 0.5 * CALIBRATION_MM);
+    let _ = write!(
+        svg,
+        r#"<g class="calibration-label" fill="none" stroke="black" stroke-width="0.3">"#
+    );
+    for line in strokes("50 MM", centre, 6.0) {
+        let flipped = line
+            .into_iter()
+            .map(|p| DVec2::new(p.x, 2.0 * centre.y - p.y));
+        let _ = write!(svg, r#"<path d="{}"/>"#, path(flipped, false));
+    }
+    let _ = writeln!(svg, "</g>");
+}
+
+/// Path data through `points`, closed if `closed`.
+fn path(points: impl IntoIterator<Item = DVec2>, closed: bool) -> String {
+    let mut d = String::new();
+    for (i, p) in points.into_iter().enumerate() {
+        let _ = write!(
+            d,
+            "{}{:.3} {:.3} ",
+            if i == 0 { "M" } else { "L" },
+            p.x,
+            p.y
+        );
+    }
+    if closed {
+        d.push('Z');
+    }
+    d.trim_end().to_string()
+}

@@ -1,0 +1,325 @@
+//! The printable pattern: true scale, pieces that do not overlap, seam numbers on exactly the
+//! two pieces that meet at the seam, matching notches, hems on the opening and the open
+//! bottom, and an SVG that parses and measures what the patterns measure.
+
+use crate::common::*;
+use coverwright::cloth::opening::{OpenSeam, Opening};
+use coverwright::cover::{self, CoverKind, CoverParams};
+use coverwright::flatten::{FlattenOptions, Patterns, flatten_patches};
+use coverwright::mesh::TriMesh;
+use coverwright::pattern::svg::{CALIBRATION_MM, to_svg};
+use coverwright::pattern::{self, EdgeKind, Pattern, PatternOptions, boundary_loop};
+use coverwright::segment::auto::{AutoOptions, auto_segment};
+use coverwright::segment::{self, Seam, SeamId};
+use geo::{Area, BooleanOps};
+use glam::{DVec2, Vec3};
+use std::collections::{BTreeSet, HashMap};
+
+struct Design {
+    cover: TriMesh,
+    patterns: Patterns,
+    seams: Vec<Seam>,
+}
+
+fn design(points: &[Vec3], kind: CoverKind) -> Design {
+    let params = CoverParams {
+        kind,
+        ..Default::default()
+    };
+    let geometry = cover::build(points, &params).unwrap();
+    let auto = AutoOptions {
+        patches: if kind == CoverKind::Wrapping { 6 } else { 5 },
+        ..Default::default()
+    };
+    let segmentation = auto_segment(&geometry.target, &auto).unwrap();
+    let patterns =
+        flatten_patches(&geometry.target, &segmentation, &FlattenOptions::default()).unwrap();
+    Design {
+        seams: segment::seams(&geometry.target, &segmentation),
+        cover: geometry.target,
+        patterns,
+    }
+}
+
+impl Design {
+    fn pattern(&self, opening: &BTreeSet<[u32; 2]>, options: &PatternOptions) -> Pattern {
+        pattern::build(&self.cover, &self.patterns, &self.seams, opening, options).unwrap()
+    }
+}
+
+fn polygon(points: &[DVec2]) -> geo::Polygon<f64> {
+    let ring: Vec<geo::Coord<f64>> = points
+        .iter()
+        .map(|p| geo::coord! { x: p.x, y: p.y })
+        .collect();
+    geo::Polygon::new(geo::LineString::new(ring), Vec::new())
+}
+
+fn perimeter(points: &[DVec2]) -> f64 {
+    (0..points.len())
+        .map(|i| points[i].distance(points[(i + 1) % points.len()]))
+        .sum()
+}
+
+/// Checks what every laid-out pattern must show.
+fn check(name: &str, d: &Design, p: &Pattern, options: &PatternOptions) {
+    assert_eq!(
+        p.pieces.len(),
+        d.patterns.patches.len(),
+        "{name}: a piece per patch"
+    );
+    for (piece, (mesh, flat)) in p
+        .pieces
+        .iter()
+        .zip(d.patterns.meshes.iter().zip(&d.patterns.flats))
+    {
+        // True scale: the stitch line is the flattened boundary, moved rigidly.
+        let boundary: Vec<DVec2> = boundary_loop(mesh)
+            .unwrap()
+            .iter()
+            .map(|&v| flat.uv[v as usize])
+            .collect();
+        let (a, b) = (perimeter(&piece.stitch), perimeter(&boundary));
+        assert!(
+            (a - b).abs() <= 1e-6 * b,
+            "{name}: piece {} perimeter {a} against {b}",
+            piece.patch.0
+        );
+        assert!(
+            pattern::signed_area(&piece.stitch) > 0.0,
+            "{name}: counter-clockwise, right side up"
+        );
+        // The cut line stands the allowance outside the stitch line, all round.
+        let grown = pattern::polygon_area(&piece.cut);
+        let stitch = pattern::polygon_area(&piece.stitch);
+        assert!(
+            grown >= stitch + 0.9 * options.seam_allowance_mm * perimeter(&piece.stitch) * 0.5,
+            "{name}: the allowance is missing"
+        );
+        // On the sheet.
+        for q in &piece.cut {
+            assert!(
+                q.x >= -1e-9
+                    && q.x <= p.sheet_mm.x + 1e-9
+                    && q.y >= -1e-9
+                    && q.y <= p.sheet_mm.y + 1e-9
+            );
+        }
+    }
+    // No two cut outlines overlap.
+    for (i, a) in p.pieces.iter().enumerate() {
+        for b in &p.pieces[i + 1..] {
+            let overlap = polygon(&a.cut)
+                .intersection(&polygon(&b.cut))
+                .unsigned_area();
+            assert!(
+                overlap < 1e-6,
+                "{name}: pieces {} and {} overlap by {overlap} mm2",
+                a.patch.0,
+                b.patch.0
+            );
+        }
+    }
+    // Each seam on exactly the two pieces that meet there, numbered and notched alike.
+    for seam in &d.seams {
+        let kind = EdgeKind::Seam(seam.id);
+        let on: Vec<_> = p
+            .pieces
+            .iter()
+            .filter(|q| q.runs.iter().any(|r| r.kind == kind))
+            .collect();
+        if on.is_empty() {
+            continue; // an opened seam is a hem on both sides
+        }
+        let patches: Vec<u32> = on.iter().map(|q| q.patch.0).collect();
+        assert_eq!(
+            patches,
+            seam.patches.map(|x| x.0).to_vec(),
+            "{name}: seam {}",
+            seam.id.0
+        );
+        let labels: Vec<usize> = on
+            .iter()
+            .map(|q| q.labels.iter().filter(|l| l.seam == Some(seam.id)).count())
+            .collect();
+        let notches: Vec<usize> = on
+            .iter()
+            .map(|q| q.notches.iter().filter(|n| n.seam == seam.id).count())
+            .collect();
+        assert!(
+            labels.iter().all(|&n| n >= 1),
+            "{name}: seam {} unnumbered",
+            seam.id.0
+        );
+        assert_eq!(labels[0], labels[1]);
+        assert_eq!(notches[0], notches[1], "{name}: seam {} notches", seam.id.0);
+        assert!(notches[0] >= 1);
+    }
+    assert!(p.utilisation > 0.0 && p.utilisation <= 1.0);
+}
+
+#[test]
+fn pieces_keep_their_size_do_not_overlap_and_number_their_seams() {
+    let options = PatternOptions::default();
+    for (name, points, kind) in [
+        (
+            "camera",
+            coverwright::mesh::demo::camera().positions,
+            CoverKind::Wrapping,
+        ),
+        (
+            "camera draping",
+            coverwright::mesh::demo::camera().positions,
+            CoverKind::Draping,
+        ),
+        ("sphere", sphere_points(50.0, 1500, 4), CoverKind::Wrapping),
+        (
+            "box",
+            box_points(Vec3::new(120.0, 60.0, 80.0), 3),
+            CoverKind::Wrapping,
+        ),
+    ] {
+        let d = design(&points, kind);
+        let p = d.pattern(&BTreeSet::new(), &options);
+        check(name, &d, &p, &options);
+        let hems = p
+            .pieces
+            .iter()
+            .flat_map(|q| &q.runs)
+            .filter(|r| r.kind == EdgeKind::Hem)
+            .count();
+        match kind {
+            CoverKind::Wrapping => assert_eq!(hems, 0, "{name}: a closed cover has no hem"),
+            CoverKind::Draping => assert!(hems > 0, "{name}: the open bottom is hemmed"),
+        }
+    }
+}
+
+#[test]
+fn the_opening_is_hemmed_and_a_narrow_sheet_lengthens_the_layout() {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let open = [OpenSeam {
+        seam: SeamId(0),
+        fraction: 1.0,
+    }];
+    let opening = Opening::from_seams(&d.cover.positions, &d.seams, &open).unwrap();
+    let wide = PatternOptions::default();
+    let p = d.pattern(&opening.edges, &wide);
+    check("opened", &d, &p, &wide);
+    let hemmed: Vec<u32> = p
+        .pieces
+        .iter()
+        .filter(|q| q.runs.iter().any(|r| r.kind == EdgeKind::Hem))
+        .map(|q| q.patch.0)
+        .collect();
+    assert_eq!(
+        hemmed,
+        d.seams[0].patches.map(|x| x.0).to_vec(),
+        "both sides of the opening are hems"
+    );
+    let narrow = PatternOptions {
+        sheet_width_mm: 300.0,
+        ..wide
+    };
+    let tall = d.pattern(&opening.edges, &narrow);
+    check("narrow", &d, &tall, &narrow);
+    assert!(
+        tall.sheet_mm.y > p.sheet_mm.y,
+        "a narrower sheet needs more length"
+    );
+    let too_narrow = PatternOptions {
+        sheet_width_mm: 60.0,
+        ..wide
+    };
+    let error =
+        pattern::build(&d.cover, &d.patterns, &d.seams, &opening.edges, &too_narrow).unwrap_err();
+    assert!(error.to_string().contains("does not fit"), "{error}");
+}
+
+/// Length of an SVG path of straight segments (`M x y L x y ...`).
+fn path_length(d: &str) -> f64 {
+    let numbers: Vec<f64> = d
+        .split(|c: char| c == 'M' || c == 'L' || c == 'Z' || c.is_whitespace())
+        .filter(|t| !t.is_empty())
+        .map(|t| t.parse().unwrap())
+        .collect();
+    let points: Vec<DVec2> = numbers.chunks(2).map(|c| DVec2::new(c[0], c[1])).collect();
+    points.windows(2).map(|w| w[0].distance(w[1])).sum()
+}
+
+#[test]
+fn the_svg_is_true_scale_and_names_each_seam_on_two_pieces() {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let p = d.pattern(&BTreeSet::new(), &PatternOptions::default());
+    let text = to_svg(&p);
+    let doc = roxmltree::Document::parse(&text).expect("the SVG parses");
+    let root = doc.root_element();
+    let mm = |v: &str| {
+        v.strip_suffix("mm")
+            .expect("sizes in mm")
+            .parse::<f64>()
+            .unwrap()
+    };
+    let (width, height) = (
+        mm(root.attribute("width").unwrap()),
+        mm(root.attribute("height").unwrap()),
+    );
+    let view: Vec<f64> = root
+        .attribute("viewBox")
+        .unwrap()
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(
+        view,
+        vec![0.0, 0.0, width, height],
+        "one user unit is one millimetre"
+    );
+    assert!((width - p.sheet_mm.x).abs() < 1e-3);
+    // Each piece's stitch paths add up to its stitch line.
+    let pieces: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("piece"))
+        .collect();
+    assert_eq!(pieces.len(), p.pieces.len());
+    let mut seam_pieces: HashMap<String, BTreeSet<String>> = HashMap::new();
+    for (node, piece) in pieces.iter().zip(&p.pieces) {
+        let stitched: f64 = node
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("stitch"))
+            .map(|n| path_length(n.attribute("d").unwrap()))
+            .sum();
+        let expected = perimeter(&piece.stitch);
+        assert!(
+            (stitched - expected).abs() < 1e-2,
+            "stitch line {stitched} mm against {expected} mm"
+        );
+        for label in node
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("seam-number"))
+        {
+            seam_pieces
+                .entry(label.attribute("data-seam").unwrap().to_string())
+                .or_default()
+                .insert(node.attribute("data-patch").unwrap().to_string());
+        }
+    }
+    assert_eq!(seam_pieces.len(), d.seams.len(), "every seam is numbered");
+    for (seam, on) in &seam_pieces {
+        assert_eq!(on.len(), 2, "seam {seam} is numbered on {on:?}");
+    }
+    let square = doc
+        .descendants()
+        .find(|n| n.attribute("class") == Some("calibration"))
+        .expect("a calibration square");
+    for side in ["width", "height"] {
+        let v: f64 = square.attribute(side).unwrap().parse().unwrap();
+        assert!((v - CALIBRATION_MM).abs() < 1e-9 && CALIBRATION_MM == 50.0);
+    }
+}
