@@ -8,6 +8,7 @@ use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO, flatten, flatten_patches};
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, write_obj, write_pattern_obj};
+use coverwright::pattern::pdf::Paper;
 use coverwright::pattern::{self, PatternOptions};
 use coverwright::project::{
     CoverReport, Design, ModelReport, PatchReport, PatternReport, Report, SavedSegmentation,
@@ -142,6 +143,9 @@ enum Command {
         /// The width of the fabric or paper the pieces are laid out on (mm).
         #[arg(long)]
         sheet_width: Option<f64>,
+        /// For PDF: the pages to tile the pattern onto, or `none` for one page.
+        #[arg(long, value_enum, default_value_t = Paper::A4)]
+        paper: Paper,
         /// The file to write.
         #[arg(long)]
         out: PathBuf,
@@ -166,6 +170,8 @@ enum Command {
 enum ExportFormat {
     /// SVG at true scale (width and height in millimetres, one unit = 1 mm).
     Svg,
+    /// PDF at true scale, on one sheet or tiled onto pages (`--paper`).
+    Pdf,
 }
 
 /// How patches are flattened.
@@ -283,11 +289,20 @@ pub fn run(args: Args) -> Result<()> {
         }
         Some(Command::Export {
             dir,
-            format: ExportFormat::Svg,
+            format,
             seam_allowance,
             sheet_width,
+            paper,
             out,
-        }) => export(&dir, seam_allowance, sheet_width, &out),
+        }) => {
+            let options = ExportOptions {
+                format,
+                seam_allowance,
+                sheet_width,
+                paper,
+            };
+            export(&dir, &options, &out)
+        }
         None => open_window(args.window),
     }
 }
@@ -683,18 +698,21 @@ fn write_svg(path: &Path, pattern: &pattern::Pattern) -> Result<()> {
         .with_context(|| format!("{}: cannot write", path.display()))
 }
 
-fn export(
-    dir: &Path,
+/// What `export` was asked for.
+struct ExportOptions {
+    format: ExportFormat,
     seam_allowance: Option<f64>,
     sheet_width: Option<f64>,
-    out: &Path,
-) -> Result<()> {
+    paper: Paper,
+}
+
+fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()> {
     let rebuilt = Rebuilt::open(dir)?;
     let mut options = rebuilt.design.pattern;
-    if let Some(mm) = seam_allowance {
+    if let Some(mm) = asked.seam_allowance {
         options.seam_allowance_mm = mm;
     }
-    if let Some(mm) = sheet_width {
+    if let Some(mm) = asked.sheet_width {
         options.sheet_width_mm = mm;
     }
     let opening = rebuilt.opening(&rebuilt.design.opening)?;
@@ -707,10 +725,21 @@ fn export(
         &options,
     )
     .with_context(|| format!("{}", rebuilt.design_path.display()))?;
-    write_svg(out, &pattern)?;
+    let pages = match asked.format {
+        ExportFormat::Svg => {
+            write_svg(out, &pattern)?;
+            String::new()
+        }
+        ExportFormat::Pdf => {
+            coverwright::atomic::write_atomic(out, &pattern::pdf::to_pdf(&pattern, asked.paper))
+                .with_context(|| format!("{}: cannot write", out.display()))?;
+            let (across, down) = pattern::pdf::tiles(pattern.drawing_size(), asked.paper);
+            format!(", {} pages ({across} x {down})", across * down)
+        }
+    };
     let eased = pattern.seams.iter().filter(|s| s.easing).count();
     println!(
-        "{} pieces on a {:.0} mm wide sheet, {:.0} mm long ({:.0}% used), {} of {} seams to ease -> {}",
+        "{} pieces on a {:.0} mm wide sheet, {:.0} mm long ({:.0}% used), {} of {} seams to ease{pages} -> {}",
         pattern.pieces.len(),
         pattern.sheet_mm.x,
         pattern.sheet_mm.y,

@@ -9,6 +9,7 @@
 
 pub mod font;
 pub mod layout;
+pub mod pdf;
 pub mod svg;
 
 use crate::flatten::{Patterns, extract_patch};
@@ -157,6 +158,39 @@ pub enum PatternError {
     /// Options out of range.
     #[error("{0}")]
     Options(String),
+}
+
+/// Side of the calibration square printed with every pattern (mm).
+pub const CALIBRATION_MM: f64 = 50.0;
+
+/// Height of the strip above the pieces that holds the calibration square (mm).
+const STRIP_MM: f64 = CALIBRATION_MM + 25.0;
+
+impl Pattern {
+    /// The size of the whole drawing: the sheet, and the strip above it with the calibration
+    /// square (mm).
+    pub fn drawing_size(&self) -> DVec2 {
+        self.sheet_mm + DVec2::new(0.0, STRIP_MM)
+    }
+
+    /// The calibration square's corners, counter-clockwise, in the strip above the pieces.
+    pub fn calibration_square(&self) -> [DVec2; 4] {
+        let corner = DVec2::new(10.0, self.drawing_size().y - 10.0 - CALIBRATION_MM);
+        [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y].map(|c| corner + c * CALIBRATION_MM)
+    }
+
+    /// Where the calibration square's label goes, and its letter height.
+    pub fn calibration_label(&self) -> (DVec2, f64) {
+        let [a, _, c, _] = self.calibration_square();
+        (DVec2::new(c.x + 30.0, 0.5 * (a.y + c.y)), 6.0)
+    }
+}
+
+impl Notch {
+    /// The notch as a line: a little inside the stitch line to well into the allowance.
+    pub fn segment(&self) -> [DVec2; 2] {
+        [self.at - self.outward * 2.0, self.at + self.outward * 6.0]
+    }
 }
 
 /// Mismatch past which a seam is marked for easing.

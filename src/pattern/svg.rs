@@ -9,16 +9,12 @@ use super::{EdgeKind, Pattern, run_points};
 use glam::DVec2;
 use std::fmt::Write;
 
-/// Side of the calibration square (mm).
-pub const CALIBRATION_MM: f64 = 50.0;
-
-/// Height of the strip above the pieces that holds the calibration square (mm).
-const STRIP_MM: f64 = CALIBRATION_MM + 25.0;
-
 /// The SVG document of `pattern`.
 pub fn to_svg(pattern: &Pattern) -> String {
-    let width = pattern.sheet_mm.x;
-    let height = pattern.sheet_mm.y + STRIP_MM;
+    let DVec2 {
+        x: width,
+        y: height,
+    } = pattern.drawing_size();
     // Sheet coordinates have y up; SVG's go down.
     let at = |p: DVec2| DVec2::new(p.x, height - p.y);
     let mut svg = String::new();
@@ -65,15 +61,11 @@ pub fn to_svg(pattern: &Pattern) -> String {
             );
         }
         for notch in &piece.notches {
-            let (a, b) = (
-                notch.at - notch.outward * 2.0,
-                notch.at + notch.outward * 6.0,
-            );
             let _ = writeln!(
                 svg,
                 r#"<path class="notch" data-seam="{}" d="{}" stroke="black" stroke-width="0.4"/>"#,
                 notch.seam.0,
-                path([a, b].map(at), false)
+                path(notch.segment().map(at), false)
             );
         }
         for label in &piece.labels {
@@ -99,28 +91,29 @@ pub fn to_svg(pattern: &Pattern) -> String {
         }
         let _ = writeln!(svg, "</g>");
     }
-    calibration(&mut svg);
+    calibration(&mut svg, pattern, at);
     let _ = writeln!(svg, "</svg>");
     svg
 }
 
 /// The 50 mm calibration square and its label, in the strip above the pieces.
-fn calibration(svg: &mut String) {
-    let (x, y) = (10.0, 10.0);
+fn calibration(svg: &mut String, pattern: &Pattern, at: impl Fn(DVec2) -> DVec2) {
     let _ = writeln!(
         svg,
-        r#"<rect class="calibration" x="{x:.3}" y="{y:.3}" width="{CALIBRATION_MM:.3}" height="{CALIBRATION_MM:.3}" fill="none" stroke="black" stroke-width="0.3"/>"#
+        r#"<path class="calibration" d="{}" fill="none" stroke="black" stroke-width="0.3"/>"#,
+        path(pattern.calibration_square().map(&at), true)
     );
-    let centre = DVec2::new(x + CALIBRATION_MM + 30.0, y + 0.5 * CALIBRATION_MM);
     let _ = write!(
         svg,
         r#"<g class="calibration-label" fill="none" stroke="black" stroke-width="0.3">"#
     );
-    for line in strokes("50 MM", centre, 6.0) {
-        let flipped = line
-            .into_iter()
-            .map(|p| DVec2::new(p.x, 2.0 * centre.y - p.y));
-        let _ = write!(svg, r#"<path d="{}"/>"#, path(flipped, false));
+    let (centre, height) = pattern.calibration_label();
+    for line in strokes("50 MM", centre, height) {
+        let _ = write!(
+            svg,
+            r#"<path d="{}"/>"#,
+            path(line.into_iter().map(&at), false)
+        );
     }
     let _ = writeln!(svg, "</g>");
 }

@@ -7,8 +7,10 @@ use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, Patterns, flatten_patches};
 use coverwright::mesh::TriMesh;
-use coverwright::pattern::svg::{CALIBRATION_MM, to_svg};
-use coverwright::pattern::{self, EdgeKind, Pattern, PatternOptions, boundary_loop};
+use coverwright::pattern::svg::to_svg;
+use coverwright::pattern::{
+    self, CALIBRATION_MM, EdgeKind, Pattern, PatternOptions, boundary_loop,
+};
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, Seam, SeamId};
 use geo::{Area, BooleanOps};
@@ -318,8 +320,70 @@ fn the_svg_is_true_scale_and_names_each_seam_on_two_pieces() {
         .descendants()
         .find(|n| n.attribute("class") == Some("calibration"))
         .expect("a calibration square");
-    for side in ["width", "height"] {
-        let v: f64 = square.attribute(side).unwrap().parse().unwrap();
-        assert!((v - CALIBRATION_MM).abs() < 1e-9 && CALIBRATION_MM == 50.0);
+    assert_eq!(CALIBRATION_MM, 50.0);
+    let side = path_length(square.attribute("d").unwrap()) / 3.0; // three sides, then Z
+    assert!(
+        (side - 50.0).abs() < 1e-3,
+        "the calibration square's side is {side} mm"
+    );
+}
+
+#[test]
+fn the_pdf_tiles_onto_pages_at_true_scale() {
+    use coverwright::pattern::pdf::{MARGIN_MM, OVERLAP_MM, Paper, tiles, to_pdf};
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let options = PatternOptions {
+        sheet_width_mm: 500.0,
+        ..PatternOptions::default()
+    };
+    let p = d.pattern(&BTreeSet::new(), &options);
+    let drawing = p.drawing_size();
+    for (paper, page) in [
+        (Paper::A4, DVec2::new(210.0, 297.0)),
+        (Paper::Letter, DVec2::new(215.9, 279.4)),
+    ] {
+        // Pages across and down: the drawing over the printable window, less the overlap.
+        let window = page - DVec2::splat(2.0 * MARGIN_MM);
+        let need = |extent: f64, w: f64| ((extent - OVERLAP_MM) / (w - OVERLAP_MM)).ceil() as usize;
+        let (across, down) = (need(drawing.x, window.x), need(drawing.y, window.y));
+        assert_eq!(tiles(drawing, paper), (across, down));
+        // Every part of the drawing lands on some page's window.
+        assert!(across as f64 * (window.x - OVERLAP_MM) + OVERLAP_MM >= drawing.x);
+        assert!(down as f64 * (window.y - OVERLAP_MM) + OVERLAP_MM >= drawing.y);
+        let bytes = to_pdf(&p, paper);
+        let doc = lopdf::Document::load_mem(&bytes).expect("the PDF parses");
+        let pages = doc.get_pages();
+        assert_eq!(pages.len(), across * down, "{paper:?}");
+        for &id in pages.values() {
+            let media = doc
+                .get_object(id)
+                .unwrap()
+                .as_dict()
+                .unwrap()
+                .get(b"MediaBox")
+                .unwrap();
+            let size: Vec<f64> = media
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| {
+                    v.as_float()
+                        .map(f64::from)
+                        .or_else(|_| v.as_i64().map(|i| i as f64))
+                        .unwrap()
+                })
+                .collect();
+            let mm = DVec2::new(size[2], size[3]) * 25.4 / 72.0;
+            assert!(
+                (mm - page).abs().max_element() < 0.01,
+                "{paper:?} page is {mm} mm"
+            );
+        }
     }
+    // Unpaged: one page the size of the drawing.
+    let doc = lopdf::Document::load_mem(&to_pdf(&p, Paper::None)).unwrap();
+    assert_eq!(doc.get_pages().len(), 1);
 }
