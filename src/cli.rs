@@ -109,6 +109,9 @@ enum Command {
         /// The pattern's seam allowance: the cut line this far outside the stitch line (mm).
         #[arg(long, default_value_t = 10.0)]
         seam_allowance: f64,
+        /// Passes of outline smoothing for the pattern (0: outlines follow the mesh edges).
+        #[arg(long, default_value_t = 8)]
+        smoothing: usize,
         /// Output folder (created if missing).
         #[arg(long)]
         out: PathBuf,
@@ -143,6 +146,9 @@ enum Command {
         /// The width of the fabric or paper the pieces are laid out on (mm).
         #[arg(long)]
         sheet_width: Option<f64>,
+        /// Passes of outline smoothing (default: the design's).
+        #[arg(long)]
+        smoothing: Option<usize>,
         /// For PDF: the pages to tile the pattern onto, or `none` for one page.
         #[arg(long, value_enum, default_value_t = Paper::A4)]
         paper: Paper,
@@ -242,6 +248,7 @@ pub fn run(args: Args) -> Result<()> {
             mirror,
             flatten,
             seam_allowance,
+            smoothing,
             out,
         }) => {
             let params = CoverParams {
@@ -268,7 +275,11 @@ pub fn run(args: Args) -> Result<()> {
                 auto,
                 symmetry,
                 flatten: flatten.options(),
-                seam_allowance,
+                pattern: PatternOptions {
+                    seam_allowance_mm: seam_allowance,
+                    smoothing,
+                    ..PatternOptions::default()
+                },
             };
             design(&model, &load.options(), &choices, &out)
         }
@@ -292,6 +303,7 @@ pub fn run(args: Args) -> Result<()> {
             format,
             seam_allowance,
             sheet_width,
+            smoothing,
             paper,
             out,
         }) => {
@@ -299,6 +311,7 @@ pub fn run(args: Args) -> Result<()> {
                 format,
                 seam_allowance,
                 sheet_width,
+                smoothing,
                 paper,
             };
             export(&dir, &options, &out)
@@ -359,8 +372,8 @@ struct Choices {
     /// the plane normal to that axis.
     symmetry: Option<Option<usize>>,
     flatten: FlattenOptions,
-    /// The pattern's seam allowance (mm).
-    seam_allowance: f64,
+    /// How the pattern is drawn and laid out.
+    pattern: PatternOptions,
 }
 
 fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Result<()> {
@@ -412,10 +425,7 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     let patterns = flatten_patches(&geometry.target, &segmentation, flatten_options)
         .with_context(|| format!("{}", path.display()))?;
     geometry.timings.flatten = started.elapsed().as_secs_f64() * 1000.0;
-    let pattern_options = PatternOptions {
-        seam_allowance_mm: choices.seam_allowance,
-        ..PatternOptions::default()
-    };
+    let pattern_options = choices.pattern;
     let pattern = pattern::build(
         &geometry.target,
         &patterns,
@@ -703,6 +713,7 @@ struct ExportOptions {
     format: ExportFormat,
     seam_allowance: Option<f64>,
     sheet_width: Option<f64>,
+    smoothing: Option<usize>,
     paper: Paper,
 }
 
@@ -714,6 +725,9 @@ fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()> {
     }
     if let Some(mm) = asked.sheet_width {
         options.sheet_width_mm = mm;
+    }
+    if let Some(passes) = asked.smoothing {
+        options.smoothing = passes;
     }
     let opening = rebuilt.opening(&rebuilt.design.opening)?;
     let patterns = rebuilt.patterns()?;

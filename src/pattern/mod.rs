@@ -10,6 +10,7 @@
 pub mod font;
 pub mod layout;
 pub mod pdf;
+pub mod smooth;
 pub mod svg;
 
 use crate::flatten::{Patterns, extract_patch};
@@ -32,6 +33,8 @@ pub struct PatternOptions {
     pub gap_mm: f64,
     /// About how far apart the match notches along a seam are (mm of its 3D length).
     pub notch_spacing_mm: f64,
+    /// Passes of outline smoothing (0: the stitch line follows the mesh edges exactly).
+    pub smoothing: usize,
 }
 
 impl Default for PatternOptions {
@@ -41,6 +44,7 @@ impl Default for PatternOptions {
             sheet_width_mm: 1400.0,
             gap_mm: 5.0,
             notch_spacing_mm: 60.0,
+            smoothing: 8,
         }
     }
 }
@@ -255,7 +259,7 @@ pub fn build(
             stitch.rotate_left(start);
             kinds.rotate_left(start);
         }
-        let mut piece = Piece {
+        let piece = Piece {
             patch: patch.id,
             stitch,
             cut: Vec::new(),
@@ -263,11 +267,14 @@ pub fn build(
             notches: Vec::new(),
             labels: Vec::new(),
         };
+        pieces.push(piece);
+    }
+    smooth::smooth_pattern(&mut pieces, seams, options.smoothing);
+    for piece in &mut pieces {
         for run in &mut piece.runs {
             run.length_mm = run_length(&piece.stitch, run);
         }
         piece.cut = cut_line(&piece.stitch, options.seam_allowance_mm);
-        pieces.push(piece);
     }
     let lengths_3d: HashMap<SeamId, f64> =
         seams.iter().map(|s| (s.id, s.length_mm as f64)).collect();
@@ -338,7 +345,8 @@ pub fn run_points<'a>(stitch: &'a [DVec2], run: &Run) -> impl Iterator<Item = DV
     (run.from..=run.to).map(move |i| stitch[i % n])
 }
 
-fn run_length(stitch: &[DVec2], run: &Run) -> f64 {
+/// A run's length along the stitch line.
+pub fn run_length(stitch: &[DVec2], run: &Run) -> f64 {
     let points: Vec<DVec2> = run_points(stitch, run).collect();
     points.windows(2).map(|w| w[0].distance(w[1])).sum()
 }

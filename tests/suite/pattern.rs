@@ -17,6 +17,15 @@ use geo::{Area, BooleanOps};
 use glam::{DVec2, Vec3};
 use std::collections::{BTreeSet, HashMap};
 
+/// The default options without outline smoothing.
+const UNSMOOTHED: PatternOptions = PatternOptions {
+    seam_allowance_mm: 10.0,
+    sheet_width_mm: 1400.0,
+    gap_mm: 5.0,
+    notch_spacing_mm: 60.0,
+    smoothing: 0,
+};
+
 struct Design {
     cover: TriMesh,
     patterns: Patterns,
@@ -63,8 +72,13 @@ fn perimeter(points: &[DVec2]) -> f64 {
         .sum()
 }
 
-/// Checks what every laid-out pattern must show.
+/// Checks what every laid-out pattern must show (unsmoothed: the stitch line is then exactly
+/// the flattened boundary).
 fn check(name: &str, d: &Design, p: &Pattern, options: &PatternOptions) {
+    assert_eq!(
+        options.smoothing, 0,
+        "the checks compare with the flattened boundary"
+    );
     assert_eq!(
         p.pieces.len(),
         d.patterns.patches.len(),
@@ -162,7 +176,7 @@ fn check(name: &str, d: &Design, p: &Pattern, options: &PatternOptions) {
 
 #[test]
 fn pieces_keep_their_size_do_not_overlap_and_number_their_seams() {
-    let options = PatternOptions::default();
+    let options = UNSMOOTHED;
     for (name, points, kind) in [
         (
             "camera",
@@ -208,7 +222,7 @@ fn the_opening_is_hemmed_and_a_narrow_sheet_lengthens_the_layout() {
         fraction: 1.0,
     }];
     let opening = Opening::from_seams(&d.cover.positions, &d.seams, &open).unwrap();
-    let wide = PatternOptions::default();
+    let wide = UNSMOOTHED;
     let p = d.pattern(&opening.edges, &wide);
     check("opened", &d, &p, &wide);
     let hemmed: Vec<u32> = p
@@ -386,4 +400,59 @@ fn the_pdf_tiles_onto_pages_at_true_scale() {
     // Unpaged: one page the size of the drawing.
     let doc = lopdf::Document::load_mem(&to_pdf(&p, Paper::None)).unwrap();
     assert_eq!(doc.get_pages().len(), 1);
+}
+
+/// Sum of the turning angles along a polyline: how much it zigzags.
+fn turning(points: &[DVec2]) -> f64 {
+    points
+        .windows(3)
+        .map(|w| (w[1] - w[0]).angle_to(w[2] - w[1]).abs())
+        .sum()
+}
+
+#[test]
+fn smoothing_straightens_outlines_and_keeps_seams_matched() {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let raw = d.pattern(&BTreeSet::new(), &UNSMOOTHED);
+    let smooth = d.pattern(
+        &BTreeSet::new(),
+        &PatternOptions {
+            smoothing: 8,
+            ..UNSMOOTHED
+        },
+    );
+    let (mut before, mut after) = (0.0, 0.0);
+    for (a, b) in raw.pieces.iter().zip(&smooth.pieces) {
+        for (ra, rb) in a.runs.iter().zip(&b.runs) {
+            let pa: Vec<DVec2> = pattern::run_points(&a.stitch, ra).collect();
+            let pb: Vec<DVec2> = pattern::run_points(&b.stitch, rb).collect();
+            // Corners stay where they were (on the piece: the layout may place it anew).
+            let chord = |p: &[DVec2]| p[0].distance(p[p.len() - 1]);
+            assert!(
+                (chord(&pa) - chord(&pb)).abs() < 1e-6,
+                "piece {}: a corner moved",
+                a.patch.0
+            );
+            before += turning(&pa);
+            after += turning(&pb);
+        }
+    }
+    assert!(
+        after < 0.5 * before,
+        "turning {before:.1} rad before, {after:.1} after"
+    );
+    // Both sides of every seam lose the same share of their length: the mismatch stays.
+    for (a, b) in raw.seams.iter().zip(&smooth.seams) {
+        assert!(
+            (a.mismatch - b.mismatch).abs() < 1e-6,
+            "seam {}: mismatch {} before, {} after",
+            a.id.0,
+            a.mismatch,
+            b.mismatch
+        );
+        assert_eq!(a.easing, b.easing);
+    }
 }
