@@ -285,13 +285,36 @@ pub fn build(
     pieces.iter_mut().for_each(add_labels);
     let cut_area: f64 = pieces.iter().map(|p| polygon_area(&p.cut)).sum();
     let utilisation = cut_area / (sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
-    let seams = match_seams(&pieces, seams);
+    let matches = match_seams(&pieces, seams);
+    mark_easing(&mut pieces, seams, &matches);
     Ok(Pattern {
         pieces,
         sheet_mm,
         utilisation,
-        seams,
+        seams: matches,
     })
+}
+
+/// Marks the longer side of every seam that needs easing: its number reads "N EASE".
+fn mark_easing(pieces: &mut [Piece], seams: &[Seam], matches: &[SeamMatch]) {
+    for (seam, m) in seams.iter().zip(matches) {
+        if !m.easing {
+            continue;
+        }
+        let longer = if m.length_a_mm >= m.length_b_mm {
+            seam.patches[0]
+        } else {
+            seam.patches[1]
+        };
+        let labels = pieces
+            .iter_mut()
+            .filter(|p| p.patch == longer)
+            .flat_map(|p| p.labels.iter_mut())
+            .filter(|l| l.seam == Some(seam.id));
+        for label in labels {
+            label.text.push_str(" EASE");
+        }
+    }
 }
 
 /// The boundary of a disk-shaped patch mesh as one loop of vertices, following its faces'

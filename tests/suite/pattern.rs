@@ -170,6 +170,28 @@ fn check(name: &str, d: &Design, p: &Pattern, options: &PatternOptions) {
         assert_eq!(labels[0], labels[1]);
         assert_eq!(notches[0], notches[1], "{name}: seam {} notches", seam.id.0);
         assert!(notches[0] >= 1);
+        // A seam that needs easing says so on its longer side, and only there.
+        let m = p.seams.iter().find(|m| m.id == seam.id).unwrap();
+        let eased: Vec<u32> = on
+            .iter()
+            .filter(|q| {
+                q.labels
+                    .iter()
+                    .any(|l| l.seam == Some(seam.id) && l.text.ends_with("EASE"))
+            })
+            .map(|q| q.patch.0)
+            .collect();
+        let longer = if m.length_a_mm >= m.length_b_mm {
+            patches[0]
+        } else {
+            patches[1]
+        };
+        assert_eq!(
+            eased,
+            if m.easing { vec![longer] } else { vec![] },
+            "{name}: seam {}",
+            seam.id.0
+        );
     }
     assert!(p.utilisation > 0.0 && p.utilisation <= 1.0);
 }
