@@ -748,7 +748,9 @@ fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()> {
             coverwright::atomic::write_atomic(out, &pattern::pdf::to_pdf(&pattern, asked.paper))
                 .with_context(|| format!("{}: cannot write", out.display()))?;
             let (across, down) = pattern::pdf::tiles(pattern.drawing_size(), asked.paper);
-            format!(", {} pages ({across} x {down})", across * down)
+            let pages = across * down;
+            let plural = if pages == 1 { "" } else { "s" };
+            format!(", {pages} page{plural} ({across} x {down})")
         }
     };
     let eased = pattern.seams.iter().filter(|s| s.easing).count();
