@@ -64,6 +64,9 @@ pub struct WindowArgs {
     /// Run the uncovering test at start (with a screenshot: taken at its verdict).
     #[arg(long, requires = "open")]
     pub uncover: bool,
+    /// Open the pattern view as it prints at start.
+    #[arg(long)]
+    pub printed: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -335,6 +338,7 @@ fn open_window(window: WindowArgs) -> Result<()> {
         preview: window.preview,
         open: window.open,
         uncover: window.uncover,
+        printed: window.printed,
     });
     Ok(())
 }

@@ -16,6 +16,7 @@ mod opening;
 mod panel;
 mod pattern;
 mod preview;
+mod print;
 mod scene;
 mod screenshot;
 mod tools;
@@ -54,6 +55,8 @@ pub struct Launch {
     pub open: Vec<crate::cloth::opening::OpenSeam>,
     /// Run the uncovering test at start.
     pub uncover: bool,
+    /// Open the pattern view as printed at start.
+    pub printed: bool,
 }
 
 /// Opens the designer window and runs until it is closed.
@@ -105,8 +108,11 @@ impl Plugin for UiPlugin {
                 &self.launch.open,
                 self.launch.uncover,
             ))
-            .insert_resource(pattern::PatternView::new(self.launch.pattern))
+            .insert_resource(pattern::PatternView::new(
+                self.launch.pattern || self.launch.printed,
+            ))
             .init_resource::<pattern::PatchSync>()
+            .insert_resource(print::PrintView::new(self.launch.printed))
             .init_resource::<preview::PreviewSync>()
             .init_resource::<ViewOptions>()
             .init_resource::<jobs::Jobs>()

@@ -2,11 +2,15 @@
 //! 2D/3D length ratio (shortened red, true length white, stretched blue), patch numbers, a
 //! progress line while flattening runs, and the convergence plot (shortened edges per
 //! refinement iteration, paper Figure 11). Drag to pan, wheel to zoom, "Fit" to see it all.
+//! "as printed" shows the laid-out pattern instead, with its options and export
+//! ([`super::print`]).
 //!
 //! [`sync_patches`] keeps one patch entity per patch of the current segmentation (see
 //! [`crate::sim::flattening`]); the flattening itself runs in background tasks.
 
 use super::Workspace;
+use super::opening::OpeningPanel;
+use super::print::{PrintView, draw_printed, print_header};
 use super::scene::patch_colour;
 use crate::flatten::{FlatPatch, FlattenOptions};
 use crate::sim::flattening::{
@@ -147,6 +151,8 @@ pub fn status<'a>(pieces: &'a PieceQuery) -> FlattenStatus<'a> {
 pub fn pattern_window(
     mut contexts: EguiContexts,
     mut view: ResMut<PatternView>,
+    mut print: ResMut<PrintView>,
+    opening: Res<OpeningPanel>,
     workspace: Res<Workspace>,
     pieces: PieceQuery,
 ) -> Result {
@@ -163,7 +169,35 @@ pub fn pattern_window(
         .default_size(egui::vec2(screen.width() * 0.66, screen.height() * 0.85))
         .resizable(true)
         .show(ctx, |ui| {
-            header(ui, &mut view, &status, workspace.flatten.min_ratio);
+            header(
+                ui,
+                &mut view,
+                &mut print.on,
+                &status,
+                workspace.flatten.min_ratio,
+            );
+            if print.on {
+                let made = print.pattern(&workspace, &status.done, &opening).cloned();
+                let pattern = made.as_ref().and_then(|m| m.as_ref().ok());
+                print_header(ui, &mut print, pattern);
+                let size = egui::vec2(ui.available_width(), ui.available_height().max(120.0));
+                match &made {
+                    Some(Ok(pattern)) => {
+                        let (painter, _, screen) =
+                            navigate(ui, &mut view, size, pattern.drawing_size(), true);
+                        draw_printed(&painter, pattern, screen.zoom, |p| screen.apply(p));
+                    }
+                    Some(Err(error)) => {
+                        let (painter, rect, _) = navigate(ui, &mut view, size, DVec2::ONE, false);
+                        placeholder(&painter, rect, error);
+                    }
+                    None => {
+                        let (painter, rect, _) = navigate(ui, &mut view, size, DVec2::ONE, false);
+                        placeholder(&painter, rect, "waiting for every patch's pattern");
+                    }
+                }
+                return;
+            }
             let plot_height = 120.0;
             let canvas_size = egui::vec2(
                 ui.available_width(),
@@ -184,8 +218,21 @@ pub fn pattern_window(
     Ok(())
 }
 
-fn header(ui: &mut egui::Ui, view: &mut PatternView, status: &FlattenStatus, floor: f64) {
+fn header(
+    ui: &mut egui::Ui,
+    view: &mut PatternView,
+    printed: &mut bool,
+    status: &FlattenStatus,
+    floor: f64,
+) {
     ui.horizontal(|ui| {
+        if ui
+            .checkbox(printed, "as printed")
+            .on_hover_text("The pieces laid out as they print: cut lines, seam numbers, notches")
+            .changed()
+        {
+            view.fit = true;
+        }
         let total = status.done.len() + status.running + status.failed.len();
         if status.running > 0 {
             ui.spinner();
@@ -250,20 +297,37 @@ fn layout<'a>(done: &[(&'a PatchPiece, &'a FlatPatch)]) -> Vec<Placed<'a>> {
         .collect()
 }
 
-fn canvas(
+/// Maps pattern millimetres (y up) onto the canvas, after this frame's pan and zoom.
+#[derive(Clone, Copy)]
+struct ToScreen {
+    centre: egui::Pos2,
+    half: egui::Vec2,
+    zoom: f32,
+}
+
+impl ToScreen {
+    fn apply(&self, p: DVec2) -> egui::Pos2 {
+        // Pattern y grows upwards, the screen's downwards.
+        egui::pos2(
+            self.centre.x - self.half.x + p.x as f32 * self.zoom,
+            self.centre.y + self.half.y - p.y as f32 * self.zoom,
+        )
+    }
+}
+
+/// Allocates the canvas, applies dragging (pan), the wheel (zoom about the pointer) and Fit
+/// to a drawing `extent` millimetres large, and returns a painter clipped to it with the
+/// mapping onto it.
+fn navigate(
     ui: &mut egui::Ui,
     view: &mut PatternView,
-    pieces: &[Placed],
     size: egui::Vec2,
-    floor: f64,
+    extent: DVec2,
     settled: bool,
-) {
+) -> (egui::Painter, egui::Rect, ToScreen) {
     let (response, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
     let rect = response.rect;
     painter.rect_filled(rect, 4.0, egui::Color32::from_gray(28));
-    let extent = pieces.iter().fold(DVec2::ZERO, |m, p| {
-        m.max(p.offset + p.flat.uv.iter().fold(DVec2::ZERO, |m, q| m.max(*q)))
-    });
     if view.fit && extent.x > 0.0 {
         view.zoom = 0.92 * (rect.width() / extent.x as f32).min(rect.height() / extent.y as f32);
         view.pan = egui::Vec2::ZERO;
@@ -285,16 +349,27 @@ fn canvas(
             view.zoom *= factor;
         }
     }
-    let centre = rect.center() + view.pan;
-    let half = egui::vec2(extent.x as f32, extent.y as f32) * 0.5 * view.zoom;
-    // Pattern y grows upwards, the screen's downwards.
-    let to_screen = |p: DVec2| {
-        egui::pos2(
-            centre.x - half.x + p.x as f32 * view.zoom,
-            centre.y + half.y - p.y as f32 * view.zoom,
-        )
+    let to_screen = ToScreen {
+        centre: rect.center() + view.pan,
+        half: egui::vec2(extent.x as f32, extent.y as f32) * 0.5 * view.zoom,
+        zoom: view.zoom,
     };
-    let painter = painter.with_clip_rect(rect);
+    (painter.with_clip_rect(rect), rect, to_screen)
+}
+
+fn canvas(
+    ui: &mut egui::Ui,
+    view: &mut PatternView,
+    pieces: &[Placed],
+    size: egui::Vec2,
+    floor: f64,
+    settled: bool,
+) {
+    let extent = pieces.iter().fold(DVec2::ZERO, |m, p| {
+        m.max(p.offset + p.flat.uv.iter().fold(DVec2::ZERO, |m, q| m.max(*q)))
+    });
+    let (painter, rect, screen) = navigate(ui, view, size, extent, settled);
+    let to_screen = |p: DVec2| screen.apply(p);
     for placed in pieces {
         let uv: Vec<egui::Pos2> = placed
             .flat

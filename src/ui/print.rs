@@ -1,0 +1,233 @@
+//! The pattern view's "as printed" mode: the laid-out pattern of [`crate::pattern`] (cut and
+//! stitch lines, hems, notches, numbers, the calibration square) on its sheet, its options
+//! (seam allowance, sheet width, smoothing), and export to SVG or tiled PDF.
+
+use super::Workspace;
+use super::opening::OpeningPanel;
+use crate::atomic::write_atomic;
+use crate::flatten::{FlatPatch, Patterns};
+use crate::pattern::pdf::{Paper, tiles, to_pdf};
+use crate::pattern::{EdgeKind, Pattern, PatternOptions, build, font::strokes, run_points};
+use crate::sim::flattening::PatchPiece;
+use bevy::prelude::*;
+use bevy_egui::egui;
+use glam::DVec2;
+
+/// The printed pattern's options, the last pattern made and the export state.
+#[derive(Resource)]
+pub struct PrintView {
+    /// Show the pattern as it prints instead of the flattening's edge ratios.
+    pub on: bool,
+    /// How the pattern is drawn and laid out.
+    pub options: PatternOptions,
+    /// The file to export to (its extension picks SVG or PDF).
+    pub path: String,
+    /// The paper a PDF is tiled onto.
+    pub paper: Paper,
+    /// What the last export did.
+    pub message: Option<String>,
+    /// The pattern and what it was made from: (segmentation generation, pieces, opening,
+    /// options).
+    cache: Option<(Key, Result<Pattern, String>)>,
+}
+
+/// What a pattern is made from.
+type Key = (u64, usize, Vec<[u32; 2]>, PatternOptions);
+
+impl PrintView {
+    /// The printed view, on or off, with the default options.
+    pub fn new(on: bool) -> Self {
+        PrintView {
+            on,
+            options: PatternOptions::default(),
+            path: "pattern.pdf".into(),
+            paper: Paper::A4,
+            message: None,
+            cache: None,
+        }
+    }
+}
+
+impl PrintView {
+    /// The pattern of the finished pieces, made again only when an input changed.
+    pub fn pattern(
+        &mut self,
+        workspace: &Workspace,
+        done: &[(&PatchPiece, &FlatPatch)],
+        opening: &OpeningPanel,
+    ) -> Option<&Result<Pattern, String>> {
+        let (geometry, segmentation) = (
+            workspace.geometry.as_ref()?,
+            workspace.segmentation.as_ref()?,
+        );
+        let cover = &geometry.target;
+        let edges = opening
+            .opening(&cover.positions)
+            .map(|o| o.edges)
+            .unwrap_or_default();
+        let key: Key = (
+            workspace.segmentation_generation,
+            done.len(),
+            edges.iter().copied().collect(),
+            self.options,
+        );
+        let patches = segmentation.patches(cover);
+        if done.is_empty() || done.len() != patches.len() {
+            return None;
+        }
+        if self.cache.as_ref().is_none_or(|(k, _)| *k != key) {
+            let patterns = Patterns {
+                patches,
+                meshes: done.iter().map(|(p, _)| p.mesh.clone()).collect(),
+                flats: done.iter().map(|(_, f)| (*f).clone()).collect(),
+            };
+            let made = build(cover, &patterns, &opening.seams, &edges, &self.options)
+                .map_err(|e| e.to_string());
+            self.cache = Some((key, made));
+        }
+        self.cache.as_ref().map(|(_, p)| p)
+    }
+
+    /// Writes `pattern` to the chosen path, SVG or PDF by its extension, atomically.
+    fn export(&mut self, pattern: &Pattern) {
+        let path = std::path::PathBuf::from(self.path.trim());
+        let pdf = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("pdf"));
+        let (bytes, what) = if pdf {
+            let (across, down) = tiles(pattern.drawing_size(), self.paper);
+            (
+                to_pdf(pattern, self.paper),
+                format!("{} PDF pages", across * down),
+            )
+        } else {
+            (
+                crate::pattern::svg::to_svg(pattern).into_bytes(),
+                "SVG".to_string(),
+            )
+        };
+        self.message = Some(match write_atomic(&path, &bytes) {
+            Ok(()) => format!("wrote {} ({what})", path.display()),
+            Err(e) => format!("{}: cannot write: {e}", path.display()),
+        });
+    }
+}
+
+/// The options and export row above the printed pattern.
+pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&Pattern>) {
+    let mut options = print.options;
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::Slider::new(&mut options.seam_allowance_mm, 0.0..=30.0).text("allowance (mm)"),
+        );
+        ui.add(
+            egui::Slider::new(&mut options.sheet_width_mm, 200.0..=3000.0)
+                .logarithmic(true)
+                .text("sheet width (mm)"),
+        );
+        ui.add(egui::Slider::new(&mut options.smoothing, 0..=30).text("smoothing"));
+    });
+    if options != print.options {
+        print.options = options;
+    }
+    ui.horizontal(|ui| {
+        ui.label("Export to");
+        ui.add(egui::TextEdit::singleline(&mut print.path).desired_width(220.0));
+        egui::ComboBox::from_id_salt("paper")
+            .selected_text(format!("{:?}", print.paper))
+            .show_ui(ui, |ui| {
+                for paper in [Paper::A4, Paper::Letter, Paper::None] {
+                    ui.selectable_value(&mut print.paper, paper, format!("{paper:?}"));
+                }
+            });
+        let export = ui
+            .add_enabled(pattern.is_some(), egui::Button::new("Export"))
+            .on_hover_text("SVG or PDF, by the file's extension; PDF tiled onto the paper");
+        if export.clicked()
+            && let Some(pattern) = pattern
+        {
+            print.export(pattern);
+        }
+    });
+    if let Some(pattern) = pattern {
+        let eased = pattern.seams.iter().filter(|s| s.easing).count();
+        ui.small(format!(
+            "{:.0} × {:.0} mm sheet, {:.0}% used · {eased} of {} seams to ease",
+            pattern.sheet_mm.x,
+            pattern.sheet_mm.y,
+            100.0 * pattern.utilisation,
+            pattern.seams.len()
+        ));
+    }
+    if let Some(message) = &print.message {
+        ui.small(message);
+    }
+}
+
+/// Draws the printed pattern with `to_screen` mapping sheet millimetres to the canvas.
+pub fn draw_printed(
+    painter: &egui::Painter,
+    pattern: &Pattern,
+    zoom: f32,
+    to_screen: impl Fn(DVec2) -> egui::Pos2,
+) {
+    let line = |points: &mut dyn Iterator<Item = DVec2>, closed: bool, stroke: egui::Stroke| {
+        let mut points: Vec<egui::Pos2> = points.map(&to_screen).collect();
+        if closed && let Some(&first) = points.first() {
+            points.push(first);
+        }
+        painter.add(egui::Shape::line(points, stroke));
+    };
+    let paper = egui::Color32::from_gray(235);
+    let [a, b] = [DVec2::ZERO, pattern.drawing_size()].map(&to_screen);
+    painter.rect_filled(egui::Rect::from_two_pos(a, b), 0.0, paper);
+    let ink = egui::Color32::from_gray(20);
+    let width = (0.4 * zoom).clamp(0.6, 2.0);
+    for piece in &pattern.pieces {
+        line(
+            &mut piece.cut.iter().copied(),
+            true,
+            egui::Stroke::new(width, ink),
+        );
+        for run in &piece.runs {
+            let colour = match run.kind {
+                EdgeKind::Seam(_) => egui::Color32::from_gray(120),
+                EdgeKind::Hem => egui::Color32::from_rgb(30, 95, 190),
+            };
+            line(
+                &mut run_points(&piece.stitch, run),
+                false,
+                egui::Stroke::new(0.75 * width, colour),
+            );
+        }
+        for notch in &piece.notches {
+            line(
+                &mut notch.segment().into_iter(),
+                false,
+                egui::Stroke::new(width, ink),
+            );
+        }
+        for label in &piece.labels {
+            for stroke in strokes(&label.text, label.at, label.height) {
+                line(
+                    &mut stroke.into_iter(),
+                    false,
+                    egui::Stroke::new(0.75 * width, ink),
+                );
+            }
+        }
+    }
+    line(
+        &mut pattern.calibration_square().into_iter(),
+        true,
+        egui::Stroke::new(width, ink),
+    );
+    let (centre, height) = pattern.calibration_label();
+    for stroke in strokes("50 MM", centre, height) {
+        line(
+            &mut stroke.into_iter(),
+            false,
+            egui::Stroke::new(0.75 * width, ink),
+        );
+    }
+}
