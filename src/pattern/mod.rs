@@ -388,7 +388,8 @@ pub fn polygon_area(polygon: &[DVec2]) -> f64 {
     signed_area(polygon).abs()
 }
 
-fn to_geo(polygon: &[DVec2]) -> geo::Polygon<f64> {
+/// A closed polygon as geo's polygon (for its buffer, interior point and boolean operations).
+pub fn to_geo(polygon: &[DVec2]) -> geo::Polygon<f64> {
     let ring: Vec<geo::Coord<f64>> = polygon
         .iter()
         .map(|p| geo::coord! { x: p.x, y: p.y })

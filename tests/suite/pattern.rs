@@ -58,14 +58,6 @@ impl Design {
     }
 }
 
-fn polygon(points: &[DVec2]) -> geo::Polygon<f64> {
-    let ring: Vec<geo::Coord<f64>> = points
-        .iter()
-        .map(|p| geo::coord! { x: p.x, y: p.y })
-        .collect();
-    geo::Polygon::new(geo::LineString::new(ring), Vec::new())
-}
-
 fn perimeter(points: &[DVec2]) -> f64 {
     (0..points.len())
         .map(|i| points[i].distance(points[(i + 1) % points.len()]))
@@ -125,8 +117,8 @@ fn check(name: &str, d: &Design, p: &Pattern, options: &PatternOptions) {
     // No two cut outlines overlap.
     for (i, a) in p.pieces.iter().enumerate() {
         for b in &p.pieces[i + 1..] {
-            let overlap = polygon(&a.cut)
-                .intersection(&polygon(&b.cut))
+            let overlap = pattern::to_geo(&a.cut)
+                .intersection(&pattern::to_geo(&b.cut))
                 .unsigned_area();
             assert!(
                 overlap < 1e-6,
