@@ -1,6 +1,8 @@
 //! Lays the pieces out on a sheet of a given width, as a cutter lays them on fabric: each
 //! piece turned so its smallest enclosing rectangle is upright (long side across the sheet,
-//! or along it when too wide), then shelves filled left to right, tallest pieces first.
+//! or along it when too wide), then placed largest first where its top ends lowest on the
+//! skyline of what is already placed (bottom-left skyline packing of the rectangles, each
+//! tried both ways round).
 
 use super::{PatternError, PatternOptions, Piece};
 use geo::MinimumRotatedRect;
@@ -27,25 +29,101 @@ pub fn lay_out(pieces: &mut [Piece], options: &PatternOptions) -> Result<DVec2, 
             });
         }
     }
+    // Largest first, each where its top ends lowest on the skyline (turned a quarter if that
+    // is lower), leftmost on ties.
     let mut order: Vec<usize> = (0..pieces.len()).collect();
-    order.sort_by(|&a, &b| {
-        let h = |i: usize| extent(&pieces[i].cut).1.y;
-        h(b).total_cmp(&h(a)).then(a.cmp(&b))
-    });
-    let (mut x, mut y, mut shelf) = (gap, gap, 0.0f64);
+    let area = |i: usize| {
+        let size = extent(&pieces[i].cut).1;
+        size.x * size.y
+    };
+    order.sort_by(|&a, &b| area(b).total_cmp(&area(a)).then(a.cmp(&b)));
+    let mut skyline = Skyline::new(room);
     for i in order {
-        let (min, size) = extent(&pieces[i].cut);
-        if x + size.x > gap + room && x > gap {
-            y += shelf + gap;
-            x = gap;
-            shelf = 0.0;
+        let upright = extent(&pieces[i].cut).1;
+        let turned = DVec2::new(upright.y, upright.x);
+        let best = [(upright, false), (turned, true)]
+            .into_iter()
+            .filter(|(size, _)| size.x <= room)
+            .filter_map(|(size, turn)| skyline.lowest(size).map(|(x, y)| (x, y, size, turn)))
+            .min_by(|a, b| {
+                (a.1 + a.2.y)
+                    .total_cmp(&(b.1 + b.2.y))
+                    .then(a.0.total_cmp(&b.0))
+            });
+        let Some((x, y, size, turn)) = best else {
+            continue; // every piece fits upright: checked above
+        };
+        if turn {
+            transform(&mut pieces[i], rotation(std::f64::consts::FRAC_PI_2));
         }
-        let offset = DVec2::new(x, y) - min;
+        let min = extent(&pieces[i].cut).0;
+        let offset = DVec2::new(gap + x, gap + y) - min;
         transform(&mut pieces[i], |p| p + offset);
-        x += size.x + gap;
-        shelf = shelf.max(size.y);
+        skyline.place(x, size + DVec2::splat(gap));
     }
-    Ok(DVec2::new(options.sheet_width_mm, y + shelf + gap))
+    Ok(DVec2::new(options.sheet_width_mm, skyline.top() + gap))
+}
+
+/// The top edge of what has been placed, as steps across the sheet: `(x, width, height)`.
+struct Skyline {
+    steps: Vec<(f64, f64, f64)>,
+    width: f64,
+}
+
+impl Skyline {
+    fn new(width: f64) -> Self {
+        Skyline {
+            steps: vec![(0.0, width, 0.0)],
+            width,
+        }
+    }
+
+    /// Where a box of `size` rests lowest: the left end of some step, and the height there.
+    fn lowest(&self, size: DVec2) -> Option<(f64, f64)> {
+        self.steps
+            .iter()
+            .map(|&(x, _, _)| x)
+            .filter(|&x| x + size.x <= self.width + 1e-9)
+            .map(|x| (x, self.height_over(x, size.x)))
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)))
+    }
+
+    /// The highest step under `[x, x + width]`.
+    fn height_over(&self, x: f64, width: f64) -> f64 {
+        self.steps
+            .iter()
+            .filter(|&&(sx, sw, _)| sx < x + width - 1e-9 && sx + sw > x + 1e-9)
+            .map(|&(_, _, h)| h)
+            .fold(0.0, f64::max)
+    }
+
+    /// Raises the skyline over `[x, x + size.x]` to the top of a box placed there.
+    fn place(&mut self, x: f64, size: DVec2) {
+        let top = self.height_over(x, size.x) + size.y;
+        let end = (x + size.x).min(self.width);
+        let mut steps = Vec::with_capacity(self.steps.len() + 2);
+        for &(sx, sw, h) in &self.steps {
+            let se = sx + sw;
+            if se <= x || sx >= end {
+                steps.push((sx, sw, h));
+                continue;
+            }
+            if sx < x {
+                steps.push((sx, x - sx, h));
+            }
+            if se > end {
+                steps.push((end, se - end, h));
+            }
+        }
+        steps.push((x, end - x, top));
+        steps.sort_by(|a, b| a.0.total_cmp(&b.0));
+        self.steps = steps;
+    }
+
+    /// The highest point of the skyline.
+    fn top(&self) -> f64 {
+        self.steps.iter().map(|&(_, _, h)| h).fold(0.0, f64::max)
+    }
 }
 
 /// The angle of the long side of the cut line's smallest enclosing rectangle.
