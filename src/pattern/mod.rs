@@ -474,10 +474,12 @@ fn add_labels(piece: &mut Piece) {
     let inside = to_geo(&piece.stitch)
         .interior_point()
         .map_or_else(|| centroid(&piece.stitch), |p| DVec2::new(p.x(), p.y()));
+    // Smaller lettering on small or narrow pieces, so the numbers stay apart.
+    let size = layout::extent(&piece.stitch).1;
     piece.labels.push(Label {
         text: (piece.patch.0 + 1).to_string(),
         at: inside,
-        height: PIECE_NUMBER_MM,
+        height: PIECE_NUMBER_MM.min(0.25 * size.min_element()),
         seam: None,
     });
     for run in &piece.runs {
@@ -490,13 +492,33 @@ fn add_labels(piece: &mut Piece) {
             EdgeKind::Seam(id) => ((id.0 + 1).to_string(), Some(id)),
             EdgeKind::Hem => ("H".to_string(), None),
         };
+        let height = SEAM_NUMBER_MM.min(0.3 * depth(&piece.stitch, at, inward));
         piece.labels.push(Label {
             text,
-            at: at + inward * (SEAM_NUMBER_MM * 1.2),
-            height: SEAM_NUMBER_MM,
+            at: at + inward * (height * 1.2),
+            height,
             seam,
         });
     }
+}
+
+/// How far a ray from `from` (on the outline) along `direction` runs inside the closed
+/// polygon `outline` before it meets the outline again.
+fn depth(outline: &[DVec2], from: DVec2, direction: DVec2) -> f64 {
+    let n = outline.len();
+    (0..n)
+        .filter_map(|i| {
+            let (a, b) = (outline[i], outline[(i + 1) % n]);
+            let edge = b - a;
+            let denominator = direction.perp_dot(edge);
+            if denominator.abs() < 1e-12 {
+                return None;
+            }
+            let t = (a - from).perp_dot(edge) / denominator;
+            let u = (a - from).perp_dot(direction) / denominator;
+            (t > 1e-6 && (0.0..=1.0).contains(&u)).then_some(t)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn centroid(points: &[DVec2]) -> DVec2 {
