@@ -252,12 +252,15 @@ fn header(
         }
     });
     ui.horizontal(|ui| {
-        ui.small("edge 2D / 3D:");
-        for (label, ratio) in [("0.95", 0.95), ("1.00", 1.0), ("1.05", 1.05)] {
-            ui.colored_label(ratio_colour(ratio), "■");
-            ui.small(label);
+        if !*printed {
+            ui.small("edge 2D / 3D:");
+            for (label, ratio) in [("0.95", 0.95), ("1.00", 1.0), ("1.05", 1.05)] {
+                ui.colored_label(ratio_colour(ratio), "■");
+                ui.small(label);
+            }
+            ui.small("·");
         }
-        ui.small("· drag: pan · wheel: zoom");
+        ui.small("drag: pan · wheel: zoom");
     });
 }
 
