@@ -429,7 +429,7 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     let patterns = flatten_patches(&geometry.target, &segmentation, flatten_options)
         .with_context(|| format!("{}", path.display()))?;
     geometry.timings.flatten = started.elapsed().as_secs_f64() * 1000.0;
-    let pattern_options = choices.pattern;
+    let pattern_options = choices.pattern.clone();
     let pattern = pattern::build(
         &geometry.target,
         &patterns,
@@ -465,7 +465,7 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
             labels: segmentation.labels.clone(),
         }),
         flatten: *flatten_options,
-        pattern: pattern_options,
+        pattern: pattern_options.clone(),
         ..Design::default()
     };
     design.save(&out.join("design.json"))?;
@@ -723,7 +723,7 @@ struct ExportOptions {
 
 fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()> {
     let rebuilt = Rebuilt::open(dir)?;
-    let mut options = rebuilt.design.pattern;
+    let mut options = rebuilt.design.pattern.clone();
     if let Some(mm) = asked.seam_allowance {
         options.seam_allowance_mm = mm;
     }

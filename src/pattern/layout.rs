@@ -29,15 +29,35 @@ pub fn lay_out(pieces: &mut [Piece], options: &PatternOptions) -> Result<DVec2, 
             });
         }
     }
-    // Largest first, each where its top ends lowest on the skyline (turned a quarter if that
-    // is lower), leftmost on ties.
-    let mut order: Vec<usize> = (0..pieces.len()).collect();
+    // Pieces placed by hand go where they were put (kept on the sheet); the skyline rises
+    // over them, so the others are laid out around them.
+    let mut skyline = Skyline::new(room);
+    let mut placed = vec![false; pieces.len()];
+    for placement in &options.placements {
+        let Some(i) = pieces.iter().position(|p| p.patch == placement.patch) else {
+            continue;
+        };
+        transform(&mut pieces[i], rotation(placement.angle));
+        let (min, size) = extent(&pieces[i].cut);
+        let centre = min + 0.5 * size;
+        // Its centre where it was put, but the whole piece on the sheet.
+        let lowest = DVec2::splat(gap) + 0.5 * size;
+        let highest = DVec2::new(gap + room - 0.5 * size.x, f64::INFINITY);
+        let at = placement.centre.clamp(lowest, highest.max(lowest));
+        transform(&mut pieces[i], |p| p - centre + at);
+        let (min, size) = extent(&pieces[i].cut);
+        // In the skyline's frame (the sheet less its margin), with a gap on either side.
+        skyline.raise(min.x - 2.0 * gap, size.x + 2.0 * gap, min.y + size.y);
+        placed[i] = true;
+    }
+    // The others largest first, each where its top ends lowest on the skyline (turned a
+    // quarter if that is lower), leftmost on ties.
+    let mut order: Vec<usize> = (0..pieces.len()).filter(|&i| !placed[i]).collect();
     let area = |i: usize| {
         let size = extent(&pieces[i].cut).1;
         size.x * size.y
     };
     order.sort_by(|&a, &b| area(b).total_cmp(&area(a)).then(a.cmp(&b)));
-    let mut skyline = Skyline::new(room);
     for i in order {
         let upright = extent(&pieces[i].cut).1;
         let turned = DVec2::new(upright.y, upright.x);
@@ -61,7 +81,14 @@ pub fn lay_out(pieces: &mut [Piece], options: &PatternOptions) -> Result<DVec2, 
         transform(&mut pieces[i], |p| p + offset);
         skyline.place(x, size + DVec2::splat(gap));
     }
-    Ok(DVec2::new(options.sheet_width_mm, skyline.top() + gap))
+    let top = pieces
+        .iter()
+        .map(|p| {
+            let (min, size) = extent(&p.cut);
+            min.y + size.y
+        })
+        .fold(0.0, f64::max);
+    Ok(DVec2::new(options.sheet_width_mm, top + gap))
 }
 
 /// The top edge of what has been placed, as steps across the sheet: `(x, width, height)`.
@@ -100,7 +127,17 @@ impl Skyline {
     /// Raises the skyline over `[x, x + size.x]` to the top of a box placed there.
     fn place(&mut self, x: f64, size: DVec2) {
         let top = self.height_over(x, size.x) + size.y;
-        let end = (x + size.x).min(self.width);
+        self.raise(x, size.x, top);
+    }
+
+    /// Raises the skyline over `[x, x + width]` to `top` (where it is lower).
+    fn raise(&mut self, x: f64, width: f64, top: f64) {
+        let top = top.max(self.height_over(x, width));
+        let x = x.max(0.0);
+        let end = (x + width).min(self.width);
+        if end <= x {
+            return;
+        }
         let mut steps = Vec::with_capacity(self.steps.len() + 2);
         for &(sx, sw, h) in &self.steps {
             let se = sx + sw;
@@ -118,11 +155,6 @@ impl Skyline {
         steps.push((x, end - x, top));
         steps.sort_by(|a, b| a.0.total_cmp(&b.0));
         self.steps = steps;
-    }
-
-    /// The highest point of the skyline.
-    fn top(&self) -> f64 {
-        self.steps.iter().map(|&(_, _, h)| h).fold(0.0, f64::max)
     }
 }
 

@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::{BTreeSet, HashMap};
 
 /// How the pattern is drawn and laid out.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct PatternOptions {
     /// Seam allowance: how far the cut line stands outside the stitch line (mm).
@@ -35,6 +35,20 @@ pub struct PatternOptions {
     pub notch_spacing_mm: f64,
     /// Passes of outline smoothing (0: the stitch line follows the mesh edges exactly).
     pub smoothing: usize,
+    /// Pieces placed by hand; the layout keeps them and fits the others around.
+    pub placements: Vec<Placement>,
+}
+
+/// A piece the user placed: the centre of its cut line's bounding box on the sheet, and its
+/// turn from the upright orientation the layout gives it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Placement {
+    /// The piece's patch.
+    pub patch: PatchId,
+    /// Where its bounding box's centre goes (mm, sheet coordinates).
+    pub centre: DVec2,
+    /// Its turn, counter-clockwise (radians).
+    pub angle: f64,
 }
 
 impl Default for PatternOptions {
@@ -45,6 +59,7 @@ impl Default for PatternOptions {
             gap_mm: 5.0,
             notch_spacing_mm: 60.0,
             smoothing: 8,
+            placements: Vec::new(),
         }
     }
 }

@@ -24,6 +24,7 @@ const UNSMOOTHED: PatternOptions = PatternOptions {
     gap_mm: 5.0,
     notch_spacing_mm: 60.0,
     smoothing: 0,
+    placements: Vec::new(),
 };
 
 struct Design {
@@ -252,7 +253,7 @@ fn the_opening_is_hemmed_and_a_narrow_sheet_lengthens_the_layout() {
     );
     let narrow = PatternOptions {
         sheet_width_mm: 300.0,
-        ..wide
+        ..wide.clone()
     };
     let tall = d.pattern(&opening.edges, &narrow);
     check("narrow", &d, &tall, &narrow);
@@ -469,4 +470,47 @@ fn smoothing_straightens_outlines_and_keeps_seams_matched() {
         );
         assert_eq!(a.easing, b.easing);
     }
+}
+
+#[test]
+fn pieces_placed_by_hand_stay_and_the_rest_fit_around_them() {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let placement = pattern::Placement {
+        patch: d.patterns.patches[2].id,
+        centre: DVec2::new(300.0, 120.0),
+        angle: 0.5,
+    };
+    let options = PatternOptions {
+        sheet_width_mm: 600.0,
+        placements: vec![placement],
+        ..UNSMOOTHED
+    };
+    let p = d.pattern(&BTreeSet::new(), &options);
+    check("placed", &d, &p, &options);
+    let piece = p
+        .pieces
+        .iter()
+        .find(|q| q.patch == placement.patch)
+        .unwrap();
+    let (min, size) = pattern::layout::extent(&piece.cut);
+    assert!(
+        (min + 0.5 * size).distance(placement.centre) < 1e-6,
+        "the piece stays where it was put"
+    );
+    // Laid out again with nothing else changed: the same place, and the others unchanged.
+    let again = d.pattern(&BTreeSet::new(), &options);
+    assert_eq!(again, p);
+    // A placement off the sheet is brought back onto it.
+    let off = PatternOptions {
+        placements: vec![pattern::Placement {
+            centre: DVec2::new(-500.0, -500.0),
+            ..placement
+        }],
+        ..options.clone()
+    };
+    let p = d.pattern(&BTreeSet::new(), &off);
+    check("off the sheet", &d, &p, &off);
 }
