@@ -69,7 +69,7 @@ impl PrintView {
             workspace.segmentation_generation,
             done.len(),
             edges.iter().copied().collect(),
-            self.options,
+            self.options.clone(),
         );
         let patches = segmentation.patches(cover);
         if done.is_empty() || done.len() != patches.len() {
@@ -115,7 +115,7 @@ impl PrintView {
 
 /// The options and export row above the printed pattern.
 pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&Pattern>) {
-    let mut options = print.options;
+    let mut options = print.options.clone();
     ui.horizontal(|ui| {
         ui.add(
             egui::Slider::new(&mut options.seam_allowance_mm, 0.0..=30.0).text("allowance (mm)"),
