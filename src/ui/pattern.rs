@@ -183,8 +183,15 @@ pub fn pattern_window(
                 let size = egui::vec2(ui.available_width(), ui.available_height().max(120.0));
                 match &made {
                     Some(Ok(pattern)) => {
-                        let (painter, _, screen) =
-                            navigate(ui, &mut view, size, pattern.drawing_size(), true);
+                        let rotate = ui.input(|i| i.key_pressed(egui::Key::R));
+                        let grab = |response: &egui::Response, screen: ToScreen| {
+                            let at = |p: egui::Pos2| screen.invert(p);
+                            let delta = response.drag_delta() / screen.zoom;
+                            let delta = DVec2::new(f64::from(delta.x), -f64::from(delta.y));
+                            print.drag(pattern, response, at, delta, rotate)
+                        };
+                        let (painter, _, screen, _) =
+                            navigate_with(ui, &mut view, size, pattern.drawing_size(), true, grab);
                         draw_printed(&painter, pattern, screen.zoom, |p| screen.apply(p));
                     }
                     Some(Err(error)) => {
@@ -309,6 +316,14 @@ struct ToScreen {
 }
 
 impl ToScreen {
+    /// The pattern point under a screen point.
+    fn invert(&self, p: egui::Pos2) -> DVec2 {
+        DVec2::new(
+            f64::from((p.x - self.centre.x + self.half.x) / self.zoom),
+            f64::from((self.centre.y + self.half.y - p.y) / self.zoom),
+        )
+    }
+
     fn apply(&self, p: DVec2) -> egui::Pos2 {
         // Pattern y grows upwards, the screen's downwards.
         egui::pos2(
@@ -328,6 +343,20 @@ fn navigate(
     extent: DVec2,
     settled: bool,
 ) -> (egui::Painter, egui::Rect, ToScreen) {
+    let (painter, rect, screen, _) = navigate_with(ui, view, size, extent, settled, |_, _| false);
+    (painter, rect, screen)
+}
+
+/// [`navigate`], with `grab` first offered each frame's drag (with the mapping before it):
+/// where it takes the drag (returns true), the view does not pan.
+fn navigate_with(
+    ui: &mut egui::Ui,
+    view: &mut PatternView,
+    size: egui::Vec2,
+    extent: DVec2,
+    settled: bool,
+    grab: impl FnOnce(&egui::Response, ToScreen) -> bool,
+) -> (egui::Painter, egui::Rect, ToScreen, egui::Response) {
     let (response, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
     let rect = response.rect;
     painter.rect_filled(rect, 4.0, egui::Color32::from_gray(28));
@@ -337,7 +366,12 @@ fn navigate(
         // While pieces are still arriving, fit again when they do.
         view.fit = !settled;
     }
-    if response.dragged() {
+    let before = ToScreen {
+        centre: rect.center() + view.pan,
+        half: egui::vec2(extent.x as f32, extent.y as f32) * 0.5 * view.zoom,
+        zoom: view.zoom,
+    };
+    if !grab(&response, before) && response.dragged() {
         view.pan += response.drag_delta();
     }
     if response.hovered() {
@@ -357,7 +391,7 @@ fn navigate(
         half: egui::vec2(extent.x as f32, extent.y as f32) * 0.5 * view.zoom,
         zoom: view.zoom,
     };
-    (painter.with_clip_rect(rect), rect, to_screen)
+    (painter.with_clip_rect(rect), rect, to_screen, response)
 }
 
 fn canvas(

@@ -1,13 +1,16 @@
 //! The pattern view's "as printed" mode: the laid-out pattern of [`crate::pattern`] (cut and
 //! stitch lines, hems, notches, numbers, the calibration square) on its sheet, its options
-//! (seam allowance, sheet width, smoothing), and export to SVG or tiled PDF.
+//! (seam allowance, sheet width, smoothing), pieces moved and turned by hand (drag, R), and
+//! export to SVG or tiled PDF.
 
 use super::Workspace;
 use super::opening::OpeningPanel;
 use crate::atomic::write_atomic;
 use crate::flatten::{FlatPatch, Patterns};
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
-use crate::pattern::{EdgeKind, Pattern, PatternOptions, build, font::strokes, run_points};
+use crate::pattern::{
+    EdgeKind, Pattern, PatternOptions, Placement, build, font::strokes, run_points,
+};
 use crate::sim::flattening::PatchPiece;
 use bevy::prelude::*;
 use bevy_egui::egui;
@@ -26,6 +29,8 @@ pub struct PrintView {
     pub paper: Paper,
     /// What the last export did.
     pub message: Option<String>,
+    /// The piece being dragged.
+    dragging: Option<crate::segment::PatchId>,
     /// The pattern and what it was made from: (segmentation generation, pieces, opening,
     /// options).
     cache: Option<(Key, Result<Pattern, String>)>,
@@ -43,6 +48,7 @@ impl PrintView {
             path: "pattern.pdf".into(),
             paper: Paper::A4,
             message: None,
+            dragging: None,
             cache: None,
         }
     }
@@ -86,6 +92,67 @@ impl PrintView {
             self.cache = Some((key, made));
         }
         self.cache.as_ref().map(|(_, p)| p)
+    }
+
+    /// Moves pieces by hand: a drag that starts on a piece moves it (it becomes a placement
+    /// the layout keeps), R turns the piece under the pointer by 15 degrees. `at` maps screen
+    /// points to the sheet, `delta` is this frame's drag on the sheet. Returns whether a piece
+    /// took the drag.
+    pub fn drag(
+        &mut self,
+        pattern: &Pattern,
+        response: &egui::Response,
+        at: impl Fn(egui::Pos2) -> DVec2,
+        delta: DVec2,
+        rotate: bool,
+    ) -> bool {
+        let under = |p: Option<egui::Pos2>| {
+            let p = at(p?);
+            pattern
+                .pieces
+                .iter()
+                .find(|piece| contains(&piece.cut, p))
+                .map(|piece| (piece.patch, piece))
+        };
+        if response.drag_started() {
+            self.dragging = under(response.interact_pointer_pos()).map(|(patch, _)| patch);
+        }
+        if response.drag_stopped() {
+            self.dragging = None;
+        }
+        let target = if response.dragged() {
+            self.dragging
+        } else if rotate {
+            under(response.hover_pos()).map(|(patch, _)| patch)
+        } else {
+            None
+        };
+        let Some(patch) = target else {
+            return false;
+        };
+        let Some(piece) = pattern.pieces.iter().find(|p| p.patch == patch) else {
+            return false;
+        };
+        let placements = &mut self.options.placements;
+        let i = match placements.iter().position(|p| p.patch == patch) {
+            Some(i) => i,
+            None => {
+                let (min, size) = crate::pattern::layout::extent(&piece.cut);
+                placements.push(Placement {
+                    patch,
+                    centre: min + 0.5 * size,
+                    angle: 0.0,
+                });
+                placements.len() - 1
+            }
+        };
+        if response.dragged() {
+            placements[i].centre += delta;
+        }
+        if rotate {
+            placements[i].angle += 15f64.to_radians();
+        }
+        response.dragged()
     }
 
     /// Writes `pattern` to the chosen path, SVG or PDF by its extension, atomically.
@@ -140,6 +207,16 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
                     ui.selectable_value(&mut print.paper, paper, format!("{paper:?}"));
                 }
             });
+        if ui
+            .add_enabled(
+                !print.options.placements.is_empty(),
+                egui::Button::new("Lay out anew"),
+            )
+            .on_hover_text("Forget the pieces placed by hand")
+            .clicked()
+        {
+            print.options.placements.clear();
+        }
         let export = ui
             .add_enabled(pattern.is_some(), egui::Button::new("Export"))
             .on_hover_text("SVG or PDF, by the file's extension; PDF tiled onto the paper");
@@ -230,4 +307,17 @@ pub fn draw_printed(
             egui::Stroke::new(0.75 * width, ink),
         );
     }
+}
+
+/// Whether `p` lies inside the closed polygon `outline` (even-odd rule).
+fn contains(outline: &[DVec2], p: DVec2) -> bool {
+    let n = outline.len();
+    let mut inside = false;
+    for i in 0..n {
+        let (a, b) = (outline[i], outline[(i + n - 1) % n]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+            inside = !inside;
+        }
+    }
+    inside
 }
