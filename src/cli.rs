@@ -40,6 +40,9 @@ pub struct WindowArgs {
     /// A model to open instead of the built-in demo camera.
     #[arg(long)]
     pub model: Option<PathBuf>,
+    /// Start on the built-in demo camera (what the window does without `--model`).
+    #[arg(long, conflicts_with = "model")]
+    pub demo: bool,
     /// Save a screenshot of the window to this PNG file, then quit.
     #[arg(long)]
     pub screenshot: Option<PathBuf>,
