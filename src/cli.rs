@@ -657,18 +657,7 @@ fn uncover(
             "a draping cover needs no uncovering test: it comes off through its open bottom -> {}",
             report_path.display()
         );
-        let report = UncoverReport {
-            verdict: "success".into(),
-            reason: None,
-            needed: false,
-            iterations: 0,
-            ticks: 0,
-            covered_history: Vec::new(),
-            strain_history: Vec::new(),
-            ms: 0.0,
-            opening_length_mm: opening.length_mm,
-            opening: open.to_vec(),
-        };
+        let report = UncoverReport::not_needed(opening.length_mm, open);
         return write_json(report_path, &report)
             .with_context(|| format!("{}: cannot write", report_path.display()));
     }

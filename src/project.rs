@@ -217,6 +217,22 @@ pub struct UncoverReport {
 }
 
 impl UncoverReport {
+    /// The report of a draping cover: it comes off through its open bottom, with no test.
+    pub fn not_needed(opening_length_mm: f32, opening: &[OpenSeam]) -> Self {
+        UncoverReport {
+            verdict: "success".into(),
+            reason: None,
+            needed: false,
+            iterations: 0,
+            ticks: 0,
+            covered_history: Vec::new(),
+            strain_history: Vec::new(),
+            ms: 0.0,
+            opening_length_mm,
+            opening: opening.to_vec(),
+        }
+    }
+
     /// The report of a finished test.
     pub fn new(test: &Uncover, opening: &[OpenSeam], ms: f64) -> Self {
         let verdict = test.verdict;

@@ -150,6 +150,14 @@ impl Cloth {
 
     /// The `q` quantile (0 to 1) of the edges' strains.
     pub fn strain_quantile(&self, q: f32) -> f32 {
+        if q >= 1.0 {
+            // The largest, without sorting (the test judges by it every tick).
+            return if self.edges.is_empty() {
+                0.0
+            } else {
+                self.max_strain()
+            };
+        }
         let mut strains: Vec<f32> = self.edge_strains().collect();
         if strains.is_empty() {
             return 0.0;

@@ -205,6 +205,88 @@ impl Pattern {
     }
 }
 
+/// What a drawn line is, for the style it is drawn in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ink {
+    /// A cut line or the calibration square: solid.
+    Cut,
+    /// A stitch line along a seam: dashed.
+    Seam,
+    /// A stitch line along a hem: dash-dotted, in blue.
+    Hem,
+    /// A notch: solid.
+    Notch,
+    /// Lettering drawn with the stroke font.
+    Lettering,
+}
+
+/// One line of the drawing, in sheet millimetres (y up).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mark {
+    /// Its style.
+    pub ink: Ink,
+    /// Its points.
+    pub points: Vec<DVec2>,
+    /// Whether it closes back to its first point.
+    pub closed: bool,
+    /// Its line width on paper (mm).
+    pub width_mm: f64,
+}
+
+/// Line width of lettering `height` mm tall.
+pub fn lettering_width(height: f64) -> f64 {
+    (height * 0.08).max(0.25)
+}
+
+impl Pattern {
+    /// Every line of the drawing, pieces first (cut line, stitch runs, notches, numbers),
+    /// then the calibration square and its label: what the PDF and the window draw.
+    pub fn marks(&self) -> Vec<Mark> {
+        let mark = |ink, points: Vec<DVec2>, closed, width_mm| Mark {
+            ink,
+            points,
+            closed,
+            width_mm,
+        };
+        let letters = |text: &str, at: DVec2, height: f64| {
+            font::strokes(text, at, height)
+                .into_iter()
+                .map(move |line| mark(Ink::Lettering, line, false, lettering_width(height)))
+        };
+        let mut marks = Vec::new();
+        for piece in &self.pieces {
+            marks.push(mark(Ink::Cut, piece.cut.clone(), true, 0.4));
+            for run in &piece.runs {
+                let ink = match run.kind {
+                    EdgeKind::Seam(_) => Ink::Seam,
+                    EdgeKind::Hem => Ink::Hem,
+                };
+                marks.push(mark(
+                    ink,
+                    run_points(&piece.stitch, run).collect(),
+                    false,
+                    0.3,
+                ));
+            }
+            for notch in &piece.notches {
+                marks.push(mark(Ink::Notch, notch.segment().to_vec(), false, 0.4));
+            }
+            for label in &piece.labels {
+                marks.extend(letters(&label.text, label.at, label.height));
+            }
+        }
+        marks.push(mark(
+            Ink::Cut,
+            self.calibration_square().to_vec(),
+            true,
+            0.3,
+        ));
+        let (centre, height) = self.calibration_label();
+        marks.extend(letters("50 MM", centre, height));
+        marks
+    }
+}
+
 impl Notch {
     /// The notch as a line: a little inside the stitch line to well into the allowance.
     pub fn segment(&self) -> [DVec2; 2] {

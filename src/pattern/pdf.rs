@@ -6,7 +6,7 @@
 //! page tree and one content stream per page.
 
 use super::font::strokes;
-use super::{EdgeKind, Pattern, run_points};
+use super::{Ink, Pattern, lettering_width};
 use glam::DVec2;
 use std::fmt::Write;
 
@@ -85,41 +85,14 @@ pub fn to_pdf(pattern: &Pattern, paper: Paper) -> Vec<u8> {
 /// The drawing's content stream in millimetres, y up (PDF's own orientation).
 fn artwork(pattern: &Pattern) -> String {
     let mut s = String::new();
-    for piece in &pattern.pieces {
-        stroke(&mut s, "0 0 0", 0.4, "", &piece.cut, true);
-        for run in &piece.runs {
-            let points: Vec<DVec2> = run_points(&piece.stitch, run).collect();
-            match run.kind {
-                EdgeKind::Seam(_) => {
-                    stroke(&mut s, "0.4 0.4 0.4", 0.3, "[3 1.5] 0", &points, false)
-                }
-                EdgeKind::Hem => stroke(
-                    &mut s,
-                    "0.12 0.37 0.75",
-                    0.3,
-                    "[6 1.5 1 1.5] 0",
-                    &points,
-                    false,
-                ),
-            }
-        }
-        for notch in &piece.notches {
-            stroke(&mut s, "0 0 0", 0.4, "", &notch.segment(), false);
-        }
-        for label in &piece.labels {
-            lettering(&mut s, &label.text, label.at, label.height);
-        }
+    for mark in pattern.marks() {
+        let (rgb, dash) = match mark.ink {
+            Ink::Cut | Ink::Notch | Ink::Lettering => ("0 0 0", ""),
+            Ink::Seam => ("0.4 0.4 0.4", "[3 1.5] 0"),
+            Ink::Hem => ("0.12 0.37 0.75", "[6 1.5 1 1.5] 0"),
+        };
+        stroke(&mut s, rgb, mark.width_mm, dash, &mark.points, mark.closed);
     }
-    stroke(
-        &mut s,
-        "0 0 0",
-        0.3,
-        "",
-        &pattern.calibration_square(),
-        true,
-    );
-    let (centre, height) = pattern.calibration_label();
-    lettering(&mut s, "50 MM", centre, height);
     s
 }
 
@@ -167,7 +140,7 @@ fn stroke(s: &mut String, rgb: &str, width: f64, dash: &str, points: &[DVec2], c
 
 /// Draws `text` with the stroke font.
 fn lettering(s: &mut String, text: &str, centre: DVec2, height: f64) {
-    let width = (height * 0.08).max(0.25);
+    let width = lettering_width(height);
     for line in strokes(text, centre, height) {
         stroke(s, "0 0 0", width, "", &line, false);
     }

@@ -5,7 +5,7 @@
 //! the print's scale.
 
 use super::font::strokes;
-use super::{EdgeKind, Pattern, run_points};
+use super::{EdgeKind, Pattern, lettering_width, run_points};
 use glam::DVec2;
 use std::fmt::Write;
 
@@ -78,7 +78,7 @@ pub fn to_svg(pattern: &Pattern) -> String {
                 svg,
                 r#"<g class="{class}" data-text="{}"{seam} fill="none" stroke="black" stroke-width="{:.2}">"#,
                 label.text,
-                (label.height * 0.08).max(0.25)
+                lettering_width(label.height)
             );
             for line in strokes(&label.text, label.at, label.height) {
                 let _ = write!(

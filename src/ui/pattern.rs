@@ -177,11 +177,11 @@ pub fn pattern_window(
                 workspace.flatten.min_ratio,
             );
             if print.on {
-                let made = print.pattern(&workspace, &status.done, &opening).cloned();
-                let pattern = made.as_ref().and_then(|m| m.as_ref().ok());
+                let made = print.pattern(&workspace, &status.done, &opening);
+                let pattern = made.as_deref().and_then(|m| m.as_ref().ok());
                 print_header(ui, &mut print, pattern);
                 let size = egui::vec2(ui.available_width(), ui.available_height().max(120.0));
-                match &made {
+                match made.as_deref() {
                     Some(Ok(pattern)) => {
                         let rotate = ui.input(|i| i.key_pressed(egui::Key::R));
                         let grab = |response: &egui::Response, screen: ToScreen| {

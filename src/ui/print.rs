@@ -8,13 +8,14 @@ use super::opening::OpeningPanel;
 use crate::atomic::write_atomic;
 use crate::flatten::{FlatPatch, Patterns};
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
-use crate::pattern::{
-    EdgeKind, Pattern, PatternOptions, Placement, build, font::strokes, run_points,
-};
+use crate::pattern::{Ink, Pattern, PatternOptions, Placement, build, to_geo};
 use crate::sim::flattening::PatchPiece;
 use bevy::prelude::*;
 use bevy_egui::egui;
+use geo::Contains;
 use glam::DVec2;
+use std::collections::BTreeSet;
+use std::sync::Arc;
 
 /// The printed pattern's options, the last pattern made and the export state.
 #[derive(Resource)]
@@ -33,11 +34,11 @@ pub struct PrintView {
     dragging: Option<crate::segment::PatchId>,
     /// The pattern and what it was made from: (segmentation generation, pieces, opening,
     /// options).
-    cache: Option<(Key, Result<Pattern, String>)>,
+    cache: Option<(Key, Arc<Result<Pattern, String>>)>,
 }
 
 /// What a pattern is made from.
-type Key = (u64, usize, Vec<[u32; 2]>, PatternOptions);
+type Key = (u64, usize, BTreeSet<[u32; 2]>, PatternOptions);
 
 impl PrintView {
     /// The printed view, on or off, with the default options.
@@ -55,13 +56,14 @@ impl PrintView {
 }
 
 impl PrintView {
-    /// The pattern of the finished pieces, made again only when an input changed.
+    /// The pattern of the finished pieces, made again only when an input changed (shared, so
+    /// a frame that draws it does not copy it).
     pub fn pattern(
         &mut self,
         workspace: &Workspace,
         done: &[(&PatchPiece, &FlatPatch)],
         opening: &OpeningPanel,
-    ) -> Option<&Result<Pattern, String>> {
+    ) -> Option<Arc<Result<Pattern, String>>> {
         let (geometry, segmentation) = (
             workspace.geometry.as_ref()?,
             workspace.segmentation.as_ref()?,
@@ -74,24 +76,29 @@ impl PrintView {
         let key: Key = (
             workspace.segmentation_generation,
             done.len(),
-            edges.iter().copied().collect(),
+            edges,
             self.options.clone(),
         );
+        if let Some((k, made)) = &self.cache
+            && *k == key
+        {
+            return Some(made.clone());
+        }
         let patches = segmentation.patches(cover);
         if done.is_empty() || done.len() != patches.len() {
             return None;
         }
-        if self.cache.as_ref().is_none_or(|(k, _)| *k != key) {
-            let patterns = Patterns {
-                patches,
-                meshes: done.iter().map(|(p, _)| p.mesh.clone()).collect(),
-                flats: done.iter().map(|(_, f)| (*f).clone()).collect(),
-            };
-            let made = build(cover, &patterns, &opening.seams, &edges, &self.options)
-                .map_err(|e| e.to_string());
-            self.cache = Some((key, made));
-        }
-        self.cache.as_ref().map(|(_, p)| p)
+        let patterns = Patterns {
+            patches,
+            meshes: done.iter().map(|(p, _)| p.mesh.clone()).collect(),
+            flats: done.iter().map(|(_, f)| (*f).clone()).collect(),
+        };
+        let made = Arc::new(
+            build(cover, &patterns, &opening.seams, &key.2, &self.options)
+                .map_err(|e| e.to_string()),
+        );
+        self.cache = Some((key, made.clone()));
+        Some(made)
     }
 
     /// Moves pieces by hand: a drag that starts on a piece moves it (it becomes a placement
@@ -111,7 +118,7 @@ impl PrintView {
             pattern
                 .pieces
                 .iter()
-                .find(|piece| contains(&piece.cut, p))
+                .find(|piece| to_geo(&piece.cut).contains(&geo::point!(x: p.x, y: p.y)))
                 .map(|piece| (piece.patch, piece))
         };
         if response.drag_started() {
@@ -258,66 +265,17 @@ pub fn draw_printed(
     let paper = egui::Color32::from_gray(235);
     let [a, b] = [DVec2::ZERO, pattern.drawing_size()].map(&to_screen);
     painter.rect_filled(egui::Rect::from_two_pos(a, b), 0.0, paper);
-    let ink = egui::Color32::from_gray(20);
-    let width = (0.4 * zoom).clamp(0.6, 2.0);
-    for piece in &pattern.pieces {
+    for mark in pattern.marks() {
+        let colour = match mark.ink {
+            Ink::Cut | Ink::Notch | Ink::Lettering => egui::Color32::from_gray(20),
+            Ink::Seam => egui::Color32::from_gray(120),
+            Ink::Hem => egui::Color32::from_rgb(30, 95, 190),
+        };
+        let width = (mark.width_mm as f32 * zoom).clamp(0.5, 2.0);
         line(
-            &mut piece.cut.iter().copied(),
-            true,
-            egui::Stroke::new(width, ink),
-        );
-        for run in &piece.runs {
-            let colour = match run.kind {
-                EdgeKind::Seam(_) => egui::Color32::from_gray(120),
-                EdgeKind::Hem => egui::Color32::from_rgb(30, 95, 190),
-            };
-            line(
-                &mut run_points(&piece.stitch, run),
-                false,
-                egui::Stroke::new(0.75 * width, colour),
-            );
-        }
-        for notch in &piece.notches {
-            line(
-                &mut notch.segment().into_iter(),
-                false,
-                egui::Stroke::new(width, ink),
-            );
-        }
-        for label in &piece.labels {
-            for stroke in strokes(&label.text, label.at, label.height) {
-                line(
-                    &mut stroke.into_iter(),
-                    false,
-                    egui::Stroke::new(0.75 * width, ink),
-                );
-            }
-        }
-    }
-    line(
-        &mut pattern.calibration_square().into_iter(),
-        true,
-        egui::Stroke::new(width, ink),
-    );
-    let (centre, height) = pattern.calibration_label();
-    for stroke in strokes("50 MM", centre, height) {
-        line(
-            &mut stroke.into_iter(),
-            false,
-            egui::Stroke::new(0.75 * width, ink),
+            &mut mark.points.into_iter(),
+            mark.closed,
+            egui::Stroke::new(width, colour),
         );
     }
-}
-
-/// Whether `p` lies inside the closed polygon `outline` (even-odd rule).
-fn contains(outline: &[DVec2], p: DVec2) -> bool {
-    let n = outline.len();
-    let mut inside = false;
-    for i in 0..n {
-        let (a, b) = (outline[i], outline[(i + n - 1) % n]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
-            inside = !inside;
-        }
-    }
-    inside
 }
