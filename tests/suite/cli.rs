@@ -35,6 +35,18 @@ fn read_json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
+/// Runs `coverwright` with `args` and checks it fails as bad input must: exit code 2 and a
+/// message that says `expected`.
+fn fails_with(args: &[&str], expected: &str) {
+    let out = coverwright(args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+    assert!(
+        stderr(&out).contains(expected),
+        "{args:?}: {}",
+        stderr(&out)
+    );
+}
+
 /// A binary STL header announcing `count` triangles.
 fn stl_header(count: u32) -> Vec<u8> {
     let mut b = vec![0u8; 80];
@@ -517,13 +529,7 @@ fn uncover_tells_a_large_opening_from_a_slit() {
             "design.json",
         ),
     ] {
-        let out = coverwright(&args);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
-        assert!(
-            stderr(&out).contains(expected),
-            "{args:?}: {}",
-            stderr(&out)
-        );
+        fails_with(&args, expected);
     }
 }
 
@@ -590,13 +596,7 @@ fn export_lays_the_pattern_out_on_the_sheet_asked_for() {
             "design.json",
         ),
     ] {
-        let run = coverwright(&args);
-        assert_eq!(run.status.code(), Some(2), "{args:?}");
-        assert!(
-            stderr(&run).contains(expected),
-            "{args:?}: {}",
-            stderr(&run)
-        );
+        fails_with(&args, expected);
     }
     // The failed export left the earlier file whole.
     assert_eq!(std::fs::read_to_string(&out).unwrap(), text);
