@@ -10,14 +10,20 @@ use glam::DVec2;
 
 /// Places `pieces` (rotating and moving them) and returns the sheet used: the given width and
 /// the length needed.
-pub fn lay_out(pieces: &mut [Piece], options: &PatternOptions) -> Result<DVec2, PatternError> {
+/// `uprights` holds each piece's [`upright_angle`] (taken before hand edits of its outline, so
+/// an edit does not turn the piece).
+pub fn lay_out(
+    pieces: &mut [Piece],
+    uprights: &[f64],
+    options: &PatternOptions,
+) -> Result<DVec2, PatternError> {
     let gap = options.gap_mm;
     let room = options.sheet_width_mm - 2.0 * gap;
-    for piece in pieces.iter_mut() {
-        transform(piece, rotation(-upright_angle(&piece.cut)));
+    for (piece, &upright) in pieces.iter_mut().zip(uprights) {
+        turn(piece, -upright);
         let size = extent(&piece.cut).1;
         if size.x > room {
-            transform(piece, rotation(std::f64::consts::FRAC_PI_2));
+            turn(piece, std::f64::consts::FRAC_PI_2);
         }
         let size = extent(&piece.cut).1;
         if size.x > room {
@@ -37,14 +43,15 @@ pub fn lay_out(pieces: &mut [Piece], options: &PatternOptions) -> Result<DVec2, 
         let Some(i) = pieces.iter().position(|p| p.patch == placement.patch) else {
             continue;
         };
-        transform(&mut pieces[i], rotation(placement.angle));
+        let by = placement.angle - pieces[i].turn;
+        turn(&mut pieces[i], by);
         let (min, size) = extent(&pieces[i].cut);
         let centre = min + 0.5 * size;
         // Its centre where it was put, but the whole piece on the sheet.
         let lowest = DVec2::splat(gap) + 0.5 * size;
         let highest = DVec2::new(gap + room - 0.5 * size.x, f64::INFINITY);
         let at = placement.centre.clamp(lowest, highest.max(lowest));
-        transform(&mut pieces[i], |p| p - centre + at);
+        shift(&mut pieces[i], at - centre);
         let (min, size) = extent(&pieces[i].cut);
         // In the skyline's frame (the sheet less its margin), with a gap on either side.
         skyline.raise(min.x - 2.0 * gap, size.x + 2.0 * gap, min.y + size.y);
@@ -70,15 +77,15 @@ pub fn lay_out(pieces: &mut [Piece], options: &PatternOptions) -> Result<DVec2, 
                     .total_cmp(&(b.1 + b.2.y))
                     .then(a.0.total_cmp(&b.0))
             });
-        let Some((x, y, size, turn)) = best else {
+        let Some((x, y, size, quarter)) = best else {
             continue; // every piece fits upright: checked above
         };
-        if turn {
-            transform(&mut pieces[i], rotation(std::f64::consts::FRAC_PI_2));
+        if quarter {
+            turn(&mut pieces[i], std::f64::consts::FRAC_PI_2);
         }
         let min = extent(&pieces[i].cut).0;
         let offset = DVec2::new(gap + x, gap + y) - min;
-        transform(&mut pieces[i], |p| p + offset);
+        shift(&mut pieces[i], offset);
         skyline.place(x, size + DVec2::splat(gap));
     }
     let top = pieces
@@ -89,6 +96,26 @@ pub fn lay_out(pieces: &mut [Piece], options: &PatternOptions) -> Result<DVec2, 
         })
         .fold(0.0, f64::max);
     Ok(DVec2::new(options.sheet_width_mm, top + gap))
+}
+
+/// Places `pieces` as the same pieces are placed in `like` (same turn and shift), for a
+/// pattern remade while an outline is being dragged: nothing moves under the pointer. Returns
+/// the sheet used: `like`'s, longer if a piece now reaches past it.
+pub fn keep(pieces: &mut [Piece], like: &super::Pattern, gap: f64) -> DVec2 {
+    for piece in pieces.iter_mut() {
+        if let Some(placed) = like.pieces.iter().find(|p| p.patch == piece.patch) {
+            turn(piece, placed.turn);
+            shift(piece, placed.shift);
+        }
+    }
+    let top = pieces
+        .iter()
+        .map(|p| {
+            let (min, size) = extent(&p.cut);
+            min.y + size.y + gap
+        })
+        .fold(like.sheet_mm.y, f64::max);
+    DVec2::new(like.sheet_mm.x, top)
 }
 
 /// The top edge of what has been placed, as steps across the sheet: `(x, width, height)`.
@@ -158,8 +185,9 @@ impl Skyline {
     }
 }
 
-/// The angle of the long side of the cut line's smallest enclosing rectangle.
-fn upright_angle(outline: &[DVec2]) -> f64 {
+/// The angle of the long side of an outline's smallest enclosing rectangle: the layout turns
+/// a piece by minus this, so that side lies across the sheet.
+pub fn upright_angle(outline: &[DVec2]) -> f64 {
     let points: geo::MultiPoint<f64> = outline
         .iter()
         .map(|p| geo::point!(x: p.x, y: p.y))
@@ -180,10 +208,18 @@ fn upright_angle(outline: &[DVec2]) -> f64 {
     long.y.atan2(long.x)
 }
 
-/// A rotation about the origin by `angle`.
-fn rotation(angle: f64) -> impl Fn(DVec2) -> DVec2 {
-    let turn = DVec2::from_angle(angle);
-    move |p| turn.rotate(p)
+/// Turns a piece about the origin by `angle` (counter-clockwise), keeping count of its turn.
+fn turn(piece: &mut Piece, angle: f64) {
+    let by = DVec2::from_angle(angle);
+    transform(piece, |p| by.rotate(p));
+    piece.turn += angle;
+    piece.shift = by.rotate(piece.shift);
+}
+
+/// Moves a piece by `by`, keeping count of its shift.
+fn shift(piece: &mut Piece, by: DVec2) {
+    transform(piece, |p| p + by);
+    piece.shift += by;
 }
 
 /// Moves every point of a piece by `f` (a rotation or a translation; notch directions turn

@@ -7,6 +7,7 @@
 //!
 //! Pieces are shown right side up: the cover's outside faces the viewer.
 
+pub mod edit;
 pub mod font;
 pub mod layout;
 pub mod pdf;
@@ -16,6 +17,7 @@ pub mod svg;
 use crate::flatten::{Patterns, extract_patch};
 use crate::mesh::{TriMesh, sorted_edge};
 use crate::segment::{PatchId, Seam, SeamId};
+use edit::OutlineEdit;
 use geo::{Buffer, InteriorPoint};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -37,17 +39,19 @@ pub struct PatternOptions {
     pub smoothing: usize,
     /// Pieces placed by hand; the layout keeps them and fits the others around.
     pub placements: Vec<Placement>,
+    /// Outline points moved or smoothed by hand, applied after the automatic smoothing.
+    pub outline_edits: Vec<OutlineEdit>,
 }
 
 /// A piece the user placed: the centre of its cut line's bounding box on the sheet, and its
-/// turn from the upright orientation the layout gives it.
+/// turn (as [`Piece::turn`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Placement {
     /// The piece's patch.
     pub patch: PatchId,
     /// Where its bounding box's centre goes (mm, sheet coordinates).
     pub centre: DVec2,
-    /// Its turn, counter-clockwise (radians).
+    /// Its turn from its own frame (the flattening's), counter-clockwise (radians).
     pub angle: f64,
 }
 
@@ -60,6 +64,7 @@ impl Default for PatternOptions {
             notch_spacing_mm: 60.0,
             smoothing: 8,
             placements: Vec::new(),
+            outline_edits: Vec::new(),
         }
     }
 }
@@ -118,6 +123,13 @@ pub struct Piece {
     pub patch: PatchId,
     /// The stitch line, counter-clockwise, one point per boundary vertex of the patch.
     pub stitch: Vec<DVec2>,
+    /// The cover vertex of each stitch-line point.
+    pub vertices: Vec<u32>,
+    /// How far the layout turned the piece, counter-clockwise (radians).
+    pub turn: f64,
+    /// Where the layout then moved it (mm): a point of the piece's own frame is on the sheet
+    /// at its turn by `turn` plus `shift`.
+    pub shift: DVec2,
     /// The cut line, counter-clockwise.
     pub cut: Vec<DVec2>,
     /// The stitch line's runs of seams and hems, in order round it.
@@ -306,6 +318,30 @@ pub fn build(
     opening: &BTreeSet<[u32; 2]>,
     options: &PatternOptions,
 ) -> Result<Pattern, PatternError> {
+    make(cover, patterns, seams, opening, options, None)
+}
+
+/// [`build`] with every piece placed where it is in `like` instead of laid out anew: for the
+/// pattern remade while an outline point is dragged, so nothing moves under the pointer.
+pub fn build_in_place(
+    cover: &TriMesh,
+    patterns: &Patterns,
+    seams: &[Seam],
+    opening: &BTreeSet<[u32; 2]>,
+    options: &PatternOptions,
+    like: &Pattern,
+) -> Result<Pattern, PatternError> {
+    make(cover, patterns, seams, opening, options, Some(like))
+}
+
+fn make(
+    cover: &TriMesh,
+    patterns: &Patterns,
+    seams: &[Seam],
+    opening: &BTreeSet<[u32; 2]>,
+    options: &PatternOptions,
+    like: Option<&Pattern>,
+) -> Result<Pattern, PatternError> {
     if !(options.seam_allowance_mm >= 0.0
         && options.sheet_width_mm > 0.0
         && options.gap_mm >= 0.0
@@ -344,6 +380,7 @@ pub fn build(
             })
             .collect();
         let mut stitch: Vec<DVec2> = loop_.iter().map(|&v| uv[v as usize]).collect();
+        let mut vertices: Vec<u32> = loop_.iter().map(|&v| global[v as usize]).collect();
         // The loop follows the faces' orientation: clockwise on the pattern means the
         // flattening mirrored the patch, and the piece would show its inside.
         if signed_area(&stitch) < 0.0 {
@@ -354,11 +391,15 @@ pub fn build(
             (0..kinds.len()).find(|&i| kinds[i] != kinds[(i + kinds.len() - 1) % kinds.len()])
         {
             stitch.rotate_left(start);
+            vertices.rotate_left(start);
             kinds.rotate_left(start);
         }
         let piece = Piece {
             patch: patch.id,
             stitch,
+            vertices,
+            turn: 0.0,
+            shift: DVec2::ZERO,
             cut: Vec::new(),
             runs: runs(&kinds),
             notches: Vec::new(),
@@ -367,6 +408,11 @@ pub fn build(
         pieces.push(piece);
     }
     smooth::smooth_pattern(&mut pieces, seams, options.smoothing);
+    let uprights: Vec<f64> = pieces
+        .iter()
+        .map(|p| layout::upright_angle(&p.stitch))
+        .collect();
+    edit::apply_edits(&mut pieces, &options.outline_edits);
     for piece in &mut pieces {
         for run in &mut piece.runs {
             run.length_mm = run_length(&piece.stitch, run);
@@ -378,7 +424,10 @@ pub fn build(
     for piece in &mut pieces {
         add_notches(piece, &lengths_3d, options);
     }
-    let sheet_mm = layout::lay_out(&mut pieces, options)?;
+    let sheet_mm = match like {
+        Some(like) => layout::keep(&mut pieces, like, options.gap_mm),
+        None => layout::lay_out(&mut pieces, &uprights, options)?,
+    };
     pieces.iter_mut().for_each(add_labels);
     let cut_area: f64 = pieces.iter().map(|p| polygon_area(&p.cut)).sum();
     let utilisation = cut_area / (sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);

@@ -39,14 +39,23 @@ fn run_ids(piece: &Piece, index: usize) -> Vec<usize> {
 /// `passes` Laplacian passes over the inner points of run `index`.
 fn smooth_run(piece: &mut Piece, index: usize, passes: usize) {
     let ids = run_ids(piece, index);
-    if ids.len() < 3 {
+    let mut points: Vec<DVec2> = ids.iter().map(|&i| piece.stitch[i]).collect();
+    smooth_points(&mut points, passes);
+    for (&i, p) in ids.iter().zip(points) {
+        piece.stitch[i] = p;
+    }
+}
+
+/// `passes` Laplacian passes over the inner points of a polyline, its ends held.
+pub fn smooth_points(points: &mut [DVec2], passes: usize) {
+    if points.len() < 3 {
         return;
     }
     for _ in 0..passes {
-        let before: Vec<DVec2> = ids.iter().map(|&i| piece.stitch[i]).collect();
-        for k in 1..ids.len() - 1 {
+        let before = points.to_vec();
+        for k in 1..points.len() - 1 {
             let middle = 0.5 * (before[k - 1] + before[k + 1]);
-            piece.stitch[ids[k]] = before[k] + LAMBDA * (middle - before[k]);
+            points[k] = before[k] + LAMBDA * (middle - before[k]);
         }
     }
 }

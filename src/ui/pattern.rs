@@ -10,7 +10,7 @@
 
 use super::Workspace;
 use super::opening::OpeningPanel;
-use super::print::{PrintView, draw_printed, print_header};
+use super::print::{PointerInput, PrintView, draw_edits, draw_printed, print_header};
 use super::scene::patch_colour;
 use crate::flatten::{FlatPatch, FlattenOptions};
 use crate::sim::flattening::{
@@ -183,16 +183,25 @@ pub fn pattern_window(
                 let size = egui::vec2(ui.available_width(), ui.available_height().max(120.0));
                 match made.as_deref() {
                     Some(Ok(pattern)) => {
-                        let rotate = ui.input(|i| i.key_pressed(egui::Key::R));
+                        let typing = ui.ctx().text_edit_focused();
+                        let key = |k| !typing && ui.input(|i| i.key_pressed(k));
+                        let (rotate, smooth) = (key(egui::Key::R), key(egui::Key::S));
                         let grab = |response: &egui::Response, screen: ToScreen| {
-                            let at = |p: egui::Pos2| screen.invert(p);
                             let delta = response.drag_delta() / screen.zoom;
-                            let delta = DVec2::new(f64::from(delta.x), -f64::from(delta.y));
-                            print.drag(pattern, response, at, delta, rotate)
+                            let input = PointerInput {
+                                response,
+                                at: &|p| screen.invert(p),
+                                delta: DVec2::new(f64::from(delta.x), -f64::from(delta.y)),
+                                reach: f64::from(8.0 / screen.zoom),
+                                rotate,
+                                smooth,
+                            };
+                            print.edit(pattern, &input)
                         };
                         let (painter, _, screen, _) =
                             navigate_with(ui, &mut view, size, pattern.drawing_size(), true, grab);
                         draw_printed(&painter, pattern, screen.zoom, |p| screen.apply(p));
+                        draw_edits(&painter, pattern, &print, |p| screen.apply(p));
                     }
                     Some(Err(error)) => {
                         let (painter, rect, _) = navigate(ui, &mut view, size, DVec2::ONE, false);
@@ -267,7 +276,12 @@ fn header(
             }
             ui.small("·");
         }
-        ui.small("drag: pan · wheel: zoom");
+        if *printed {
+            ui.small("drag a piece: move · R: turn it · drag elsewhere: pan · wheel: zoom");
+            ui.small("drag a stitch point: bend (the seam's other side follows) · S: smooth there");
+        } else {
+            ui.small("drag: pan · wheel: zoom");
+        }
     });
 }
 

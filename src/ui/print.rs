@@ -1,14 +1,19 @@
 //! The pattern view's "as printed" mode: the laid-out pattern of [`crate::pattern`] (cut and
 //! stitch lines, hems, notches, numbers, the calibration square) on its sheet, its options
-//! (seam allowance, sheet width, smoothing), pieces moved and turned by hand (drag, R), and
-//! export to SVG or tiled PDF.
+//! (seam allowance, sheet width, smoothing), pieces moved and turned by hand (drag, R),
+//! outline points bent and smoothed by hand (drag a stitch point, S), and export to SVG or
+//! tiled PDF.
 
 use super::Workspace;
 use super::opening::OpeningPanel;
 use crate::atomic::write_atomic;
 use crate::flatten::{FlatPatch, Patterns};
+use crate::pattern::edit::{OutlineChange, add_edit};
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
-use crate::pattern::{Ink, Pattern, PatternOptions, Placement, build, to_geo};
+use crate::pattern::{
+    Ink, Pattern, PatternOptions, Piece, Placement, build, build_in_place, to_geo,
+};
+use crate::segment::PatchId;
 use crate::sim::flattening::PatchPiece;
 use bevy::prelude::*;
 use bevy_egui::egui;
@@ -31,14 +36,23 @@ pub struct PrintView {
     /// What the last export did.
     pub message: Option<String>,
     /// The piece being dragged.
-    dragging: Option<crate::segment::PatchId>,
+    dragging: Option<PatchId>,
+    /// The stitch-line point being dragged, or else the one under the pointer: its patch and
+    /// cover vertex.
+    point: Option<(PatchId, u32)>,
+    /// Whether `point` is being dragged.
+    bending: bool,
+    /// While an outline point is dragged, the pattern as it was when the drag began: the
+    /// pattern is remade with every piece where it is there, so nothing moves under the
+    /// pointer (laid out anew when the drag ends).
+    frozen: Option<Arc<Result<Pattern, String>>>,
     /// The pattern and what it was made from: (segmentation generation, pieces, opening,
     /// options).
     cache: Option<(Key, Arc<Result<Pattern, String>>)>,
 }
 
-/// What a pattern is made from.
-type Key = (u64, usize, BTreeSet<[u32; 2]>, PatternOptions);
+/// What a pattern is made from (the last: whether it keeps a frozen layout).
+type Key = (u64, usize, BTreeSet<[u32; 2]>, PatternOptions, bool);
 
 impl PrintView {
     /// The printed view, on or off, with the default options.
@@ -50,6 +64,9 @@ impl PrintView {
             paper: Paper::A4,
             message: None,
             dragging: None,
+            point: None,
+            bending: false,
+            frozen: None,
             cache: None,
         }
     }
@@ -78,6 +95,7 @@ impl PrintView {
             done.len(),
             edges,
             self.options.clone(),
+            self.frozen.is_some(),
         );
         if let Some((k, made)) = &self.cache
             && *k == key
@@ -93,73 +111,107 @@ impl PrintView {
             meshes: done.iter().map(|(p, _)| p.mesh.clone()).collect(),
             flats: done.iter().map(|(_, f)| (*f).clone()).collect(),
         };
-        let made = Arc::new(
-            build(cover, &patterns, &opening.seams, &key.2, &self.options)
-                .map_err(|e| e.to_string()),
-        );
+        let seams = &opening.seams;
+        let made = match self.frozen.as_deref() {
+            Some(Ok(like)) => build_in_place(cover, &patterns, seams, &key.2, &self.options, like),
+            _ => build(cover, &patterns, seams, &key.2, &self.options),
+        };
+        let made = Arc::new(made.map_err(|e| e.to_string()));
         self.cache = Some((key, made.clone()));
         Some(made)
     }
 
-    /// Moves pieces by hand: a drag that starts on a piece moves it (it becomes a placement
-    /// the layout keeps), R turns the piece under the pointer by 15 degrees. `at` maps screen
-    /// points to the sheet, `delta` is this frame's drag on the sheet. Returns whether a piece
-    /// took the drag.
-    pub fn drag(
-        &mut self,
-        pattern: &Pattern,
-        response: &egui::Response,
-        at: impl Fn(egui::Pos2) -> DVec2,
-        delta: DVec2,
-        rotate: bool,
-    ) -> bool {
-        let under = |p: Option<egui::Pos2>| {
-            let p = at(p?);
-            pattern
-                .pieces
-                .iter()
-                .find(|piece| to_geo(&piece.cut).contains(&geo::point!(x: p.x, y: p.y)))
-                .map(|piece| (piece.patch, piece))
-        };
+    /// Edits by hand. A drag that starts on a stitch-line point (within `reach` mm) bends
+    /// the outline there (an outline edit; the other side of its seam follows), S smooths the
+    /// outline at the point under the pointer; a drag that starts elsewhere on a piece moves
+    /// it (it becomes a placement the layout keeps), R turns the piece under the pointer by
+    /// 15 degrees. `at` maps screen points to the sheet, `delta` is this frame's drag on the
+    /// sheet. Returns whether the pattern took the drag (else the view pans).
+    pub fn edit(&mut self, pattern: &Pattern, input: &PointerInput) -> bool {
+        let response = input.response;
+        if !self.bending {
+            self.point = response
+                .hover_pos()
+                .and_then(|p| point_near(pattern, (input.at)(p), input.reach));
+        }
         if response.drag_started() {
-            self.dragging = under(response.interact_pointer_pos()).map(|(patch, _)| patch);
+            // Where the button went down: a drag starts only some pixels further on.
+            let pressed = response.ctx.input(|i| i.pointer.press_origin());
+            let start = pressed
+                .or(response.interact_pointer_pos())
+                .map(|p| (input.at)(p));
+            self.point = start.and_then(|p| point_near(pattern, p, input.reach));
+            self.bending = self.point.is_some();
+            if self.bending {
+                self.frozen = self.cache.as_ref().map(|(_, made)| made.clone());
+            }
+            self.dragging = if self.bending {
+                None
+            } else {
+                start
+                    .and_then(|p| piece_at(pattern, p))
+                    .map(|piece| piece.patch)
+            };
         }
         if response.drag_stopped() {
+            if self.bending
+                && let Some((patch, _)) = self.point
+                && let Some(piece) = pattern.pieces.iter().find(|p| p.patch == patch)
+            {
+                // The piece bent stays where it is when the others are laid out anew.
+                pin(&mut self.options.placements, piece);
+            }
             self.dragging = None;
+            self.bending = false;
+            self.frozen = None;
+        }
+        if let Some((patch, vertex)) = self.point {
+            let turn = pattern
+                .pieces
+                .iter()
+                .find(|p| p.patch == patch)
+                .map_or(0.0, |p| p.turn);
+            let edits = &mut self.options.outline_edits;
+            if self.bending && response.dragged() {
+                // The sheet's drag in the piece's own frame, before the layout turned it.
+                let by = DVec2::from_angle(-turn).rotate(input.delta);
+                add_edit(edits, patch, vertex, OutlineChange::Move(by));
+                return true;
+            }
+            if input.smooth {
+                add_edit(edits, patch, vertex, OutlineChange::Smooth(SMOOTH_PASSES));
+            }
         }
         let target = if response.dragged() {
             self.dragging
-        } else if rotate {
-            under(response.hover_pos()).map(|(patch, _)| patch)
+        } else if input.rotate {
+            response
+                .hover_pos()
+                .and_then(|p| piece_at(pattern, (input.at)(p)))
+                .map(|piece| piece.patch)
         } else {
             None
         };
-        let Some(patch) = target else {
-            return false;
-        };
-        let Some(piece) = pattern.pieces.iter().find(|p| p.patch == patch) else {
+        let Some(piece) = target.and_then(|t| pattern.pieces.iter().find(|p| p.patch == t)) else {
             return false;
         };
         let placements = &mut self.options.placements;
-        let i = match placements.iter().position(|p| p.patch == patch) {
+        let i = match placements.iter().position(|p| p.patch == piece.patch) {
             Some(i) => i,
-            None => {
-                let (min, size) = crate::pattern::layout::extent(&piece.cut);
-                placements.push(Placement {
-                    patch,
-                    centre: min + 0.5 * size,
-                    angle: 0.0,
-                });
-                placements.len() - 1
-            }
+            None => pin(placements, piece),
         };
         if response.dragged() {
-            placements[i].centre += delta;
+            placements[i].centre += input.delta;
         }
-        if rotate {
+        if input.rotate {
             placements[i].angle += 15f64.to_radians();
         }
         response.dragged()
+    }
+
+    /// The stitch-line point under the pointer or being dragged, for drawing it.
+    pub fn point(&self) -> Option<(PatchId, u32)> {
+        self.point
     }
 
     /// Writes `pattern` to the chosen path, SVG or PDF by its extension, atomically.
@@ -185,6 +237,72 @@ impl PrintView {
             Err(e) => format!("{}: cannot write: {e}", path.display()),
         });
     }
+}
+
+/// Laplacian passes of one press of S.
+const SMOOTH_PASSES: usize = 4;
+
+/// This frame's pointer over the printed pattern, for [`PrintView::edit`].
+pub struct PointerInput<'a> {
+    /// The canvas's response.
+    pub response: &'a egui::Response,
+    /// Maps a screen point to the sheet (mm).
+    pub at: &'a dyn Fn(egui::Pos2) -> DVec2,
+    /// This frame's drag on the sheet (mm).
+    pub delta: DVec2,
+    /// How near a stitch point the pointer must be to take it (mm).
+    pub reach: f64,
+    /// R was pressed: turn the piece under the pointer.
+    pub rotate: bool,
+    /// S was pressed: smooth the outline at the point under the pointer.
+    pub smooth: bool,
+}
+
+/// Places `piece` by hand where it is (replacing an earlier placement); returns its index.
+fn pin(placements: &mut Vec<Placement>, piece: &Piece) -> usize {
+    placements.retain(|p| p.patch != piece.patch);
+    let (min, size) = crate::pattern::layout::extent(&piece.cut);
+    placements.push(Placement {
+        patch: piece.patch,
+        centre: min + 0.5 * size,
+        angle: piece.turn,
+    });
+    placements.len() - 1
+}
+
+/// The piece whose cut line holds `p`.
+fn piece_at(pattern: &Pattern, p: DVec2) -> Option<&Piece> {
+    pattern
+        .pieces
+        .iter()
+        .find(|piece| to_geo(&piece.cut).contains(&geo::point!(x: p.x, y: p.y)))
+}
+
+/// The inner stitch-line point of a run (a corner does not bend) nearest `p` within `reach`:
+/// its patch and cover vertex.
+fn point_near(pattern: &Pattern, p: DVec2, reach: f64) -> Option<(PatchId, u32)> {
+    let mut best = None;
+    let mut nearest = reach;
+    for piece in &pattern.pieces {
+        let n = piece.stitch.len();
+        for run in &piece.runs {
+            for k in run.from + 1..run.to {
+                let d = piece.stitch[k % n].distance(p);
+                if d < nearest {
+                    nearest = d;
+                    best = Some((piece.patch, piece.vertices[k % n]));
+                }
+            }
+        }
+    }
+    best
+}
+
+/// Where the stitch-line point of `patch` at cover vertex `vertex` is on the sheet.
+pub fn point_position(pattern: &Pattern, (patch, vertex): (PatchId, u32)) -> Option<DVec2> {
+    let piece = pattern.pieces.iter().find(|p| p.patch == patch)?;
+    let i = piece.vertices.iter().position(|&v| v == vertex)?;
+    Some(piece.stitch[i])
 }
 
 /// The options and export row above the printed pattern.
@@ -223,6 +341,16 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
             .clicked()
         {
             print.options.placements.clear();
+        }
+        if ui
+            .add_enabled(
+                !print.options.outline_edits.is_empty(),
+                egui::Button::new("Reset outlines"),
+            )
+            .on_hover_text("Forget the outline points moved or smoothed by hand")
+            .clicked()
+        {
+            print.options.outline_edits.clear();
         }
         let export = ui
             .add_enabled(pattern.is_some(), egui::Button::new("Export"))
@@ -277,5 +405,27 @@ pub fn draw_printed(
             mark.closed,
             egui::Stroke::new(width, colour),
         );
+    }
+}
+
+/// Marks the outline points edited by hand (small dots) and the point under the pointer or
+/// being dragged (a ring).
+pub fn draw_edits(
+    painter: &egui::Painter,
+    pattern: &Pattern,
+    print: &PrintView,
+    to_screen: impl Fn(DVec2) -> egui::Pos2,
+) {
+    let ink = egui::Color32::from_rgb(200, 60, 140);
+    for edit in &print.options.outline_edits {
+        if let Some(p) = point_position(pattern, (edit.patch, edit.vertex)) {
+            painter.circle_filled(to_screen(p), 2.5, ink);
+        }
+    }
+    if let Some(p) = print
+        .point()
+        .and_then(|point| point_position(pattern, point))
+    {
+        painter.circle_stroke(to_screen(p), 6.0, egui::Stroke::new(2.0, ink));
     }
 }

@@ -25,6 +25,7 @@ const UNSMOOTHED: PatternOptions = PatternOptions {
     notch_spacing_mm: 60.0,
     smoothing: 0,
     placements: Vec::new(),
+    outline_edits: Vec::new(),
 };
 
 struct Design {
@@ -115,20 +116,7 @@ fn check(name: &str, d: &Design, p: &Pattern, options: &PatternOptions) {
             );
         }
     }
-    // No two cut outlines overlap.
-    for (i, a) in p.pieces.iter().enumerate() {
-        for b in &p.pieces[i + 1..] {
-            let overlap = pattern::to_geo(&a.cut)
-                .intersection(&pattern::to_geo(&b.cut))
-                .unsigned_area();
-            assert!(
-                overlap < 1e-6,
-                "{name}: pieces {} and {} overlap by {overlap} mm2",
-                a.patch.0,
-                b.patch.0
-            );
-        }
-    }
+    no_overlaps(name, p);
     // Each seam on exactly the two pieces that meet there, numbered and notched alike.
     for seam in &d.seams {
         let kind = EdgeKind::Seam(seam.id);
@@ -417,6 +405,23 @@ fn the_pdf_tiles_onto_pages_at_true_scale() {
     assert_eq!(doc.get_pages().len(), 1);
 }
 
+/// No two cut outlines overlap.
+fn no_overlaps(name: &str, p: &Pattern) {
+    for (i, a) in p.pieces.iter().enumerate() {
+        for b in &p.pieces[i + 1..] {
+            let overlap = pattern::to_geo(&a.cut)
+                .intersection(&pattern::to_geo(&b.cut))
+                .unsigned_area();
+            assert!(
+                overlap < 1e-6,
+                "{name}: pieces {} and {} overlap by {overlap} mm2",
+                a.patch.0,
+                b.patch.0
+            );
+        }
+    }
+}
+
 /// Sum of the turning angles along a polyline: how much it zigzags.
 fn turning(points: &[DVec2]) -> f64 {
     points
@@ -503,6 +508,23 @@ fn pieces_placed_by_hand_stay_and_the_rest_fit_around_them() {
     // Laid out again with nothing else changed: the same place, and the others unchanged.
     let again = d.pattern(&BTreeSet::new(), &options);
     assert_eq!(again, p);
+    // A piece pinned where the layout put it (its turn kept) stays exactly there.
+    let other = &p.pieces[4];
+    let (min, size) = pattern::layout::extent(&other.cut);
+    let pinned = PatternOptions {
+        placements: vec![
+            placement,
+            pattern::Placement {
+                patch: other.patch,
+                centre: min + 0.5 * size,
+                angle: other.turn,
+            },
+        ],
+        ..options.clone()
+    };
+    let same = d.pattern(&BTreeSet::new(), &pinned);
+    let moved = same.pieces[4].stitch.iter().zip(&other.stitch);
+    assert!(moved.map(|(a, b)| a.distance(*b)).fold(0.0, f64::max) < 1e-9);
     // A placement off the sheet is brought back onto it.
     let off = PatternOptions {
         placements: vec![pattern::Placement {
@@ -513,4 +535,135 @@ fn pieces_placed_by_hand_stay_and_the_rest_fit_around_them() {
     };
     let p = d.pattern(&BTreeSet::new(), &off);
     check("off the sheet", &d, &p, &off);
+}
+
+/// A piece's stitch line in its own frame, relative to its first point (undoing the layout's
+/// turn and shift).
+fn local(piece: &pattern::Piece) -> Vec<DVec2> {
+    let back = DVec2::from_angle(-piece.turn);
+    piece
+        .stitch
+        .iter()
+        .map(|&q| back.rotate(q - piece.stitch[0]))
+        .collect()
+}
+
+#[test]
+fn outline_points_moved_or_smoothed_by_hand_keep_every_seam_matched() {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let smoothed = PatternOptions {
+        smoothing: 8,
+        ..UNSMOOTHED
+    };
+    let before = d.pattern(&BTreeSet::new(), &smoothed);
+    // The middle point of the longest seam run of piece 0, pulled 15 mm out of the piece.
+    let piece = &before.pieces[0];
+    let run = *piece
+        .runs
+        .iter()
+        .filter(|r| matches!(r.kind, EdgeKind::Seam(_)))
+        .max_by(|a, b| a.length_mm.total_cmp(&b.length_mm))
+        .unwrap();
+    let n = piece.stitch.len();
+    let at = (run.from + (run.to - run.from) / 2) % n;
+    let ends = [run.from % n, run.to % n];
+    let chord = (piece.stitch[ends[1]] - piece.stitch[ends[0]]).normalize();
+    let out = DVec2::from_angle(-piece.turn).rotate(DVec2::new(chord.y, -chord.x));
+    let by = out * 15.0;
+    let edit = |change| pattern::edit::OutlineEdit {
+        patch: piece.patch,
+        vertex: piece.vertices[at],
+        change,
+    };
+    let moved_options = PatternOptions {
+        outline_edits: vec![edit(pattern::edit::OutlineChange::Move(by))],
+        ..smoothed.clone()
+    };
+    let moved = d.pattern(&BTreeSet::new(), &moved_options);
+    let (old, new) = (local(piece), local(&moved.pieces[0]));
+    assert!(
+        (new[at] - old[at] - by).length() < 1e-9,
+        "the point moved by {:?}, not {by:?}",
+        new[at] - old[at]
+    );
+    for end in ends {
+        assert!((new[end] - old[end]).length() < 1e-9, "a corner moved");
+    }
+    // The other side of the seam bends alike: by about as much, and not everywhere.
+    let EdgeKind::Seam(id) = run.kind else {
+        unreachable!()
+    };
+    let other = before
+        .pieces
+        .iter()
+        .position(|q| q.patch != piece.patch && q.runs.iter().any(|r| r.kind == run.kind))
+        .unwrap();
+    let (old, new) = (local(&before.pieces[other]), local(&moved.pieces[other]));
+    let shifts: Vec<f64> = old.iter().zip(&new).map(|(a, b)| a.distance(*b)).collect();
+    let most = shifts.iter().copied().fold(0.0, f64::max);
+    assert!(
+        (7.0..30.0).contains(&most),
+        "seam {}: its other side moved at most {most:.2} mm",
+        id.0
+    );
+    assert!(shifts.iter().filter(|&&s| s < 1e-9).count() > n / 4);
+    // Outward there too: both pieces gain the length the seam gains.
+    let piece_b = &before.pieces[other];
+    let run_b = piece_b.runs.iter().find(|r| r.kind == run.kind).unwrap();
+    let nb = piece_b.stitch.len();
+    let chord_b = (old[run_b.to % nb] - old[run_b.from % nb]).normalize();
+    let out_b = DVec2::new(chord_b.y, -chord_b.x);
+    let k = (0..old.len())
+        .max_by(|&a, &b| shifts[a].total_cmp(&shifts[b]))
+        .unwrap();
+    assert!(
+        (new[k] - old[k]).dot(out_b) > 0.5 * most,
+        "seam {}: its other side moved {:?}, not out of its piece ({out_b:?})",
+        id.0,
+        new[k] - old[k]
+    );
+    // Both sides keep the share of their length they had: every seam's mismatch stays.
+    let smooth_options = PatternOptions {
+        outline_edits: vec![edit(pattern::edit::OutlineChange::Smooth(20))],
+        ..UNSMOOTHED
+    };
+    let raw = d.pattern(&BTreeSet::new(), &UNSMOOTHED);
+    let smoothed_by_hand = d.pattern(&BTreeSet::new(), &smooth_options);
+    for (reference, edited, what) in [
+        (&before, &moved, "moved"),
+        (&raw, &smoothed_by_hand, "smoothed"),
+    ] {
+        no_overlaps(what, edited);
+        for (a, b) in reference.seams.iter().zip(&edited.seams) {
+            assert!(
+                (a.mismatch - b.mismatch).abs() < 1e-6,
+                "{what}: seam {} mismatch {} before, {} after",
+                a.id.0,
+                a.mismatch,
+                b.mismatch
+            );
+        }
+    }
+    let length = |p: &Pattern| {
+        p.seams
+            .iter()
+            .find(|m| m.id == id)
+            .map(|m| m.length_a_mm + m.length_b_mm)
+            .unwrap()
+    };
+    assert!(
+        length(&moved) > length(&before),
+        "pulled out: the seam lengthens"
+    );
+    assert!(
+        length(&smoothed_by_hand) < length(&raw),
+        "smoothed: the zigzag shortens"
+    );
+    // Saved with the design and read back alike.
+    let json = serde_json::to_string(&moved_options).unwrap();
+    let back: PatternOptions = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, moved_options);
 }
