@@ -600,4 +600,46 @@ fn export_lays_the_pattern_out_on_the_sheet_asked_for() {
     }
     // The failed export left the earlier file whole.
     assert_eq!(std::fs::read_to_string(&out).unwrap(), text);
+    // Outline edits saved in the design (as the window saves them) are drawn: smoothing by
+    // hand at every point of piece 1 changes the outlines.
+    let design_path = design_dir.join("design.json");
+    let mut design = read_json(&design_path);
+    design["pattern"]["outline_edits"] = (0..2000)
+        .map(|v| serde_json::json!({"patch": 0, "vertex": v, "change": {"smooth": 5}}))
+        .collect();
+    std::fs::write(&design_path, design.to_string()).unwrap();
+    let edited = dir.join("edited.svg");
+    let args = [
+        "export",
+        design_dir.to_str().unwrap(),
+        "--sheet-width",
+        "400",
+    ];
+    let run = coverwright(
+        &[
+            &args[..],
+            &["--seam-allowance", "15", "--out", edited.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(run.status.success(), "{}", stderr(&run));
+    let edited = std::fs::read_to_string(&edited).unwrap();
+    let pieces = |svg: &str| -> Vec<String> {
+        let doc = roxmltree::Document::parse(svg).unwrap();
+        doc.descendants()
+            .filter(|n| n.attribute("class") == Some("piece"))
+            .map(|n| {
+                n.descendants()
+                    .filter_map(|d| d.attribute("d"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+            .collect()
+    };
+    let (before, after) = (pieces(&text), pieces(&edited));
+    assert_eq!(before.len(), after.len());
+    let changed: Vec<usize> = (0..before.len())
+        .filter(|&i| before[i] != after[i])
+        .collect();
+    assert!(!changed.is_empty(), "the edits were not drawn");
 }
