@@ -143,9 +143,9 @@ enum Command {
     Export {
         /// The folder `design` wrote.
         dir: PathBuf,
-        /// The file format.
-        #[arg(long, value_enum, default_value_t = ExportFormat::Svg)]
-        format: ExportFormat,
+        /// The file format (default: by the extension of `--out`).
+        #[arg(long, value_enum)]
+        format: Option<ExportFormat>,
         /// The cut line this far outside the stitch line (mm; default: the design's).
         #[arg(long)]
         seam_allowance: Option<f64>,
@@ -184,6 +184,21 @@ enum ExportFormat {
     Svg,
     /// PDF at true scale, on one sheet or tiled onto pages (`--paper`).
     Pdf,
+    /// DXF for cutters and CAD, in millimetres, a layer per kind of line.
+    Dxf,
+}
+
+impl ExportFormat {
+    /// The format a file's extension names.
+    fn of(path: &Path) -> Option<Self> {
+        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+        match extension.as_str() {
+            "svg" => Some(ExportFormat::Svg),
+            "pdf" => Some(ExportFormat::Pdf),
+            "dxf" => Some(ExportFormat::Dxf),
+            _ => None,
+        }
+    }
 }
 
 /// How patches are flattened.
@@ -706,7 +721,7 @@ fn write_svg(path: &Path, pattern: &pattern::Pattern) -> Result<()> {
 
 /// What `export` was asked for.
 struct ExportOptions {
-    format: ExportFormat,
+    format: Option<ExportFormat>,
     seam_allowance: Option<f64>,
     sheet_width: Option<f64>,
     smoothing: Option<usize>,
@@ -714,6 +729,12 @@ struct ExportOptions {
 }
 
 fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()> {
+    let format = asked.format.or_else(|| ExportFormat::of(out)).with_context(|| {
+        format!(
+            "{}: cannot tell the format from the extension: name it .svg, .pdf or .dxf, or give --format",
+            out.display()
+        )
+    })?;
     let rebuilt = Rebuilt::open(dir)?;
     let mut options = rebuilt.design.pattern.clone();
     if let Some(mm) = asked.seam_allowance {
@@ -735,7 +756,15 @@ fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()> {
         &options,
     )
     .with_context(|| format!("{}", rebuilt.design_path.display()))?;
-    let pages = match asked.format {
+    let pages = match format {
+        ExportFormat::Dxf => {
+            let bytes = pattern::dxf::to_dxf(&pattern)
+                .map_err(anyhow::Error::msg)
+                .with_context(|| format!("{}", out.display()))?;
+            coverwright::atomic::write_atomic(out, &bytes)
+                .with_context(|| format!("{}: cannot write", out.display()))?;
+            String::new()
+        }
         ExportFormat::Svg => {
             write_svg(out, &pattern)?;
             String::new()

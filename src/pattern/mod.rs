@@ -7,6 +7,7 @@
 //!
 //! Pieces are shown right side up: the cover's outside faces the viewer.
 
+pub mod dxf;
 pub mod edit;
 pub mod font;
 pub mod layout;

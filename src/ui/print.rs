@@ -2,12 +2,13 @@
 //! stitch lines, hems, notches, numbers, the calibration square) on its sheet, its options
 //! (seam allowance, sheet width, smoothing), pieces moved and turned by hand (drag, R),
 //! outline points bent and smoothed by hand (drag a stitch point, S), and export to SVG or
-//! tiled PDF.
+//! tiled PDF or DXF.
 
 use super::Workspace;
 use super::opening::OpeningPanel;
 use crate::atomic::write_atomic;
 use crate::flatten::{FlatPatch, Patterns};
+use crate::pattern::dxf::to_dxf;
 use crate::pattern::edit::{OutlineChange, add_edit};
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
 use crate::pattern::{
@@ -214,27 +215,34 @@ impl PrintView {
         self.point
     }
 
-    /// Writes `pattern` to the chosen path, SVG or PDF by its extension, atomically.
+    /// Writes `pattern` to the chosen path, SVG, PDF or DXF by its extension (SVG for any
+    /// other), atomically.
     fn export(&mut self, pattern: &Pattern) {
         let path = std::path::PathBuf::from(self.path.trim());
-        let pdf = path
+        let extension = path
             .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("pdf"));
-        let (bytes, what) = if pdf {
-            let (across, down) = tiles(pattern.drawing_size(), self.paper);
-            (
-                to_pdf(pattern, self.paper),
-                format!("{} PDF pages", across * down),
-            )
-        } else {
-            (
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let made = match extension.as_deref() {
+            Some("pdf") => {
+                let (across, down) = tiles(pattern.drawing_size(), self.paper);
+                Ok((
+                    to_pdf(pattern, self.paper),
+                    format!("{} PDF pages", across * down),
+                ))
+            }
+            Some("dxf") => to_dxf(pattern).map(|bytes| (bytes, "DXF".to_string())),
+            _ => Ok((
                 crate::pattern::svg::to_svg(pattern).into_bytes(),
                 "SVG".to_string(),
-            )
+            )),
         };
-        self.message = Some(match write_atomic(&path, &bytes) {
-            Ok(()) => format!("wrote {} ({what})", path.display()),
-            Err(e) => format!("{}: cannot write: {e}", path.display()),
+        self.message = Some(match made {
+            Ok((bytes, what)) => match write_atomic(&path, &bytes) {
+                Ok(()) => format!("wrote {} ({what})", path.display()),
+                Err(e) => format!("{}: cannot write: {e}", path.display()),
+            },
+            Err(e) => format!("{}: {e}", path.display()),
         });
     }
 }
@@ -354,7 +362,7 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
         }
         let export = ui
             .add_enabled(pattern.is_some(), egui::Button::new("Export"))
-            .on_hover_text("SVG or PDF, by the file's extension; PDF tiled onto the paper");
+            .on_hover_text("SVG, PDF or DXF, by the file's extension; PDF tiled onto the paper");
         if export.clicked()
             && let Some(pattern) = pattern
         {

@@ -573,8 +573,29 @@ fn export_lays_the_pattern_out_on_the_sheet_asked_for() {
     let text = std::fs::read_to_string(&out).unwrap();
     let doc = roxmltree::Document::parse(&text).expect("the SVG parses");
     assert_eq!(doc.root_element().attribute("width"), Some("400.000mm"));
-    // Too narrow for a piece, and a folder without a design: one line, exit 2.
+    // DXF, the format taken from the extension.
+    let cutter = dir.join("pattern.dxf");
+    let run = coverwright(&[
+        "export",
+        design_dir.to_str().unwrap(),
+        "--out",
+        cutter.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let drawing = dxf::Drawing::load_file(&cutter).expect("the DXF reads back");
+    assert!(drawing.entities().count() > 6);
+    // Too narrow for a piece, a folder without a design, a file whose extension names no
+    // format: one line, exit 2.
     for (args, expected) in [
+        (
+            vec![
+                "export",
+                design_dir.to_str().unwrap(),
+                "--out",
+                dir.join("pattern.txt").to_str().unwrap(),
+            ],
+            "cannot tell the format",
+        ),
         (
             vec![
                 "export",

@@ -667,3 +667,64 @@ fn outline_points_moved_or_smoothed_by_hand_keep_every_seam_matched() {
     let back: PatternOptions = serde_json::from_str(&json).unwrap();
     assert_eq!(back, moved_options);
 }
+
+#[test]
+fn the_dxf_reads_back_in_millimetres_a_cut_outline_per_piece() {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let p = d.pattern(&BTreeSet::new(), &PatternOptions::default());
+    let bytes = pattern::dxf::to_dxf(&p).unwrap();
+    let drawing = dxf::Drawing::load(&mut bytes.as_slice()).expect("the DXF reads back");
+    assert_eq!(
+        drawing.header.default_drawing_units,
+        dxf::enums::Units::Millimeters
+    );
+    let layers: Vec<&str> = drawing.layers().map(|l| l.name.as_str()).collect();
+    for (_, name, _) in pattern::dxf::LAYERS {
+        assert!(
+            layers.contains(&name),
+            "layer {name} missing from {layers:?}"
+        );
+    }
+    let outline = |e: &dxf::entities::Entity| match &e.specific {
+        dxf::entities::EntityType::LwPolyline(line) => Some((
+            e.common.layer.clone(),
+            line.is_closed(),
+            line.vertices
+                .iter()
+                .map(|v| DVec2::new(v.x, v.y))
+                .collect::<Vec<_>>(),
+        )),
+        _ => None,
+    };
+    let lines: Vec<_> = drawing.entities().filter_map(outline).collect();
+    // One closed cut outline per piece (and the calibration square), each the piece's cut
+    // line to the micrometre.
+    let cuts: Vec<&Vec<DVec2>> = lines
+        .iter()
+        .filter(|(layer, closed, _)| layer == "CUT" && *closed)
+        .map(|(_, _, points)| points)
+        .collect();
+    assert_eq!(cuts.len(), p.pieces.len() + 1);
+    for (piece, cut) in p.pieces.iter().zip(&cuts) {
+        let (a, b) = (
+            pattern::polygon_area(cut),
+            pattern::polygon_area(&piece.cut),
+        );
+        assert!(
+            (a - b).abs() < 1e-3 * b,
+            "piece {}: {a} mm2 against {b}",
+            piece.patch.0
+        );
+    }
+    let square = pattern::polygon_area(cuts[p.pieces.len()]);
+    assert!((square - CALIBRATION_MM * CALIBRATION_MM).abs() < 1e-6);
+    for layer in ["STITCH", "NOTCH", "TEXT"] {
+        assert!(
+            lines.iter().any(|(l, _, _)| l == layer),
+            "nothing on {layer}"
+        );
+    }
+}
