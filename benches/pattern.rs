@@ -1,13 +1,17 @@
 //! Benchmarks of the printable pattern of the demo camera's six patches (1000-vertex cover):
 //! making it (boundaries, smoothing, seam allowance, notches, layout, numbers), and writing
-//! it as SVG and as tiled A4 PDF. The baseline is flattening the same six patches, the step
+//! it as SVG, as tiled A4 PDF and as DXF; and remaking it in place with an outline point of
+//! every piece moved by hand (what the window does every frame while a point is dragged).
+//! The baseline is flattening the same six patches, the step
 //! before it, so the figures read as its share of a design's time.
 
 use coverwright::cover::{self, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
+use coverwright::pattern::dxf::to_dxf;
+use coverwright::pattern::edit::{OutlineChange, OutlineEdit};
 use coverwright::pattern::pdf::{Paper, to_pdf};
 use coverwright::pattern::svg::to_svg;
-use coverwright::pattern::{PatternOptions, build};
+use coverwright::pattern::{EdgeKind, PatternOptions, build, build_in_place};
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::collections::BTreeSet;
@@ -34,8 +38,35 @@ fn bench_pattern(c: &mut Criterion) {
     group.bench_function("build", |b| {
         b.iter(|| build(cover, &patterns, &seams, &none, &options).expect("pattern"))
     });
+    // The middle point of every piece's first seam run, pulled 10 mm.
+    let edits = pattern
+        .pieces
+        .iter()
+        .filter_map(|piece| {
+            let run = piece
+                .runs
+                .iter()
+                .find(|r| matches!(r.kind, EdgeKind::Seam(_)) && r.to - r.from > 2)?;
+            let at = (run.from + (run.to - run.from) / 2) % piece.stitch.len();
+            Some(OutlineEdit {
+                patch: piece.patch,
+                vertex: piece.vertices[at],
+                change: OutlineChange::Move(glam::DVec2::new(0.0, 10.0)),
+            })
+        })
+        .collect();
+    let edited = PatternOptions {
+        outline_edits: edits,
+        ..options.clone()
+    };
+    group.bench_function("build_in_place_with_edits", |b| {
+        b.iter(|| {
+            build_in_place(cover, &patterns, &seams, &none, &edited, &pattern).expect("pattern")
+        })
+    });
     group.bench_function("svg", |b| b.iter(|| to_svg(&pattern)));
     group.bench_function("pdf_a4", |b| b.iter(|| to_pdf(&pattern, Paper::A4)));
+    group.bench_function("dxf", |b| b.iter(|| to_dxf(&pattern).expect("dxf")));
     group.finish();
 }
 
