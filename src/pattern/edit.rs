@@ -63,20 +63,15 @@ pub fn apply_edits(pieces: &mut [Piece], edits: &[OutlineEdit]) {
         return;
     }
     let base: Vec<Vec<DVec2>> = pieces.iter().map(|p| p.stitch.clone()).collect();
-    // The change to every point of every edited run, by side.
-    let mut changes: Vec<(Side, Vec<DVec2>)> = Vec::new();
-    let mut change =
-        |side: Side, delta: Vec<DVec2>| match changes.iter_mut().find(|(s, _)| *s == side) {
-            Some((_, total)) => total.iter_mut().zip(delta).for_each(|(t, d)| *t += d),
-            None => changes.push((side, delta)),
-        };
+    let mut changes: Vec<Change> = Vec::new();
     for edit in edits {
         let Some((side, k)) = find(pieces, edit) else {
             continue;
         };
         let here = Frame::of(&run_of(pieces, side));
         let fraction = here.arc[k] / here.length;
-        change(side, bend(pieces, side, fraction, edit.change));
+        let own = bend(pieces, side, fraction, edit.change);
+        Change::add(&mut changes, side, own, false);
         if let Some(other) = partner(pieces, side) {
             let there = Frame::of(&run_of(pieces, other));
             // The seam runs the other way round the other piece.
@@ -87,20 +82,69 @@ pub fn apply_edits(pieces: &mut [Piece], edits: &[OutlineEdit]) {
                 }
                 smooth => smooth,
             };
-            change(other, bend(pieces, other, 1.0 - fraction, mapped));
+            let follow = bend(pieces, other, 1.0 - fraction, mapped);
+            Change::add(&mut changes, other, follow, true);
         }
     }
-    for (side, delta) in &changes {
-        place(pieces, &base, *side, delta, 1.0);
+    for change in &changes {
+        change.place(pieces, &base, 1.0, 1.0);
     }
-    // Per seam changed on both sides, the later side is scaled to match the earlier (or, where
-    // no scale of it can, the earlier to match the later).
-    for &(side, _) in &changes {
-        let Some(other) = partner(pieces, side).filter(|&other| other < side) else {
+    // Per seam, the later side's following bends are scaled to match the earlier side; where
+    // no scale of them can, the earlier side's whole change is scaled to match the later (a
+    // side cannot lose length its partner cannot lose too).
+    for change in &changes {
+        let Some(other) = partner(pieces, change.side).filter(|&other| other < change.side) else {
             continue;
         };
-        if !fit(pieces, &base, side, other, &changes) {
-            fit(pieces, &base, other, side, &changes);
+        let Some(earlier) = changes.iter().find(|c| c.side == other) else {
+            continue;
+        };
+        if !fit(pieces, &base, change, other, Part::Following) {
+            fit(pieces, &base, earlier, change.side, Part::All);
+        }
+    }
+}
+
+/// What the edits do to one side: its own edits' bends, and the bends that follow edits of the
+/// seam's other side (scaled to keep the seam matched), each point of the run moved by both.
+struct Change {
+    side: Side,
+    own: Vec<DVec2>,
+    follow: Vec<DVec2>,
+}
+
+impl Change {
+    /// Adds a bend to `side`'s change (its own or a following one).
+    fn add(changes: &mut Vec<Change>, side: Side, bend: Vec<DVec2>, follows: bool) {
+        let i = match changes.iter().position(|c| c.side == side) {
+            Some(i) => i,
+            None => {
+                let zero = vec![DVec2::ZERO; bend.len()];
+                changes.push(Change {
+                    side,
+                    own: zero.clone(),
+                    follow: zero,
+                });
+                changes.len() - 1
+            }
+        };
+        let total = if follows {
+            &mut changes[i].follow
+        } else {
+            &mut changes[i].own
+        };
+        total.iter_mut().zip(bend).for_each(|(t, b)| *t += b);
+    }
+
+    /// Puts the run's points at their place in `base` moved by `own` times its own bends and
+    /// `follow` times the following ones.
+    fn place(&self, pieces: &mut [Piece], base: &[Vec<DVec2>], own: f64, follow: f64) {
+        let (p, r) = self.side;
+        let run = pieces[p].runs[r];
+        let n = pieces[p].stitch.len();
+        for (k, (a, b)) in self.own.iter().zip(&self.follow).enumerate() {
+            let i = (run.from + k) % n;
+            pieces[p].stitch[i] = base[p][i] + *a * own + *b * follow;
         }
     }
 }
@@ -214,40 +258,37 @@ fn bend(pieces: &[Piece], side: Side, fraction: f64, change: OutlineChange) -> V
     }
 }
 
-/// Puts the points of `side`'s run at their place in `base` moved by `scale` times `delta`.
-fn place(pieces: &mut [Piece], base: &[Vec<DVec2>], (p, r): Side, delta: &[DVec2], scale: f64) {
-    let run = pieces[p].runs[r];
-    let n = pieces[p].stitch.len();
-    for (k, d) in delta.iter().enumerate() {
-        let i = (run.from + k) % n;
-        pieces[p].stitch[i] = base[p][i] + *d * scale;
-    }
-}
-
 /// Scales of a change tried when fitting, around 1 (the change as made).
 const SCALES: [f64; 10] = [0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0];
 
-/// Scales `side`'s change until its run keeps the share of its length that `other`'s kept
-/// (bisection in the bracket nearest the change as made). Without a bracket, leaves the change
+/// Which bends of a side [`fit`] scales.
+#[derive(Clone, Copy, PartialEq)]
+enum Part {
+    /// Those following the other side's edits.
+    Following,
+    /// Its own and the following.
+    All,
+}
+
+/// Scales `part` of `change` until its run keeps the share of its length that `other`'s
+/// kept (bisection in the bracket nearest the bends as made). Without a bracket, leaves them
 /// as made and returns false.
 fn fit(
     pieces: &mut [Piece],
     base: &[Vec<DVec2>],
-    side: Side,
+    change: &Change,
     other: Side,
-    changes: &[(Side, Vec<DVec2>)],
+    part: Part,
 ) -> bool {
     let share = |pieces: &[Piece], (p, r): Side| {
         run_length(&pieces[p].stitch, &pieces[p].runs[r])
             / run_length(&base[p], &pieces[p].runs[r]).max(f64::MIN_POSITIVE)
     };
     let target = share(pieces, other);
-    let Some((_, delta)) = changes.iter().find(|(s, _)| *s == side) else {
-        return false;
-    };
     let miss = |pieces: &mut [Piece], scale: f64| {
-        place(pieces, base, side, delta, scale);
-        share(pieces, side) - target
+        let own = if part == Part::All { scale } else { 1.0 };
+        change.place(pieces, base, own, scale);
+        share(pieces, change.side) - target
     };
     let misses: Vec<f64> = SCALES.iter().map(|&k| miss(pieces, k)).collect();
     let bracket = (0..SCALES.len() - 1)

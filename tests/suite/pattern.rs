@@ -632,8 +632,18 @@ fn outline_points_moved_or_smoothed_by_hand_keep_every_seam_matched() {
     };
     let raw = d.pattern(&BTreeSet::new(), &UNSMOOTHED);
     let smoothed_by_hand = d.pattern(&BTreeSet::new(), &smooth_options);
+    // Both sides of the seam moved by hand, the other inward near one end.
+    let near_end = (run_b.from + (run_b.to - run_b.from) / 4) % nb;
+    let mut both_options = moved_options.clone();
+    both_options.outline_edits.push(pattern::edit::OutlineEdit {
+        patch: piece_b.patch,
+        vertex: piece_b.vertices[near_end],
+        change: pattern::edit::OutlineChange::Move(-out_b * 4.0),
+    });
+    let both = d.pattern(&BTreeSet::new(), &both_options);
     for (reference, edited, what) in [
         (&before, &moved, "moved"),
+        (&before, &both, "moved on both sides"),
         (&raw, &smoothed_by_hand, "smoothed"),
     ] {
         no_overlaps(what, edited);
