@@ -14,6 +14,7 @@
 pub mod atomic;
 pub mod cloth;
 pub mod cover;
+pub mod document;
 pub mod flatten;
 pub mod mesh;
 pub mod pattern;

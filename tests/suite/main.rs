@@ -4,6 +4,7 @@ mod cli;
 mod cloth;
 mod common;
 mod cover;
+mod document;
 mod flatten;
 mod loading;
 mod pattern;
