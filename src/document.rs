@@ -93,8 +93,12 @@ impl Document {
             return false;
         }
         let parts = changed_parts(&self.design, &design);
-        let merge = matches!(&self.last, Some((last, at)) if *last == parts && now - at < MERGE_SECONDS)
-            && self.redo.is_empty();
+        // Continuous edits merge (parameters, dragged pieces); patches and openings are
+        // edited in discrete strokes and clicks, one step each.
+        let continuous = parts.iter().all(|p| !DISCRETE.contains(p));
+        let merge = continuous
+            && self.redo.is_empty()
+            && matches!(&self.last, Some((last, at)) if *last == parts && now - at < MERGE_SECONDS);
         let before = std::mem::replace(&mut self.design, design);
         if !merge {
             self.undo.push(before);
@@ -193,6 +197,9 @@ impl Document {
         self.last = None;
     }
 }
+
+/// Parts of the design whose every change is an undo step of its own.
+const DISCRETE: [&str; 3] = ["model", "segmentation", "opening"];
 
 /// The parts of the design that differ between `a` and `b`, by field name.
 pub fn changed_parts(a: &Design, b: &Design) -> Vec<&'static str> {

@@ -1,5 +1,5 @@
 //! Hand editing of a segmentation, as the window's draw and erase tools call it: draw a seam
-//! along a stroke of surface points, erase a seam, undo and redo. An edit that would leave a
+//! along a stroke of surface points, erase a seam (undo and redo: [`crate::document`]). An edit that would leave a
 //! patch that is not a disk is refused with the reason, and the segmentation stays as it was.
 
 use super::symmetry::Mirror;
@@ -139,45 +139,6 @@ pub fn erase_seam_mirrored(
             erase_seam(mesh, &erased, twin)
         }
         _ => Ok(erased),
-    }
-}
-
-/// Undo and redo over whole segmentations (a few kilobytes each), one entry per gesture.
-#[derive(Clone, Debug, Default)]
-pub struct History {
-    undo: Vec<Segmentation>,
-    redo: Vec<Segmentation>,
-}
-
-impl History {
-    /// Records `before` as the state an edit started from; clears the redo stack.
-    pub fn record(&mut self, before: Segmentation) {
-        self.undo.push(before);
-        self.redo.clear();
-    }
-
-    /// Steps back: returns the previous segmentation, keeping `current` for redo.
-    pub fn undo(&mut self, current: Segmentation) -> Option<Segmentation> {
-        let previous = self.undo.pop()?;
-        self.redo.push(current);
-        Some(previous)
-    }
-
-    /// Steps forward again after an undo.
-    pub fn redo(&mut self, current: Segmentation) -> Option<Segmentation> {
-        let next = self.redo.pop()?;
-        self.undo.push(current);
-        Some(next)
-    }
-
-    /// Whether there is anything to undo / redo.
-    pub fn can_undo(&self) -> bool {
-        !self.undo.is_empty()
-    }
-
-    /// Whether there is anything to redo.
-    pub fn can_redo(&self) -> bool {
-        !self.redo.is_empty()
     }
 }
 

@@ -32,6 +32,21 @@ impl Jobs {
         self.open.is_some() || self.build.is_some() || self.segment.is_some()
     }
 
+    /// True while a model is loading.
+    pub fn loading(&self) -> bool {
+        self.open.is_some()
+    }
+
+    /// True while a cover is being built.
+    pub fn building(&self) -> bool {
+        self.build.is_some()
+    }
+
+    /// True while a cover is being cut into patches.
+    pub fn segmenting(&self) -> bool {
+        self.segment.is_some()
+    }
+
     /// Opens the native file dialog in the background (the chosen file is then opened).
     pub fn browse(&mut self) {
         if self.dialog.is_none() {

@@ -9,8 +9,11 @@
 //! - the seam tools (draw, erase, undo, redo) on the 3D surface;
 //! - the patch entities of [`crate::sim`], flattened in the background, and the 2D pattern view;
 //! - the sewn-cover preview: the patterns sewn into cloth that relaxes every fixed tick;
-//! - the opening (picked on the seams) and the uncovering test run on the sewn cover.
+//! - the opening (picked on the seams) and the uncovering test run on the sewn cover;
+//! - the design as a document: save, open, undo and redo of every edit, autosave, the top
+//!   and bottom bars and the help window.
 
+mod document;
 mod jobs;
 mod opening;
 mod panel;
@@ -69,6 +72,8 @@ pub fn run(launch: Launch) {
                 resolution: (1280, 800).into(),
                 ..default()
             }),
+            // Closing with unsaved changes asks first (see `document`).
+            close_when_requested: false,
             ..default()
         }))
         .add_plugins((
@@ -116,12 +121,15 @@ impl Plugin for UiPlugin {
             .init_resource::<preview::PreviewSync>()
             .init_resource::<ViewOptions>()
             .init_resource::<jobs::Jobs>()
+            .insert_resource(document::DocumentState::new(Default::default()))
+            .init_resource::<document::BarSpace>()
             .add_systems(Startup, (scene::setup, opening::configure_gizmos))
             .add_systems(
                 Update,
                 (
                     jobs::start_jobs,
                     jobs::poll_jobs,
+                    document::apply_saved_patches,
                     pattern::sync_patches,
                     pattern::report_failures,
                     preview::sync_preview,
@@ -133,6 +141,8 @@ impl Plugin for UiPlugin {
                     preview::show_preview,
                     opening::draw_opening,
                     scene::apply_view_options,
+                    document::record_edits,
+                    document::file_tasks,
                 )
                     .chain(),
             )
@@ -147,7 +157,7 @@ impl Plugin for UiPlugin {
             )
             .add_systems(
                 EguiPrimaryContextPass,
-                (panel::side_panel, pattern::pattern_window).chain(),
+                (document::bars, panel::side_panel, pattern::pattern_window).chain(),
             );
         if let Some(path) = &self.launch.screenshot {
             app.insert_resource(screenshot::ScreenshotPlan::new(
@@ -203,6 +213,8 @@ pub struct Workspace {
     pub flatten: FlattenOptions,
     /// Show the sewn cover relaxing instead of C0.
     pub preview: bool,
+    /// Patch labels of a design being put in place, applied once its cover is built.
+    pub pending_labels: Option<Vec<crate::segment::PatchId>>,
     /// The last error, shown in the panel.
     pub error: Option<String>,
 }

@@ -48,6 +48,17 @@ impl OpeningPanel {
         }
     }
 
+    /// Whether the panel's seams are those of segmentation generation `generation`.
+    pub fn follows(&self, generation: u64) -> bool {
+        self.seams_for == Some(generation)
+    }
+
+    /// Opens `opening` on the next patches (a design being put in place whose patches are
+    /// still to come), instead of none.
+    pub fn open_with_next_patches(&mut self, opening: Vec<OpenSeam>) {
+        self.launch = Some(opening);
+    }
+
     /// Opens seam `id` whole, or closes it if it is open.
     pub fn toggle(&mut self, id: SeamId) {
         if let Some(i) = self.open.iter().position(|o| o.seam == id) {

@@ -44,6 +44,7 @@ pub fn side_panel(
     mut jobs: ResMut<Jobs>,
     mut width: ResMut<PanelWidth>,
     mut downstream: Downstream,
+    bars: Res<super::document::BarSpace>,
 ) -> Result {
     downstream.summary.refresh(&workspace);
     let ctx = contexts.ctx_mut()?;
@@ -52,7 +53,11 @@ pub fn side_panel(
         "root".into(),
         egui::UiBuilder::new()
             .layer_id(egui::LayerId::background())
-            .max_rect(ctx.viewport_rect()),
+            .max_rect({
+                let all = ctx.viewport_rect();
+                all.with_min_y(all.min.y + bars.top)
+                    .with_max_y(all.max.y - bars.bottom)
+            }),
     );
     let response = egui::Panel::left("pipeline")
         .default_size(300.0)

@@ -1,12 +1,12 @@
 //! The seam tools on the 3D surface: draw a seam with a left-drag stroke, erase the seam
 //! nearest a click (both mirrored when symmetry is on), open or close the seam nearest a click
-//! for the opening, undo (Ctrl+Z) and redo (Ctrl+Shift+Z or Ctrl+Y). The camera stays still
-//! while a tool is active, and nothing happens while the pointer is over a panel.
+//! for the opening. The camera stays still while a tool is active, and nothing happens while
+//! the pointer is over a panel. (Undo and redo are the document's.)
 
 use super::Workspace;
 use super::opening::OpeningPanel;
 use crate::mesh::parry_bridge::Surface;
-use crate::segment::edit::{History, draw_seam_mirrored, erase_seam_mirrored};
+use crate::segment::edit::{draw_seam_mirrored, erase_seam_mirrored};
 use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::input::EguiWantsInput;
@@ -26,30 +26,26 @@ pub enum Tool {
     Open,
 }
 
-/// The seam tools' working state: the stroke in progress, the undo history, and the cover's
+/// The seam tools' working state: the stroke in progress and the cover's
 /// ray-cast structure (rebuilt when the cover changes).
 #[derive(Resource, Default)]
 pub struct ToolState {
     /// Surface points of the stroke being drawn.
     pub stroke: Vec<Vec3>,
-    /// Undo / redo of segmentation edits.
-    pub history: History,
     picker: Option<(u64, Surface)>,
 }
 
-/// Runs the active tool and the undo / redo keys.
+/// Runs the active tool (undo and redo are the document's: see `document`).
 pub fn use_tools(
     tool: Res<Tool>,
     mut state: ResMut<ToolState>,
     mut workspace: ResMut<Workspace>,
     buttons: Res<ButtonInput<MouseButton>>,
-    keys: Res<ButtonInput<KeyCode>>,
     wants: Option<Res<EguiWantsInput>>,
     window: Single<&Window, With<PrimaryWindow>>,
     camera: Single<(&Camera, &GlobalTransform), With<PanOrbitCamera>>,
     mut opening: ResMut<OpeningPanel>,
 ) {
-    undo_redo(&keys, &mut state, &mut workspace);
     let over_panel = wants.is_some_and(|w| w.wants_pointer_input() || w.is_pointer_over_area());
     if *tool == Tool::Orbit || over_panel && state.stroke.is_empty() {
         return;
@@ -95,7 +91,7 @@ pub fn use_tools(
             if buttons.just_released(MouseButton::Left) && !state.stroke.is_empty() {
                 let stroke: Vec<Vec3> = state.stroke.drain(..).collect();
                 let mirror = workspace.mirror;
-                apply(&mut workspace, &mut state.history, |mesh, seg| {
+                apply(&mut workspace, |mesh, seg| {
                     draw_seam_mirrored(mesh, seg, &stroke, mirror.as_ref())
                 });
             }
@@ -105,7 +101,7 @@ pub fn use_tools(
                 && let Some(p) = hit
             {
                 let mirror = workspace.mirror;
-                apply(&mut workspace, &mut state.history, |mesh, seg| {
+                apply(&mut workspace, |mesh, seg| {
                     erase_seam_mirrored(mesh, seg, p, mirror.as_ref())
                 });
             }
@@ -127,11 +123,10 @@ pub fn use_tools(
     }
 }
 
-/// Applies an edit to the current segmentation, recording it for undo; a refused edit leaves
+/// Applies an edit to the current segmentation (the document records it); a refused edit leaves
 /// the patches as they were and shows why.
 fn apply(
     workspace: &mut Workspace,
-    history: &mut History,
     edit: impl FnOnce(
         &crate::mesh::TriMesh,
         &crate::segment::Segmentation,
@@ -142,34 +137,11 @@ fn apply(
     };
     match edit(&geometry.target, current) {
         Ok(next) => {
-            history.record(current.clone());
             workspace.segmentation = Some(next);
             workspace.segmentation_generation += 1;
             workspace.error = None;
         }
         Err(error) => workspace.error = Some(error.to_string()),
-    }
-}
-
-fn undo_redo(keys: &ButtonInput<KeyCode>, state: &mut ToolState, workspace: &mut Workspace) {
-    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
-    let shift = keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]);
-    let undo = ctrl && !shift && keys.just_pressed(KeyCode::KeyZ);
-    let redo =
-        ctrl && (shift && keys.just_pressed(KeyCode::KeyZ) || keys.just_pressed(KeyCode::KeyY));
-    let Some(current) = workspace.segmentation.clone() else {
-        return;
-    };
-    let stepped = if undo {
-        state.history.undo(current)
-    } else if redo {
-        state.history.redo(current)
-    } else {
-        None
-    };
-    if let Some(segmentation) = stepped {
-        workspace.segmentation = Some(segmentation);
-        workspace.segmentation_generation += 1;
     }
 }
 

@@ -25,6 +25,18 @@ fn undo_and_redo_step_over_every_edit_and_a_slider_drag_is_one_step() {
     for (i, s) in [0.55, 0.6, 0.7].into_iter().enumerate() {
         assert!(doc.record(stiffness(doc.design(), s), 0.1 * i as f64));
     }
+    // Two openings clicked in quick succession: a step each.
+    let mut clicked = doc.design().clone();
+    clicked.opening.push(OpenSeam {
+        seam: SeamId(0),
+        fraction: 1.0,
+    });
+    doc.record(clicked.clone(), 0.3);
+    let mut unclicked = clicked.clone();
+    unclicked.opening.clear();
+    doc.record(unclicked, 0.35);
+    assert_eq!(doc.undo(), Some(&clicked));
+    assert_eq!(doc.undo(), Some(&stiffness(&start, 0.7)));
     // Then the opening, and the cover: two more steps.
     let mut opened = doc.design().clone();
     opened.opening.push(OpenSeam {

@@ -278,7 +278,7 @@ fn rings_and_closed_patches_are_reported() {
 
 #[test]
 fn drawing_across_a_patch_splits_it_and_erasing_merges_it_back() {
-    use coverwright::segment::edit::{History, draw_seam, erase_seam};
+    use coverwright::segment::edit::{draw_seam, erase_seam};
     let (mesh, original) = box_sides();
     let top = mesh
         .positions
@@ -291,9 +291,7 @@ fn drawing_across_a_patch_splits_it_and_erasing_merges_it_back() {
         Vec3::new(0.0, top, 0.0),
         Vec3::new(62.0, top - 10.0, 0.0),
     ];
-    let mut history = History::default();
     let drawn = draw_seam(&mesh, &original, &stroke).unwrap();
-    history.record(original.clone());
     check_segmentation("after drawing", &mesh, &drawn);
     assert_eq!(
         drawn.patches(&mesh).len(),
@@ -324,11 +322,6 @@ fn drawing_across_a_patch_splits_it_and_erasing_merges_it_back() {
         .unwrap();
     let erased = erase_seam(&mesh, &drawn, new_seam.id).unwrap();
     assert_eq!(erased, original);
-    // Undo and redo step through the same states.
-    let undone = history.undo(drawn.clone()).unwrap();
-    assert_eq!(undone, original);
-    assert_eq!(history.redo(undone).unwrap(), drawn);
-    assert!(history.can_undo() && !history.can_redo());
     // A closed loop inside the top would leave the rest of the top a ring: refused.
     let square = [
         (-25.0, -20.0),
