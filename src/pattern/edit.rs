@@ -166,22 +166,24 @@ fn run_of(pieces: &[Piece], (p, r): Side) -> Vec<DVec2> {
     run_points(&pieces[p].stitch, &pieces[p].runs[r]).collect()
 }
 
-/// The other side of a seam run, if it is a seam's and the seam has one other run.
+/// The other side of a seam run: the run of the same seam on another piece along the same
+/// cover edges (from this run's last vertex to its first). None for a hem.
 fn partner(pieces: &[Piece], (p, r): Side) -> Option<Side> {
-    let kind = pieces[p].runs[r].kind;
-    if kind == EdgeKind::Hem {
+    let run = pieces[p].runs[r];
+    if run.kind == EdgeKind::Hem {
         return None;
     }
-    let mut others = pieces.iter().enumerate().flat_map(|(q, piece)| {
-        piece
-            .runs
-            .iter()
-            .enumerate()
-            .filter(move |&(s, run)| run.kind == kind && (q, s) != (p, r))
-            .map(move |(s, _)| (q, s))
-    });
-    let other = others.next()?;
-    others.next().is_none().then_some(other)
+    let ends = |piece: &Piece, run: &super::Run| {
+        let n = piece.vertices.len();
+        [piece.vertices[run.from % n], piece.vertices[run.to % n]]
+    };
+    let [first, last] = ends(&pieces[p], &run);
+    pieces.iter().enumerate().find_map(|(q, piece)| {
+        let s = piece.runs.iter().position(|other| {
+            q != p && other.kind == run.kind && ends(piece, other) == [last, first]
+        })?;
+        Some((q, s))
+    })
 }
 
 /// A run's frame: its arc length at every point, its length, the direction of its chord
