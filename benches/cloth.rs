@@ -90,8 +90,14 @@ fn bench_tick(c: &mut Criterion) {
     let whole = |opening: &Opening| {
         let mut moving = cloth.clone();
         let mut test = Uncover::new(&mut moving, opening, &guide).expect("test");
-        test.run(&mut moving, &hull, &uncover_params, &params)
-            .expect("verdict")
+        test.run(
+            &mut moving,
+            &hull,
+            &mut Vec::new(),
+            &uncover_params,
+            &params,
+        )
+        .expect("verdict")
     };
     group.bench_function("uncover_one_patch_open", |b| b.iter(|| whole(&large)));
     group.bench_function("uncover_slit", |b| b.iter(|| whole(&small)));

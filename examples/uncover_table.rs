@@ -72,6 +72,7 @@ fn main() {
                 .run(
                     &mut moving,
                     &hull,
+                    &mut Vec::new(),
                     &UncoverParams::default(),
                     &RelaxParams::default(),
                 )

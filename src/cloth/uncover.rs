@@ -259,17 +259,18 @@ impl Uncover {
         self.detect(cloth, params, relaxation)
     }
 
-    /// Runs to a verdict.
+    /// Runs to a verdict. `witness` is the hull's push-out hint, carried over from the
+    /// relaxation before the cut where there was one (as the simulation's ticks carry it).
     pub fn run(
         &mut self,
         cloth: &mut Cloth,
         hull: &Hull,
+        witness: &mut Vec<u32>,
         params: &UncoverParams,
         relaxation: &RelaxParams,
     ) -> Result<Verdict, SurfaceError> {
-        let mut witness = Vec::new();
         loop {
-            if let Some(verdict) = self.step(cloth, hull, &mut witness, params, relaxation)? {
+            if let Some(verdict) = self.step(cloth, hull, witness, params, relaxation)? {
                 return Ok(verdict);
             }
         }
@@ -569,4 +570,27 @@ fn keep_largest_piece(cloth: &mut Cloth) -> Vec<u32> {
     cloth.piece = faces.iter().map(|&f| cloth.piece[f]).collect();
     cloth.rebuild_edges();
     faces.into_iter().map(|f| f as u32).collect()
+}
+
+/// The whole uncovering test on a freshly sewn `cloth`, as plain functions: it relaxes
+/// against G (`guide`) for `preview_ticks` ticks, is cut along `opening`, and is pulled off to
+/// a verdict, which the returned test holds. What the window runs in the background whenever
+/// the opening changes (the same steps as the simulation's systems, so the same verdict).
+/// Returns the test and the cut cloth as it ended.
+pub fn test_cover(
+    mut cloth: Cloth,
+    guide: &TriMesh,
+    opening: &Opening,
+    preview_ticks: usize,
+    params: &UncoverParams,
+    relaxation: &RelaxParams,
+) -> Result<(Uncover, Cloth), SurfaceError> {
+    let hull = Hull::new(guide)?;
+    let mut witness = Vec::new();
+    for _ in 0..preview_ticks {
+        relax_outside(&mut cloth, relaxation, &hull, &mut witness);
+    }
+    let mut test = Uncover::new(&mut cloth, opening, guide)?;
+    test.run(&mut cloth, &hull, &mut witness, params, relaxation)?;
+    Ok((test, cloth))
 }

@@ -199,6 +199,8 @@ pub fn run_headless(
     let collider = HullCollider::new(guide).map_err(|e| e.to_string())?;
     app.world_mut().spawn(collider);
     let cover = app.world_mut().spawn(CoverMesh::new(cloth)).id();
+    // A new app's first update only starts its clock: no fixed tick runs in it.
+    app.update();
     for _ in 0..preview_ticks {
         app.update();
     }

@@ -6,8 +6,8 @@ use crate::common::*;
 use bevy::prelude::*;
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
-use coverwright::cloth::relax::{Hull, RelaxParams};
-use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, one_side};
+use coverwright::cloth::relax::RelaxParams;
+use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, one_side, test_cover};
 use coverwright::cover::{self, CoverGeometry, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
 use coverwright::mesh::io::{self};
@@ -16,7 +16,7 @@ use coverwright::segment::{self, PatchId, Seam};
 use coverwright::sim::SimPlugin;
 use coverwright::sim::cloth::{CoverMesh, HullCollider, SimControl};
 use coverwright::sim::uncover::{
-    OpenCover, UncoverStuck, UncoverSucceeded, Uncovering, run_headless,
+    OpenCover, PREVIEW_TICKS, UncoverStuck, UncoverSucceeded, Uncovering, run_headless,
 };
 
 /// A wrapping cover sewn from its patterns, with its seams and its top patch.
@@ -88,33 +88,31 @@ impl Sewn {
         Opening::from_seams(&self.geometry.target.positions, &self.seams, open).unwrap()
     }
 
-    /// The test as the window runs it (the headless ECS), to its verdict.
-    fn test(&self, open: &[OpenSeam]) -> (Uncover, Cloth) {
+    /// The test as the window runs it (the headless ECS), to its verdict after `preview`
+    /// relaxation ticks.
+    fn test(&self, open: &[OpenSeam], preview: usize) -> (Uncover, Cloth) {
         run_headless(
             self.cloth.clone(),
             &self.geometry.guide.mesh,
             self.opening(open),
-            0,
+            preview,
             UncoverParams::default(),
             RelaxParams::default(),
         )
         .unwrap()
     }
 
-    /// The plain function, run to its verdict.
-    fn plain(&self, open: &[OpenSeam]) -> (Uncover, Cloth) {
-        let mut cloth = self.cloth.clone();
-        let guide = &self.geometry.guide.mesh;
-        let mut test = Uncover::new(&mut cloth, &self.opening(open), guide).unwrap();
-        let hull = Hull::new(guide).unwrap();
-        test.run(
-            &mut cloth,
-            &hull,
+    /// The plain function, run to its verdict after `preview` relaxation ticks.
+    fn plain(&self, open: &[OpenSeam], preview: usize) -> (Uncover, Cloth) {
+        test_cover(
+            self.cloth.clone(),
+            &self.geometry.guide.mesh,
+            &self.opening(open),
+            preview,
             &UncoverParams::default(),
             &RelaxParams::default(),
         )
-        .unwrap();
-        (test, cloth)
+        .unwrap()
     }
 }
 
@@ -158,7 +156,7 @@ fn large_openings_come_off_and_slits_stay_stuck() {
     for (name, points, top) in shapes {
         let s = sewn(&points);
         let large = if top { s.around_top() } else { s.half() };
-        let (test, cloth) = s.test(&large);
+        let (test, cloth) = s.test(&large, 0);
         assert_eq!(
             test.verdict,
             Some(Verdict::Success),
@@ -166,7 +164,7 @@ fn large_openings_come_off_and_slits_stay_stuck() {
             test.covered_history
         );
         check_sound(name, &test, &cloth);
-        let (slit, slit_cloth) = s.test(&s.slit());
+        let (slit, slit_cloth) = s.test(&s.slit(), 0);
         assert!(
             matches!(slit.verdict, Some(Verdict::Stuck(_))),
             "{name}: a {:.0} mm slit let it out: covered {:?}",
@@ -205,7 +203,7 @@ fn an_opening_too_small_to_pass_is_stuck() {
         !open.is_empty(),
         "one seam of the top patch is already too long"
     );
-    let (test, cloth) = s.test(&open);
+    let (test, cloth) = s.test(&open, 0);
     assert!(
         matches!(test.verdict, Some(Verdict::Stuck(_))),
         "a {:.0} mm cut (a {:.0} mm rim) passed a {equator:.0} mm equator: covered {:?}",
@@ -223,9 +221,9 @@ fn shared_meshes_come_out_of_a_large_opening_and_not_a_slit() {
     for (name, opts) in shared_mesh_list() {
         let model = io::load(&dir.join(name), &opts).unwrap();
         let s = sewn(&model.points);
-        let (top, top_cloth) = s.test(&s.around_top());
+        let (top, top_cloth) = s.test(&s.around_top(), 0);
         check_sound(name, &top, &top_cloth);
-        let (half, half_cloth) = s.test(&s.half());
+        let (half, half_cloth) = s.test(&s.half(), 0);
         check_sound(name, &half, &half_cloth);
         let out = [&top, &half]
             .iter()
@@ -236,7 +234,7 @@ fn shared_meshes_come_out_of_a_large_opening_and_not_a_slit() {
                 top.verdict, half.verdict
             ));
         }
-        let (slit, slit_cloth) = s.test(&s.slit());
+        let (slit, slit_cloth) = s.test(&s.slit(), 0);
         check_sound(name, &slit, &slit_cloth);
         if !matches!(slit.verdict, Some(Verdict::Stuck(_))) {
             failures.push(format!(
@@ -287,15 +285,21 @@ fn one_side_finds_a_way_out_where_the_mean_does_not() {
 fn the_ecs_gives_the_plain_verdict_bit_for_bit() {
     let cube = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
     let s = sewn(&cube);
-    for open in [s.around_top(), s.slit()] {
-        let (plain, plain_cloth) = s.plain(&open);
-        let (ecs, ecs_cloth) = s.test(&open);
+    // Cut at once, and after the relaxation the window runs first (as the background test
+    // runs it).
+    for (open, preview) in [
+        (s.around_top(), 0),
+        (s.slit(), 0),
+        (s.around_top(), PREVIEW_TICKS),
+    ] {
+        let (plain, plain_cloth) = s.plain(&open, preview);
+        let (ecs, ecs_cloth) = s.test(&open, preview);
         assert_eq!(ecs.verdict, plain.verdict);
         assert_eq!(ecs.covered_history, plain.covered_history);
         assert_eq!(ecs.strain_history, plain.strain_history);
         assert_eq!(ecs_cloth, plain_cloth);
         // And again: the same input, the same result.
-        let (again, again_cloth) = s.test(&open);
+        let (again, again_cloth) = s.test(&open, preview);
         assert_eq!(again.covered_history, plain.covered_history);
         assert_eq!(again_cloth, plain_cloth);
     }
