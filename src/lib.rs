@@ -8,7 +8,10 @@
 //! - [`flatten`]: each patch laid flat, shrink-free (no 2D edge shorter than its 3D edge);
 //! - [`cloth`]: the sewn cover as cloth, relaxed toward its pattern outside the hull;
 //! - [`project`]: the saved design document and the report of a run;
-//! - [`sim`]: the Bevy ECS side without a renderer (background flattening; later the cloth);
+//! - [`document`]: the design being edited: undo, redo, save, autosave;
+//! - [`pipeline`]: the designer's steps and what is stale after an upstream change;
+//! - [`sim`]: the Bevy ECS side without a renderer: background flattening, the relaxing cloth,
+//!   the uncovering test;
 //! - `ui` (feature `gui`): the window, the 3D view and the panels.
 
 pub mod atomic;
@@ -18,6 +21,7 @@ pub mod document;
 pub mod flatten;
 pub mod mesh;
 pub mod pattern;
+pub mod pipeline;
 pub mod project;
 pub mod segment;
 pub mod sim;

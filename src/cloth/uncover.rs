@@ -573,10 +573,11 @@ fn keep_largest_piece(cloth: &mut Cloth) -> Vec<u32> {
 }
 
 /// The whole uncovering test on a freshly sewn `cloth`, as plain functions: it relaxes
-/// against G (`guide`) for `preview_ticks` ticks, is cut along `opening`, and is pulled off to
-/// a verdict, which the returned test holds. What the window runs in the background whenever
-/// the opening changes (the same steps as the simulation's systems, so the same verdict).
-/// Returns the test and the cut cloth as it ended.
+/// against G (`guide`) for `preview_ticks` ticks, is cut along `opening`, and is pulled off
+/// tick by tick while `keep_going` (shown the test before each tick) says so, to a verdict.
+/// The same steps as the simulation's systems, so the same verdict: what the window runs in
+/// the background whenever the opening changes. Returns the test (without a verdict if
+/// stopped) and the cut cloth as it ended.
 pub fn test_cover(
     mut cloth: Cloth,
     guide: &TriMesh,
@@ -584,6 +585,7 @@ pub fn test_cover(
     preview_ticks: usize,
     params: &UncoverParams,
     relaxation: &RelaxParams,
+    mut keep_going: impl FnMut(&Uncover) -> bool,
 ) -> Result<(Uncover, Cloth), SurfaceError> {
     let hull = Hull::new(guide)?;
     let mut witness = Vec::new();
@@ -591,6 +593,10 @@ pub fn test_cover(
         relax_outside(&mut cloth, relaxation, &hull, &mut witness);
     }
     let mut test = Uncover::new(&mut cloth, opening, guide)?;
-    test.run(&mut cloth, &hull, &mut witness, params, relaxation)?;
+    while keep_going(&test)
+        && test
+            .step(&mut cloth, &hull, &mut witness, params, relaxation)?
+            .is_none()
+    {}
     Ok((test, cloth))
 }

@@ -4,15 +4,32 @@
 //! The verdict arrives as an [`UncoverSucceeded`] or [`UncoverStuck`] message; the cloth keeps
 //! relaxing where the test left it. [`UncoverSettings`] is read every tick.
 
-use super::cloth::{CoverMesh, HullCollider, RelaxSettings};
+use super::cloth::{ClothStats, CoverMesh, HullCollider, RelaxSettings};
 use crate::cloth::opening::Opening;
 use crate::cloth::uncover::{StuckReason, Uncover, UncoverParams, Verdict};
 use bevy::app::{App, FixedUpdate, Plugin};
 use bevy::ecs::prelude::*;
 
-/// The opening to cut into this entity's cover and test: inserting it starts the test.
+/// The opening to cut into this entity's cover and test: inserting it starts the test, once
+/// the cloth has relaxed for `after_ticks` ticks since it was sewn ([`ClothStats::ticks`]).
 #[derive(Component, Clone, Debug)]
-pub struct OpenCover(pub Opening);
+pub struct OpenCover {
+    /// The seams to cut open.
+    pub opening: Opening,
+    /// The tick to cut at: the same tick in the window, headless and in the plain test,
+    /// however many ticks a frame runs.
+    pub after_ticks: u64,
+}
+
+impl OpenCover {
+    /// Cuts `opening` at the next tick.
+    pub fn now(opening: Opening) -> Self {
+        OpenCover {
+            opening,
+            after_ticks: 0,
+        }
+    }
+}
 
 /// The running (or finished) test of this entity's cover.
 #[derive(Component, Clone, Debug)]
@@ -86,16 +103,20 @@ impl Plugin for UncoverPlugin {
     }
 }
 
-/// Cuts the cloth along a newly inserted opening and starts its test.
+/// Cuts the cloth along a newly inserted opening, once it is due, and starts its test.
 pub fn start_uncovering(
     mut commands: Commands,
+    stats: Res<ClothStats>,
     hull: Option<Single<&HullCollider>>,
     mut covers: Query<(Entity, &OpenCover, &mut CoverMesh), Without<Uncovering>>,
     mut failed: MessageWriter<UncoverFailed>,
 ) {
     let Some(hull) = hull else { return };
     for (entity, open, mut cover) in &mut covers {
-        match Uncover::new(&mut cover.cloth, &open.0, &hull.guide) {
+        if stats.ticks < open.after_ticks {
+            continue;
+        }
+        match Uncover::new(&mut cover.cloth, &open.opening, &hull.guide) {
             Ok(test) => {
                 commands.entity(entity).insert(Uncovering(test));
             }
@@ -198,15 +219,15 @@ pub fn run_headless(
         .insert_resource(RelaxSettings(relaxation));
     let collider = HullCollider::new(guide).map_err(|e| e.to_string())?;
     app.world_mut().spawn(collider);
-    let cover = app.world_mut().spawn(CoverMesh::new(cloth)).id();
+    let open = OpenCover {
+        opening,
+        after_ticks: preview_ticks as u64,
+    };
+    let cover = app.world_mut().spawn((CoverMesh::new(cloth), open)).id();
     // A new app's first update only starts its clock: no fixed tick runs in it.
     app.update();
-    for _ in 0..preview_ticks {
-        app.update();
-    }
-    app.world_mut().entity_mut(cover).insert(OpenCover(opening));
     // Every iteration may wait `settle_ticks` ticks; the test reaches its verdict within that.
-    let cap = (params.max_iterations + 1) * (params.settle_ticks + 1) + 2;
+    let cap = preview_ticks + (params.max_iterations + 1) * (params.settle_ticks + 1) + 2;
     for _ in 0..cap {
         app.update();
         let world = app.world();

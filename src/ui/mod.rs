@@ -9,10 +9,12 @@
 //! - the seam tools (draw, erase, undo, redo) on the 3D surface;
 //! - the patch entities of [`crate::sim`], flattened in the background, and the 2D pattern view;
 //! - the sewn-cover preview: the patterns sewn into cloth that relaxes every fixed tick;
-//! - the opening (picked on the seams) and the uncovering test run on the sewn cover;
+//! - the opening (picked on the seams) and the uncovering test run on the sewn cover, and
+//!   again in the background whenever the opening changes;
 //! - the design as a document: save, open, undo and redo of every edit, autosave, the top
 //!   and bottom bars and the help window.
 
+mod background;
 mod document;
 mod jobs;
 mod opening;
@@ -22,6 +24,7 @@ mod preview;
 mod print;
 mod scene;
 mod screenshot;
+mod steps;
 mod tools;
 
 use crate::cover::{CoverGeometry, CoverParams};
@@ -121,6 +124,7 @@ impl Plugin for UiPlugin {
             .init_resource::<preview::PreviewSync>()
             .init_resource::<ViewOptions>()
             .init_resource::<jobs::Jobs>()
+            .init_resource::<background::BackgroundTest>()
             .insert_resource(document::DocumentState::new(Default::default()))
             .init_resource::<document::BarSpace>()
             .add_systems(Startup, (scene::setup, opening::configure_gizmos))
@@ -136,6 +140,7 @@ impl Plugin for UiPlugin {
                     opening::follow_patches,
                     opening::start_requested_test,
                     opening::read_verdicts,
+                    background::run_background_test,
                     scene::show_model,
                     scene::show_cover,
                     preview::show_preview,

@@ -1,15 +1,17 @@
 //! The opening and the uncovering test in the window: pick the opening's seams (click them
 //! with the opening tool, or tick them in the panel, each whole or its middle part), see it
 //! highlighted on the cover, run, pause, step and reset the test on the sewn cover, and get
-//! its verdict, with an alert that says to make the opening larger when the object is stuck.
+//! its verdict, with an alert that says to make the opening larger when the object is stuck;
+//! the opening's verdict from the background test as it is picked.
 
 use super::Workspace;
+use super::background::{BackgroundTest, background_line};
 use super::preview::PreviewSync;
 use crate::cloth::opening::{OpenSeam, Opening};
 use crate::cloth::uncover::{Uncover, UncoverParams, Verdict};
 use crate::cover::CoverKind;
 use crate::segment::{Seam, SeamId};
-use crate::sim::cloth::{ClothStats, CoverMesh, SimControl};
+use crate::sim::cloth::{CoverMesh, SimControl};
 use crate::sim::uncover::{
     OpenCover, PREVIEW_TICKS, UncoverFailed, UncoverSettings, UncoverStuck, UncoverSucceeded,
     Uncovering,
@@ -28,8 +30,10 @@ pub struct OpeningPanel {
     seams_for: Option<u64>,
     /// An opening asked for at launch, applied to the first patches.
     launch: Option<Vec<OpenSeam>>,
-    /// Start the test as soon as the sewn cover has relaxed.
+    /// A run was asked for and its test has not started yet.
     pub run_requested: bool,
+    /// Where that run is.
+    stage: RunStage,
     /// The last verdict and the iterations it took.
     pub verdict: Option<(Verdict, usize)>,
     /// Show the stuck alert.
@@ -38,7 +42,25 @@ pub struct OpeningPanel {
     pub failure: Option<String>,
 }
 
+/// The steps of a run before its test starts.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+enum RunStage {
+    /// Ask for a freshly sewn cover.
+    #[default]
+    Resew,
+    /// Wait for it: this many had been sewn when it was asked for.
+    Sewing(u64),
+    /// The opening is on it, to be cut after [`PREVIEW_TICKS`] ticks.
+    Due,
+}
+
 impl OpeningPanel {
+    /// Asks for a run of the test.
+    pub fn ask_run(&mut self) {
+        self.run_requested = true;
+        self.stage = RunStage::Resew;
+    }
+
     /// The panel at launch: `open` applied to the first patches, the test started if `run`.
     pub fn at_launch(open: &[OpenSeam], run: bool) -> Self {
         OpeningPanel {
@@ -112,16 +134,16 @@ pub fn follow_patches(workspace: Res<Workspace>, mut panel: ResMut<OpeningPanel>
 }
 
 /// The preview's cloth entity, and whether a test was started on it.
-type Covers<'w, 's> = Query<'w, 's, (Entity, Has<OpenCover>), With<CoverMesh>>;
+type Covers<'w, 's> = Query<'w, 's, (Entity, Has<OpenCover>, Has<Uncovering>), With<CoverMesh>>;
 
-/// Starts a requested test: turns the preview on, sews a fresh cloth if the current one was
-/// cut by an earlier test, lets it relax for [`PREVIEW_TICKS`] ticks, then cuts the opening.
+/// Starts a requested test: turns the preview on, sews a fresh cloth, and has it cut after
+/// [`PREVIEW_TICKS`] ticks of relaxation (the tick the background test cuts at, so a run
+/// gives the background verdict).
 pub fn start_requested_test(
     mut commands: Commands,
     mut workspace: ResMut<Workspace>,
     mut panel: ResMut<OpeningPanel>,
     mut sync: ResMut<PreviewSync>,
-    stats: Res<ClothStats>,
     covers: Covers,
 ) {
     if !panel.run_requested {
@@ -139,28 +161,41 @@ pub fn start_requested_test(
         workspace.preview = true;
         return;
     }
-    let Ok((entity, opened)) = covers.single() else {
+    let Ok((entity, opened, started)) = covers.single() else {
         return;
     };
-    if opened {
-        sync.restart = true;
-        return;
-    }
-    if stats.ticks < PREVIEW_TICKS as u64 {
-        return;
-    }
-    let Some(geometry) = &workspace.geometry else {
-        return;
-    };
-    panel.run_requested = false;
-    panel.verdict = None;
-    panel.alert = false;
-    match panel.opening(&geometry.target.positions) {
-        Ok(opening) => {
-            commands.entity(entity).insert(OpenCover(opening));
-            panel.failure = None;
+    match panel.stage {
+        RunStage::Resew => {
+            panel.stage = RunStage::Sewing(sync.sewings());
+            sync.restart = true;
         }
-        Err(e) => panel.failure = Some(e),
+        RunStage::Sewing(before) if sync.sewings() > before && !opened => {
+            let Some(geometry) = &workspace.geometry else {
+                return;
+            };
+            panel.verdict = None;
+            panel.alert = false;
+            match panel.opening(&geometry.target.positions) {
+                Ok(opening) => {
+                    let after_ticks = PREVIEW_TICKS as u64;
+                    commands.entity(entity).insert(OpenCover {
+                        opening,
+                        after_ticks,
+                    });
+                    panel.failure = None;
+                    panel.stage = RunStage::Due;
+                }
+                Err(e) => {
+                    panel.failure = Some(e);
+                    panel.run_requested = false;
+                }
+            }
+        }
+        RunStage::Sewing(_) => {}
+        RunStage::Due if started => panel.run_requested = false,
+        // Sewn anew before the cut (the patterns changed): start over.
+        RunStage::Due if !opened => panel.stage = RunStage::Resew,
+        RunStage::Due => {}
     }
 }
 
@@ -180,6 +215,7 @@ pub fn read_verdicts(
     }
     for m in failed.read() {
         panel.failure = Some(m.error.clone());
+        panel.run_requested = false;
     }
 }
 
@@ -222,8 +258,12 @@ pub fn configure_gizmos(mut store: ResMut<GizmoConfigStore>) {
 }
 
 /// The panel's Opening section: the seams to leave open and the opening's length.
-pub fn opening_section(ui: &mut egui::Ui, panel: &mut OpeningPanel, workspace: &Workspace) {
-    ui.strong("Opening");
+pub fn opening_section(
+    ui: &mut egui::Ui,
+    panel: &mut OpeningPanel,
+    workspace: &Workspace,
+    background: &mut BackgroundTest,
+) {
     if workspace.params.kind == CoverKind::Draping {
         ui.label("A draping cover comes off through its open bottom: it needs no opening.");
         return;
@@ -273,6 +313,7 @@ pub fn opening_section(ui: &mut egui::Ui, panel: &mut OpeningPanel, workspace: &
             panel.open.len(),
             opening.length_mm
         ));
+        background_line(ui, background);
     }
 }
 
@@ -299,7 +340,6 @@ pub fn uncover_section(
     sync: &mut PreviewSync,
     running: Option<&Uncover>,
 ) {
-    ui.strong("Uncover");
     if workspace.params.kind == CoverKind::Draping {
         ui.label("A draping cover needs no uncovering test: it lifts off the object.");
         return;
@@ -311,7 +351,7 @@ pub fn uncover_section(
             .on_hover_text("Sew the cover, cut the opening and pull the object out")
             .clicked()
         {
-            panel.run_requested = true;
+            panel.ask_run();
             control.paused = false;
         }
         let pause = if control.paused { "Resume" } else { "Pause" };

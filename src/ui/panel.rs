@@ -1,10 +1,14 @@
 //! The side panel: model, cover parameters, view toggles and the cover's measurements.
 
+use super::background::BackgroundTest;
 use super::jobs::Jobs;
 use super::opening::{OpeningPanel, opening_section, status_overlay, stuck_alert, uncover_section};
+use super::pattern::PatchSync;
 use super::pattern::{FlattenStatus, PatternView, PieceQuery, status};
 use super::preview::PreviewSync;
+use super::print::PrintView;
 use super::scene::PanelWidth;
+use super::steps::{StepFacts, detail, own_conditions, section};
 use super::tools::Tool;
 use super::{ViewOptions, Workspace};
 use crate::cloth::relax::RelaxParams;
@@ -13,6 +17,7 @@ use crate::cover::remesh::VERTEX_RANGE;
 use crate::flatten::Method;
 use crate::mesh::Aabb;
 use crate::mesh::io::{Unit, UpAxis};
+use crate::pipeline::{STEPS, State, Step, states};
 use crate::sim::cloth::{ClothStats, RelaxSettings, SimControl};
 use crate::sim::uncover::{UncoverSettings, Uncovering};
 use bevy::ecs::system::SystemParam;
@@ -34,6 +39,9 @@ pub struct Downstream<'w, 's> {
     uncover: ResMut<'w, UncoverSettings>,
     control: ResMut<'w, SimControl>,
     running: Query<'w, 's, &'static Uncovering>,
+    background: ResMut<'w, BackgroundTest>,
+    patch_sync: Res<'w, PatchSync>,
+    print: ResMut<'w, PrintView>,
 }
 
 /// Draws the side panel and applies what the user changes.
@@ -64,36 +72,66 @@ pub fn side_panel(
         .resizable(true)
         .show(&mut root, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
-                ui.heading("Coverwright");
-                ui.separator();
-                model_section(ui, &mut workspace, &mut jobs);
-                ui.separator();
-                cover_section(ui, &mut workspace, &jobs);
-                ui.separator();
                 let d = &mut downstream;
-                patches_section(ui, &mut workspace, &mut d.tool, &d.summary);
-                ui.separator();
-                pattern_section(ui, &mut workspace, &mut d.pattern_view, &status(&d.pieces));
-                ui.separator();
-                preview_section(
-                    ui,
-                    &mut workspace,
-                    &mut d.relax,
-                    &d.stats,
-                    &mut d.preview_sync,
-                );
-                ui.separator();
-                opening_section(ui, &mut d.opening, &workspace);
-                ui.separator();
-                uncover_section(
-                    ui,
-                    &mut d.opening,
-                    &workspace,
-                    &mut d.uncover,
-                    &mut d.control,
-                    &mut d.preview_sync,
-                    d.running.single().ok().map(|u| &u.0),
-                );
+                let shown = {
+                    let flat = status(&d.pieces);
+                    states(&own_conditions(&StepFacts {
+                        workspace: &workspace,
+                        jobs: &jobs,
+                        flat: &flat,
+                        patch_sync: &d.patch_sync,
+                        opening: &d.opening,
+                        background: &d.background,
+                        print: &d.print,
+                    }))
+                };
+                let state = |step: Step| shown[STEPS.iter().position(|&s| s == step).unwrap_or(0)];
+                let word = |step: Step| detail(step, state(step), &d.background);
+                let ready = |step: Step| state(step) == State::Ready;
+                section(ui, Step::Model, state(Step::Model), None, true, |ui| {
+                    model_section(ui, &mut workspace, &mut jobs)
+                });
+                section(ui, Step::Cover, state(Step::Cover), None, true, |ui| {
+                    cover_section(ui, &mut workspace, &jobs)
+                });
+                section(ui, Step::Patches, state(Step::Patches), None, true, |ui| {
+                    patches_section(ui, &mut workspace, &mut d.tool, &d.summary)
+                });
+                let pattern_state = state(Step::Pattern);
+                section(ui, Step::Pattern, pattern_state, None, false, |ui| {
+                    pattern_section(ui, &mut workspace, &mut d.pattern_view, &status(&d.pieces))
+                });
+                egui::CollapsingHeader::new(egui::RichText::new("Sewn cover").strong())
+                    .default_open(false)
+                    .show(ui, |ui| {
+                        preview_section(
+                            ui,
+                            &mut workspace,
+                            &mut d.relax,
+                            &d.stats,
+                            &mut d.preview_sync,
+                        )
+                    });
+                let (opening_state, uncover_state) = (state(Step::Opening), state(Step::Uncover));
+                let uncover_word = word(Step::Uncover);
+                section(ui, Step::Opening, opening_state, None, true, |ui| {
+                    opening_section(ui, &mut d.opening, &workspace, &mut d.background)
+                });
+                section(ui, Step::Uncover, uncover_state, uncover_word, true, |ui| {
+                    uncover_section(
+                        ui,
+                        &mut d.opening,
+                        &workspace,
+                        &mut d.uncover,
+                        &mut d.control,
+                        &mut d.preview_sync,
+                        d.running.single().ok().map(|u| &u.0),
+                    )
+                });
+                let export_state = state(Step::Export);
+                section(ui, Step::Export, export_state, None, false, |ui| {
+                    export_section(ui, &mut d.pattern_view, &mut d.print, ready(Step::Pattern))
+                });
                 ui.separator();
                 view_section(ui, &mut view);
                 if let Some(error) = &workspace.error {
@@ -110,7 +148,6 @@ pub fn side_panel(
 }
 
 fn model_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &mut Jobs) {
-    ui.strong("Model");
     ui.label(&workspace.model_name);
     let kind = if workspace.triangles.is_empty() {
         "point cloud"
@@ -173,7 +210,6 @@ fn model_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &mut Jobs) 
 }
 
 fn cover_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &Jobs) {
-    ui.strong("Cover");
     let mut params = workspace.params.clone();
     ui.horizontal(|ui| {
         ui.radio_value(&mut params.kind, CoverKind::Wrapping, "Wrapping")
@@ -290,7 +326,6 @@ fn patches_section(
     tool: &mut Tool,
     summary: &PatchSummary,
 ) {
-    ui.strong("Patches");
     ui.horizontal(|ui| {
         ui.label("Tool");
         ui.selectable_value(tool, Tool::Orbit, "orbit")
@@ -369,7 +404,6 @@ fn pattern_section(
     view: &mut PatternView,
     status: &FlattenStatus,
 ) {
-    ui.strong("Pattern");
     let mut options = workspace.flatten;
     ui.horizontal(|ui| {
         ui.radio_value(&mut options.method, Method::ShrinkFree, "shrink-free")
@@ -434,7 +468,6 @@ fn preview_section(
     stats: &ClothStats,
     sync: &mut PreviewSync,
 ) {
-    ui.strong("Sewn cover");
     ui.checkbox(&mut workspace.preview, "preview (relax the sewn patterns)")
         .on_hover_text("The patterns sewn back together, relaxing against the hull");
     if !workspace.preview {
@@ -472,6 +505,22 @@ fn preview_section(
         ));
     } else {
         ui.label("waiting for the patterns…");
+    }
+}
+
+/// The Export step: the pattern is exported from its printed view, which this opens; the
+/// last export's outcome.
+fn export_section(ui: &mut egui::Ui, view: &mut PatternView, print: &mut PrintView, ready: bool) {
+    if ui
+        .add_enabled(ready, egui::Button::new("Print and export…"))
+        .on_hover_text("The pattern as it prints, to export as SVG, PDF or DXF")
+        .clicked()
+    {
+        view.open = true;
+        print.on = true;
+    }
+    if let Some(message) = &print.message {
+        ui.small(message);
     }
 }
 

@@ -19,6 +19,20 @@ pub struct PreviewSync {
     sewn: Option<(u64, u64)>,
     /// Set by the panel's reset button: sew anew from C0.
     pub restart: bool,
+    /// Cloths sewn so far.
+    sewings: u64,
+}
+
+impl PreviewSync {
+    /// The patterns' generation: bumped whenever a flattening finishes.
+    pub fn patterns(&self) -> u64 {
+        self.patterns
+    }
+
+    /// How many times a cloth has been sewn: a new one is in place once this has grown.
+    pub fn sewings(&self) -> u64 {
+        self.sewings
+    }
 }
 
 /// The patch entities, as the preview reads them.
@@ -81,6 +95,7 @@ pub fn sync_preview(
     *stats = ClothStats::default();
     sync.sewn = Some(wanted);
     sync.restart = false;
+    sync.sewings += 1;
 }
 
 /// The cover's mesh entities: surface, wireframe and seam lines.

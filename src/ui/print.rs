@@ -14,6 +14,7 @@ use crate::pattern::pdf::{Paper, tiles, to_pdf};
 use crate::pattern::{
     Ink, Pattern, PatternOptions, Piece, Placement, build, build_in_place, to_geo,
 };
+use crate::pipeline::Own;
 use crate::segment::PatchId;
 use crate::sim::flattening::PatchPiece;
 use bevy::prelude::*;
@@ -50,6 +51,8 @@ pub struct PrintView {
     /// The pattern and what it was made from: (segmentation generation, pieces, opening,
     /// options).
     cache: Option<(Key, Arc<Result<Pattern, String>>)>,
+    /// What the last successful export was made from.
+    exported: Option<Key>,
 }
 
 /// What a pattern is made from (the last: whether it keeps a frozen layout).
@@ -69,6 +72,7 @@ impl PrintView {
             bending: false,
             frozen: None,
             cache: None,
+            exported: None,
         }
     }
 }
@@ -82,22 +86,13 @@ impl PrintView {
         done: &[(&PatchPiece, &FlatPatch)],
         opening: &OpeningPanel,
     ) -> Option<Arc<Result<Pattern, String>>> {
+        let mut key = self.key(workspace, done.len(), opening)?;
+        key.4 = self.frozen.is_some();
         let (geometry, segmentation) = (
             workspace.geometry.as_ref()?,
             workspace.segmentation.as_ref()?,
         );
         let cover = &geometry.target;
-        let edges = opening
-            .opening(&cover.positions)
-            .map(|o| o.edges)
-            .unwrap_or_default();
-        let key: Key = (
-            workspace.segmentation_generation,
-            done.len(),
-            edges,
-            self.options.clone(),
-            self.frozen.is_some(),
-        );
         if let Some((k, made)) = &self.cache
             && *k == key
         {
@@ -120,6 +115,38 @@ impl PrintView {
         let made = Arc::new(made.map_err(|e| e.to_string()));
         self.cache = Some((key, made.clone()));
         Some(made)
+    }
+
+    /// What the pattern of `done` finished pieces would be made from now.
+    fn key(&self, workspace: &Workspace, done: usize, opening: &OpeningPanel) -> Option<Key> {
+        workspace.segmentation.as_ref()?;
+        let cover = &workspace.geometry.as_ref()?.target;
+        let edges = opening
+            .opening(&cover.positions)
+            .map(|o| o.edges)
+            .unwrap_or_default();
+        Some((
+            workspace.segmentation_generation,
+            done,
+            edges,
+            self.options.clone(),
+            false,
+        ))
+    }
+
+    /// The export step's condition: done if the last export holds the pattern as it would be
+    /// made now (of `done` finished pieces), outdated if it holds an older one.
+    pub fn export_condition(
+        &self,
+        workspace: &Workspace,
+        done: usize,
+        opening: &OpeningPanel,
+    ) -> Own {
+        match &self.exported {
+            None => Own::Absent,
+            Some(key) if Some(key) == self.key(workspace, done, opening).as_ref() => Own::Done,
+            Some(_) => Own::Outdated,
+        }
     }
 
     /// Edits by hand. A drag that starts on a stitch-line point (within `reach` mm) bends
@@ -239,7 +266,13 @@ impl PrintView {
         };
         self.message = Some(match made {
             Ok((bytes, what)) => match write_atomic(&path, &bytes) {
-                Ok(()) => format!("wrote {} ({what})", path.display()),
+                Ok(()) => {
+                    self.exported = self.cache.as_ref().map(|(key, _)| {
+                        let (generation, done, edges, options, _) = key.clone();
+                        (generation, done, edges, options, false)
+                    });
+                    format!("wrote {} ({what})", path.display())
+                }
                 Err(e) => format!("{}: cannot write: {e}", path.display()),
             },
             Err(e) => format!("{}: {e}", path.display()),

@@ -8,6 +8,7 @@ mod document;
 mod flatten;
 mod loading;
 mod pattern;
+mod pipeline;
 mod segment;
 mod sim;
 mod uncover;

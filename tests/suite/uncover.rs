@@ -111,6 +111,7 @@ impl Sewn {
             preview,
             &UncoverParams::default(),
             &RelaxParams::default(),
+            |_| true,
         )
         .unwrap()
     }
@@ -335,7 +336,7 @@ fn the_verdict_is_announced_once_and_pause_holds_the_test() {
         .world_mut()
         .spawn((
             CoverMesh::new(s.cloth.clone()),
-            OpenCover(s.opening(&s.slit())),
+            OpenCover::now(s.opening(&s.slit())),
         ))
         .id();
     let ticks = |app: &App| app.world().get::<Uncovering>(cover).map(|t| t.0.ticks);
@@ -375,4 +376,22 @@ fn the_verdict_is_announced_once_and_pause_holds_the_test() {
     assert!(matches!(seen[0].1, Verdict::Stuck(_)));
     let test = &app.world().get::<Uncovering>(cover).unwrap().0;
     assert_eq!(Some(seen[0].1), test.verdict);
+}
+
+#[test]
+fn a_background_test_stops_when_told() {
+    let cube = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
+    let s = sewn(&cube);
+    let (test, _) = test_cover(
+        s.cloth.clone(),
+        &s.geometry.guide.mesh,
+        &s.opening(&s.slit()),
+        PREVIEW_TICKS,
+        &UncoverParams::default(),
+        &RelaxParams::default(),
+        |test| test.ticks < 5,
+    )
+    .unwrap();
+    assert_eq!(test.verdict, None, "stopped before its verdict");
+    assert_eq!(test.ticks, 5);
 }
