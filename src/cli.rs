@@ -70,6 +70,9 @@ pub struct WindowArgs {
     /// Open the pattern view as it prints at start.
     #[arg(long)]
     pub printed: bool,
+    /// A saved design (`.cover.json`, or the `design.json` that `design` writes) to open.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["model", "demo"])]
+    pub design: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -357,6 +360,7 @@ fn open_window(window: WindowArgs) -> Result<()> {
         open: window.open,
         uncover: window.uncover,
         printed: window.printed,
+        design: window.design,
     });
     Ok(())
 }

@@ -28,15 +28,43 @@ pub struct RelaxParams {
     pub bending: f32,
 }
 
+impl RelaxParams {
+    /// A woven cotton: gives 5%, holds its shape a little (the default).
+    pub const WOVEN: RelaxParams = RelaxParams {
+        iterations: 4,
+        stiffness: 0.5,
+        max_stretch: 0.05,
+        shape: 0.2,
+        bending: 0.1,
+    };
+    /// A stretch knit (jersey, lycra): gives 15%, soft and limp.
+    pub const KNIT: RelaxParams = RelaxParams {
+        iterations: 4,
+        stiffness: 0.3,
+        max_stretch: 0.15,
+        shape: 0.1,
+        bending: 0.05,
+    };
+    /// A canvas or waxed cotton: gives 1%, stiff against folding.
+    pub const CANVAS: RelaxParams = RelaxParams {
+        iterations: 6,
+        stiffness: 0.7,
+        max_stretch: 0.01,
+        shape: 0.3,
+        bending: 0.3,
+    };
+}
+
+/// The fabrics the designer offers as presets, from stretchy to stiff.
+pub const FABRICS: [(&str, RelaxParams); 3] = [
+    ("stretch knit", RelaxParams::KNIT),
+    ("woven cotton", RelaxParams::WOVEN),
+    ("canvas", RelaxParams::CANVAS),
+];
+
 impl Default for RelaxParams {
     fn default() -> Self {
-        RelaxParams {
-            iterations: 4,
-            stiffness: 0.5,
-            max_stretch: 0.05,
-            shape: 0.2,
-            bending: 0.1,
-        }
+        RelaxParams::WOVEN
     }
 }
 

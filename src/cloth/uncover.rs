@@ -63,18 +63,45 @@ pub struct UncoverParams {
     pub drag_radius: f32,
 }
 
+impl UncoverParams {
+    /// The paper's test as tuned on the shared meshes (the default).
+    pub const STANDARD: UncoverParams = UncoverParams {
+        step: 0.5,
+        stuck_window: 10,
+        max_iterations: 600,
+        strain_tolerance: 0.05,
+        strain_quantile: 1.0,
+        settle_ticks: 30,
+        side_tolerance: 0.09,
+        drag_radius: 0.3,
+    };
+    /// Larger steps and less waiting: a verdict sooner, for trying openings out.
+    pub const QUICK: UncoverParams = UncoverParams {
+        step: 1.0,
+        stuck_window: 6,
+        settle_ticks: 10,
+        ..UncoverParams::STANDARD
+    };
+    /// Smaller steps and more patience: for an opening close to the limit.
+    pub const THOROUGH: UncoverParams = UncoverParams {
+        step: 0.25,
+        stuck_window: 20,
+        max_iterations: 2000,
+        settle_ticks: 60,
+        ..UncoverParams::STANDARD
+    };
+}
+
+/// The test's presets the designer offers, from quickest to most patient.
+pub const TEST_PRESETS: [(&str, UncoverParams); 3] = [
+    ("quick", UncoverParams::QUICK),
+    ("standard", UncoverParams::STANDARD),
+    ("thorough", UncoverParams::THOROUGH),
+];
+
 impl Default for UncoverParams {
     fn default() -> Self {
-        UncoverParams {
-            step: 0.5,
-            stuck_window: 10,
-            max_iterations: 600,
-            strain_tolerance: 0.05,
-            strain_quantile: 1.0,
-            settle_ticks: 30,
-            side_tolerance: 0.09,
-            drag_radius: 0.3,
-        }
+        UncoverParams::STANDARD
     }
 }
 

@@ -45,6 +45,8 @@ pub struct DocumentState {
     /// The design file field's text: where Save writes and what Open reads (the dialogs
     /// need a desktop portal, which not every machine has).
     pub path_text: String,
+    /// A design to open at launch (`--design`).
+    launch: Option<PathBuf>,
 }
 
 /// What a file dialog picks a file for.
@@ -77,7 +79,14 @@ impl DocumentState {
             message: None,
             help: false,
             path_text: format!("design.{EXTENSION}"),
+            launch: None,
         }
+    }
+
+    /// Opens the design at `path` once the window is up (a bad file shows its error there).
+    pub fn opening_at_launch(mut self, path: Option<PathBuf>) -> Self {
+        self.launch = path;
+        self
     }
 }
 
@@ -333,7 +342,8 @@ pub fn open_design(state: &mut DocumentState, parts: &mut DesignParts, path: &st
             state.applying = true;
             state.message = Some(format!("opened {}", path.display()));
         }
-        Err(error) => parts.workspace.error = Some(error.to_string()),
+        // Kept with the file commands' outcome: the model's own errors clear once it builds.
+        Err(error) => state.message = Some(format!("cannot open the design: {error}")),
     }
 }
 
@@ -345,6 +355,9 @@ pub fn file_tasks(
     mut window: Single<(Entity, &mut Window), With<PrimaryWindow>>,
     mut commands: Commands,
 ) {
+    if let Some(path) = state.launch.take() {
+        open_design(&mut state, &mut parts, &path);
+    }
     if let Some((action, task)) = &mut state.dialog
         && let Some(answer) = block_on(poll_once(task))
     {

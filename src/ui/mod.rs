@@ -63,6 +63,8 @@ pub struct Launch {
     pub uncover: bool,
     /// Open the pattern view as printed at start.
     pub printed: bool,
+    /// A saved design to open at start (in place of the model and options above).
+    pub design: Option<PathBuf>,
 }
 
 /// Opens the designer window and runs until it is closed.
@@ -125,7 +127,10 @@ impl Plugin for UiPlugin {
             .init_resource::<ViewOptions>()
             .init_resource::<jobs::Jobs>()
             .init_resource::<background::BackgroundTest>()
-            .insert_resource(document::DocumentState::new(Default::default()))
+            .insert_resource(
+                document::DocumentState::new(Default::default())
+                    .opening_at_launch(self.launch.design.clone()),
+            )
             .init_resource::<document::BarSpace>()
             .add_systems(Startup, (scene::setup, opening::configure_gizmos))
             .add_systems(

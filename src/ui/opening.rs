@@ -6,9 +6,10 @@
 
 use super::Workspace;
 use super::background::{BackgroundTest, background_line};
+use super::panel::preset_row;
 use super::preview::PreviewSync;
 use crate::cloth::opening::{OpenSeam, Opening};
-use crate::cloth::uncover::{Uncover, UncoverParams, Verdict};
+use crate::cloth::uncover::{TEST_PRESETS, Uncover, UncoverParams, Verdict};
 use crate::cover::CoverKind;
 use crate::segment::{Seam, SeamId};
 use crate::sim::cloth::{CoverMesh, SimControl};
@@ -305,7 +306,9 @@ pub fn opening_section(
                 }
             }
         });
-    if let Some(geometry) = &workspace.geometry
+    if panel.open.is_empty() {
+        ui.label("No seam open yet.");
+    } else if let Some(geometry) = &workspace.geometry
         && let Ok(opening) = panel.opening(&geometry.target.positions)
     {
         ui.label(format!(
@@ -379,6 +382,7 @@ pub fn uncover_section(
     });
     egui::CollapsingHeader::new("test parameters").show(ui, |ui| {
         let mut params = settings.0;
+        preset_row(ui, "preset", &mut params, &TEST_PRESETS);
         let mut slider = |value: &mut f32, range, text| {
             ui.add(egui::Slider::new(value, range).text(text));
         };
@@ -388,7 +392,7 @@ pub fn uncover_section(
         ui.add(egui::Slider::new(&mut params.stuck_window, 3..=40).text("stuck after"));
         ui.add(egui::Slider::new(&mut params.settle_ticks, 0..=120).text("wait for tight cloth"));
         ui.add(egui::Slider::new(&mut params.max_iterations, 50..=2000).text("iteration cap"));
-        if ui.button("Defaults").clicked() {
+        if ui.button("Reset to defaults").clicked() {
             params = UncoverParams::default();
         }
         if params != settings.0 {

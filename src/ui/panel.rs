@@ -11,7 +11,7 @@ use super::scene::PanelWidth;
 use super::steps::{StepFacts, detail, own_conditions, section};
 use super::tools::Tool;
 use super::{ViewOptions, Workspace};
-use crate::cloth::relax::RelaxParams;
+use crate::cloth::relax::{FABRICS, RelaxParams};
 use crate::cover::CoverKind;
 use crate::cover::remesh::VERTEX_RANGE;
 use crate::flatten::Method;
@@ -475,6 +475,7 @@ fn preview_section(
     }
     egui::CollapsingHeader::new("relaxation").show(ui, |ui| {
         let mut params = relax.0;
+        preset_row(ui, "fabric", &mut params, &FABRICS);
         ui.add(egui::Slider::new(&mut params.iterations, 0..=20).text("passes per tick"));
         ui.add(egui::Slider::new(&mut params.stiffness, 0.0..=1.0).text("stiffness"));
         ui.add(egui::Slider::new(&mut params.max_stretch, 0.0..=0.3).text("max stretch"));
@@ -484,7 +485,7 @@ fn preview_section(
             relax.0 = params; // read by the next tick
         }
         ui.horizontal(|ui| {
-            if ui.button("Defaults").clicked() {
+            if ui.button("Reset to defaults").clicked() {
                 relax.0 = RelaxParams::default();
             }
             if ui
@@ -506,6 +507,27 @@ fn preview_section(
     } else {
         ui.label("waiting for the patterns…");
     }
+}
+
+/// A row of named presets for `value`: the one it equals is highlighted ("custom" when
+/// none); clicking one puts it in place.
+pub fn preset_row<T: PartialEq + Copy>(
+    ui: &mut egui::Ui,
+    what: &str,
+    value: &mut T,
+    presets: &[(&str, T)],
+) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label(what);
+        for (name, preset) in presets {
+            if ui.selectable_label(value == preset, *name).clicked() {
+                *value = *preset;
+            }
+        }
+        if !presets.iter().any(|(_, p)| p == value) {
+            ui.weak("custom");
+        }
+    });
 }
 
 /// The Export step: the pattern is exported from its printed view, which this opens; the

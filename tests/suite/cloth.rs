@@ -244,3 +244,29 @@ fn cutting_an_opening_parts_the_cloth_there_only() {
         );
     }
 }
+
+#[test]
+fn every_fabric_preset_keeps_the_cloth_within_its_stretch() {
+    use coverwright::cloth::relax::{FABRICS, relax_outside};
+    assert_eq!(RelaxParams::default(), RelaxParams::WOVEN);
+    let s = sewing(
+        &box_points(Vec3::new(120.0, 60.0, 80.0), 3),
+        CoverKind::Wrapping,
+    );
+    let hull = Hull::new(&s.guide).unwrap();
+    let mut limits = Vec::new();
+    for (name, params) in FABRICS {
+        let (mut cloth, mut witness) = (s.cloth().unwrap(), Vec::new());
+        for _ in 0..60 {
+            relax_outside(&mut cloth, &params, &hull, &mut witness);
+        }
+        let strain = cloth.max_strain();
+        assert!(
+            strain <= params.max_stretch + 0.01,
+            "{name}: strain {strain} past its {} limit",
+            params.max_stretch
+        );
+        limits.push(params.max_stretch);
+    }
+    assert!(limits.is_sorted_by(|a, b| a > b), "from stretchy to stiff");
+}

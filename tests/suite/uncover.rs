@@ -395,3 +395,32 @@ fn a_background_test_stops_when_told() {
     assert_eq!(test.verdict, None, "stopped before its verdict");
     assert_eq!(test.ticks, 5);
 }
+
+#[test]
+fn every_test_preset_agrees_on_the_clear_cases() {
+    use coverwright::cloth::uncover::TEST_PRESETS;
+    assert_eq!(UncoverParams::default(), UncoverParams::STANDARD);
+    let cube = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
+    let s = sewn(&cube);
+    for (name, params) in TEST_PRESETS {
+        let verdict = |open: &[OpenSeam]| {
+            let guide = &s.geometry.guide.mesh;
+            let relax = RelaxParams::default();
+            let run = test_cover(
+                s.cloth.clone(),
+                guide,
+                &s.opening(open),
+                0,
+                &params,
+                &relax,
+                |_| true,
+            );
+            run.unwrap().0.verdict
+        };
+        assert_eq!(verdict(&s.around_top()), Some(Verdict::Success), "{name}");
+        assert!(
+            matches!(verdict(&s.slit()), Some(Verdict::Stuck(_))),
+            "{name}"
+        );
+    }
+}
