@@ -5,9 +5,11 @@
 //! - [`opening`] picks the seams left open and cuts the cloth along them;
 //! - [`relax`] pulls stretched edges back (hard past a maximum stretch, compression allowed),
 //!   keeps triangles near their rest shape, flattens folds except at seams, and pushes
-//!   vertices that entered G back out.
+//!   vertices that entered G back out;
+//! - [`pull`] draws a grabbed point of the cloth toward the pointer (pulling by hand).
 
 pub mod opening;
+pub mod pull;
 pub mod relax;
 pub mod uncover;
 

@@ -508,7 +508,7 @@ fn smooth_field(cloth: &Cloth, field: &mut [Vec3], fixed: &[bool], passes: usize
 
 /// Per vertex, the opening vertex nearest to it through the cloth's edges (Dijkstra from all
 /// opening vertices at once); `u32::MAX` where none can be reached.
-fn nearest_through_cloth(cloth: &Cloth, sources: &[u32]) -> (Vec<u32>, Vec<f32>) {
+pub(super) fn nearest_through_cloth(cloth: &Cloth, sources: &[u32]) -> (Vec<u32>, Vec<f32>) {
     let n = cloth.positions.len();
     let mut neighbours: Vec<Vec<(u32, f32)>> = vec![Vec::new(); n];
     for e in &cloth.edges {

@@ -5,6 +5,7 @@
 //! sets with the uncovering test's in one place; [`SimControl`] pauses and steps them all.
 
 use crate::cloth::Cloth;
+use crate::cloth::pull::Grab;
 use crate::cloth::relax::{Hull, RelaxParams, relax, relax_outside};
 use crate::mesh::TriMesh;
 use crate::mesh::parry_bridge::SurfaceError;
@@ -89,6 +90,8 @@ pub struct ClothStats {
 /// The cloth's steps of a tick, in the order [`super::SimPlugin`] chains them in `FixedUpdate`.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ClothSet {
+    /// Draw grabbed points toward the pointer.
+    Pull,
     /// Pull the cloth toward its rest shapes, out of G after every pass.
     Relax,
     /// Measure it.
@@ -106,10 +109,29 @@ impl Plugin for ClothPlugin {
             .add_systems(
                 FixedUpdate,
                 (
+                    pull_grabbed.in_set(ClothSet::Pull),
                     relax_cloth.in_set(ClothSet::Relax),
                     measure_cloth.in_set(ClothSet::Measure),
                 ),
             );
+    }
+}
+
+/// A point of this entity's cloth held by the pointer: pulling by hand, in the preview or in
+/// a test pulled off by hand (remove it to let go).
+#[derive(Component, Clone, Debug)]
+pub struct Grabbed(pub Grab);
+
+/// Draws every grabbed point (and the cloth around it) toward its target, as far as the
+/// cloth gives: up to the strain the uncovering test still finds plausible.
+pub fn pull_grabbed(
+    relax: Res<RelaxSettings>,
+    test: Res<super::uncover::UncoverSettings>,
+    mut cloths: Query<(&mut CoverMesh, &Grabbed)>,
+) {
+    let limit = relax.0.max_stretch + test.0.strain_tolerance;
+    for (mut cover, grabbed) in &mut cloths {
+        grabbed.0.pull(&mut cover.cloth, limit);
     }
 }
 

@@ -9,7 +9,7 @@
 //! - [`uncover`]: the uncovering test, run by the same ticks.
 //!
 //! A tick's sets, chained here in one place: start tests, advance openings, drag the cloth,
-//! relax it, measure it, detect verdicts; then a paused single step is used up.
+//! pull grabbed points, relax it, measure it, detect verdicts; then a paused single step is used up.
 
 pub mod cloth;
 pub mod flattening;
@@ -36,6 +36,7 @@ impl Plugin for SimPlugin {
                 UncoverSet::Start,
                 UncoverSet::Advance,
                 UncoverSet::Drag,
+                ClothSet::Pull,
                 ClothSet::Relax,
                 ClothSet::Measure,
                 UncoverSet::Detect,

@@ -576,8 +576,12 @@ pub const HELP: &[(&str, &str)] = &[
     ("draw seam tool: drag", "cut a patch from seam to seam"),
     ("erase seam tool: click", "merge the two patches of a seam"),
     (
-        "opening tool: click",
-        "open or close the seam nearest the click",
+        "opening tool: drag along seams",
+        "open them (start on an open seam to close instead)",
+    ),
+    (
+        "pull tool: drag the sewn cover",
+        "hold it there and pull; it follows as far as the cloth gives",
     ),
     ("pattern view: drag a piece / R", "move it / turn it 15°"),
     (

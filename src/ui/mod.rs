@@ -163,6 +163,8 @@ impl Plugin for UiPlugin {
                 (
                     tools::hold_camera.before(PanOrbitCameraSystemSet),
                     tools::use_tools,
+                    tools::pull_by_hand,
+                    tools::draw_pull,
                 ),
             )
             .add_systems(

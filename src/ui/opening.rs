@@ -82,15 +82,20 @@ impl OpeningPanel {
         self.launch = Some(opening);
     }
 
-    /// Opens seam `id` whole, or closes it if it is open.
-    pub fn toggle(&mut self, id: SeamId) {
-        if let Some(i) = self.open.iter().position(|o| o.seam == id) {
-            self.open.remove(i);
-        } else {
-            self.open.push(OpenSeam {
+    /// Whether seam `id` is open (whole or in part).
+    pub fn is_open(&self, id: SeamId) -> bool {
+        self.open.iter().any(|o| o.seam == id)
+    }
+
+    /// Opens seam `id` whole (an open one stays as it is), or closes it.
+    pub fn set_open(&mut self, id: SeamId, open: bool) {
+        match (self.is_open(id), open) {
+            (false, true) => self.open.push(OpenSeam {
                 seam: id,
                 fraction: 1.0,
-            });
+            }),
+            (true, false) => self.open.retain(|o| o.seam != id),
+            _ => {}
         }
     }
 

@@ -335,7 +335,9 @@ fn patches_section(
         ui.selectable_value(tool, Tool::Erase, "erase seam")
             .on_hover_text("Click a seam to join its two patches");
         ui.selectable_value(tool, Tool::Open, "opening")
-            .on_hover_text("Click a seam to open or close it");
+            .on_hover_text("Drag along seams to open them; start on an open one to close");
+        ui.selectable_value(tool, Tool::Pull, "pull")
+            .on_hover_text("Drag the sewn cover: it follows, as far as the cloth gives");
     });
     ui.small("Ctrl+Z undo · Ctrl+Shift+Z redo");
     let mut auto = workspace.auto.clone();

@@ -1,12 +1,17 @@
-//! The seam tools on the 3D surface: draw a seam with a left-drag stroke, erase the seam
-//! nearest a click (both mirrored when symmetry is on), open or close the seam nearest a click
-//! for the opening. The camera stays still while a tool is active, and nothing happens while
-//! the pointer is over a panel. (Undo and redo are the document's.)
+//! The tools on the 3D surface: draw a seam with a left-drag stroke, erase the seam nearest a
+//! click (both mirrored when symmetry is on), paint the opening along the seams (a drag opens
+//! every seam it passes, or closes them if it starts on an open one), and pull the sewn cover
+//! by hand (a drag holds the cloth where it starts and draws it after the pointer while it
+//! relaxes, during a test too). The camera stays still while a tool is active, and nothing
+//! happens while the pointer is over a panel. (Undo and redo are the document's.)
 
 use super::Workspace;
 use super::opening::OpeningPanel;
+use crate::cloth::pull::Grab;
 use crate::mesh::parry_bridge::Surface;
 use crate::segment::edit::{draw_seam_mirrored, erase_seam_mirrored};
+use crate::sim::cloth::{CoverMesh, Grabbed};
+use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy::window::PrimaryWindow;
 use bevy_egui::input::EguiWantsInput;
@@ -22,8 +27,10 @@ pub enum Tool {
     Draw,
     /// Erase the seam nearest the click.
     Erase,
-    /// Open (or close again) the seam nearest the click.
+    /// Open the seams the drag passes (or close them, if it starts on an open one).
     Open,
+    /// Hold the sewn cover and pull it.
+    Pull,
 }
 
 /// The seam tools' working state: the stroke in progress and the cover's
@@ -33,6 +40,40 @@ pub struct ToolState {
     /// Surface points of the stroke being drawn.
     pub stroke: Vec<Vec3>,
     picker: Option<(u64, Surface)>,
+    /// While painting the opening: whether the drag opens seams (else it closes them).
+    painting: Option<bool>,
+    /// While pulling: the held point's depth along the view direction.
+    pull_depth: Option<f32>,
+}
+
+/// The mouse over the 3D view, as the tools read it.
+#[derive(SystemParam)]
+pub struct Pointer<'w, 's> {
+    buttons: Res<'w, ButtonInput<MouseButton>>,
+    wants: Option<Res<'w, EguiWantsInput>>,
+    window: Single<'w, 's, &'static Window, With<PrimaryWindow>>,
+    camera: Single<'w, 's, (&'static Camera, &'static GlobalTransform), With<PanOrbitCamera>>,
+}
+
+impl Pointer<'_, '_> {
+    /// Whether the pointer is over a panel (or egui has it).
+    fn over_panel(&self) -> bool {
+        let wants = self.wants.as_ref();
+        wants.is_some_and(|w| w.wants_pointer_input() || w.is_pointer_over_area())
+    }
+
+    /// The ray from the camera through the pointer: origin and direction.
+    fn ray(&self) -> Option<(Vec3, Vec3)> {
+        let (camera, transform) = *self.camera;
+        let cursor = self.window.cursor_position()?;
+        let ray = camera.viewport_to_world(transform, cursor).ok()?;
+        Some((ray.origin, *ray.direction))
+    }
+
+    /// The camera's view direction.
+    fn forward(&self) -> Vec3 {
+        *self.camera.1.forward()
+    }
 }
 
 /// Runs the active tool (undo and redo are the document's: see `document`).
@@ -40,14 +81,12 @@ pub fn use_tools(
     tool: Res<Tool>,
     mut state: ResMut<ToolState>,
     mut workspace: ResMut<Workspace>,
-    buttons: Res<ButtonInput<MouseButton>>,
-    wants: Option<Res<EguiWantsInput>>,
-    window: Single<&Window, With<PrimaryWindow>>,
-    camera: Single<(&Camera, &GlobalTransform), With<PanOrbitCamera>>,
+    pointer: Pointer,
     mut opening: ResMut<OpeningPanel>,
 ) {
-    let over_panel = wants.is_some_and(|w| w.wants_pointer_input() || w.is_pointer_over_area());
-    if *tool == Tool::Orbit || over_panel && state.stroke.is_empty() {
+    let (buttons, over_panel) = (&pointer.buttons, pointer.over_panel());
+    let busy = !state.stroke.is_empty() || state.painting.is_some();
+    if matches!(*tool, Tool::Orbit | Tool::Pull) || over_panel && !busy {
         return;
     }
     let Some(geometry) = &workspace.geometry else {
@@ -62,10 +101,7 @@ pub fn use_tools(
             .ok()
             .map(|s| (workspace.cover_generation, s));
     }
-    let hit = window.cursor_position().and_then(|cursor| {
-        let (camera, transform) = *camera;
-        let ray = camera.viewport_to_world(transform, cursor).ok()?;
-        let (origin, direction) = (ray.origin, *ray.direction);
+    let hit = pointer.ray().and_then(|(origin, direction)| {
         let (_, picker) = state.picker.as_ref()?;
         picker
             .ray_hit(origin, direction, f32::MAX)
@@ -107,19 +143,99 @@ pub fn use_tools(
             }
         }
         Tool::Open => {
-            if buttons.just_pressed(MouseButton::Left)
-                && let Some(p) = hit
+            if !buttons.pressed(MouseButton::Left) {
+                state.painting = None;
+            }
+            let reach = workspace
+                .report
+                .as_ref()
+                .map_or(5.0, |r| 2.0 * r.mean_edge_mm);
+            let seam = hit.and_then(|p| opening.seam_near(&geometry.target.positions, p, reach));
+            if buttons.pressed(MouseButton::Left)
+                && let Some(seam) = seam
             {
-                let reach = workspace
-                    .report
-                    .as_ref()
-                    .map_or(5.0, |r| 2.0 * r.mean_edge_mm);
-                if let Some(seam) = opening.seam_near(&geometry.target.positions, p, reach) {
-                    opening.toggle(seam);
-                }
+                let opens = *state.painting.get_or_insert(!opening.is_open(seam));
+                opening.set_open(seam, opens);
             }
         }
-        Tool::Orbit => {}
+        Tool::Orbit | Tool::Pull => {}
+    }
+}
+
+/// The pull tool: a press on the sewn cover holds the cloth vertex nearest the point hit
+/// ([`Grabbed`]), a drag moves its target in the plane facing the view through that point,
+/// a release lets go. A press turns the preview on if it is off.
+pub fn pull_by_hand(
+    tool: Res<Tool>,
+    mut state: ResMut<ToolState>,
+    mut workspace: ResMut<Workspace>,
+    pointer: Pointer,
+    mut cloths: Query<(Entity, &CoverMesh, Option<&mut Grabbed>)>,
+    mut commands: Commands,
+) {
+    let buttons = &pointer.buttons;
+    let Ok((entity, cover, grabbed)) = cloths.single_mut() else {
+        if *tool == Tool::Pull && buttons.just_pressed(MouseButton::Left) {
+            workspace.preview = true;
+        }
+        return;
+    };
+    if *tool != Tool::Pull || !buttons.pressed(MouseButton::Left) {
+        if grabbed.is_some() {
+            commands.entity(entity).remove::<Grabbed>();
+        }
+        state.pull_depth = None;
+        return;
+    }
+    let Some((origin, direction)) = pointer.ray() else {
+        return;
+    };
+    let forward = pointer.forward();
+    match (grabbed, state.pull_depth) {
+        (Some(mut grabbed), Some(depth)) => {
+            // Where the ray meets the plane facing the view at the held point's depth.
+            let t = depth / direction.dot(forward).max(1e-3);
+            grabbed.0.target = origin + direction * t;
+        }
+        (None, None) if buttons.just_pressed(MouseButton::Left) && !pointer.over_panel() => {
+            let cloth = &cover.cloth;
+            let Some(hit) = Surface::new(&cloth.mesh())
+                .ok()
+                .and_then(|s| s.ray_hit(origin, direction, f32::MAX))
+                .map(|t| origin + direction * t)
+            else {
+                return;
+            };
+            let nearest = (0..cloth.positions.len() as u32).min_by(|&a, &b| {
+                let d = |v: u32| cloth.positions[v as usize].distance_squared(hit);
+                d(a).total_cmp(&d(b))
+            });
+            let Some(vertex) = nearest else {
+                return;
+            };
+            let size = crate::mesh::Aabb::of(&cloth.positions).map_or(100.0, |b| b.diagonal());
+            commands
+                .entity(entity)
+                .insert(Grabbed(Grab::new(cloth, vertex, PULL_REACH * size)));
+            state.pull_depth = Some((hit - origin).dot(forward));
+        }
+        _ => {}
+    }
+}
+
+/// How far the cloth around a held point follows it, as a fraction of the cover's size.
+const PULL_REACH: f32 = 0.12;
+
+/// The rubber band from the held point to the pointer.
+pub fn draw_pull(mut gizmos: Gizmos, cloths: Query<(&CoverMesh, &Grabbed)>) {
+    for (cover, grabbed) in &cloths {
+        let held = cover.cloth.positions[grabbed.0.vertex as usize];
+        gizmos.line(held, grabbed.0.target, Color::srgb(1.0, 0.85, 0.2));
+        gizmos.sphere(
+            Isometry3d::from_translation(held),
+            2.0,
+            Color::srgb(1.0, 0.85, 0.2),
+        );
     }
 }
 

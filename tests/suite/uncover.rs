@@ -424,3 +424,90 @@ fn every_test_preset_agrees_on_the_clear_cases() {
         );
     }
 }
+
+/// A headless app with the cube's hull and its cloth, `open` cut at once and the uncovering
+/// test started on it (none: the preview), and the cloth vertex lowest on the cover grabbed
+/// and pulled `pull` mm straight down, the cloth within `reach` mm of it following.
+fn pulled_by_hand(s: &Sewn, open: Option<&[OpenSeam]>, pull: f32, reach: f32) -> (App, Entity) {
+    use coverwright::cloth::pull::Grab;
+    use coverwright::sim::cloth::Grabbed;
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, SimPlugin))
+        .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1));
+    app.world_mut()
+        .spawn(HullCollider::new(&s.geometry.guide.mesh).unwrap());
+    let cover = app.world_mut().spawn(CoverMesh::new(s.cloth.clone())).id();
+    if let Some(open) = open {
+        let cut = OpenCover::now(s.opening(open));
+        app.world_mut().entity_mut(cover).insert(cut);
+    }
+    app.update();
+    app.update(); // the cut, if any
+    let cloth = &app.world().get::<CoverMesh>(cover).unwrap().cloth;
+    let lowest = (0..cloth.positions.len() as u32)
+        .min_by(|&a, &b| {
+            cloth.positions[a as usize]
+                .y
+                .total_cmp(&cloth.positions[b as usize].y)
+        })
+        .unwrap();
+    let mut grab = Grab::new(cloth, lowest, reach);
+    grab.target -= Vec3::Y * pull;
+    app.world_mut().entity_mut(cover).insert(Grabbed(grab));
+    (app, cover)
+}
+
+#[test]
+fn a_grabbed_cloth_follows_the_hand_and_resists_it() {
+    let cube = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
+    let s = sewn(&cube);
+    let (mut app, cover) = pulled_by_hand(&s, None, 60.0, 40.0);
+    let grabbed = |app: &App| {
+        let world = app.world();
+        let vertex = world
+            .get::<coverwright::sim::cloth::Grabbed>(cover)
+            .unwrap()
+            .0
+            .vertex;
+        world.get::<CoverMesh>(cover).unwrap().cloth.positions[vertex as usize]
+    };
+    let start = grabbed(&app);
+    for _ in 0..120 {
+        app.update();
+    }
+    let moved = start.y - grabbed(&app).y;
+    let cloth = &app.world().get::<CoverMesh>(cover).unwrap().cloth;
+    let limit = RelaxParams::default().max_stretch + UncoverParams::default().strain_tolerance;
+    assert!(moved > 3.0, "the cloth follows: moved {moved:.1} mm");
+    assert!(
+        moved < 40.0,
+        "the sewn cover holds it back: moved {moved:.1} mm of 60"
+    );
+    assert!(
+        cloth.max_strain() <= limit + 0.02,
+        "torn: {}",
+        cloth.max_strain()
+    );
+}
+
+#[test]
+fn a_hand_pulling_during_the_test_leaves_its_verdicts() {
+    let cube = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
+    let s = sewn(&cube);
+    for (open, comes_out) in [(s.around_top(), true), (s.slit(), false)] {
+        let (mut app, cover) = pulled_by_hand(&s, Some(&open), 200.0, 60.0);
+        let mut verdict = None;
+        for _ in 0..3000 {
+            app.update();
+            verdict = app
+                .world()
+                .get::<Uncovering>(cover)
+                .and_then(|t| t.0.verdict);
+            if verdict.is_some() {
+                break;
+            }
+        }
+        assert_eq!(verdict == Some(Verdict::Success), comes_out, "{verdict:?}");
+        assert!(verdict.is_some(), "no verdict while pulled");
+    }
+}
