@@ -1,0 +1,123 @@
+//! CI's check that a screenshot of the window is not blank: the panel and the 3D view are
+//! both there and differ, and the view shows something besides its background (the cover).
+//!
+//! `cargo run --example check_screenshot -- SHOT.png` prints what it measured and exits 1
+//! when the screenshot fails a check.
+
+use std::process::ExitCode;
+
+/// The side panel is at least this wide (pixels) in a 1280-pixel window.
+const PANEL: u32 = 250;
+/// The view's background, as `ClearColor` sets it (sRGB bytes).
+const BACKGROUND: [u8; 3] = [41, 43, 48];
+
+fn main() -> ExitCode {
+    let Some(path) = std::env::args().nth(1) else {
+        eprintln!("usage: check_screenshot SHOT.png");
+        return ExitCode::from(2);
+    };
+    match check(&path) {
+        Ok(summary) => {
+            println!("{path}: {summary}");
+            ExitCode::SUCCESS
+        }
+        Err(problem) => {
+            eprintln!("{path}: {problem}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// An RGB image.
+struct Shot {
+    width: u32,
+    height: u32,
+    rgb: Vec<[u8; 3]>,
+}
+
+impl Shot {
+    fn read(path: &str) -> Result<Shot, String> {
+        let file = std::fs::File::open(path).map_err(|e| format!("cannot open: {e}"))?;
+        let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+        decoder.set_transformations(png::Transformations::normalize_to_color8());
+        let mut reader = decoder.read_info().map_err(|e| format!("not a PNG: {e}"))?;
+        let mut bytes = vec![0; reader.output_buffer_size().ok_or("too large")?];
+        let info = reader
+            .next_frame(&mut bytes)
+            .map_err(|e| format!("bad PNG: {e}"))?;
+        let channels = info.color_type.samples();
+        let rgb = bytes[..info.buffer_size()]
+            .chunks(channels)
+            .map(|p| match channels {
+                1 | 2 => [p[0]; 3],
+                _ => [p[0], p[1], p[2]],
+            })
+            .collect();
+        Ok(Shot {
+            width: info.width,
+            height: info.height,
+            rgb,
+        })
+    }
+
+    /// The pixels with `x` in `range`.
+    fn columns(&self, range: std::ops::Range<u32>) -> impl Iterator<Item = [u8; 3]> + '_ {
+        (0..self.height).flat_map(move |y| {
+            range
+                .clone()
+                .map(move |x| self.rgb[(y * self.width + x) as usize])
+        })
+    }
+}
+
+/// Distinct colours at 5 bits a channel.
+fn distinct(pixels: impl Iterator<Item = [u8; 3]>) -> usize {
+    let mut seen = std::collections::HashSet::new();
+    pixels.for_each(|[r, g, b]| {
+        seen.insert((r >> 3, g >> 3, b >> 3));
+    });
+    seen.len()
+}
+
+/// The mean colour.
+fn mean(pixels: impl Iterator<Item = [u8; 3]>) -> [f64; 3] {
+    let (mut sum, mut n) = ([0.0; 3], 0.0f64);
+    for p in pixels {
+        (0..3).for_each(|c| sum[c] += p[c] as f64);
+        n += 1.0;
+    }
+    sum.map(|s| s / n.max(1.0))
+}
+
+fn check(path: &str) -> Result<String, String> {
+    let shot = Shot::read(path)?;
+    if shot.width < 2 * PANEL || shot.height < 100 {
+        return Err(format!("{}×{} is too small", shot.width, shot.height));
+    }
+    let (panel, view) = (0..PANEL, PANEL + 100..shot.width);
+    let colours = distinct(shot.columns(0..shot.width));
+    let view_colours = distinct(shot.columns(view.clone()));
+    let differ = |[r, g, b]: [u8; 3]| {
+        let d = |a: u8, b: u8| (a as i32 - b as i32).abs();
+        d(r, BACKGROUND[0]) + d(g, BACKGROUND[1]) + d(b, BACKGROUND[2]) > 60
+    };
+    let pixels = shot.columns(view.clone()).count().max(1);
+    let drawn = shot.columns(view.clone()).filter(|&p| differ(p)).count() as f64 / pixels as f64;
+    let (p, v) = (mean(shot.columns(panel)), mean(shot.columns(view)));
+    let panel_vs_view = (0..3).map(|c| (p[c] - v[c]).abs()).sum::<f64>();
+    let summary = format!(
+        "{colours} colours, {view_colours} in the view, {:.0}% of the view drawn over its \
+         background, panel and view means {panel_vs_view:.0} apart",
+        100.0 * drawn
+    );
+    if colours < 64 || view_colours < 32 {
+        return Err(format!("too few colours: {summary}"));
+    }
+    if drawn < 0.05 {
+        return Err(format!("the view is empty: {summary}"));
+    }
+    if panel_vs_view < 6.0 {
+        return Err(format!("the panel looks like the view: {summary}"));
+    }
+    Ok(summary)
+}
