@@ -140,6 +140,16 @@ enum Command {
         /// Where to write the result as JSON (default DIR/uncover.json).
         #[arg(long)]
         report: Option<PathBuf>,
+        /// Record a video of the test: `.gif`, `.mp4` (needs ffmpeg) or a folder for PNG
+        /// frames, one frame at the start and one per iteration (rendered without a window).
+        #[arg(long, value_name = "OUT")]
+        record: Option<PathBuf>,
+        /// The video's frame size.
+        #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+        size: (u32, u32),
+        /// The video's frames per second.
+        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=120))]
+        fps: u32,
     },
     /// Export the pattern of the design `design` wrote, laid out at true scale, with the
     /// saved opening's edges as hems.
@@ -318,9 +328,13 @@ pub fn run(args: Args) -> Result<()> {
             open,
             max_iterations,
             report,
+            record,
+            size,
+            fps,
         }) => {
             let report = report.unwrap_or_else(|| dir.join("uncover.json"));
-            uncover(&dir, &open, max_iterations, &report)
+            let video = record.map(|out| Video { out, size, fps });
+            uncover(&dir, &open, max_iterations, &report, video.as_ref())
         }
         Some(Command::Export {
             dir,
@@ -580,11 +594,11 @@ fn flatten_one(
     Ok(())
 }
 
-/// The points of the model a saved design names (as written, else beside the design's
-/// folder; none names the demo camera).
-fn design_points(design: &Design, dir: &Path) -> Result<Vec<glam::Vec3>> {
+/// The model a saved design names (as written, else beside the design's folder; none names
+/// the demo camera): its points, and its triangles where it has them.
+fn design_model(design: &Design, dir: &Path) -> Result<coverwright::mesh::TriMesh> {
     let Some(path) = &design.model else {
-        return Ok(coverwright::mesh::demo::camera().positions);
+        return Ok(coverwright::mesh::demo::camera());
     };
     let found = [path.clone(), dir.join(path)]
         .into_iter()
@@ -596,13 +610,18 @@ fn design_points(design: &Design, dir: &Path) -> Result<Vec<glam::Vec3>> {
                 path.display()
             )
         })?;
-    Ok(io::load(&found, &design.load)?.points)
+    let model = io::load(&found, &design.load)?;
+    Ok(coverwright::mesh::TriMesh {
+        positions: model.points,
+        faces: model.triangles,
+    })
 }
 
 /// A saved design rebuilt: the cover from its parameters, its patches from the saved labels.
 struct Rebuilt {
     design_path: PathBuf,
     design: Design,
+    model: coverwright::mesh::TriMesh,
     geometry: cover::CoverGeometry,
     segmentation: segment::Segmentation,
     seams: Vec<segment::Seam>,
@@ -613,8 +632,8 @@ impl Rebuilt {
     fn open(dir: &Path) -> Result<Rebuilt> {
         let design_path = dir.join("design.json");
         let design = Design::open(&design_path)?;
-        let points = design_points(&design, dir)?;
-        let geometry = cover::build(&points, &design.cover)
+        let model = design_model(&design, dir)?;
+        let geometry = cover::build(&model.positions, &design.cover)
             .with_context(|| format!("{}", design_path.display()))?;
         let labels = design
             .segmentation
@@ -634,6 +653,7 @@ impl Rebuilt {
         Ok(Rebuilt {
             design_path,
             design,
+            model,
             geometry,
             segmentation,
             seams,
@@ -657,11 +677,31 @@ impl Rebuilt {
     }
 }
 
+/// A video of the uncovering test to record.
+struct Video {
+    out: PathBuf,
+    size: (u32, u32),
+    fps: u32,
+}
+
+/// Reads `WxH`.
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("{text}: expected WxH, like 640x480"))?;
+    let side = |s: &str| match s.trim().parse::<u32>() {
+        Ok(n) if (16..=4096).contains(&n) => Ok(n),
+        _ => Err(format!("{text}: each side must be 16 to 4096 pixels")),
+    };
+    Ok((side(w)?, side(h)?))
+}
+
 fn uncover(
     dir: &Path,
     open: &[OpenSeam],
     max_iterations: Option<usize>,
     report_path: &Path,
+    video: Option<&Video>,
 ) -> Result<()> {
     let rebuilt = Rebuilt::open(dir)?;
     let opening = rebuilt.opening(open)?;
@@ -684,15 +724,21 @@ fn uncover(
     let cloth = Cloth::from_patterns(&geometry.target, &patterns)
         .with_context(|| format!("{}", design_path.display()))?;
     let started = Instant::now();
-    let (test, _) = run_headless(
-        cloth,
-        &geometry.guide.mesh,
-        opening,
-        PREVIEW_TICKS,
-        design.uncover,
-        design.relax,
-    )
-    .map_err(|e| anyhow::anyhow!("{}: {e}", design_path.display()))?;
+    let test = match video {
+        Some(video) => record(&rebuilt, cloth, opening, &design, video)?,
+        None => {
+            run_headless(
+                cloth,
+                &geometry.guide.mesh,
+                opening,
+                PREVIEW_TICKS,
+                design.uncover,
+                design.relax,
+            )
+            .map_err(|e| anyhow::anyhow!("{}: {e}", design_path.display()))?
+            .0
+        }
+    };
     let ms = started.elapsed().as_secs_f64() * 1000.0;
     let report = UncoverReport::new(&test, open, ms);
     write_json(report_path, &report)
@@ -715,6 +761,48 @@ fn uncover(
         report_path.display()
     );
     Ok(())
+}
+
+/// Runs the test while recording `video` of it; the same steps as [`run_headless`].
+#[cfg(feature = "gui")]
+fn record(
+    rebuilt: &Rebuilt,
+    cloth: Cloth,
+    opening: coverwright::cloth::opening::Opening,
+    design: &Design,
+    video: &Video,
+) -> Result<coverwright::cloth::uncover::Uncover> {
+    let recording = coverwright::ui::record::Recording {
+        model: &rebuilt.model,
+        cloth,
+        guide: &rebuilt.geometry.guide.mesh,
+        labels: &rebuilt.segmentation.labels,
+        opening,
+        preview_ticks: PREVIEW_TICKS,
+        params: design.uncover,
+        relaxation: design.relax,
+        size: video.size,
+    };
+    let (test, frames) =
+        coverwright::ui::record::record_uncovering(recording, &video.out, video.fps)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", video.out.display()))?;
+    println!("recorded {frames} frames -> {}", video.out.display());
+    Ok(test)
+}
+
+/// Without a renderer there is nothing to record with.
+#[cfg(not(feature = "gui"))]
+fn record(
+    _: &Rebuilt,
+    _: Cloth,
+    _: coverwright::cloth::opening::Opening,
+    _: &Design,
+    video: &Video,
+) -> Result<coverwright::cloth::uncover::Uncover> {
+    bail!(
+        "{}: this build has no renderer (built without the `gui` feature), so it cannot record",
+        video.out.display()
+    )
 }
 
 /// Writes the pattern as SVG, atomically.

@@ -12,6 +12,7 @@
 //! - [`pipeline`]: the designer's steps and what is stale after an upstream change;
 //! - [`sim`]: the Bevy ECS side without a renderer: background flattening, the relaxing cloth,
 //!   the uncovering test;
+//! - [`video`]: videos of the uncovering test (GIF, MP4 through ffmpeg, PNG frames);
 //! - `ui` (feature `gui`): the window, the 3D view and the panels.
 
 pub mod atomic;
@@ -27,3 +28,4 @@ pub mod segment;
 pub mod sim;
 #[cfg(feature = "gui")]
 pub mod ui;
+pub mod video;

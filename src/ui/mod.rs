@@ -11,6 +11,7 @@
 //! - the sewn-cover preview: the patterns sewn into cloth that relaxes every fixed tick;
 //! - the opening (picked on the seams) and the uncovering test run on the sewn cover, and
 //!   again in the background whenever the opening changes;
+//! - [`record`]: videos of the uncovering test rendered without a window;
 //! - the design as a document: save, open, undo and redo of every edit, autosave, the top
 //!   and bottom bars and the help window.
 
@@ -22,6 +23,7 @@ mod panel;
 mod pattern;
 mod preview;
 mod print;
+pub mod record;
 mod scene;
 mod screenshot;
 mod steps;

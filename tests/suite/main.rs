@@ -12,3 +12,4 @@ mod pipeline;
 mod segment;
 mod sim;
 mod uncover;
+mod video;
