@@ -283,6 +283,24 @@ impl Frame {
         }
     }
 
+    /// The part `[x, y, width, height]` of the frame (clamped to it).
+    pub fn crop(&self, [x, y, width, height]: [u32; 4]) -> Frame {
+        let x = x.min(self.width);
+        let y = y.min(self.height);
+        let width = width.min(self.width - x);
+        let height = height.min(self.height - y);
+        let mut rgba = Vec::with_capacity((4 * width * height) as usize);
+        for row in y..y + height {
+            let start = 4 * (row * self.width + x) as usize;
+            rgba.extend_from_slice(&self.rgba[start..start + 4 * width as usize]);
+        }
+        Frame {
+            width,
+            height,
+            rgba,
+        }
+    }
+
     /// A line `thickness` pixels wide from `a` to `b` (pixels).
     fn line(&mut self, a: DVec2, b: DVec2, thickness: f64, colour: [u8; 3]) {
         let steps = (a.distance(b).ceil() as usize).max(1) * 2;

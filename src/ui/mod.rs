@@ -11,7 +11,8 @@
 //! - the sewn-cover preview: the patterns sewn into cloth that relaxes every fixed tick;
 //! - the opening (picked on the seams) and the uncovering test run on the sewn cover, and
 //!   again in the background whenever the opening changes;
-//! - [`record`]: videos of the uncovering test rendered without a window;
+//! - [`record`]: videos of the uncovering test rendered without a window, and the record
+//!   button that captures the window's view;
 //! - the design as a document: save, open, undo and redo of every edit, autosave, the top
 //!   and bottom bars and the help window.
 
@@ -24,6 +25,7 @@ mod pattern;
 mod preview;
 mod print;
 pub mod record;
+mod recorder;
 mod scene;
 mod screenshot;
 mod steps;
@@ -129,6 +131,7 @@ impl Plugin for UiPlugin {
             .init_resource::<ViewOptions>()
             .init_resource::<jobs::Jobs>()
             .init_resource::<background::BackgroundTest>()
+            .init_resource::<recorder::Recorder>()
             .insert_resource(
                 document::DocumentState::new(Default::default())
                     .opening_at_launch(self.launch.design.clone()),
@@ -148,6 +151,7 @@ impl Plugin for UiPlugin {
                     opening::start_requested_test,
                     opening::read_verdicts,
                     background::run_background_test,
+                    recorder::record_frames,
                     scene::show_model,
                     scene::show_cover,
                     preview::show_preview,

@@ -7,6 +7,7 @@ use super::pattern::PatchSync;
 use super::pattern::{FlattenStatus, PatternView, PieceQuery, status};
 use super::preview::PreviewSync;
 use super::print::PrintView;
+use super::recorder::Recorder;
 use super::scene::PanelWidth;
 use super::steps::{StepFacts, detail, own_conditions, section};
 use super::tools::Tool;
@@ -42,6 +43,7 @@ pub struct Downstream<'w, 's> {
     background: ResMut<'w, BackgroundTest>,
     patch_sync: Res<'w, PatchSync>,
     print: ResMut<'w, PrintView>,
+    recorder: ResMut<'w, Recorder>,
 }
 
 /// Draws the side panel and applies what the user changes.
@@ -118,6 +120,7 @@ pub fn side_panel(
                     opening_section(ui, &mut d.opening, &workspace, &mut d.background)
                 });
                 section(ui, Step::Uncover, uncover_state, uncover_word, true, |ui| {
+                    let running = d.running.single().ok().map(|u| &u.0);
                     uncover_section(
                         ui,
                         &mut d.opening,
@@ -125,8 +128,12 @@ pub fn side_panel(
                         &mut d.uncover,
                         &mut d.control,
                         &mut d.preview_sync,
-                        d.running.single().ok().map(|u| &u.0),
-                    )
+                        running,
+                    );
+                    if workspace.params.kind == CoverKind::Wrapping {
+                        let busy = running.is_some_and(|t| t.verdict.is_none());
+                        d.recorder.row(ui, &mut d.opening, busy);
+                    }
                 });
                 let export_state = state(Step::Export);
                 section(ui, Step::Export, export_state, None, false, |ui| {

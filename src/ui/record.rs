@@ -127,11 +127,9 @@ pub fn record_uncovering(
                 .spawn(Screenshot::image(target.clone()))
                 .observe(move |captured: On<ScreenshotCaptured>| {
                     let mut arrived = arrived.lock().expect("frames");
-                    let (line, verdict) = captions.lock().expect("captions")[arrived.len()].clone();
+                    let caption = captions.lock().expect("captions")[arrived.len()].clone();
                     let mut frame = to_frame(&captured.image);
-                    let lines: Vec<String> = std::iter::once(line).chain(verdict).collect();
-                    let size = (frame.height / 24).max(10);
-                    frame.stamp(&lines, size, [235, 235, 235]);
+                    stamp_caption(&mut frame, caption);
                     arrived.push(frame);
                 });
         }
@@ -163,8 +161,16 @@ pub fn record_uncovering(
     Ok((test, frames.len()))
 }
 
-/// The overlay of the frame showing `test` now.
-fn caption(test: &Uncover) -> (String, Option<String>) {
+/// Stamps a frame's overlay (see [`caption`]) on it, in letters a 24th of its height.
+pub(super) fn stamp_caption(frame: &mut Frame, (line, verdict): (String, Option<String>)) {
+    let lines: Vec<String> = std::iter::once(line).chain(verdict).collect();
+    let size = (frame.height / 24).max(10);
+    frame.stamp(&lines, size, [235, 235, 235]);
+}
+
+/// The overlay of the frame showing `test` now: its iteration and covered count, and the
+/// verdict once there is one.
+pub(super) fn caption(test: &Uncover) -> (String, Option<String>) {
     let covered = test.covered_history.last().copied().unwrap_or(0);
     let line = format!(
         "ITERATION {}  COVERED {covered}/{}",
@@ -179,7 +185,7 @@ fn caption(test: &Uncover) -> (String, Option<String>) {
 }
 
 /// A captured image as an RGBA frame.
-fn to_frame(image: &Image) -> Frame {
+pub(super) fn to_frame(image: &Image) -> Frame {
     let (width, height) = (image.width(), image.height());
     let mut rgba = image.data.clone().unwrap_or_default();
     if image.texture_descriptor.format == TextureFormat::Bgra8UnormSrgb {
