@@ -136,6 +136,8 @@ impl VideoWriter {
                         "rgba",
                     ])
                     .args(["-s", &size, "-r", &fps.to_string(), "-i", "-"])
+                    // H.264 in 4:2:0 wants even sides: an odd one loses its last pixel.
+                    .args(["-vf", "crop=trunc(iw/2)*2:trunc(ih/2)*2"])
                     .args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-f", "mp4"])
                     .arg(&partial)
                     .stdin(Stdio::piped())

@@ -102,10 +102,11 @@ fn mp4_needs_ffmpeg_and_says_so() {
         .arg("-version")
         .output()
         .is_ok();
-    match VideoWriter::create(&out, 64, 48, 10) {
+    // An odd side too (a window's view can be any size).
+    match VideoWriter::create(&out, 63, 47, 10) {
         Ok(mut writer) => {
             assert!(has_ffmpeg);
-            writer.push(&frame(0)).unwrap();
+            writer.push(&frame(0).crop([0, 0, 63, 47])).unwrap();
             writer.finish().unwrap();
             assert!(std::fs::metadata(&out).unwrap().len() > 0);
         }
