@@ -206,8 +206,9 @@ pub fn record_edits(
     mut state: ResMut<DocumentState>,
     parts: DesignParts,
     jobs: Res<Jobs>,
+    tools: Res<super::tools::ToolState>,
 ) {
-    if !parts.settled(&jobs) {
+    if !parts.settled(&jobs) || tools.mid_stroke() {
         return;
     }
     let design = parts.gather();

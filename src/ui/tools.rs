@@ -46,6 +46,14 @@ pub struct ToolState {
     pull_depth: Option<f32>,
 }
 
+impl ToolState {
+    /// Whether a drag is drawing a seam or painting the opening: its edit is one step, so
+    /// the document records it when the drag ends.
+    pub fn mid_stroke(&self) -> bool {
+        !self.stroke.is_empty() || self.painting.is_some()
+    }
+}
+
 /// The mouse over the 3D view, as the tools read it.
 #[derive(SystemParam)]
 pub struct Pointer<'w, 's> {
