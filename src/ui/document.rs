@@ -417,7 +417,7 @@ pub fn bars(
     mut contexts: bevy_egui::EguiContexts,
     mut state: ResMut<DocumentState>,
     mut parts: DesignParts,
-    jobs: Res<Jobs>,
+    (jobs, background): (Res<Jobs>, Res<super::background::BackgroundTest>),
     mut space: ResMut<BarSpace>,
     window: Single<Entity, With<PrimaryWindow>>,
     mut commands: Commands,
@@ -433,7 +433,7 @@ pub fn bars(
     shortcuts(ctx, &mut state, &mut parts);
     let mut quit = false;
     space.top = document_bar(&mut root, &mut state, &mut parts, &mut quit);
-    space.bottom = status_bar(&mut root, &state, &parts, &jobs);
+    space.bottom = status_bar(&mut root, &state, &parts, &jobs, &background);
     help_window(ctx, &mut state);
     if quit {
         commands.entity(*window).despawn();
@@ -617,7 +617,13 @@ fn help_window(ctx: &egui::Context, state: &mut DocumentState) {
 
 /// The bottom bar: what is happening, the last file command, the last error. Returns its
 /// height.
-fn status_bar(root: &mut egui::Ui, state: &DocumentState, parts: &DesignParts, jobs: &Jobs) -> f32 {
+fn status_bar(
+    root: &mut egui::Ui,
+    state: &DocumentState,
+    parts: &DesignParts,
+    jobs: &Jobs,
+    background: &super::background::BackgroundTest,
+) -> f32 {
     let w = &parts.workspace;
     let doing = if w.pending_open.is_some() || jobs.loading() {
         "loading the model…".to_string()
@@ -638,6 +644,10 @@ fn status_bar(root: &mut egui::Ui, state: &DocumentState, parts: &DesignParts, j
     let bar = egui::Panel::bottom("status").show(root, |ui| {
         ui.horizontal(|ui| {
             ui.label(doing);
+            if let super::background::BackgroundStatus::Testing(iteration) = background.status() {
+                ui.separator();
+                ui.label(format!("testing the opening: iteration {iteration}…"));
+            }
             if let Some(message) = &state.message {
                 ui.separator();
                 ui.label(message);

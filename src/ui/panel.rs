@@ -482,30 +482,32 @@ fn preview_section(
     if !workspace.preview {
         return;
     }
-    egui::CollapsingHeader::new("relaxation").show(ui, |ui| {
-        let mut params = relax.0;
-        preset_row(ui, "fabric", &mut params, &FABRICS);
-        ui.add(egui::Slider::new(&mut params.iterations, 0..=20).text("passes per tick"));
-        ui.add(egui::Slider::new(&mut params.stiffness, 0.0..=1.0).text("stiffness"));
-        ui.add(egui::Slider::new(&mut params.max_stretch, 0.0..=0.3).text("max stretch"));
-        ui.add(egui::Slider::new(&mut params.shape, 0.0..=1.0).text("shape"));
-        ui.add(egui::Slider::new(&mut params.bending, 0.0..=1.0).text("bending"));
-        if params != relax.0 {
-            relax.0 = params; // read by the next tick
-        }
-        ui.horizontal(|ui| {
-            if ui.button("Reset to defaults").clicked() {
-                relax.0 = RelaxParams::default();
+    egui::CollapsingHeader::new("relaxation")
+        .default_open(true)
+        .show(ui, |ui| {
+            let mut params = relax.0;
+            preset_row(ui, "fabric", &mut params, &FABRICS);
+            ui.add(egui::Slider::new(&mut params.iterations, 0..=20).text("passes per tick"));
+            ui.add(egui::Slider::new(&mut params.stiffness, 0.0..=1.0).text("stiffness"));
+            ui.add(egui::Slider::new(&mut params.max_stretch, 0.0..=0.3).text("max stretch"));
+            ui.add(egui::Slider::new(&mut params.shape, 0.0..=1.0).text("shape"));
+            ui.add(egui::Slider::new(&mut params.bending, 0.0..=1.0).text("bending"));
+            if params != relax.0 {
+                relax.0 = params; // read by the next tick
             }
-            if ui
-                .button("Restart")
-                .on_hover_text("Sew anew from C0")
-                .clicked()
-            {
-                sync.restart = true;
-            }
+            ui.horizontal(|ui| {
+                if ui.button("Reset to defaults").clicked() {
+                    relax.0 = RelaxParams::default();
+                }
+                if ui
+                    .button("Restart")
+                    .on_hover_text("Sew anew from C0")
+                    .clicked()
+                {
+                    sync.restart = true;
+                }
+            });
         });
-    });
     if stats.ticks > 0 {
         ui.label(format!(
             "tick {} · largest strain {:+.1}% · {} pushed out of the hull",
