@@ -738,3 +738,103 @@ fn the_dxf_reads_back_in_millimetres_a_cut_outline_per_piece() {
         );
     }
 }
+
+#[test]
+fn a_seam_split_by_a_partial_opening_still_bends_on_both_sides() {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    // The longest seam, its middle 30% open: on each of its pieces, two seam runs and a hem.
+    let seam = d
+        .seams
+        .iter()
+        .max_by(|a, b| a.length_mm.total_cmp(&b.length_mm))
+        .unwrap();
+    let open = [OpenSeam {
+        seam: seam.id,
+        fraction: 0.3,
+    }];
+    let opening: BTreeSet<[u32; 2]> = Opening::from_seams(&d.cover.positions, &d.seams, &open)
+        .unwrap()
+        .edges
+        .into_iter()
+        .collect();
+    let before = d.pattern(&opening, &UNSMOOTHED);
+    let kind = EdgeKind::Seam(seam.id);
+    let holders: Vec<usize> = (0..before.pieces.len())
+        .filter(|&i| before.pieces[i].runs.iter().any(|r| r.kind == kind))
+        .collect();
+    assert_eq!(holders.len(), 2, "the seam is on two pieces");
+    let piece = &before.pieces[holders[0]];
+    let runs: Vec<_> = piece.runs.iter().filter(|r| r.kind == kind).collect();
+    assert_eq!(runs.len(), 2, "the opening splits the seam in two runs");
+    // The middle of the longer run, pulled 10 mm out of the piece.
+    let run = *runs
+        .iter()
+        .max_by(|a, b| a.length_mm.total_cmp(&b.length_mm))
+        .unwrap();
+    let n = piece.stitch.len();
+    let at = (run.from + (run.to - run.from) / 2) % n;
+    let chord = (piece.stitch[run.to % n] - piece.stitch[run.from % n]).normalize();
+    let out = DVec2::from_angle(-piece.turn).rotate(DVec2::new(chord.y, -chord.x));
+    let options = PatternOptions {
+        outline_edits: vec![pattern::edit::OutlineEdit {
+            patch: piece.patch,
+            vertex: piece.vertices[at],
+            change: pattern::edit::OutlineChange::Move(out * 10.0),
+        }],
+        ..UNSMOOTHED
+    };
+    let moved = d.pattern(&opening, &options);
+    let other = holders[1];
+    let (old, new) = (local(&before.pieces[other]), local(&moved.pieces[other]));
+    let most = old
+        .iter()
+        .zip(&new)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    assert!(
+        (4.0..20.0).contains(&most),
+        "the other side of the split seam moved at most {most:.2} mm"
+    );
+    no_overlaps("split seam bent", &moved);
+    // Each run is sewn to the run facing it (the hem parts them): each pair keeps the share
+    // of its length it had; every other seam is untouched.
+    let ends = |p: &pattern::Piece, r: &pattern::Run| {
+        let n = p.stitch.len();
+        BTreeSet::from([p.vertices[r.from % n], p.vertices[r.to % n]])
+    };
+    let pairs = |p: &Pattern| -> Vec<f64> {
+        let (a, b) = (&p.pieces[holders[0]], &p.pieces[holders[1]]);
+        let mut ratios: Vec<f64> = a
+            .runs
+            .iter()
+            .filter(|r| r.kind == kind)
+            .map(|ra| {
+                let rb = b
+                    .runs
+                    .iter()
+                    .find(|rb| rb.kind == kind && ends(b, rb) == ends(a, ra));
+                ra.length_mm / rb.expect("the run facing it").length_mm
+            })
+            .collect();
+        ratios.sort_by(f64::total_cmp);
+        ratios
+    };
+    for (r0, r1) in pairs(&before).iter().zip(pairs(&moved)) {
+        assert!(
+            (r0 - r1).abs() < 1e-6,
+            "a run pair's length ratio went {r0} -> {r1}"
+        );
+    }
+    for (a, b) in before.seams.iter().zip(&moved.seams) {
+        assert!(
+            a.id == seam.id || (a.mismatch - b.mismatch).abs() < 1e-6,
+            "seam {} mismatch {} before, {} after",
+            a.id.0,
+            a.mismatch,
+            b.mismatch
+        );
+    }
+}
