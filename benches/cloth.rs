@@ -7,13 +7,13 @@
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cloth::relax::{Hull, RelaxParams, relax, relax_outside};
-use coverwright::cloth::uncover::{Uncover, UncoverParams};
+use coverwright::cloth::uncover::{Uncover, UncoverParams, test_cover};
 use coverwright::cover::{self, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
 use coverwright::mesh::TriMesh;
 use coverwright::segment::Seam;
 use coverwright::segment::auto::{AutoOptions, auto_segment};
-use coverwright::sim::uncover::run_headless;
+use coverwright::sim::uncover::{PREVIEW_TICKS, run_headless};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -101,6 +101,21 @@ fn bench_tick(c: &mut Criterion) {
     };
     group.bench_function("uncover_one_patch_open", |b| b.iter(|| whole(&large)));
     group.bench_function("uncover_slit", |b| b.iter(|| whole(&small)));
+    // What the window runs in the background whenever the opening changes.
+    group.bench_function("background_test_one_patch_open", |b| {
+        b.iter(|| {
+            let test = test_cover(
+                cloth.clone(),
+                &guide,
+                &large,
+                PREVIEW_TICKS,
+                &uncover_params,
+                &params,
+                |_| true,
+            );
+            test.expect("verdict").0.verdict
+        })
+    });
     group.bench_function("uncover_one_patch_open_ecs", |b| {
         b.iter(|| {
             run_headless(
