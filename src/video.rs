@@ -68,9 +68,16 @@ impl VideoFormat {
     }
 }
 
+/// How long a GIF shows its last frame (hundredths of a second).
+const LAST_FRAME_CENTISECONDS: u16 = 250;
+
 /// Where the frames go.
 enum Sink {
-    Gif(gif::Encoder<std::io::BufWriter<std::fs::File>>),
+    /// The encoder and the last frame, held back so that it can be shown longer.
+    Gif(
+        gif::Encoder<std::io::BufWriter<std::fs::File>>,
+        Option<gif::Frame<'static>>,
+    ),
     Mp4(Child),
     Frames,
 }
@@ -121,7 +128,7 @@ impl VideoWriter {
                         path: path.to_path_buf(),
                         message: e.to_string(),
                     })?;
-                Sink::Gif(encoder)
+                Sink::Gif(encoder, None)
             }
             VideoFormat::Mp4 => {
                 let size = format!("{width}x{height}");
@@ -180,14 +187,17 @@ impl VideoWriter {
         }
         self.count += 1;
         match &mut self.sink {
-            Sink::Gif(encoder) => {
+            Sink::Gif(encoder, held) => {
                 let (w, h) = (frame.width as u16, frame.height as u16);
                 let mut rgba = frame.rgba.clone();
                 let mut gif_frame = gif::Frame::from_rgba_speed(w, h, &mut rgba, 10);
                 gif_frame.delay = (100 / self.fps).max(1) as u16;
-                encoder
-                    .write_frame(&gif_frame)
-                    .map_err(|e| fail(e.to_string()))
+                match held.replace(gif_frame) {
+                    Some(previous) => encoder
+                        .write_frame(&previous)
+                        .map_err(|e| fail(e.to_string())),
+                    None => Ok(()),
+                }
             }
             Sink::Mp4(child) => child
                 .stdin
@@ -218,7 +228,14 @@ impl VideoWriter {
         };
         match self.sink {
             Sink::Frames => return Ok(self.path),
-            Sink::Gif(encoder) => {
+            Sink::Gif(mut encoder, held) => {
+                if let Some(mut last) = held {
+                    // The verdict's frame stays up before the GIF loops.
+                    last.delay = LAST_FRAME_CENTISECONDS;
+                    encoder
+                        .write_frame(&last)
+                        .map_err(|e| fail(e.to_string()))?;
+                }
                 let mut file = encoder.into_inner().map_err(|e| fail(e.to_string()))?;
                 file.flush().map_err(|e| fail(e.to_string()))?;
             }

@@ -68,8 +68,9 @@ fn a_gif_holds_every_frame_in_order_and_appears_only_when_finished() {
     let mut decoder = options
         .read_info(std::fs::File::open(&out).unwrap())
         .unwrap();
-    let mut squares = Vec::new();
+    let (mut squares, mut delays) = (Vec::new(), Vec::new());
     while let Some(f) = decoder.read_next_frame().unwrap() {
+        delays.push(f.delay);
         assert_eq!((f.width, f.height), (64, 48));
         // Where the pink square is in this frame.
         let x = (0..64)
@@ -78,6 +79,9 @@ fn a_gif_holds_every_frame_in_order_and_appears_only_when_finished() {
         squares.push(x);
     }
     assert_eq!(squares, [0, 8, 16, 24, 32]);
+    // 10 frames a second, and the last one (the verdict) held longer.
+    assert_eq!(&delays[..4], [10; 4]);
+    assert!(delays[4] > 100, "{delays:?}");
 }
 
 #[test]
