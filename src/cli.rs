@@ -621,6 +621,8 @@ fn design_model(design: &Design, dir: &Path) -> Result<coverwright::mesh::TriMes
 struct Rebuilt {
     design_path: PathBuf,
     design: Design,
+    /// The model, drawn in a recording (read only with the renderer).
+    #[cfg_attr(not(feature = "gui"), allow(dead_code))]
     model: coverwright::mesh::TriMesh,
     geometry: cover::CoverGeometry,
     segmentation: segment::Segmentation,
@@ -680,7 +682,10 @@ impl Rebuilt {
 /// A video of the uncovering test to record.
 struct Video {
     out: PathBuf,
+    /// Frame size and rate (read only with the renderer).
+    #[cfg_attr(not(feature = "gui"), allow(dead_code))]
     size: (u32, u32),
+    #[cfg_attr(not(feature = "gui"), allow(dead_code))]
     fps: u32,
 }
 
