@@ -779,13 +779,15 @@ fn record(
 ) -> Result<coverwright::cloth::uncover::Uncover> {
     let recording = coverwright::ui::record::Recording {
         model: &rebuilt.model,
-        cloth,
-        guide: &rebuilt.geometry.guide.mesh,
         labels: &rebuilt.segmentation.labels,
-        opening,
-        preview_ticks: PREVIEW_TICKS,
-        params: design.uncover,
-        relaxation: design.relax,
+        test: coverwright::sim::uncover::HeadlessTest {
+            cloth,
+            guide: &rebuilt.geometry.guide.mesh,
+            opening,
+            preview_ticks: PREVIEW_TICKS,
+            params: design.uncover,
+            relaxation: design.relax,
+        },
         size: video.size,
     };
     let (test, frames) =

@@ -60,8 +60,8 @@ impl Step {
         }
     }
 
-    /// Its place in [`STEPS`].
-    fn index(self) -> usize {
+    /// Its place in [`STEPS`] (and in [`states`]'s answer).
+    pub fn index(self) -> usize {
         STEPS
             .iter()
             .position(|&s| s == self)

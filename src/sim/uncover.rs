@@ -200,6 +200,50 @@ pub fn detect_uncovered(
 /// from the sewn cover's shape, as it does in the window after the preview.
 pub const PREVIEW_TICKS: usize = 60;
 
+/// An uncovering test to run in an app of one's own, one `FixedUpdate` tick per update.
+pub struct HeadlessTest<'a> {
+    /// The sewn cover, before the cut.
+    pub cloth: crate::cloth::Cloth,
+    /// G.
+    pub guide: &'a crate::mesh::TriMesh,
+    /// The opening to cut.
+    pub opening: Opening,
+    /// Ticks of relaxation before the cut.
+    pub preview_ticks: usize,
+    /// The test's parameters.
+    pub params: UncoverParams,
+    /// The relaxation's.
+    pub relaxation: crate::cloth::relax::RelaxParams,
+}
+
+impl HeadlessTest<'_> {
+    /// Puts the test into `app` (which has [`super::SimPlugin`]): one tick per update, the
+    /// settings, G's collider and the cover entity, due to be cut after the preview; runs the
+    /// first update (which only starts the clock). Returns the cover entity and the updates
+    /// within which the test reaches its verdict.
+    pub fn set_up(self, app: &mut App) -> Result<(Entity, usize), String> {
+        app.insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
+            .insert_resource(UncoverSettings(self.params))
+            .insert_resource(RelaxSettings(self.relaxation));
+        let collider = HullCollider::new(self.guide).map_err(|e| e.to_string())?;
+        app.world_mut().spawn(collider);
+        let open = OpenCover {
+            opening: self.opening,
+            after_ticks: self.preview_ticks as u64,
+        };
+        let cover = app
+            .world_mut()
+            .spawn((CoverMesh::new(self.cloth), open))
+            .id();
+        // A new app's first update only starts its clock: no fixed tick runs in it.
+        app.update();
+        // Every iteration may wait `settle_ticks` ticks; the test reaches its verdict within.
+        let params = self.params;
+        let cap = self.preview_ticks + (params.max_iterations + 1) * (params.settle_ticks + 1) + 2;
+        Ok((cover, cap))
+    }
+}
+
 /// Runs the uncovering test of `cloth` against G (`guide`) through `opening` in a headless
 /// `App` (`MinimalPlugins` and [`super::SimPlugin`], one `FixedUpdate` tick per update), the
 /// way the window runs it: `preview_ticks` ticks of relaxation, then the test to its verdict.
@@ -213,21 +257,16 @@ pub fn run_headless(
     relaxation: crate::cloth::relax::RelaxParams,
 ) -> Result<(Uncover, crate::cloth::Cloth), String> {
     let mut app = App::new();
-    app.add_plugins((bevy::MinimalPlugins, super::SimPlugin))
-        .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
-        .insert_resource(UncoverSettings(params))
-        .insert_resource(RelaxSettings(relaxation));
-    let collider = HullCollider::new(guide).map_err(|e| e.to_string())?;
-    app.world_mut().spawn(collider);
-    let open = OpenCover {
+    app.add_plugins((bevy::MinimalPlugins, super::SimPlugin));
+    let test = HeadlessTest {
+        cloth,
+        guide,
         opening,
-        after_ticks: preview_ticks as u64,
+        preview_ticks,
+        params,
+        relaxation,
     };
-    let cover = app.world_mut().spawn((CoverMesh::new(cloth), open)).id();
-    // A new app's first update only starts its clock: no fixed tick runs in it.
-    app.update();
-    // Every iteration may wait `settle_ticks` ticks; the test reaches its verdict within that.
-    let cap = preview_ticks + (params.max_iterations + 1) * (params.settle_ticks + 1) + 2;
+    let (cover, cap) = test.set_up(&mut app)?;
     for _ in 0..cap {
         app.update();
         let world = app.world();

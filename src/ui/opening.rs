@@ -241,10 +241,7 @@ pub fn draw_opening(
     };
     let cloth = covers.single().ok();
     if let Some((cover, Some(test))) = cloth {
-        let p = &cover.cloth.positions;
-        for [a, b] in test.0.opening_edges() {
-            gizmos.line(p[a as usize], p[b as usize], OPENING_COLOUR);
-        }
+        cut_lines(&mut gizmos, cover, test);
         return;
     }
     let Ok(opening) = panel.opening(&geometry.target.positions) else {
@@ -253,6 +250,21 @@ pub fn draw_opening(
     let p = cloth.map_or(&geometry.target.positions, |(c, _)| &c.cloth.positions);
     for [a, b] in &opening.edges {
         gizmos.line(p[*a as usize], p[*b as usize], OPENING_COLOUR);
+    }
+}
+
+/// The opening along the cut of a running test.
+fn cut_lines(gizmos: &mut Gizmos, cover: &CoverMesh, test: &Uncovering) {
+    let p = &cover.cloth.positions;
+    for [a, b] in test.0.opening_edges() {
+        gizmos.line(p[a as usize], p[b as usize], OPENING_COLOUR);
+    }
+}
+
+/// Draws the opening along the cut of every running test (a recording's view).
+pub fn draw_cut(mut gizmos: Gizmos, tests: Query<(&CoverMesh, &Uncovering)>) {
+    for (cover, test) in &tests {
+        cut_lines(&mut gizmos, cover, test);
     }
 }
 

@@ -18,7 +18,7 @@ use crate::cover::remesh::VERTEX_RANGE;
 use crate::flatten::Method;
 use crate::mesh::Aabb;
 use crate::mesh::io::{Unit, UpAxis};
-use crate::pipeline::{STEPS, State, Step, states};
+use crate::pipeline::{State, Step, states};
 use crate::sim::cloth::{ClothStats, RelaxSettings, SimControl};
 use crate::sim::uncover::{UncoverSettings, Uncovering};
 use bevy::ecs::system::SystemParam;
@@ -87,7 +87,7 @@ pub fn side_panel(
                         print: &d.print,
                     }))
                 };
-                let state = |step: Step| shown[STEPS.iter().position(|&s| s == step).unwrap_or(0)];
+                let state = |step: Step| shown[step.index()];
                 let word = |step: Step| detail(step, state(step), &d.background);
                 let ready = |step: Step| state(step) == State::Ready;
                 section(ui, Step::Model, state(Step::Model), None, true, |ui| {

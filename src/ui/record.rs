@@ -4,16 +4,14 @@
 //! gives the same video). Each frame is stamped with the iteration, the covered count and, on
 //! the last, the verdict, and written by [`crate::video::VideoWriter`].
 
-use super::scene::{flat_mesh, patch_mesh};
-use crate::cloth::Cloth;
-use crate::cloth::opening::Opening;
-use crate::cloth::relax::RelaxParams;
-use crate::cloth::uncover::{Uncover, UncoverParams, Verdict};
+use super::opening::draw_cut;
+use super::scene::{ambient_light, flat_mesh, lights, model_material, patch_mesh};
+use crate::cloth::uncover::{Uncover, Verdict};
 use crate::mesh::{Aabb, TriMesh};
 use crate::segment::PatchId;
 use crate::sim::SimPlugin;
-use crate::sim::cloth::{CoverMesh, HullCollider, RelaxSettings};
-use crate::sim::uncover::{OpenCover, UncoverSettings, Uncovering};
+use crate::sim::cloth::CoverMesh;
+use crate::sim::uncover::{HeadlessTest, Uncovering};
 use crate::video::{Frame, VideoWriter};
 use bevy::camera::RenderTarget;
 use bevy::prelude::*;
@@ -29,20 +27,10 @@ use std::sync::{Arc, Mutex};
 pub struct Recording<'a> {
     /// The model, drawn inside the cover.
     pub model: &'a TriMesh,
-    /// The sewn cover, before the cut.
-    pub cloth: Cloth,
-    /// G.
-    pub guide: &'a TriMesh,
     /// The patch of every cover face, for the colours.
     pub labels: &'a [PatchId],
-    /// The opening to cut.
-    pub opening: Opening,
-    /// Ticks of relaxation before the cut.
-    pub preview_ticks: usize,
-    /// The test's parameters.
-    pub params: UncoverParams,
-    /// The relaxation's.
-    pub relaxation: RelaxParams,
+    /// The test, as [`crate::sim::uncover::run_headless`] runs it.
+    pub test: HeadlessTest<'a>,
     /// Frame size in pixels.
     pub size: (u32, u32),
 }
@@ -82,11 +70,9 @@ pub fn record_uncovering(
             .disable::<WinitPlugin>(),
     )
     .add_plugins(SimPlugin)
-    .insert_resource(bevy::time::TimeUpdateStrategy::FixedTimesteps(1))
     .insert_resource(ClearColor(Color::srgb(0.16, 0.17, 0.19)))
-    .insert_resource(UncoverSettings(recording.params))
-    .insert_resource(RelaxSettings(recording.relaxation))
-    .add_systems(Update, (show_cloth, draw_opening).chain());
+    .insert_resource(Labels(recording.labels.to_vec()))
+    .add_systems(Update, (show_cloth, draw_cut).chain());
     app.finish();
     app.cleanup();
     let (gizmos, _) = app
@@ -96,32 +82,19 @@ pub fn record_uncovering(
         .config_mut::<DefaultGizmoConfigGroup>();
     gizmos.line.width = 4.0;
     let target = setup_scene(app.world_mut(), &recording);
-    let collider = HullCollider::new(recording.guide).map_err(|e| e.to_string())?;
-    app.world_mut().spawn(collider);
-    let open = OpenCover {
-        opening: recording.opening,
-        after_ticks: recording.preview_ticks as u64,
-    };
-    let cover = app
-        .world_mut()
-        .spawn((CoverMesh::new(recording.cloth), open))
-        .id();
-    app.insert_resource(Labels(recording.labels.to_vec()));
-    app.update(); // the first update starts the clock: no tick
+    let (cover, cap) = recording.test.set_up(&mut app)?;
     let (captions, frames): (Captions, Frames) = Default::default();
     let arrived = frames.clone();
-    let cap = recording.preview_ticks
-        + (recording.params.max_iterations + 1) * (recording.params.settle_ticks + 1)
-        + 2;
     let mut shown = None;
     for _ in 0..cap {
         app.update();
-        let Some(test) = app.world().get::<Uncovering>(cover).map(|t| t.0.clone()) else {
+        let Some(test) = app.world().get::<Uncovering>(cover) else {
             continue;
         };
-        if shown != Some(test.iterations()) || test.verdict.is_some() {
-            shown = Some(test.iterations());
-            captions.lock().expect("captions").push(caption(&test));
+        let (iteration, finished) = (test.0.iterations(), test.0.verdict.is_some());
+        if shown != Some(iteration) || finished {
+            shown = Some(iteration);
+            captions.lock().expect("captions").push(caption(&test.0));
             let (captions, arrived) = (captions.clone(), arrived.clone());
             app.world_mut()
                 .spawn(Screenshot::image(target.clone()))
@@ -133,7 +106,7 @@ pub fn record_uncovering(
                     arrived.push(frame);
                 });
         }
-        if test.verdict.is_some() {
+        if finished {
             break;
         }
     }
@@ -209,7 +182,7 @@ fn setup_scene(world: &mut World, recording: &Recording) -> Handle<Image> {
     let mut image = Image::new_target_texture(width, height, TextureFormat::Rgba8UnormSrgb, None);
     image.texture_descriptor.usage |= TextureUsages::COPY_SRC;
     let target = world.resource_mut::<Assets<Image>>().add(image);
-    let bounds = Aabb::of(&recording.guide.positions).expect("G has vertices");
+    let bounds = Aabb::of(&recording.test.guide.positions).expect("G has vertices");
     let centre = 0.5 * (bounds.min + bounds.max);
     let eye = centre + Vec3::new(1.0, 0.75, 1.15).normalize() * 1.4 * bounds.diagonal();
     world.spawn((
@@ -217,33 +190,17 @@ fn setup_scene(world: &mut World, recording: &Recording) -> Handle<Image> {
         RenderTarget::Image(target.clone().into()),
         Transform::from_translation(eye).looking_at(centre, Vec3::Y),
     ));
-    for (illuminance, from) in [
-        (9000.0, Vec3::new(1.0, 2.0, 1.5)),
-        (2500.0, Vec3::new(-1.5, 0.5, -1.0)),
-    ] {
-        world.spawn((
-            DirectionalLight {
-                illuminance,
-                ..default()
-            },
-            Transform::from_translation(from).looking_at(Vec3::ZERO, Vec3::Y),
-        ));
-    }
-    world.insert_resource(GlobalAmbientLight {
-        brightness: 300.0,
-        ..default()
+    lights().for_each(|light| {
+        world.spawn(light);
     });
+    world.insert_resource(ambient_light());
     let model = world
         .resource_mut::<Assets<Mesh>>()
         .add(flat_mesh(recording.model));
     let (model_material, cloth_material) = {
         let mut materials = world.resource_mut::<Assets<StandardMaterial>>();
         (
-            materials.add(StandardMaterial {
-                base_color: Color::srgb(0.78, 0.62, 0.42),
-                perceptual_roughness: 0.7,
-                ..default()
-            }),
+            materials.add(model_material()),
             materials.add(StandardMaterial {
                 base_color: Color::srgba(1.0, 1.0, 1.0, 0.8),
                 alpha_mode: AlphaMode::Blend,
@@ -283,15 +240,5 @@ fn show_cloth(
         && let Some(mut mesh) = meshes.get_mut(&view.0)
     {
         *mesh = patch_mesh(&cover.cloth.mesh(), faces);
-    }
-}
-
-/// The opening, along the cut.
-fn draw_opening(mut gizmos: Gizmos, tests: Query<(&CoverMesh, &Uncovering)>) {
-    for (cover, test) in &tests {
-        let p = &cover.cloth.positions;
-        for [a, b] in test.0.opening_edges() {
-            gizmos.line(p[a as usize], p[b as usize], Color::srgb(1.0, 0.2, 0.45));
-        }
     }
 }

@@ -137,9 +137,9 @@ pub fn record_frames(
     else {
         return;
     };
-    // One tick a frame while recording, so every iteration is drawn.
-    commands.insert_resource(TimeUpdateStrategy::FixedTimesteps(1));
     if *asked == 0 {
+        // One tick a frame while recording, so every iteration is drawn.
+        commands.insert_resource(TimeUpdateStrategy::FixedTimesteps(1));
         let scale = window.scale_factor();
         let (w, h) = (window.physical_width(), window.physical_height());
         let left = ((panel.0 * scale) as u32).min(w.saturating_sub(16));

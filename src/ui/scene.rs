@@ -79,32 +79,11 @@ pub fn setup(
             ..default()
         },
     ));
-    commands.spawn((
-        DirectionalLight {
-            illuminance: 9000.0,
-            ..default()
-        },
-        Transform::from_xyz(1.0, 2.0, 1.5).looking_at(Vec3::ZERO, Vec3::Y),
-    ));
-    commands.spawn((
-        DirectionalLight {
-            illuminance: 2500.0,
-            ..default()
-        },
-        Transform::from_xyz(-1.5, 0.5, -1.0).looking_at(Vec3::ZERO, Vec3::Y),
-    ));
-    commands.insert_resource(GlobalAmbientLight {
-        brightness: 300.0,
-        ..default()
+    lights().for_each(|light| {
+        commands.spawn(light);
     });
-    commands.spawn((
-        ModelView,
-        MeshMaterial3d(materials.add(StandardMaterial {
-            base_color: Color::srgb(0.78, 0.62, 0.42),
-            perceptual_roughness: 0.7,
-            ..default()
-        })),
-    ));
+    commands.insert_resource(ambient_light());
+    commands.spawn((ModelView, MeshMaterial3d(materials.add(model_material()))));
     let cover_material = |base_color: Color| StandardMaterial {
         base_color,
         alpha_mode: AlphaMode::Blend,
@@ -143,6 +122,42 @@ pub fn setup(
             ..default()
         })),
     ));
+}
+
+/// The view's key and fill lights (the recording's too).
+pub fn lights() -> impl Iterator<Item = (DirectionalLight, Transform)> {
+    [
+        (9000.0, Vec3::new(1.0, 2.0, 1.5)),
+        (2500.0, Vec3::new(-1.5, 0.5, -1.0)),
+    ]
+    .into_iter()
+    .map(|(illuminance, from)| {
+        let light = DirectionalLight {
+            illuminance,
+            ..default()
+        };
+        (
+            light,
+            Transform::from_translation(from).looking_at(Vec3::ZERO, Vec3::Y),
+        )
+    })
+}
+
+/// The view's ambient light.
+pub fn ambient_light() -> GlobalAmbientLight {
+    GlobalAmbientLight {
+        brightness: 300.0,
+        ..default()
+    }
+}
+
+/// The model's look.
+pub fn model_material() -> StandardMaterial {
+    StandardMaterial {
+        base_color: Color::srgb(0.78, 0.62, 0.42),
+        perceptual_roughness: 0.7,
+        ..default()
+    }
 }
 
 /// A flat-shaded triangle mesh (each face its own vertices), as polygon soups want.
