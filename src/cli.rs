@@ -792,7 +792,7 @@ fn record(
     };
     let (test, frames) =
         coverwright::ui::record::record_uncovering(recording, &video.out, video.fps)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", video.out.display()))?;
+            .map_err(anyhow::Error::msg)?;
     println!("recorded {frames} frames -> {}", video.out.display());
     Ok(test)
 }

@@ -45,8 +45,9 @@ type Frames = Arc<Mutex<Vec<Frame>>>;
 #[derive(Component)]
 struct ClothView;
 
-/// Runs the test of `recording` to its verdict, rendering a frame at its start and after every
-/// iteration, and writes them to `out` at `fps`. Returns the finished test and the frame count.
+/// Runs the test of `recording` to its verdict, rendering a frame after every
+/// iteration, and writes them to `out` at `fps`. Returns the finished test and the frame count;
+/// an error names `out`.
 pub fn record_uncovering(
     recording: Recording,
     out: &Path,
@@ -82,7 +83,8 @@ pub fn record_uncovering(
         .config_mut::<DefaultGizmoConfigGroup>();
     gizmos.line.width = 4.0;
     let target = setup_scene(app.world_mut(), &recording);
-    let (cover, cap) = recording.test.set_up(&mut app)?;
+    let (cover, cap) =
+        (recording.test.set_up(&mut app)).map_err(|e| format!("{}: {e}", out.display()))?;
     let (captions, frames): (Captions, Frames) = Default::default();
     let arrived = frames.clone();
     let mut shown = None;
@@ -115,7 +117,7 @@ pub fn record_uncovering(
         .get::<Uncovering>(cover)
         .map(|t| t.0.clone())
         .filter(|t| t.verdict.is_some())
-        .ok_or_else(|| format!("no verdict after {cap} ticks"))?;
+        .ok_or_else(|| format!("{}: no verdict after {cap} ticks", out.display()))?;
     let asked = captions.lock().expect("captions").len();
     for _ in 0..30 {
         if frames.lock().expect("frames").len() >= asked {
@@ -125,7 +127,11 @@ pub fn record_uncovering(
     }
     let frames = std::mem::take(&mut *frames.lock().expect("frames"));
     if frames.len() != asked {
-        return Err(format!("{} of {asked} frames were rendered", frames.len()));
+        return Err(format!(
+            "{}: {} of {asked} frames were rendered",
+            out.display(),
+            frames.len()
+        ));
     }
     for frame in &frames {
         writer.push(frame).map_err(|e| e.to_string())?;
