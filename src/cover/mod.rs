@@ -5,6 +5,7 @@ pub mod hull;
 mod hull_filter;
 pub mod metrics;
 pub mod offset;
+mod prepare;
 pub mod remesh;
 
 pub use hull::{CoverKind, Hull, HullError, hull};

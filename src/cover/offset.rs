@@ -1,11 +1,12 @@
 //! The target cover C0 (paper 3.2): the resampled hull G with every vertex moved outward along
 //! its normal, so the sewn cover has room around the object.
 //!
-//! G's vertices lie on the hull, but its flat triangles cut a little inside it, so moving them
-//! out by the play alone could leave hull points (object points) outside the cover on a large
-//! or pointed model. Each vertex therefore moves by the play plus the amount the hull stands
-//! out of G around it: the play is room over the hull, and C0 never ends up smaller than the
-//! object. On a draping cover the open border moves only sideways, so it stays on the ground.
+//! G's vertices lie on the hull, but its flat triangles cut a little inside it, and at a crease
+//! a face moves out by less than the vertices around it, so moving them out by the play alone
+//! could leave hull points (object points) outside the cover. Vertices therefore move further
+//! where the hull still comes closer than the play to C0, round after round: the play is room
+//! over the hull, and C0 never ends up smaller than the object. On a draping cover the open
+//! border moves only sideways, so it stays on the ground.
 
 use crate::mesh::TriMesh;
 use crate::mesh::parry_bridge::{Surface, SurfaceError};
@@ -13,73 +14,123 @@ use glam::Vec3;
 
 /// Margin on the measured stand-out, for the normals not being exactly the face normals.
 const STAND_OUT_MARGIN: f32 = 1.15;
+/// Share of the play that every hull point must end up inside C0 (a little under all of it,
+/// so the pushing ends).
+const ROOM_SHARE: f32 = 0.99;
+/// Rounds of pushing out the vertices that hull points still stand out of.
+const PUSH_ROUNDS: usize = 4;
+/// Smallest cosine between a vertex's direction of travel and a face it pushes out: at a sharp
+/// crease the face moves out only by this share of the vertex's move.
+const MIN_PUSH_COS: f32 = 0.2;
 
-/// Moves each vertex of `g` outward along its angle-weighted normal by `play_mm` plus how far
-/// `hull` stands out of G's faces around it. Vertices on the border (a draping cover's bottom)
-/// move within the ground plane only.
+/// Moves each vertex of `g` outward along its angle-weighted normal by `play_mm`, and further
+/// wherever `hull` comes closer than the play to the faces around it (at creases, where a face
+/// moves out by less than its vertices, and where G cuts inside the hull), until every hull
+/// vertex and every point sampled on the hull's edges and faces lies the play inside C0.
+/// Vertices on the border (a draping cover's bottom) move within the ground plane only.
 pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, SurfaceError> {
     let normals = g.vertex_normals();
-    let stand_out = stand_out(g, hull)?;
     let mut on_border = vec![false; g.positions.len()];
     for [a, b] in g.boundary_edges() {
         on_border[a as usize] = true;
         on_border[b as usize] = true;
     }
-    let positions = (0..g.positions.len())
-        .map(|v| {
-            let n = normals[v];
-            let direction = if on_border[v] {
+    let directions: Vec<Vec3> = normals
+        .iter()
+        .zip(&on_border)
+        .map(|(&n, &border)| {
+            if border {
                 Vec3::new(n.x, 0.0, n.z).normalize_or_zero()
             } else {
                 n
-            };
-            g.positions[v] + direction * (play_mm + STAND_OUT_MARGIN * stand_out[v])
+            }
         })
         .collect();
-    Ok(TriMesh {
-        positions,
-        faces: g.faces.clone(),
-    })
-}
-
-/// Per vertex of `g`, the largest distance by which a hull vertex or a point on a hull edge
-/// lies outside a face of G that uses the vertex or one of its neighbours.
-fn stand_out(g: &TriMesh, hull: &TriMesh) -> Result<Vec<f32>, SurfaceError> {
-    let surface = Surface::new(g)?;
-    let normals = g.face_normals();
-    let mut out = vec![0.0f32; g.positions.len()];
     let spacing = crate::cover::metrics::quality(g)
         .mean_edge_mm
         .max(f32::MIN_POSITIVE)
         / 4.0;
-    for p in hull_points(hull, spacing) {
+    let points = hull_points(hull, spacing);
+    let mut push = vec![play_mm; g.positions.len()];
+    let moved = |push: &[f32]| TriMesh {
+        positions: (0..g.positions.len())
+            .map(|v| g.positions[v] + directions[v] * push[v])
+            .collect(),
+        faces: g.faces.clone(),
+    };
+    let mut c0 = moved(&push);
+    for _ in 0..PUSH_ROUNDS {
+        let out = stand_out(&c0, &directions, &points, ROOM_SHARE * play_mm)?;
+        if out.iter().all(|&o| o <= 0.0) {
+            break;
+        }
+        for (p, o) in push.iter_mut().zip(out) {
+            *p += STAND_OUT_MARGIN * o;
+        }
+        c0 = moved(&push);
+    }
+    Ok(c0)
+}
+
+/// Per vertex of `mesh`, how much further along its direction of travel it must move for every
+/// point of `points` to lie at least `room` inside the faces that use the vertex or one of its
+/// neighbours.
+fn stand_out(
+    mesh: &TriMesh,
+    directions: &[Vec3],
+    points: &[Vec3],
+    room: f32,
+) -> Result<Vec<f32>, SurfaceError> {
+    let surface = Surface::new(mesh)?;
+    let normals = mesh.face_normals();
+    let mut face_out = vec![0.0f32; mesh.faces.len()];
+    for &p in points {
         let (q, face) = surface.closest_point(p);
-        let outside = (p - q).dot(normals[face as usize]);
-        if outside > 0.0 {
-            for &v in &g.faces[face as usize] {
-                out[v as usize] = out[v as usize].max(outside);
+        let outside = (p - q).dot(normals[face as usize]) + room;
+        face_out[face as usize] = face_out[face as usize].max(outside);
+    }
+    // Spread to the neighbouring faces, so a face is pushed out wholly, not at one corner.
+    let mut vertex_out = vec![0.0f32; mesh.positions.len()];
+    for (f, face) in mesh.faces.iter().enumerate() {
+        for &v in face {
+            vertex_out[v as usize] = vertex_out[v as usize].max(face_out[f]);
+        }
+    }
+    let mut out = vec![0.0f32; mesh.positions.len()];
+    for (f, face) in mesh.faces.iter().enumerate() {
+        let needed = face
+            .iter()
+            .map(|&v| vertex_out[v as usize])
+            .fold(0.0, f32::max);
+        if needed > 0.0 {
+            for &v in face {
+                let cos = directions[v as usize].dot(normals[f]).max(MIN_PUSH_COS);
+                out[v as usize] = out[v as usize].max(needed / cos);
             }
         }
     }
-    // Spread to the one-ring, so a face is pushed out wholly, not at one corner.
-    let mut spread = out.clone();
-    for f in &g.faces {
-        let m = f.iter().map(|&v| out[v as usize]).fold(0.0, f32::max);
-        for &v in f {
-            spread[v as usize] = spread[v as usize].max(m);
-        }
-    }
-    Ok(spread)
+    Ok(out)
 }
 
-/// The hull's vertices and points along its edges about `spacing` apart: where its folds
-/// stand out of a coarser mesh.
-pub(crate) fn hull_points(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
+/// The hull's vertices, points along its edges about `spacing` apart (where its folds stand
+/// out of a coarser mesh) and points inside its faces twice as far apart (where a slightly
+/// dented C0 could let the object through).
+fn hull_points(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
     let mut points = hull.positions.clone();
     for [a, b] in hull.edges() {
         let (pa, pb) = (hull.positions[a as usize], hull.positions[b as usize]);
         let n = ((pa - pb).length() / spacing).ceil().min(64.0) as usize;
         points.extend((1..n).map(|i| pa.lerp(pb, i as f32 / n as f32)));
+    }
+    for f in 0..hull.faces.len() {
+        let [a, b, c] = hull.triangle(f);
+        let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+        let n = (longest / (2.0 * spacing)).ceil().min(64.0) as usize;
+        for i in 1..n {
+            for j in 1..n - i {
+                points.push(a + (b - a) * (i as f32 / n as f32) + (c - a) * (j as f32 / n as f32));
+            }
+        }
     }
     points
 }

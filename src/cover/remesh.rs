@@ -2,7 +2,11 @@
 //! 1992), by isotropic remeshing (Botsch & Kobbelt 2004): split edges longer than 4/3 L,
 //! collapse edges shorter than 4/5 L, flip edges toward valence 6, relax vertices tangentially
 //! and project them back onto the hull. The hull's sharp edges (creases) and corners are kept:
-//! crease vertices slide only along creases, corners never move.
+//! crease vertices slide only along creases, corners never move. What counts as sharp depends
+//! on the target size: a fold is a crease when triangles spanning it would cut off more than
+//! the tolerance; thin bevels are merged into one fold first ([`super::prepare`]); and of two
+//! creases running side by side too close for good triangles between them, only the sharper
+//! is kept, or they meet in a corner.
 
 use crate::mesh::parry_bridge::{Surface, SurfaceError};
 use crate::mesh::{TriMesh, sorted_edge, triangle_area, triangle_normal};
@@ -91,12 +95,21 @@ pub enum RemeshError {
 
 /// Largest turn (degrees) of a crease line at a vertex before the vertex becomes a corner.
 const CORNER_TURN_DEG: f32 = 30.0;
-/// Folds sharper than this (degrees) are creases that G keeps.
+/// Folds sharper than this (degrees) are always creases that G keeps.
 const CREASE_DEG: f32 = 30.0;
+/// Folds sharper than this (degrees) may be creases, if the tolerance needs them.
+const MIN_CREASE_DEG: f32 = 15.0;
 /// The smallest edge the sizing field asks for, as a share of the target edge L.
 const MIN_SIZE: f32 = 0.5;
 /// How fast the sizing field may grow with distance from a curved spot.
 const SIZE_GRADING: f32 = 0.5;
+/// Hull edges shorter than this share of L are collapsed before remeshing (see
+/// [`super::prepare`]).
+const BEVEL: f32 = 0.3;
+/// Crease vertices of two creases closer than this share of their wanted edge length merge.
+const CLOSE_CREASES: f32 = 0.3;
+/// Closing rounds of relaxation and Delaunay flips, after the last split and collapse.
+const FINAL_ROUNDS: usize = 3;
 /// Step size of the tangential relaxation.
 const RELAX_STEP: f32 = 0.6;
 /// Smallest cosine between face normals that a flip or collapse may create.
@@ -115,10 +128,12 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
     if !(area > 0.0) {
         return Err(RemeshError::NoArea);
     }
-    let surface = Surface::new(hull)?;
     // Equilateral triangles of side L, about two per vertex, cover the area.
     let mut target = (2.0 * area / (3f32.sqrt() * opts.target_vertices as f32)).sqrt();
     let diagonal = crate::mesh::Aabb::of(&hull.positions).map_or(0.0, |b| b.diagonal());
+    let true_hull = Surface::new(hull)?;
+    let hull = &super::prepare::merge_bevels(hull, BEVEL * target, opts.tolerance * diagonal);
+    let surface = Surface::new(hull)?;
     let mut work = Work::from_hull(hull, target, opts.tolerance * diagonal);
     let tolerance = opts.tolerance * diagonal;
     let probes = stand_out_probes(hull, target, tolerance);
@@ -139,8 +154,11 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
             target *= ratio.sqrt().clamp(0.8, 1.25);
         }
     }
-    work.relax(&surface, 3);
-    work.flip(FlipRule::Delaunay);
+    for _ in 0..FINAL_ROUNDS {
+        work.relax(&surface, 2);
+        work.flip(FlipRule::Delaunay);
+    }
+    work.project_onto(&true_hull);
     let (mesh, kinds) = work.into_mesh();
     Ok(Remeshed {
         mesh,
@@ -168,7 +186,10 @@ impl Work {
     /// crease junctions and the vertices pointed enough that triangles of side `edge` around
     /// them would cut more than `tolerance` off.
     fn from_hull(hull: &TriMesh, edge: f32, tolerance: f32) -> Work {
-        let crease_angle = CREASE_DEG.to_radians();
+        // A fold of angle θ spanned by a triangle of side L stands out of it by about Lθ/4:
+        // folds that would stand out more than the tolerance are creases too.
+        let crease_angle =
+            (4.0 * tolerance / edge).clamp(MIN_CREASE_DEG.to_radians(), CREASE_DEG.to_radians());
         let normals = hull.face_normals();
         let mut edge_faces: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
         for (f, face) in hull.faces.iter().enumerate() {
@@ -179,25 +200,27 @@ impl Work {
                     .push(f);
             }
         }
-        let mut creases: HashSet<[u32; 2]> = HashSet::new();
-        for (&edge, faces) in &edge_faces {
-            let sharp = match faces.as_slice() {
-                [a, b] => {
-                    let (na, nb) = (normals[*a], normals[*b]);
-                    na != Vec3::ZERO
-                        && nb != Vec3::ZERO
-                        && na.dot(nb).clamp(-1.0, 1.0).acos() > crease_angle
-                }
-                _ => true, // a border (draping cover) or a non-manifold edge
-            };
-            if sharp {
-                creases.insert(edge);
-            }
-        }
-        // Hash-set order differs from run to run: walk the creases sorted, so G is the same
-        // for the same hull, bit for bit.
-        let mut sorted_creases: Vec<[u32; 2]> = creases.iter().copied().collect();
+        // Each sharp edge with how sharp it is; a border (draping cover) or a non-manifold
+        // edge counts as sharpest.
+        let mut sharp: Vec<(f32, [u32; 2])> = edge_faces
+            .iter()
+            .filter_map(|(&edge, faces)| {
+                let fold = match faces.as_slice() {
+                    [a, b] if normals[*a] != Vec3::ZERO && normals[*b] != Vec3::ZERO => {
+                        normals[*a].dot(normals[*b]).clamp(-1.0, 1.0).acos()
+                    }
+                    [_, _] => 0.0,
+                    _ => f32::INFINITY,
+                };
+                (fold > crease_angle).then_some((fold, edge))
+            })
+            .collect();
+        // Sorted (hash-map order differs from run to run, and G must be the same for the
+        // same hull, bit for bit), sharpest first.
+        sharp.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+        let mut sorted_creases = apart_creases(hull, &sharp, BEVEL * edge);
         sorted_creases.sort_unstable();
+        let creases: HashSet<[u32; 2]> = sorted_creases.iter().copied().collect();
         let mut crease_dirs: Vec<Vec<Vec3>> = vec![Vec::new(); hull.positions.len()];
         for &[a, b] in &sorted_creases {
             let d = (hull.positions[b as usize] - hull.positions[a as usize]).normalize_or_zero();
@@ -405,15 +428,20 @@ impl Work {
         let mut vf = self.vertex_faces();
         let mut face_alive = vec![true; self.faces.len()];
         let mut vertex_alive = vec![true; self.pos.len()];
-        let mut short: Vec<(f32, [u32; 2])> = TriMesh {
+        let topology = TriMesh {
             positions: Vec::new(),
             faces: self.faces.clone(),
+        };
+        let mut on_border = vec![false; self.pos.len()];
+        for v in topology.boundary_edges().into_iter().flatten() {
+            on_border[v as usize] = true;
         }
-        .edges()
-        .into_iter()
-        .map(|[a, b]| (self.len(a, b) / self.wanted(a, b), [a, b]))
-        .filter(|(ratio, _)| *ratio < 4.0 / 5.0)
-        .collect();
+        let mut short: Vec<(f32, [u32; 2])> = topology
+            .edges()
+            .into_iter()
+            .map(|[a, b]| (self.len(a, b) / self.wanted(a, b), [a, b]))
+            .filter(|(ratio, _)| *ratio < 4.0 / 5.0)
+            .collect();
         short.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
         for (_, [a, b]) in short {
             if !vertex_alive[a as usize]
@@ -430,11 +458,18 @@ impl Work {
             if shared.is_empty() {
                 continue;
             }
-            let Some((removed, kept, target)) = self.collapse_plan(a, b) else {
+            let Some((removed, kept, target)) = self.collapse_plan(a, b, &on_border) else {
                 continue;
             };
             if !self.collapse_is_safe(removed, kept, target, &shared, &vf) {
                 continue;
+            }
+            // Two creases meeting in one vertex make it a corner.
+            if self.kind[removed as usize] == VertexKind::Crease
+                && self.kind[kept as usize] == VertexKind::Crease
+                && !self.creases.contains(&sorted_edge(a, b))
+            {
+                self.kind[kept as usize] = VertexKind::Corner;
             }
             // Carry the removed vertex's creases over to the kept one.
             for x in neighbours(&self.faces, &vf[removed as usize], removed) {
@@ -469,16 +504,24 @@ impl Work {
     }
 
     /// Which end of edge (a, b) goes, which stays, and where the kept one ends up; `None` when
-    /// the constraints forbid the collapse.
-    fn collapse_plan(&self, a: u32, b: u32) -> Option<(u32, u32, Vec3)> {
+    /// the constraints forbid the collapse. A vertex on the open border (`on_border`) stays.
+    fn collapse_plan(&self, a: u32, b: u32, on_border: &[bool]) -> Option<(u32, u32, Vec3)> {
         let (ka, kb) = (self.kind[a as usize], self.kind[b as usize]);
         let along_crease = self.creases.contains(&sorted_edge(a, b));
         let mid = 0.5 * (self.pos[a as usize] + self.pos[b as usize]);
+        // Creases this close together leave only slivers between them: they meet instead, in
+        // the vertex on the border if there is one.
+        let close = self.len(a, b) < CLOSE_CREASES * self.wanted(a, b);
+        let (ba, bb) = (on_border[a as usize], on_border[b as usize]);
         use VertexKind::*;
         match (ka, kb) {
             (Corner, Corner) => None,
             (Free, Free) => Some((a, b, mid)),
             (Crease, Crease) if along_crease => Some((a, b, mid)),
+            (Crease, Crease) if close && !ba => Some((a, b, self.pos[b as usize])),
+            (Crease, Crease) if close && !bb => Some((b, a, self.pos[a as usize])),
+            (Crease, Corner) if close && !ba => Some((a, b, self.pos[b as usize])),
+            (Corner, Crease) if close && !bb => Some((b, a, self.pos[a as usize])),
             (Crease, Crease) => None,
             (Free, _) => Some((a, b, self.pos[b as usize])),
             (_, Free) => Some((b, a, self.pos[a as usize])),
@@ -526,7 +569,8 @@ impl Work {
                 }
             });
             let (n0, n1) = (triangle_normal(before), triangle_normal(after));
-            if n1 == Vec3::ZERO || n0.dot(n1) < MIN_NORMAL_COS {
+            // A face with no area yet has no normal to keep; the collapse may mend it.
+            if n1 == Vec3::ZERO || (n0 != Vec3::ZERO && n0.dot(n1) < MIN_NORMAL_COS) {
                 return false;
             }
         }
@@ -769,6 +813,16 @@ impl Work {
         Ok(())
     }
 
+    /// Moves every vertex but the corners to its closest point on `hull`: G was remeshed
+    /// on the hull with its bevels merged, which lies slightly inside the hull itself.
+    fn project_onto(&mut self, hull: &Surface) {
+        for (p, kind) in self.pos.iter_mut().zip(&self.kind) {
+            if *kind != VertexKind::Corner {
+                *p = hull.closest_point(*p).0;
+            }
+        }
+    }
+
     /// The closest point on a hull crease running roughly along `direction`.
     fn project_to_crease(&self, p: Vec3, direction: Vec3) -> Vec3 {
         let mut best = (f32::INFINITY, p);
@@ -842,7 +896,7 @@ fn stand_out_probes(hull: &TriMesh, edge: f32, tolerance: f32) -> Probes {
 
 /// 2π minus the sum of the face angles at each vertex (π minus it on a border): how pointed
 /// the surface is there.
-fn angle_deficits(mesh: &TriMesh) -> Vec<f32> {
+pub(super) fn angle_deficits(mesh: &TriMesh) -> Vec<f32> {
     let mut sum = vec![0.0f32; mesh.positions.len()];
     for f in 0..mesh.faces.len() {
         let tri = mesh.triangle(f);
@@ -884,6 +938,34 @@ fn pointed_vertices(hull: &TriMesh, edge: f32, tolerance: f32) -> Vec<bool> {
         }
     }
     tip
+}
+
+/// The sharp edges `sharp` (sharpest first) that G keeps as creases: of two creases running
+/// side by side closer than `apart`, G can keep only one without slivers between them, so
+/// an edge lying mostly within `apart` of a sharper kept one is dropped.
+fn apart_creases(hull: &TriMesh, sharp: &[(f32, [u32; 2])], apart: f32) -> Vec<[u32; 2]> {
+    let segment = |[a, b]: [u32; 2]| (hull.positions[a as usize], hull.positions[b as usize]);
+    let distance = |p: Vec3, (a, b): (Vec3, Vec3)| {
+        let ab = b - a;
+        let t = ((p - a).dot(ab) / ab.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
+        (a + t * ab - p).length()
+    };
+    let mut kept: Vec<[u32; 2]> = Vec::new();
+    for &(fold, edge) in sharp {
+        let (a, b) = segment(edge);
+        // Samples inside the edge, about `apart` apart; the ends are shared with neighbours.
+        let n = ((a - b).length() / apart).ceil().max(2.0) as usize;
+        let near = (1..n)
+            .filter(|&i| {
+                let p = a.lerp(b, i as f32 / n as f32);
+                kept.iter().any(|&k| distance(p, segment(k)) < apart)
+            })
+            .count();
+        if fold.is_infinite() || 2 * near < n - 1 {
+            kept.push(edge);
+        }
+    }
+    kept
 }
 
 /// The vertices around `v`, from the faces `around` that use it, each once, in a stable order.

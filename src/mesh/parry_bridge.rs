@@ -53,3 +53,10 @@ impl Surface {
         self.shape.cast_local_ray(&ray, max_distance, false)
     }
 }
+
+/// Distance from `p` to the triangle `tri` (its closest point, edges and corners included).
+pub fn triangle_distance(p: Vec3, [a, b, c]: [Vec3; 3]) -> f32 {
+    use parry3d::query::PointQuery;
+    let triangle = parry3d::shape::Triangle::new(to_parry(a), to_parry(b), to_parry(c));
+    triangle.distance_to_local_point(to_parry(p), true)
+}
