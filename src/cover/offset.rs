@@ -122,13 +122,29 @@ fn hull_points(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
         let n = ((pa - pb).length() / spacing).ceil().min(64.0) as usize;
         points.extend((1..n).map(|i| pa.lerp(pb, i as f32 / n as f32)));
     }
+    // From the end of a face's shortest edge, a grid along that edge and the next: as many
+    // points as the face's area needs, however thin the face.
+    let step = 2.0 * spacing;
     for f in 0..hull.faces.len() {
-        let [a, b, c] = hull.triangle(f);
-        let longest = (b - a).length().max((c - b).length()).max((a - c).length());
-        let n = (longest / (2.0 * spacing)).ceil().min(64.0) as usize;
+        let [p0, p1, p2] = hull.triangle(f);
+        let lengths = [(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()];
+        let shortest = (0..3)
+            .min_by(|&i, &j| lengths[i].total_cmp(&lengths[j]))
+            .unwrap_or(0);
+        let corners = [p0, p1, p2];
+        let (a, b, c) = (
+            corners[shortest],
+            corners[(shortest + 1) % 3],
+            corners[(shortest + 2) % 3],
+        );
+        let n = ((b - a).length() / step).ceil().min(64.0) as usize;
+        let m = ((c - a).length() / step).ceil().min(64.0) as usize;
         for i in 1..n {
-            for j in 1..n - i {
-                points.push(a + (b - a) * (i as f32 / n as f32) + (c - a) * (j as f32 / n as f32));
+            for j in 1..m {
+                let (u, v) = (i as f32 / n as f32, j as f32 / m as f32);
+                if u + v < 1.0 {
+                    points.push(a + (b - a) * u + (c - a) * v);
+                }
             }
         }
     }
