@@ -1,6 +1,7 @@
 //! Benchmarks of the cover stages: a million-point cloud from file to a 2000-vertex C0, the
 //! convex hull with and without the extreme-point filter (parry alone is the baseline),
-//! load + hull + remesh + offset for each shared mesh when `../shared/meshes` is present, and
+//! load + hull + remesh + offset for each shared mesh when `../shared/meshes` is present (in
+//! the units the tests read them in), and
 //! the automatic segmentation of a 2000-vertex cover (one region-growing pass is the baseline).
 
 use coverwright::cover::{self, CoverParams};
@@ -8,7 +9,11 @@ use coverwright::mesh::io::{self, LoadOptions};
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+/// The shared meshes, each read in its own unit as the tests read it.
+#[path = "../tests/suite/shared_meshes.rs"]
+mod shared;
 
 /// A scan-like cloud: points on and just under the surface of a rounded box, with noise.
 fn scan_cloud(count: usize) -> Vec<Vec3> {
@@ -81,26 +86,16 @@ fn million_points(c: &mut Criterion) {
 }
 
 fn shared_meshes(c: &mut Criterion) {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        eprintln!("skipping shared meshes: {} is absent", dir.display());
+    let Some(dir) = shared::shared_meshes() else {
         return;
     };
-    let mut files: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e != "md"))
-        .collect();
-    files.sort();
     let mut group = c.benchmark_group("shared_mesh_cover_1000");
     group.sample_size(10);
-    for file in files {
-        let name = file
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
+    for (name, options) in shared::shared_mesh_list() {
+        let file = dir.join(name);
         group.bench_function(name, |b| {
             b.iter(|| {
-                let model = io::load(&file, &LoadOptions::default()).expect("load");
+                let model = io::load(&file, &options).expect("load");
                 black_box(cover::build(&model.points, &CoverParams::default()).expect("cover"))
             })
         });

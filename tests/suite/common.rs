@@ -3,11 +3,11 @@
 
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::mesh::TriMesh;
-use coverwright::mesh::io::{LoadOptions, Unit, UpAxis};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::path::PathBuf;
+
+pub use crate::shared_meshes::{shared_mesh_list, shared_meshes};
 
 /// A seeded random generator: the same test, the same numbers.
 pub fn rng(seed: u64) -> ChaCha8Rng {
@@ -86,37 +86,6 @@ pub fn random_cloud(count: usize, gaussian: bool, seed: u64) -> Vec<Vec3> {
             }
         })
         .collect()
-}
-
-/// The folder of meshes shared by the team, if this checkout has it.
-pub fn shared_meshes() -> Option<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "skipping the shared meshes: {} is absent (it is not part of a fresh clone)",
-            dir.display()
-        );
-        None
-    }
-}
-
-/// The shared meshes with a sensible unit and up axis each.
-pub fn shared_mesh_list() -> Vec<(&'static str, LoadOptions)> {
-    let opts = |unit, up| LoadOptions {
-        unit: Some(unit),
-        up,
-    };
-    vec![
-        ("teapot_solid.stl", opts(Unit::Cm, UpAxis::Z)),
-        ("spot.obj", opts(Unit::In, UpAxis::Y)),
-        ("cesium_milk_truck.glb", LoadOptions::default()),
-        ("boombox.glb", opts(Unit::M, UpAxis::Y)),
-        ("water_bottle.obj", opts(Unit::M, UpAxis::Y)),
-        ("lantern.stl", opts(Unit::M, UpAxis::Y)),
-        ("milk_carton_scan.ply", opts(Unit::M, UpAxis::Y)),
-    ]
 }
 
 /// Generalised winding number of `p` with respect to a closed mesh: 1 inside, 0 outside.
@@ -208,7 +177,7 @@ pub fn subsample(points: &[Vec3], n: usize) -> Vec<Vec3> {
 }
 
 /// A fresh empty folder for one test.
-pub fn temp_dir(name: &str) -> PathBuf {
+pub fn temp_dir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("coverwright-test-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("temp dir");
