@@ -50,7 +50,9 @@ pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, Surf
         .mean_edge_mm
         .max(f32::MIN_POSITIVE)
         / 4.0;
-    let points = hull_points(hull, spacing);
+    // G's own vertices lie on the hull too: C0 must hold them with the same room.
+    let mut points = hull_points(hull, spacing);
+    points.extend_from_slice(&g.positions);
     let mut push = vec![play_mm; g.positions.len()];
     let moved = |push: &[f32]| TriMesh {
         positions: (0..g.positions.len())

@@ -53,7 +53,74 @@ pub fn auto_segment(mesh: &TriMesh, opts: &AutoOptions) -> Result<Segmentation, 
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let seeds = spread_seeds(&fit, &everything, opts.patches, &mut rng);
     let labels = lloyd(&fit, &adjacency, &everything, seeds, opts.iterations);
-    Ok(repair(mesh, &fit, &adjacency, labels))
+    let mut segmentation = repair(mesh, &fit, &adjacency, labels);
+    smooth_seams(mesh, &adjacency, &mut segmentation.labels);
+    Ok(segmentation)
+}
+
+/// Most rounds of [`smooth_seams`].
+const SMOOTHING_ROUNDS: usize = 8;
+
+/// Evens out jagged seams: a face whose neighbours across two or three of its edges lie in one
+/// other patch moves to that patch, as long as both patches stay disks. Region growing leaves
+/// such ears and notches along seams; a flattened notch nearly closes on itself, and an ear
+/// is a spike to cut and sew.
+fn smooth_seams(mesh: &TriMesh, adjacency: &[[u32; 3]], labels: &mut [PatchId]) {
+    for _ in 0..SMOOTHING_ROUNDS {
+        let mut moved = false;
+        for f in 0..labels.len() {
+            let own = labels[f];
+            let others: Vec<PatchId> = adjacency[f]
+                .iter()
+                .filter(|&&g| g != u32::MAX && labels[g as usize] != own)
+                .map(|&g| labels[g as usize])
+                .collect();
+            let Some(&into) = others.first() else {
+                continue;
+            };
+            if others.len() < 2 || others.iter().any(|&o| o != into) {
+                continue;
+            }
+            let faces_of = |label: PatchId, labels: &[PatchId]| -> Vec<u32> {
+                (0..labels.len() as u32)
+                    .filter(|&g| labels[g as usize] == label)
+                    .collect()
+            };
+            labels[f] = into;
+            let left = faces_of(own, labels);
+            if !left.is_empty() && is_disk(mesh, &left) && is_disk(mesh, &faces_of(into, labels)) {
+                moved = true;
+            } else {
+                labels[f] = own;
+            }
+        }
+        if !moved {
+            return;
+        }
+    }
+}
+
+/// Whether `faces` form one disk: one border loop, Euler characteristic 1, and no vertex where
+/// the border touches itself.
+fn is_disk(mesh: &TriMesh, faces: &[u32]) -> bool {
+    if topology(mesh, faces) != (1, 1) {
+        return false;
+    }
+    let mut uses: std::collections::HashMap<[u32; 2], u32> = Default::default();
+    for &f in faces {
+        let face = mesh.faces[f as usize];
+        for i in 0..3 {
+            *uses
+                .entry(crate::mesh::sorted_edge(face[i], face[(i + 1) % 3]))
+                .or_default() += 1;
+        }
+    }
+    let mut border_edges: std::collections::HashMap<u32, u32> = Default::default();
+    for (&[a, b], _) in uses.iter().filter(|(_, n)| **n == 1) {
+        *border_edges.entry(a).or_default() += 1;
+        *border_edges.entry(b).or_default() += 1;
+    }
+    border_edges.values().all(|&n| n == 2)
 }
 
 /// Splits the patches of `segmentation` that are not disks until every patch is one (or the

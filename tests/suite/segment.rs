@@ -133,6 +133,64 @@ fn automatic_patches_are_disks_on_every_shape() {
     }
 }
 
+/// Faces that stick out of their patch into one other: two or three of their neighbours lie
+/// in that patch (an ear of this patch, or a notch in the other).
+fn jagged_faces(mesh: &TriMesh, segmentation: &Segmentation) -> usize {
+    let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
+    for (f, face) in mesh.faces.iter().enumerate() {
+        for i in 0..3 {
+            by_edge
+                .entry(sorted_edge(face[i], face[(i + 1) % 3]))
+                .or_default()
+                .push(f);
+        }
+    }
+    (0..mesh.faces.len())
+        .filter(|&f| {
+            let face = mesh.faces[f];
+            let own = segmentation.labels[f];
+            let others: Vec<PatchId> = (0..3)
+                .filter_map(|i| {
+                    by_edge[&sorted_edge(face[i], face[(i + 1) % 3])]
+                        .iter()
+                        .find(|&&g| g != f)
+                        .map(|&g| segmentation.labels[g])
+                })
+                .filter(|&l| l != own)
+                .collect();
+            others.len() >= 2 && others.iter().all(|&o| o == others[0])
+        })
+        .count()
+}
+
+#[test]
+fn automatic_seams_have_no_ears_or_notches() {
+    for (name, points) in [
+        ("sphere", sphere_points(50.0, 3000, 2)),
+        ("demo camera", coverwright::mesh::demo::camera().positions),
+    ] {
+        for (kind, k) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
+            let mesh = cover_of(&points, kind);
+            for seed in 0..3 {
+                let segmentation = auto_segment(
+                    &mesh,
+                    &AutoOptions {
+                        patches: k,
+                        seed,
+                        ..Default::default()
+                    },
+                )
+                .unwrap();
+                let jagged = jagged_faces(&mesh, &segmentation);
+                assert_eq!(
+                    jagged, 0,
+                    "{name} {kind:?} seed {seed}: {jagged} ears or notches"
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn shared_meshes_segment_into_disks() {
     let Some(dir) = shared_meshes() else { return };
