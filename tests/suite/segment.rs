@@ -1,5 +1,5 @@
-//! Segmentation into patches and seams: partition, disks, seams that match the labels,
-//! determinism per seed, a box's six sides, and rings reported rather than accepted.
+//! Segmentation into patches and seams: partition, disks, seams that match the labels and
+//! run without ears or notches, determinism per seed, a box's six sides, and rings reported rather than accepted.
 
 use crate::common::*;
 use coverwright::cover::{self, CoverKind, CoverParams};
@@ -128,6 +128,11 @@ fn automatic_patches_are_disks_on_every_shape() {
                     &mesh,
                     &segmentation,
                 );
+                let jagged = jagged_faces(&mesh, &segmentation);
+                assert_eq!(
+                    jagged, 0,
+                    "{name} {kind:?} seed {seed}: {jagged} ears or notches along the seams"
+                );
             }
         }
     }
@@ -161,34 +166,6 @@ fn jagged_faces(mesh: &TriMesh, segmentation: &Segmentation) -> usize {
             others.len() >= 2 && others.iter().all(|&o| o == others[0])
         })
         .count()
-}
-
-#[test]
-fn automatic_seams_have_no_ears_or_notches() {
-    for (name, points) in [
-        ("sphere", sphere_points(50.0, 3000, 2)),
-        ("demo camera", coverwright::mesh::demo::camera().positions),
-    ] {
-        for (kind, k) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
-            let mesh = cover_of(&points, kind);
-            for seed in 0..3 {
-                let segmentation = auto_segment(
-                    &mesh,
-                    &AutoOptions {
-                        patches: k,
-                        seed,
-                        ..Default::default()
-                    },
-                )
-                .unwrap();
-                let jagged = jagged_faces(&mesh, &segmentation);
-                assert_eq!(
-                    jagged, 0,
-                    "{name} {kind:?} seed {seed}: {jagged} ears or notches"
-                );
-            }
-        }
-    }
 }
 
 #[test]
