@@ -104,7 +104,7 @@ impl CubeMap {
             .iter()
             .map(|v| (*v - centre).length())
             .fold(0.0, f32::max);
-        if !(scale > 0.0) {
+        if scale.is_nan() || scale <= 0.0 {
             return None;
         }
         let mut planes = Vec::with_capacity(faces.len());
@@ -203,7 +203,7 @@ fn neighbours(cell: usize) -> Vec<usize> {
 /// The direction through cube face `face` at cell coordinates (u, v) (may lie past the edge).
 fn direction_of(face: usize, u: f32, v: f32) -> Vec3 {
     let (u, v) = (u / CELLS as f32 * 2.0 - 1.0, v / CELLS as f32 * 2.0 - 1.0);
-    let (s, a, b) = (if face % 2 == 0 { 1.0 } else { -1.0 }, u, v);
+    let (s, a, b) = (if face.is_multiple_of(2) { 1.0 } else { -1.0 }, u, v);
     match face / 2 {
         0 => Vec3::new(s, a, b),
         1 => Vec3::new(a, s, b),

@@ -125,7 +125,7 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
         });
     }
     let area = hull.area();
-    if !(area > 0.0) {
+    if area.is_nan() || area <= 0.0 {
         return Err(RemeshError::NoArea);
     }
     // Equilateral triangles of side L, about two per vertex, cover the area.
@@ -311,8 +311,8 @@ impl Work {
         }
         let vf = self.vertex_faces();
         for _ in 0..2 {
-            for v in 0..self.pos.len() {
-                for x in neighbours(&self.faces, &vf[v], v as u32) {
+            for (v, around) in vf.iter().enumerate() {
+                for x in neighbours(&self.faces, around, v as u32) {
                     let graded = self.size[x as usize] + SIZE_GRADING * self.len(v as u32, x);
                     self.size[v] = self.size[v].min(graded);
                 }

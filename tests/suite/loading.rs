@@ -153,7 +153,7 @@ fn gltf_parts(m: &TriMesh, uri: Option<String>) -> (String, Vec<u8>) {
 /// Packs a glTF JSON document and its buffer into a GLB container.
 pub fn glb(json: &str, bin: &[u8]) -> Vec<u8> {
     let mut json = json.as_bytes().to_vec();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let mut out = Vec::new();
