@@ -176,14 +176,7 @@ impl Merge {
     }
 
     fn neighbours(&self, v: u32) -> Vec<u32> {
-        let mut out: Vec<u32> = self.vertex_faces[v as usize]
-            .iter()
-            .flat_map(|&f| self.faces[f as usize])
-            .filter(|&x| x != v)
-            .collect();
-        out.sort_unstable();
-        out.dedup();
-        out
+        super::remesh::neighbours(&self.faces, &self.vertex_faces[v as usize], v)
     }
 
     fn live_edges(&self) -> Vec<[u32; 2]> {

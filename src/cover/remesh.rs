@@ -131,11 +131,11 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
     // Equilateral triangles of side L, about two per vertex, cover the area.
     let mut target = (2.0 * area / (3f32.sqrt() * opts.target_vertices as f32)).sqrt();
     let diagonal = crate::mesh::Aabb::of(&hull.positions).map_or(0.0, |b| b.diagonal());
-    let true_hull = Surface::new(hull)?;
-    let hull = &super::prepare::merge_bevels(hull, BEVEL * target, opts.tolerance * diagonal);
-    let surface = Surface::new(hull)?;
-    let mut work = Work::from_hull(hull, target, opts.tolerance * diagonal);
     let tolerance = opts.tolerance * diagonal;
+    let true_hull = Surface::new(hull)?;
+    let hull = &super::prepare::merge_bevels(hull, BEVEL * target, tolerance);
+    let surface = Surface::new(hull)?;
+    let mut work = Work::from_hull(hull, target, tolerance);
     let probes = stand_out_probes(hull, target, tolerance);
     for iteration in 0..opts.iterations {
         // The first round starts from the hull itself, which has no error to measure.
@@ -969,7 +969,7 @@ fn apart_creases(hull: &TriMesh, sharp: &[(f32, [u32; 2])], apart: f32) -> Vec<[
 }
 
 /// The vertices around `v`, from the faces `around` that use it, each once, in a stable order.
-fn neighbours(faces: &[[u32; 3]], around: &[u32], v: u32) -> Vec<u32> {
+pub(super) fn neighbours(faces: &[[u32; 3]], around: &[u32], v: u32) -> Vec<u32> {
     let mut out: Vec<u32> = around
         .iter()
         .flat_map(|&f| faces[f as usize])

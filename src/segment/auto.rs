@@ -4,7 +4,7 @@
 //! (variational shape approximation, Cohen-Steiner et al. 2004, with the L2,1 normal metric).
 //! Patches that come out as rings or closed surfaces are split until every patch is a disk.
 
-use super::{PatchId, SegmentError, Segmentation, components, face_adjacency, topology};
+use super::{PatchId, SegmentError, Segmentation, components, face_adjacency, is_disk, topology};
 use crate::mesh::{TriMesh, triangle_area};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
@@ -66,6 +66,10 @@ const SMOOTHING_ROUNDS: usize = 8;
 /// such ears and notches along seams; a flattened notch nearly closes on itself, and an ear
 /// is a spike to cut and sew.
 fn smooth_seams(mesh: &TriMesh, adjacency: &[[u32; 3]], labels: &mut [PatchId]) {
+    let mut faces_of: std::collections::BTreeMap<PatchId, Vec<u32>> = Default::default();
+    for (f, &label) in labels.iter().enumerate() {
+        faces_of.entry(label).or_default().push(f as u32);
+    }
     for _ in 0..SMOOTHING_ROUNDS {
         let mut moved = false;
         for f in 0..labels.len() {
@@ -81,46 +85,24 @@ fn smooth_seams(mesh: &TriMesh, adjacency: &[[u32; 3]], labels: &mut [PatchId]) 
             if others.len() < 2 || others.iter().any(|&o| o != into) {
                 continue;
             }
-            let faces_of = |label: PatchId, labels: &[PatchId]| -> Vec<u32> {
-                (0..labels.len() as u32)
-                    .filter(|&g| labels[g as usize] == label)
-                    .collect()
-            };
-            labels[f] = into;
-            let left = faces_of(own, labels);
-            if !left.is_empty() && is_disk(mesh, &left) && is_disk(mesh, &faces_of(into, labels)) {
+            let left: Vec<u32> = faces_of[&own]
+                .iter()
+                .copied()
+                .filter(|&g| g != f as u32)
+                .collect();
+            let mut grown = faces_of[&into].clone();
+            grown.push(f as u32);
+            if !left.is_empty() && is_disk(mesh, &left) && is_disk(mesh, &grown) {
+                labels[f] = into;
+                faces_of.insert(own, left);
+                faces_of.insert(into, grown);
                 moved = true;
-            } else {
-                labels[f] = own;
             }
         }
         if !moved {
             return;
         }
     }
-}
-
-/// Whether `faces` form one disk: one border loop, Euler characteristic 1, and no vertex where
-/// the border touches itself.
-fn is_disk(mesh: &TriMesh, faces: &[u32]) -> bool {
-    if topology(mesh, faces) != (1, 1) {
-        return false;
-    }
-    let mut uses: std::collections::HashMap<[u32; 2], u32> = Default::default();
-    for &f in faces {
-        let face = mesh.faces[f as usize];
-        for i in 0..3 {
-            *uses
-                .entry(crate::mesh::sorted_edge(face[i], face[(i + 1) % 3]))
-                .or_default() += 1;
-        }
-    }
-    let mut border_edges: std::collections::HashMap<u32, u32> = Default::default();
-    for (&[a, b], _) in uses.iter().filter(|(_, n)| **n == 1) {
-        *border_edges.entry(a).or_default() += 1;
-        *border_edges.entry(b).or_default() += 1;
-    }
-    border_edges.values().all(|&n| n == 2)
 }
 
 /// Splits the patches of `segmentation` that are not disks until every patch is one (or the

@@ -311,6 +311,22 @@ pub(crate) fn components(faces: &[u32], adjacency: &[[u32; 3]], labels: &[PatchI
 
 /// Border loops and Euler characteristic (V - E + F) of the sub-mesh made of `faces`.
 pub(crate) fn topology(mesh: &TriMesh, faces: &[u32]) -> (usize, i64) {
+    topology_and_border(mesh, faces).0
+}
+
+/// Whether `faces` form one disk: one border loop, Euler characteristic 1, and no vertex where
+/// the border touches itself.
+pub(crate) fn is_disk(mesh: &TriMesh, faces: &[u32]) -> bool {
+    let (shape, border) = topology_and_border(mesh, faces);
+    let mut border_edges_at: HashMap<u32, u32> = HashMap::new();
+    for v in border.into_iter().flatten() {
+        *border_edges_at.entry(v).or_default() += 1;
+    }
+    shape == (1, 1) && border_edges_at.values().all(|&n| n == 2)
+}
+
+/// [`topology`], and the border edges it found.
+fn topology_and_border(mesh: &TriMesh, faces: &[u32]) -> ((usize, i64), Vec<[u32; 2]>) {
     let mut edge_count: HashMap<[u32; 2], u32> = HashMap::new();
     let mut vertices: Vec<u32> = Vec::new();
     for &f in faces {
@@ -342,5 +358,5 @@ pub(crate) fn topology(mesh: &TriMesh, faces: &[u32]) -> (usize, i64) {
         .collect();
     roots.sort_unstable();
     roots.dedup();
-    (roots.len(), euler)
+    ((roots.len(), euler), border)
 }

@@ -1,5 +1,6 @@
 //! Segmentation into patches and seams: partition, disks, seams that match the labels and
-//! run without ears or notches, determinism per seed, a box's six sides, and rings reported rather than accepted.
+//! run without ears or notches, determinism per seed, a box's six sides, and rings reported
+//! rather than accepted.
 
 use crate::common::*;
 use coverwright::cover::{self, CoverKind, CoverParams};
