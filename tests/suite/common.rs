@@ -6,6 +6,7 @@ use coverwright::mesh::TriMesh;
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
 
 pub use crate::shared_meshes::{shared_mesh_list, shared_meshes};
 
@@ -86,6 +87,19 @@ pub fn random_cloud(count: usize, gaussian: bool, seed: u64) -> Vec<Vec3> {
             }
         })
         .collect()
+}
+
+/// The faces on each edge of `mesh`, by sorted edge.
+pub fn edge_faces(mesh: &TriMesh) -> HashMap<[u32; 2], Vec<usize>> {
+    let mut map: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
+    for (f, face) in mesh.faces.iter().enumerate() {
+        for i in 0..3 {
+            map.entry(coverwright::mesh::sorted_edge(face[i], face[(i + 1) % 3]))
+                .or_default()
+                .push(f);
+        }
+    }
+    map
 }
 
 /// Generalised winding number of `p` with respect to a closed mesh: 1 inside, 0 outside.

@@ -151,15 +151,7 @@ fn shared_mesh_patches_flatten_shrink_free() {
 
 /// A random connected set of faces grown from a random face, kept if it is a disk.
 fn random_disk(mesh: &TriMesh, rng: &mut impl Rng) -> Option<TriMesh> {
-    let mut edge_faces: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
-    for (f, face) in mesh.faces.iter().enumerate() {
-        for i in 0..3 {
-            edge_faces
-                .entry(sorted_edge(face[i], face[(i + 1) % 3]))
-                .or_default()
-                .push(f);
-        }
-    }
+    let edge_faces = edge_faces(mesh);
     let target = rng.random_range(20..mesh.faces.len() / 2);
     let mut chosen: Vec<usize> = vec![rng.random_range(0..mesh.faces.len())];
     let mut inside: HashSet<usize> = chosen.iter().copied().collect();

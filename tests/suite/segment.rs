@@ -44,15 +44,7 @@ fn check_segmentation(name: &str, mesh: &TriMesh, segmentation: &Segmentation) {
     );
     validate(mesh, segmentation).unwrap_or_else(|e| panic!("{name}: {e}"));
     // Independently: the edges whose two faces have different labels.
-    let mut faces_of: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
-    for (f, face) in mesh.faces.iter().enumerate() {
-        for i in 0..3 {
-            faces_of
-                .entry(sorted_edge(face[i], face[(i + 1) % 3]))
-                .or_default()
-                .push(f);
-        }
-    }
+    let faces_of = edge_faces(mesh);
     let mut between: HashMap<[u32; 2], [PatchId; 2]> = HashMap::new();
     for (edge, faces) in &faces_of {
         if let [f, g] = faces[..] {
@@ -142,15 +134,7 @@ fn automatic_patches_are_disks_on_every_shape() {
 /// Faces that stick out of their patch into one other: two or three of their neighbours lie
 /// in that patch (an ear of this patch, or a notch in the other).
 fn jagged_faces(mesh: &TriMesh, segmentation: &Segmentation) -> usize {
-    let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
-    for (f, face) in mesh.faces.iter().enumerate() {
-        for i in 0..3 {
-            by_edge
-                .entry(sorted_edge(face[i], face[(i + 1) % 3]))
-                .or_default()
-                .push(f);
-        }
-    }
+    let by_edge = edge_faces(mesh);
     (0..mesh.faces.len())
         .filter(|&f| {
             let face = mesh.faces[f];
