@@ -2,11 +2,11 @@
 //! 1992), by isotropic remeshing (Botsch & Kobbelt 2004): split edges longer than 4/3 L,
 //! collapse edges shorter than 4/5 L, flip edges toward valence 6, relax vertices tangentially
 //! and project them back onto the hull. The hull's sharp edges (creases) and corners are kept:
-//! crease vertices slide only along creases, corners never move. What counts as sharp depends
-//! on the target size: a fold is a crease when triangles spanning it would cut off more than
-//! the tolerance; thin bevels are merged into one fold first ([`super::prepare`]); and of two
-//! creases running side by side too close for good triangles between them, only the sharper
-//! is kept, or they meet in a corner.
+//! crease vertices slide only along their own crease, corners never move. What counts as sharp
+//! depends on the target size: a fold is a crease when triangles spanning it would cut off more
+//! than the tolerance; thin bevels are merged into one fold first ([`super::prepare`]); and of
+//! two creases running side by side too close for good triangles between them, only the
+//! sharper is kept, or they meet in a corner.
 
 use crate::mesh::parry_bridge::{Surface, SurfaceError};
 use crate::mesh::{TriMesh, sorted_edge, triangle_area, triangle_normal};
@@ -174,9 +174,11 @@ struct Work {
     size: Vec<f32>,
     faces: Vec<[u32; 3]>,
     kind: Vec<VertexKind>,
-    creases: HashSet<[u32; 2]>,
-    /// Crease segments of the original hull, for projecting crease vertices.
-    segments: Vec<(Vec3, Vec3)>,
+    /// The crease edges, each with the crease curve (run of hull crease edges between two
+    /// corners) it runs along.
+    creases: HashMap<[u32; 2], u32>,
+    /// The hull's crease edges with their curve, for projecting crease vertices.
+    segments: Vec<(Vec3, Vec3, u32)>,
     /// Corners that came from the hull itself (not pinned by snapping).
     hull_corners: usize,
 }
@@ -220,7 +222,6 @@ impl Work {
         sharp.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
         let mut sorted_creases = apart_creases(hull, &sharp, BEVEL * edge);
         sorted_creases.sort_unstable();
-        let creases: HashSet<[u32; 2]> = sorted_creases.iter().copied().collect();
         let mut crease_dirs: Vec<Vec<Vec3>> = vec![Vec::new(); hull.positions.len()];
         for &[a, b] in &sorted_creases {
             let d = (hull.positions[b as usize] - hull.positions[a as usize]).normalize_or_zero();
@@ -242,9 +243,16 @@ impl Work {
                 _ => VertexKind::Corner,
             })
             .collect();
-        let segments: Vec<(Vec3, Vec3)> = sorted_creases
+        let curve = crease_curves(&sorted_creases, &kind);
+        let creases: HashMap<[u32; 2], u32> = sorted_creases
             .iter()
-            .map(|&[a, b]| (hull.positions[a as usize], hull.positions[b as usize]))
+            .copied()
+            .zip(curve.iter().copied())
+            .collect();
+        let segments: Vec<(Vec3, Vec3, u32)> = sorted_creases
+            .iter()
+            .zip(&curve)
+            .map(|(&[a, b], &c)| (hull.positions[a as usize], hull.positions[b as usize], c))
             .collect();
         let size = vec![edge; hull.positions.len()];
         let hull_corners = kind.iter().filter(|&&k| k == VertexKind::Corner).count();
@@ -355,7 +363,7 @@ impl Work {
                         self.pos
                             .push(0.5 * (self.pos[edge[0] as usize] + self.pos[edge[1] as usize]));
                         self.size.push(self.wanted(edge[0], edge[1]));
-                        let on_crease = self.creases.contains(&edge);
+                        let on_crease = self.creases.contains_key(&edge);
                         self.kind.push(if on_crease {
                             VertexKind::Crease
                         } else {
@@ -369,9 +377,9 @@ impl Work {
                 return;
             }
             for (&[a, b], &m) in &midpoint {
-                if self.creases.remove(&[a, b]) {
-                    self.creases.insert(sorted_edge(a, m));
-                    self.creases.insert(sorted_edge(m, b));
+                if let Some(curve) = self.creases.remove(&[a, b]) {
+                    self.creases.insert(sorted_edge(a, m), curve);
+                    self.creases.insert(sorted_edge(m, b), curve);
                 }
             }
             let old = std::mem::take(&mut self.faces);
@@ -467,14 +475,16 @@ impl Work {
             // Two creases meeting in one vertex make it a corner.
             if self.kind[removed as usize] == VertexKind::Crease
                 && self.kind[kept as usize] == VertexKind::Crease
-                && !self.creases.contains(&sorted_edge(a, b))
+                && !self.creases.contains_key(&sorted_edge(a, b))
             {
                 self.kind[kept as usize] = VertexKind::Corner;
             }
             // Carry the removed vertex's creases over to the kept one.
             for x in neighbours(&self.faces, &vf[removed as usize], removed) {
-                if self.creases.remove(&sorted_edge(removed, x)) && x != kept {
-                    self.creases.insert(sorted_edge(kept, x));
+                if let Some(curve) = self.creases.remove(&sorted_edge(removed, x))
+                    && x != kept
+                {
+                    self.creases.insert(sorted_edge(kept, x), curve);
                 }
             }
             for &f in &shared {
@@ -507,7 +517,7 @@ impl Work {
     /// the constraints forbid the collapse. A vertex on the open border (`on_border`) stays.
     fn collapse_plan(&self, a: u32, b: u32, on_border: &[bool]) -> Option<(u32, u32, Vec3)> {
         let (ka, kb) = (self.kind[a as usize], self.kind[b as usize]);
-        let along_crease = self.creases.contains(&sorted_edge(a, b));
+        let along_crease = self.creases.contains_key(&sorted_edge(a, b));
         let mid = 0.5 * (self.pos[a as usize] + self.pos[b as usize]);
         // Creases this close together leave only slivers between them: they meet instead, in
         // the vertex on the border if there is one.
@@ -601,8 +611,11 @@ impl Work {
         self.creases = self
             .creases
             .iter()
-            .map(|&[a, b]| sorted_edge(new_index[a as usize], new_index[b as usize]))
-            .filter(|[a, b]| *a != u32::MAX && *b != u32::MAX)
+            .map(|(&[a, b], &curve)| {
+                let edge = sorted_edge(new_index[a as usize], new_index[b as usize]);
+                (edge, curve)
+            })
+            .filter(|([a, b], _)| *a != u32::MAX && *b != u32::MAX)
             .collect();
         self.pos = pos;
         self.kind = kind;
@@ -633,7 +646,7 @@ impl Work {
         }
         let target = |v: u32| if border.contains(&v) { 4 } else { 6 };
         for [a, b] in edges {
-            if self.creases.contains(&[a, b]) {
+            if self.creases.contains_key(&[a, b]) {
                 continue;
             }
             let shared: Vec<u32> = vf[a as usize]
@@ -744,12 +757,13 @@ impl Work {
                     VertexKind::Crease => {
                         let along: Vec<u32> = around
                             .into_iter()
-                            .filter(|&x| self.creases.contains(&sorted_edge(v as u32, x)))
+                            .filter(|&x| self.creases.contains_key(&sorted_edge(v as u32, x)))
                             .collect();
                         if let [x, y] = along[..] {
                             let (px, py) = (self.pos[x as usize], self.pos[y as usize]);
                             let moved = p + RELAX_STEP * (0.5 * (px + py) - p);
-                            next[v] = self.project_to_crease(moved, (py - px).normalize_or_zero());
+                            let curves = [x, y].map(|z| self.creases[&sorted_edge(v as u32, z)]);
+                            next[v] = self.project_to_crease(moved, curves);
                         }
                     }
                     VertexKind::Corner => {}
@@ -823,27 +837,21 @@ impl Work {
         }
     }
 
-    /// The closest point on a hull crease running roughly along `direction`.
-    fn project_to_crease(&self, p: Vec3, direction: Vec3) -> Vec3 {
+    /// The closest point on the hull crease curves `curves` (those of the vertex's two crease
+    /// edges): a crease vertex stays on its own crease, even where another runs close by, and
+    /// could otherwise slide onto it and lay faces flat along it.
+    fn project_to_crease(&self, p: Vec3, curves: [u32; 2]) -> Vec3 {
         let mut best = (f32::INFINITY, p);
-        let mut best_any = (f32::INFINITY, p);
-        for &(a, b) in &self.segments {
+        for &(a, b, _) in self.segments.iter().filter(|s| curves.contains(&s.2)) {
             let ab = b - a;
             let t = ((p - a).dot(ab) / ab.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
             let q = a + t * ab;
             let d = (q - p).length_squared();
-            if d < best_any.0 {
-                best_any = (d, q);
-            }
-            if d < best.0 && ab.normalize_or_zero().dot(direction).abs() > 0.7 {
+            if d < best.0 {
                 best = (d, q);
             }
         }
-        if best.0.is_finite() {
-            best.1
-        } else {
-            best_any.1
-        }
+        best.1
     }
 
     fn into_mesh(self) -> (TriMesh, Vec<VertexKind>) {
@@ -966,6 +974,27 @@ fn apart_creases(hull: &TriMesh, sharp: &[(f32, [u32; 2])], apart: f32) -> Vec<[
         }
     }
     kept
+}
+
+/// Per crease edge of `creases`, its curve: the run of crease edges it belongs to, joined at
+/// the hull vertices of kind crease (two crease edges meeting nearly straight) and ending at
+/// corners. Numbered by the curve's first edge in `creases`.
+fn crease_curves(creases: &[[u32; 2]], kind: &[VertexKind]) -> Vec<u32> {
+    let mut at: HashMap<u32, Vec<usize>> = HashMap::new();
+    for (i, edge) in creases.iter().enumerate() {
+        for &v in edge {
+            at.entry(v).or_default().push(i);
+        }
+    }
+    let mut curves = crate::mesh::union_find::UnionFind::new(creases.len());
+    for (&v, edges) in &at {
+        if let [i, j] = edges[..]
+            && kind[v as usize] == VertexKind::Crease
+        {
+            curves.union(i, j);
+        }
+    }
+    (0..creases.len()).map(|i| curves.find(i) as u32).collect()
 }
 
 /// The vertices around `v`, from the faces `around` that use it, each once, in a stable order.

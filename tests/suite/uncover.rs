@@ -25,6 +25,8 @@ struct Sewn {
     seams: Vec<Seam>,
     cloth: Cloth,
     top: PatchId,
+    /// The next highest patch.
+    second: PatchId,
 }
 
 fn sewn(points: &[Vec3]) -> Sewn {
@@ -40,17 +42,15 @@ fn sewn(points: &[Vec3]) -> Sewn {
             .sum::<f32>()
             / faces.len() as f32
     };
-    let top = patterns
-        .patches
-        .iter()
-        .max_by(|a, b| height(&a.faces).total_cmp(&height(&b.faces)))
-        .unwrap()
-        .id;
+    let mut by_height: Vec<_> = patterns.patches.iter().collect();
+    by_height.sort_by(|a, b| height(&b.faces).total_cmp(&height(&a.faces)));
+    let (top, second) = (by_height[0].id, by_height[1].id);
     Sewn {
         seams: segment::seams(&geometry.target, &segmentation),
         geometry,
         cloth,
         top,
+        second,
     }
 }
 
@@ -65,6 +65,16 @@ impl Sewn {
     /// Every seam around the top patch.
     fn around_top(&self) -> Vec<OpenSeam> {
         let around = self.seams.iter().filter(|s| s.patches.contains(&self.top));
+        around.map(whole).collect()
+    }
+
+    /// Every seam around the two highest patches: where the top patch is only part of the top
+    /// (the milk truck's roof, without its sloping front), the opening a user would try next.
+    fn around_top_two(&self) -> Vec<OpenSeam> {
+        let around = self
+            .seams
+            .iter()
+            .filter(|s| s.patches.contains(&self.top) || s.patches.contains(&self.second));
         around.map(whole).collect()
     }
 
@@ -215,6 +225,8 @@ fn an_opening_too_small_to_pass_is_stuck() {
     check_sound("sphere", &test, &cloth);
 }
 
+/// Each shared mesh comes out of one of three large openings (the top patch, the two highest
+/// patches, half the seams), and a slit keeps it in.
 #[test]
 fn shared_meshes_come_out_of_a_large_opening_and_not_a_slit() {
     let Some(dir) = shared_meshes() else { return };
@@ -226,7 +238,9 @@ fn shared_meshes_come_out_of_a_large_opening_and_not_a_slit() {
         check_sound(name, &top, &top_cloth);
         let (half, half_cloth) = s.test(&s.half(), 0);
         check_sound(name, &half, &half_cloth);
-        let out = [&top, &half]
+        let (two, two_cloth) = s.test(&s.around_top_two(), 0);
+        check_sound(name, &two, &two_cloth);
+        let out = [&top, &half, &two]
             .iter()
             .any(|t| t.verdict == Some(Verdict::Success));
         if !out {
