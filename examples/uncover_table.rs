@@ -1,8 +1,8 @@
 //! The uncovering test on the given models (or the demo camera): for each model's wrapping
-//! cover, three openings (every seam around the top patch, the first half of the seams, and
-//! the middle tenth of one seam of the top patch), one Markdown row each with the opening's
-//! length, the verdict, iterations, ticks, covered hull vertices before and after, the
-//! largest judged strain and the time. Each argument is `FILE`, `FILE:UNIT` or `FILE:UNIT:UP`.
+//! cover, four openings (every seam around the top patch, around the two highest patches, the
+//! first half of the seams, and the middle tenth of one seam of the top patch), one Markdown
+//! row each with the opening's length, the verdict, iterations, ticks, covered hull vertices
+//! before and after, the largest judged strain and the time. Each argument is `FILE`, `FILE:UNIT` or `FILE:UNIT:UP`.
 
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
@@ -37,12 +37,9 @@ fn main() {
                 .sum();
             sum / faces.len() as f32
         };
-        let top = patterns
-            .patches
-            .iter()
-            .max_by(|a, b| height(&a.faces).total_cmp(&height(&b.faces)))
-            .expect("patches")
-            .id;
+        let mut by_height: Vec<_> = patterns.patches.iter().collect();
+        by_height.sort_by(|a, b| height(&b.faces).total_cmp(&height(&a.faces)));
+        let (top, second) = (by_height[0].id, by_height[1].id);
         let whole = |s: &Seam| OpenSeam {
             seam: s.id,
             fraction: 1.0,
@@ -50,6 +47,11 @@ fn main() {
         let around_top: Vec<OpenSeam> = seams
             .iter()
             .filter(|s| s.patches.contains(&top))
+            .map(whole)
+            .collect();
+        let around_two: Vec<OpenSeam> = seams
+            .iter()
+            .filter(|s| s.patches.contains(&top) || s.patches.contains(&second))
             .map(whole)
             .collect();
         let half: Vec<OpenSeam> = seams[..seams.len() / 2].iter().map(whole).collect();
@@ -60,6 +62,7 @@ fn main() {
         let hull = Hull::new(&geometry.guide.mesh).expect("hull");
         for (what, open) in [
             ("around the top patch", around_top),
+            ("around the two highest patches", around_two),
             ("half the seams", half),
             ("a tenth of one seam", slit),
         ] {
