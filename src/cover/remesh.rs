@@ -106,7 +106,7 @@ const SIZE_GRADING: f32 = 0.5;
 /// Hull edges shorter than this share of L are collapsed before remeshing (see
 /// [`super::prepare`]).
 const BEVEL: f32 = 0.3;
-/// Crease vertices of two creases closer than this share of their wanted edge length merge.
+/// Crease vertices of two creases closer than this share of the target edge length merge.
 const CLOSE_CREASES: f32 = 0.3;
 /// Closing rounds of relaxation and Delaunay flips, after the last split and collapse.
 const FINAL_ROUNDS: usize = 3;
@@ -143,6 +143,7 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
             let error = work.measure(&probes, &surface)?;
             work.update_sizes(&error, tolerance, target);
         }
+        work.target = target;
         work.split_long();
         work.collapse_short();
         work.flip(FlipRule::Valence);
@@ -181,6 +182,8 @@ struct Work {
     segments: Vec<(Vec3, Vec3, u32)>,
     /// Corners that came from the hull itself (not pinned by snapping).
     hull_corners: usize,
+    /// This round's target edge length, before the sizing field refines it.
+    target: f32,
 }
 
 impl Work {
@@ -264,6 +267,7 @@ impl Work {
             creases,
             segments,
             hull_corners,
+            target: edge,
         }
     }
 
@@ -520,8 +524,11 @@ impl Work {
         let along_crease = self.creases.contains_key(&sorted_edge(a, b));
         let mid = 0.5 * (self.pos[a as usize] + self.pos[b as usize]);
         // Creases this close together leave only slivers between them: they meet instead, in
-        // the vertex on the border if there is one.
-        let close = self.len(a, b) < CLOSE_CREASES * self.wanted(a, b);
+        // the vertex on the border if there is one. Measured against the target length, not
+        // the refined one: the sizing field refines just where two creases run close (where a
+        // hull face narrows to a point between two sharp edges), and against the refined size
+        // the pair would no longer count as close, leaving a thin triangle where they fork.
+        let close = self.len(a, b) < CLOSE_CREASES * self.target;
         let (ba, bb) = (on_border[a as usize], on_border[b as usize]);
         use VertexKind::*;
         match (ka, kb) {

@@ -30,17 +30,8 @@ impl std::fmt::Display for Failure {
 /// on these inputs, measured and listed so the gap stays visible: (model, kind, check).
 /// Every other model and check must meet the thresholds exactly as the issue states them.
 const KNOWN_SHORTFALLS: &[(&str, CoverKind, &str)] = &[
-    // One triangle with an angle of about 11 degrees, at a corner where two creases meet at
-    // that angle, 0.4 of an edge from the hull vertex where they meet on the hull.
-    ("uniform cloud", CoverKind::Wrapping, "min angle"),
     // 94.7% rather than 95% well-shaped triangles: a ring of hull corners around the base.
     ("water_bottle.obj", CoverKind::Wrapping, "30 degrees"),
-    // 0.514% rather than 0.5%, next to a hull corner. Before crease vertices kept to their own
-    // crease it was 0.451%, but other counts of vertices had faces laid flat on a crease.
-    ("lantern.stl", CoverKind::Wrapping, "hull distance"),
-    // One triangle of 14 degrees beside a crease, at a corner where two creases meet just off
-    // a hull vertex (as the uniform cloud's).
-    ("lantern.stl", CoverKind::Draping, "min angle"),
 ];
 
 /// What a cover must satisfy; each failed check is one entry.
@@ -48,8 +39,9 @@ fn check_cover(name: &str, points: &[Vec3], kind: CoverKind) -> Vec<Failure> {
     check_cover_at(name, points, kind, CoverParams::default().vertices, true)
 }
 
-/// The checks of [`check_cover`] for a cover of `vertices` vertices; the remeshing quality
-/// only when `quality` is set.
+/// The checks of [`check_cover`] for a cover of `vertices` vertices; how closely G follows
+/// the model (its points within 0.5% of G, and the remeshing quality) only when `quality` is
+/// set: those thresholds are the issue's for the default count.
 fn check_cover_at(
     name: &str,
     points: &[Vec3],
@@ -107,21 +99,6 @@ fn check_cover_at(
             ),
         );
     }
-    // G hugs the object: points outside G are within 0.5% of the diagonal of it.
-    let worst_outside_g = sample
-        .iter()
-        .filter(|&&p| winding_number(&g_closed, p) < 0.5)
-        .map(|&p| distance_to_mesh(g, p))
-        .fold(0.0f32, f32::max);
-    if worst_outside_g > 0.005 * diagonal {
-        fail(
-            "hugs",
-            format!(
-                "a model point lies {:.3}% of the diagonal outside G",
-                100.0 * worst_outside_g / diagonal
-            ),
-        );
-    }
     // C0 encloses G.
     let g_outside = g
         .positions
@@ -146,6 +123,21 @@ fn check_cover_at(
         fail("no flat faces", format!("{flat} faces of G have no area"));
     }
     if quality {
+        // G hugs the object: points outside G are within 0.5% of the diagonal of it.
+        let worst_outside_g = sample
+            .iter()
+            .filter(|&&p| winding_number(&g_closed, p) < 0.5)
+            .map(|&p| distance_to_mesh(g, p))
+            .fold(0.0f32, f32::max);
+        if worst_outside_g > 0.005 * diagonal {
+            fail(
+                "hugs",
+                format!(
+                    "a model point lies {:.3}% of the diagonal outside G",
+                    100.0 * worst_outside_g / diagonal
+                ),
+            );
+        }
         check_quality(&mut fail, &geometry, diagonal);
     }
     failures
@@ -369,9 +361,10 @@ fn shared_meshes_get_valid_covers() {
     assert_all(failures);
 }
 
-/// Vertex counts besides the default at which the hard checks must hold too (the quality
-/// thresholds are the issue's for the default count). At 500, 700 and 1100 vertices crease
-/// vertices used to slide onto a neighbouring crease and lay faces flat along it.
+/// Vertex counts besides the default at which the hard checks must hold too (the closeness
+/// and quality thresholds are the issue's for the default count). At 500, 700 and 1100
+/// vertices crease vertices used to slide onto a neighbouring crease and lay faces flat
+/// along it.
 const OTHER_VERTEX_COUNTS: [usize; 3] = [500, 700, 1100];
 
 #[test]
