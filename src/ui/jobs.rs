@@ -13,17 +13,17 @@ use bevy::tasks::futures_lite::future::{block_on, poll_once};
 use bevy::tasks::{AsyncComputeTaskPool, Task};
 use std::path::PathBuf;
 
+/// A background task that ends in a value or in the message the status line shows.
+type Job<T> = Task<Result<T, String>>;
+
 /// The tasks in flight.
 #[derive(Resource, Default)]
 pub struct Jobs {
-    open: Option<Task<Result<(PathBuf, Model), String>>>,
-    build: Option<(
-        CoverParams,
-        Task<Result<(CoverGeometry, CoverReport), String>>,
-    )>,
+    open: Option<Job<(PathBuf, Model)>>,
+    build: Option<(CoverParams, Job<(CoverGeometry, CoverReport)>)>,
     dialog: Option<Task<Option<PathBuf>>>,
     /// Segmenting: for which options and which cover.
-    segment: Option<(AutoOptions, u64, Task<Result<Segmentation, String>>)>,
+    segment: Option<(AutoOptions, u64, Job<Segmentation>)>,
 }
 
 impl Jobs {

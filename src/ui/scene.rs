@@ -269,6 +269,10 @@ pub fn show_model(
 
 /// Replaces the cover meshes when a new cover or new patches are ready: coloured by patch,
 /// with the seams drawn, once segmented.
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a Bevy system: one parameter per resource and entity it touches"
+)]
 pub fn show_cover(
     workspace: Res<Workspace>,
     mut seen: Local<(u64, u64, bool)>,
@@ -352,6 +356,10 @@ pub fn patch_mesh(mesh: &TriMesh, labels: impl IntoIterator<Item = PatchId>) -> 
 
 /// Shows or hides the model and the cover layers, sets the cover's opacity, and keeps the 3D
 /// viewport to the right of the side panel.
+#[expect(
+    clippy::type_complexity,
+    reason = "a Bevy system: the four layers' visibilities, one query each"
+)]
 pub fn apply_view_options(
     view: Res<ViewOptions>,
     panel: Option<Res<PanelWidth>>,

@@ -38,6 +38,10 @@ const PREVIEW_TICKS: u64 = 120;
 
 /// Counts frames down, takes the screenshot when the cover is ready, and exits a few frames
 /// later, once it has been written.
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a Bevy system: it waits on every stage the screenshot shows"
+)]
 pub fn take_screenshot(
     mut plan: ResMut<ScreenshotPlan>,
     workspace: Res<Workspace>,
