@@ -362,10 +362,10 @@ fn shared_meshes_get_valid_covers() {
 }
 
 /// Vertex counts besides the default at which the hard checks must hold too (the closeness
-/// and quality thresholds are the for the default count). At 500, 700 and 1100
-/// vertices crease vertices used to slide onto a neighbouring crease and lay faces flat
-/// along it.
-const OTHER_VERTEX_COUNTS: [usize; 3] = [500, 700, 1100];
+/// and quality thresholds are the for the default count): the low end of the range,
+/// and the counts at which crease vertices used to slide onto a neighbouring crease and lay
+/// faces flat along it. (At 5000 they hold as well, but that alone takes over a minute here.)
+const OTHER_VERTEX_COUNTS: [usize; 4] = [200, 500, 700, 1100];
 
 #[test]
 fn covers_enclose_and_stay_sound_at_other_vertex_counts() {
