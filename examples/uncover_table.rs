@@ -2,7 +2,8 @@
 //! cover, four openings (every seam around the top patch, around the two highest patches, the
 //! first half of the seams, and the middle tenth of one seam of the top patch), one Markdown
 //! row each with the opening's length, the verdict, iterations, ticks, covered hull vertices
-//! before and after, the largest judged strain and the time. Each argument is `FILE`, `FILE:UNIT` or `FILE:UNIT:UP`.
+//! before and after, the largest judged strain and the time. Each argument is `FILE`,
+//! `FILE:UNIT` or `FILE:UNIT:UP`.
 
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
@@ -39,21 +40,20 @@ fn main() {
         };
         let mut by_height: Vec<_> = patterns.patches.iter().collect();
         by_height.sort_by(|a, b| height(&b.faces).total_cmp(&height(&a.faces)));
-        let (top, second) = (by_height[0].id, by_height[1].id);
         let whole = |s: &Seam| OpenSeam {
             seam: s.id,
             fraction: 1.0,
         };
-        let around_top: Vec<OpenSeam> = seams
-            .iter()
-            .filter(|s| s.patches.contains(&top))
-            .map(whole)
-            .collect();
-        let around_two: Vec<OpenSeam> = seams
-            .iter()
-            .filter(|s| s.patches.contains(&top) || s.patches.contains(&second))
-            .map(whole)
-            .collect();
+        // Every seam around the `n` highest patches.
+        let around_highest = |n: usize| -> Vec<OpenSeam> {
+            let highest: Vec<_> = by_height[..n].iter().map(|p| p.id).collect();
+            seams
+                .iter()
+                .filter(|s| s.patches.iter().any(|p| highest.contains(p)))
+                .map(whole)
+                .collect()
+        };
+        let (around_top, around_two) = (around_highest(1), around_highest(2));
         let half: Vec<OpenSeam> = seams[..seams.len() / 2].iter().map(whole).collect();
         let slit = vec![OpenSeam {
             fraction: 0.1,

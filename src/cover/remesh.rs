@@ -143,9 +143,8 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
             let error = work.measure(&probes, &surface)?;
             work.update_sizes(&error, tolerance, target);
         }
-        work.target = target;
         work.split_long();
-        work.collapse_short();
+        work.collapse_short(target);
         work.flip(FlipRule::Valence);
         work.relax(&surface, 2);
         work.snap_to_tips(&probes.vertices, tolerance, opts.target_vertices / 20)?;
@@ -178,12 +177,10 @@ struct Work {
     /// The crease edges, each with the crease curve (run of hull crease edges between two
     /// corners) it runs along.
     creases: HashMap<[u32; 2], u32>,
-    /// The hull's crease edges with their curve, for projecting crease vertices.
-    segments: Vec<(Vec3, Vec3, u32)>,
+    /// The hull's crease edges of each curve, for projecting crease vertices.
+    segments: HashMap<u32, Vec<(Vec3, Vec3)>>,
     /// Corners that came from the hull itself (not pinned by snapping).
     hull_corners: usize,
-    /// This round's target edge length, before the sizing field refines it.
-    target: f32,
 }
 
 impl Work {
@@ -252,11 +249,11 @@ impl Work {
             .copied()
             .zip(curve.iter().copied())
             .collect();
-        let segments: Vec<(Vec3, Vec3, u32)> = sorted_creases
-            .iter()
-            .zip(&curve)
-            .map(|(&[a, b], &c)| (hull.positions[a as usize], hull.positions[b as usize], c))
-            .collect();
+        let mut segments: HashMap<u32, Vec<(Vec3, Vec3)>> = HashMap::new();
+        for (&[a, b], &c) in sorted_creases.iter().zip(&curve) {
+            let segment = (hull.positions[a as usize], hull.positions[b as usize]);
+            segments.entry(c).or_default().push(segment);
+        }
         let size = vec![edge; hull.positions.len()];
         let hull_corners = kind.iter().filter(|&&k| k == VertexKind::Corner).count();
         Work {
@@ -267,7 +264,6 @@ impl Work {
             creases,
             segments,
             hull_corners,
-            target: edge,
         }
     }
 
@@ -435,8 +431,9 @@ impl Work {
 
     /// Collapses edges shorter than 4/5 of their wanted length, unless that would create an
     /// edge longer than 4/3 of its wanted length, change the topology, fold a face, or move a
-    /// crease or a corner off its place.
-    fn collapse_short(&mut self) {
+    /// crease or a corner off its place. `target` is the round's edge length before the sizing
+    /// field refines it.
+    fn collapse_short(&mut self, target: f32) {
         let mut vf = self.vertex_faces();
         let mut face_alive = vec![true; self.faces.len()];
         let mut vertex_alive = vec![true; self.pos.len()];
@@ -470,7 +467,7 @@ impl Work {
             if shared.is_empty() {
                 continue;
             }
-            let Some((removed, kept, target)) = self.collapse_plan(a, b, &on_border) else {
+            let Some((removed, kept, target)) = self.collapse_plan(a, b, &on_border, target) else {
                 continue;
             };
             if !self.collapse_is_safe(removed, kept, target, &shared, &vf) {
@@ -519,7 +516,13 @@ impl Work {
 
     /// Which end of edge (a, b) goes, which stays, and where the kept one ends up; `None` when
     /// the constraints forbid the collapse. A vertex on the open border (`on_border`) stays.
-    fn collapse_plan(&self, a: u32, b: u32, on_border: &[bool]) -> Option<(u32, u32, Vec3)> {
+    fn collapse_plan(
+        &self,
+        a: u32,
+        b: u32,
+        on_border: &[bool],
+        target: f32,
+    ) -> Option<(u32, u32, Vec3)> {
         let (ka, kb) = (self.kind[a as usize], self.kind[b as usize]);
         let along_crease = self.creases.contains_key(&sorted_edge(a, b));
         let mid = 0.5 * (self.pos[a as usize] + self.pos[b as usize]);
@@ -528,7 +531,7 @@ impl Work {
         // the refined one: the sizing field refines just where two creases run close (where a
         // hull face narrows to a point between two sharp edges), and against the refined size
         // the pair would no longer count as close, leaving a thin triangle where they fork.
-        let close = self.len(a, b) < CLOSE_CREASES * self.target;
+        let close = self.len(a, b) < CLOSE_CREASES * target;
         let (ba, bb) = (on_border[a as usize], on_border[b as usize]);
         use VertexKind::*;
         match (ka, kb) {
@@ -849,7 +852,13 @@ impl Work {
     /// could otherwise slide onto it and lay faces flat along it.
     fn project_to_crease(&self, p: Vec3, curves: [u32; 2]) -> Vec3 {
         let mut best = (f32::INFINITY, p);
-        for &(a, b, _) in self.segments.iter().filter(|s| curves.contains(&s.2)) {
+        let second = (curves[1] != curves[0]).then_some(curves[1]);
+        let segments = [Some(curves[0]), second]
+            .into_iter()
+            .flatten()
+            .filter_map(|c| self.segments.get(&c))
+            .flatten();
+        for &(a, b) in segments {
             let ab = b - a;
             let t = ((p - a).dot(ab) / ab.length_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
             let q = a + t * ab;

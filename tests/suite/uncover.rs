@@ -19,14 +19,13 @@ use coverwright::sim::uncover::{
     OpenCover, PREVIEW_TICKS, UncoverStuck, UncoverSucceeded, Uncovering, run_headless,
 };
 
-/// A wrapping cover sewn from its patterns, with its seams and its top patch.
+/// A wrapping cover sewn from its patterns, with its seams and its patches highest first.
 struct Sewn {
     geometry: CoverGeometry,
     seams: Vec<Seam>,
     cloth: Cloth,
-    top: PatchId,
-    /// The next highest patch.
-    second: PatchId,
+    /// The patches by the mean height of their faces, highest first.
+    by_height: Vec<PatchId>,
 }
 
 fn sewn(points: &[Vec3]) -> Sewn {
@@ -44,13 +43,12 @@ fn sewn(points: &[Vec3]) -> Sewn {
     };
     let mut by_height: Vec<_> = patterns.patches.iter().collect();
     by_height.sort_by(|a, b| height(&b.faces).total_cmp(&height(&a.faces)));
-    let (top, second) = (by_height[0].id, by_height[1].id);
+    let by_height = by_height.into_iter().map(|p| p.id).collect();
     Sewn {
         seams: segment::seams(&geometry.target, &segmentation),
         geometry,
         cloth,
-        top,
-        second,
+        by_height,
     }
 }
 
@@ -62,20 +60,19 @@ fn whole(seam: &Seam) -> OpenSeam {
 }
 
 impl Sewn {
-    /// Every seam around the top patch.
-    fn around_top(&self) -> Vec<OpenSeam> {
-        let around = self.seams.iter().filter(|s| s.patches.contains(&self.top));
-        around.map(whole).collect()
-    }
-
-    /// Every seam around the two highest patches: where the top patch is only part of the top
-    /// (the milk truck's roof, without its sloping front), the opening a user would try next.
-    fn around_top_two(&self) -> Vec<OpenSeam> {
+    /// Every seam around the `n` highest patches.
+    fn around_highest(&self, n: usize) -> Vec<OpenSeam> {
+        let highest = &self.by_height[..n];
         let around = self
             .seams
             .iter()
-            .filter(|s| s.patches.contains(&self.top) || s.patches.contains(&self.second));
+            .filter(|s| s.patches.iter().any(|p| highest.contains(p)));
         around.map(whole).collect()
+    }
+
+    /// Every seam around the top patch.
+    fn around_top(&self) -> Vec<OpenSeam> {
+        self.around_highest(1)
     }
 
     /// The first half of the seams.
@@ -238,7 +235,9 @@ fn shared_meshes_come_out_of_a_large_opening_and_not_a_slit() {
         check_sound(name, &top, &top_cloth);
         let (half, half_cloth) = s.test(&s.half(), 0);
         check_sound(name, &half, &half_cloth);
-        let (two, two_cloth) = s.test(&s.around_top_two(), 0);
+        // Where the top patch is only part of the top (the milk truck's roof, without its
+        // sloping front), the opening a user would try next.
+        let (two, two_cloth) = s.test(&s.around_highest(2), 0);
         check_sound(name, &two, &two_cloth);
         let out = [&top, &half, &two]
             .iter()
