@@ -6,7 +6,8 @@
 //! depends on the target size: a fold is a crease when triangles spanning it would cut off more
 //! than the tolerance; thin bevels are merged into one fold first ([`super::prepare`]); and of
 //! two creases running side by side too close for good triangles between them, only the
-//! sharper is kept, or they meet in a corner.
+//! sharper is kept, or they meet in a corner. At the end, the faces that still cut across a
+//! hull corner or fold by more than twice the tolerance are split, and needles collapse.
 
 use crate::mesh::parry_bridge::{Surface, SurfaceError};
 use crate::mesh::{TriMesh, sorted_edge, triangle_area, triangle_normal};
@@ -108,6 +109,18 @@ const SIZE_GRADING: f32 = 0.5;
 const BEVEL: f32 = 0.3;
 /// Crease vertices of two creases closer than this share of the target edge length merge.
 const CLOSE_CREASES: f32 = 0.3;
+/// Two crease edges meeting within this (degrees) of a straight line are one crease.
+const CONTINUE_DEG: f32 = 15.0;
+/// Edges shorter than this share of their wanted length are needles, collapsed at the end.
+const NEEDLE: f32 = 1.0 / 3.0;
+/// Faces that stray more than this many tolerances from the hull after the closing rounds
+/// are refined.
+const FAR: f32 = 2.0;
+/// Refinement passes after the closing rounds, each splitting at most one edge per
+/// [`REFINE_SHARE`] requested vertices.
+const REFINE_PASSES: usize = 2;
+/// See [`REFINE_PASSES`].
+const REFINE_SHARE: usize = 40;
 /// Closing rounds of relaxation and Delaunay flips, after the last split and collapse.
 const FINAL_ROUNDS: usize = 3;
 /// Step size of the tangential relaxation.
@@ -133,6 +146,7 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
     let diagonal = crate::mesh::Aabb::of(&hull.positions).map_or(0.0, |b| b.diagonal());
     let tolerance = opts.tolerance * diagonal;
     let true_hull = Surface::new(hull)?;
+    let true_probes = stand_out_probes(hull, target, tolerance);
     let hull = &super::prepare::merge_bevels(hull, BEVEL * target, tolerance);
     let surface = Surface::new(hull)?;
     let mut work = Work::from_hull(hull, target, tolerance);
@@ -144,8 +158,8 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
             work.update_sizes(&error, tolerance, target);
         }
         work.split_long();
-        work.collapse_short(target);
-        work.flip(FlipRule::Valence);
+        work.collapse_short(target, 4.0 / 5.0);
+        work.flip(FlipRule::Valence, &surface, tolerance);
         work.relax(&surface, 2);
         work.snap_to_tips(&probes.vertices, tolerance, opts.target_vertices / 20)?;
         // Steer the edge length toward the requested vertex count while there are rounds left.
@@ -156,9 +170,23 @@ pub fn remesh(hull: &TriMesh, opts: &RemeshOptions) -> Result<Remeshed, RemeshEr
     }
     for _ in 0..FINAL_ROUNDS {
         work.relax(&surface, 2);
-        work.flip(FlipRule::Delaunay);
+        work.flip(FlipRule::Delaunay, &surface, tolerance);
     }
     work.project_onto(&true_hull);
+    // Mending what the closing rounds left: faces cutting across a hull corner or fold get
+    // split, needles collapse, and every vertex ends on the hull.
+    for _ in 0..REFINE_PASSES {
+        work.refine_where_far(
+            &true_probes,
+            &true_hull,
+            FAR * tolerance,
+            opts.target_vertices / REFINE_SHARE,
+        )?;
+        work.flip(FlipRule::Delaunay, &true_hull, tolerance);
+    }
+    work.collapse_short(target, NEEDLE);
+    work.project_onto(&true_hull);
+    work.flip(FlipRule::Delaunay, &true_hull, tolerance);
     let (mesh, kinds) = work.into_mesh();
     Ok(Remeshed {
         mesh,
@@ -271,37 +299,45 @@ impl Work {
         self.pos.len()
     }
 
-    /// Measures G against the hull. Per vertex: how far the centroids and edge midpoints of
-    /// its faces sag below the hull, and how far the probed hull points stand out of the faces
+    /// Measures G against the hull, per vertex: the worst [`Work::face_errors`] of the faces
     /// around it.
     fn measure(&self, probes: &Probes, surface: &Surface) -> Result<Vec<f32>, SurfaceError> {
         let mut error = vec![0.0f32; self.pos.len()];
-        for face in &self.faces {
-            let [a, b, c] = face.map(|v| self.pos[v as usize]);
-            let samples = [
-                (a + b + c) / 3.0,
-                0.5 * (a + b),
-                0.5 * (b + c),
-                0.5 * (c + a),
-            ];
-            let sag = samples
-                .iter()
-                .map(|&q| surface.distance(q))
-                .fold(0.0, f32::max);
+        for (face, e) in self.faces.iter().zip(self.face_errors(probes, surface)?) {
             for &v in face {
-                error[v as usize] = error[v as usize].max(sag);
+                error[v as usize] = error[v as usize].max(e);
             }
         }
+        Ok(error)
+    }
+
+    /// Measures G against the hull, per face: how far its centroid and edge midpoints sag
+    /// below the hull (`surface`), and how far the probed hull points closest to it stand
+    /// out of it.
+    fn face_errors(&self, probes: &Probes, surface: &Surface) -> Result<Vec<f32>, SurfaceError> {
+        let mut error: Vec<f32> = self
+            .faces
+            .iter()
+            .map(|face| {
+                let [a, b, c] = face.map(|v| self.pos[v as usize]);
+                [
+                    (a + b + c) / 3.0,
+                    0.5 * (a + b),
+                    0.5 * (b + c),
+                    0.5 * (c + a),
+                ]
+                .iter()
+                .map(|&q| surface.distance(q))
+                .fold(0.0, f32::max)
+            })
+            .collect();
         let current = Surface::new(&TriMesh {
             positions: self.pos.clone(),
             faces: self.faces.clone(),
         })?;
         for &p in probes.vertices.iter().chain(&probes.edge_points) {
             let (q, face) = current.closest_point(p);
-            let out = (q - p).length();
-            for &v in &self.faces[face as usize] {
-                error[v as usize] = error[v as usize].max(out);
-            }
+            error[face as usize] = error[face as usize].max((q - p).length());
         }
         Ok(error)
     }
@@ -351,47 +387,52 @@ impl Work {
     /// refining the faces around split edges red-green style.
     fn split_long(&mut self) {
         loop {
-            let mut midpoint: HashMap<[u32; 2], u32> = HashMap::new();
-            for f in 0..self.faces.len() {
-                let face = self.faces[f];
-                for i in 0..3 {
-                    let edge = sorted_edge(face[i], face[(i + 1) % 3]);
-                    if !midpoint.contains_key(&edge)
-                        && self.len(edge[0], edge[1]) > 4.0 / 3.0 * self.wanted(edge[0], edge[1])
-                    {
-                        let m = self.pos.len() as u32;
-                        self.pos
-                            .push(0.5 * (self.pos[edge[0] as usize] + self.pos[edge[1] as usize]));
-                        self.size.push(self.wanted(edge[0], edge[1]));
-                        let on_crease = self.creases.contains_key(&edge);
-                        self.kind.push(if on_crease {
-                            VertexKind::Crease
-                        } else {
-                            VertexKind::Free
-                        });
-                        midpoint.insert(edge, m);
-                    }
-                }
-            }
-            if midpoint.is_empty() {
+            let mut seen = HashSet::new();
+            let long: Vec<[u32; 2]> = self
+                .faces
+                .iter()
+                .flat_map(|f| (0..3).map(move |i| sorted_edge(f[i], f[(i + 1) % 3])))
+                .filter(|&[a, b]| self.len(a, b) > 4.0 / 3.0 * self.wanted(a, b))
+                .filter(|&edge| seen.insert(edge))
+                .collect();
+            if long.is_empty() {
                 return;
             }
-            for (&[a, b], &m) in &midpoint {
-                if let Some(curve) = self.creases.remove(&[a, b]) {
+            self.split_edges(&long);
+        }
+    }
+
+    /// Splits `edges` at their midpoints, refining the faces around them red-green style; the
+    /// new vertices are crease vertices on crease edges and free elsewhere. Returns them.
+    fn split_edges(&mut self, edges: &[[u32; 2]]) -> Vec<u32> {
+        let mut midpoint: HashMap<[u32; 2], u32> = HashMap::new();
+        for &[a, b] in edges {
+            let m = self.pos.len() as u32;
+            self.pos
+                .push(0.5 * (self.pos[a as usize] + self.pos[b as usize]));
+            self.size.push(self.wanted(a, b));
+            self.kind.push(match self.creases.remove(&[a, b]) {
+                Some(curve) => {
                     self.creases.insert(sorted_edge(a, m), curve);
                     self.creases.insert(sorted_edge(m, b), curve);
+                    VertexKind::Crease
                 }
-            }
-            let old = std::mem::take(&mut self.faces);
-            for face in old {
-                let mid: [Option<u32>; 3] = std::array::from_fn(|i| {
-                    midpoint
-                        .get(&sorted_edge(face[i], face[(i + 1) % 3]))
-                        .copied()
-                });
-                self.refine_face(face, mid);
-            }
+                None => VertexKind::Free,
+            });
+            midpoint.insert([a, b], m);
         }
+        let old = std::mem::take(&mut self.faces);
+        for face in old {
+            let mid: [Option<u32>; 3] = std::array::from_fn(|i| {
+                midpoint
+                    .get(&sorted_edge(face[i], face[(i + 1) % 3]))
+                    .copied()
+            });
+            self.refine_face(face, mid);
+        }
+        let mut added: Vec<u32> = midpoint.into_values().collect();
+        added.sort_unstable();
+        added
     }
 
     /// Replaces `face` by the triangles that its split edges (`mid[i]` on edge i→i+1) imply.
@@ -429,11 +470,12 @@ impl Work {
         }
     }
 
-    /// Collapses edges shorter than 4/5 of their wanted length, unless that would create an
+    /// Collapses edges shorter than `shorter_than` times their wanted length (4/5 while
+    /// remeshing, [`NEEDLE`] at the end), unless that would create an
     /// edge longer than 4/3 of its wanted length, change the topology, fold a face, or move a
     /// crease or a corner off its place. `target` is the round's edge length before the sizing
     /// field refines it.
-    fn collapse_short(&mut self, target: f32) {
+    fn collapse_short(&mut self, target: f32, shorter_than: f32) {
         let mut vf = self.vertex_faces();
         let mut face_alive = vec![true; self.faces.len()];
         let mut vertex_alive = vec![true; self.pos.len()];
@@ -449,13 +491,13 @@ impl Work {
             .edges()
             .into_iter()
             .map(|[a, b]| (self.len(a, b) / self.wanted(a, b), [a, b]))
-            .filter(|(ratio, _)| *ratio < 4.0 / 5.0)
+            .filter(|(ratio, _)| *ratio < shorter_than)
             .collect();
         short.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
         for (_, [a, b]) in short {
             if !vertex_alive[a as usize]
                 || !vertex_alive[b as usize]
-                || self.len(a, b) >= 4.0 / 5.0 * self.wanted(a, b)
+                || self.len(a, b) >= shorter_than * self.wanted(a, b)
             {
                 continue;
             }
@@ -633,8 +675,10 @@ impl Work {
     }
 
     /// Flips interior non-crease edges where `rule` finds an improvement, keeping the
-    /// surface's shape.
-    fn flip(&mut self, rule: FlipRule) {
+    /// surface's shape. A valence flip whose new edge would sag more than `tolerance` further
+    /// below `surface` than the old one is refused: it would cut across a fold of the hull too
+    /// gentle to be kept as a crease, which the old edge followed.
+    fn flip(&mut self, rule: FlipRule, surface: &Surface, tolerance: f32) {
         let mut vf = self.vertex_faces();
         let edges = TriMesh {
             positions: Vec::new(),
@@ -721,6 +765,10 @@ impl Work {
                 || triangle_area(new1.map(p)) < tiny
                 || triangle_area(new2.map(p)) < tiny
             {
+                continue;
+            }
+            let sag = |x: u32, y: u32| surface.distance(0.5 * (p(x) + p(y)));
+            if rule == FlipRule::Valence && sag(c, d) > sag(a, b) + tolerance {
                 continue;
             }
             self.faces[f_ab as usize] = new1;
@@ -833,6 +881,51 @@ impl Work {
                 self.kind[v as usize] = VertexKind::Corner;
                 budget -= 1;
             }
+        }
+        Ok(())
+    }
+
+    /// Splits the longest edge of the faces that stray more than `threshold` from the hull
+    /// (`surface`, with the `probes` standing out of it), worst first and at most `budget`
+    /// of them, and puts the new vertices on the hull: the closing rounds of relaxation can
+    /// leave a face across a corner or a fold that the sizing field had refined.
+    fn refine_where_far(
+        &mut self,
+        probes: &Probes,
+        surface: &Surface,
+        threshold: f32,
+        budget: usize,
+    ) -> Result<(), SurfaceError> {
+        let error = self.face_errors(probes, surface)?;
+        let mut far: Vec<usize> = (0..self.faces.len())
+            .filter(|&f| error[f] > threshold)
+            .collect();
+        far.sort_by(|&x, &y| error[y].total_cmp(&error[x]).then(x.cmp(&y)));
+        far.truncate(budget);
+        let mut longest: Vec<[u32; 2]> = far
+            .into_iter()
+            .filter_map(|f| {
+                let face = self.faces[f];
+                (0..3)
+                    .map(|i| sorted_edge(face[i], face[(i + 1) % 3]))
+                    .max_by(|x, y| self.len(x[0], x[1]).total_cmp(&self.len(y[0], y[1])))
+            })
+            .collect();
+        longest.sort_unstable();
+        longest.dedup();
+        for v in self.split_edges(&longest) {
+            let p = self.pos[v as usize];
+            self.pos[v as usize] = match self.kind[v as usize] {
+                VertexKind::Crease => {
+                    let curve = self
+                        .creases
+                        .iter()
+                        .find(|(e, _)| e.contains(&v))
+                        .map(|(_, &c)| c);
+                    curve.map_or(p, |c| self.project_to_crease(p, [c, c]))
+                }
+                _ => surface.closest_point(p).0,
+            };
         }
         Ok(())
     }
@@ -979,10 +1072,16 @@ fn apart_creases(hull: &TriMesh, sharp: &[(f32, [u32; 2])], apart: f32) -> Vec<[
         let (a, b) = segment(edge);
         // Samples inside the edge, about `apart` apart; the ends are shared with neighbours.
         let n = ((a - b).length() / apart).ceil().max(2.0) as usize;
+        // A kept edge that carries this one straight on is the same crease, not a neighbour.
+        let beside: Vec<(Vec3, Vec3)> = kept
+            .iter()
+            .filter(|&&k| !continues(hull, edge, k))
+            .map(|&k| segment(k))
+            .collect();
         let near = (1..n)
             .filter(|&i| {
                 let p = a.lerp(b, i as f32 / n as f32);
-                kept.iter().any(|&k| distance(p, segment(k)) < apart)
+                beside.iter().any(|&k| distance(p, k) < apart)
             })
             .count();
         if fold.is_infinite() || 2 * near < n - 1 {
@@ -990,6 +1089,19 @@ fn apart_creases(hull: &TriMesh, sharp: &[(f32, [u32; 2])], apart: f32) -> Vec<[
         }
     }
     kept
+}
+
+/// True when hull edges `e` and `k` share a vertex and run on from it within
+/// [`CONTINUE_DEG`] of a straight line.
+fn continues(hull: &TriMesh, e: [u32; 2], k: [u32; 2]) -> bool {
+    let Some(&v) = e.iter().find(|v| k.contains(v)) else {
+        return false;
+    };
+    let other = |[x, y]: [u32; 2]| if x == v { y } else { x };
+    let p = hull.positions[v as usize];
+    let d0 = (hull.positions[other(e) as usize] - p).normalize_or_zero();
+    let d1 = (hull.positions[other(k) as usize] - p).normalize_or_zero();
+    -d0.dot(d1) > CONTINUE_DEG.to_radians().cos()
 }
 
 /// Per crease edge of `creases`, its curve: the run of crease edges it belongs to, joined at

@@ -26,14 +26,6 @@ impl std::fmt::Display for Failure {
     }
 }
 
-/// Checks of remeshing quality where the remesher still falls short of the issue's thresholds
-/// on these inputs, measured and listed so the gap stays visible: (model, kind, check).
-/// Every other model and check must meet the thresholds exactly as the issue states them.
-const KNOWN_SHORTFALLS: &[(&str, CoverKind, &str)] = &[
-    // 94.7% rather than 95% well-shaped triangles: a ring of hull corners around the base.
-    ("water_bottle.obj", CoverKind::Wrapping, "30 degrees"),
-];
-
 /// What a cover must satisfy; each failed check is one entry.
 fn check_cover(name: &str, points: &[Vec3], kind: CoverKind) -> Vec<Failure> {
     check_cover_at(name, points, kind, CoverParams::default().vertices, true)
@@ -267,19 +259,10 @@ fn grid_samples(mesh: &TriMesh, spacing: f32) -> Vec<Vec3> {
     samples
 }
 
-/// Fails on any failed check that is not a listed known shortfall; prints the listed ones.
+/// Fails listing every failed check.
 fn assert_all(failures: Vec<Failure>) {
-    let known = |f: &Failure| {
-        KNOWN_SHORTFALLS
-            .iter()
-            .any(|&(m, k, c)| f.model == m && f.kind == k && f.check == c)
-    };
-    let (listed, new): (Vec<Failure>, Vec<Failure>) = failures.into_iter().partition(|f| known(f));
-    for f in &listed {
-        eprintln!("known shortfall: {f}");
-    }
-    let lines: Vec<String> = new.iter().map(|f| f.to_string()).collect();
-    assert!(new.is_empty(), "\n{}", lines.join("\n"));
+    let lines: Vec<String> = failures.iter().map(|f| f.to_string()).collect();
+    assert!(failures.is_empty(), "\n{}", lines.join("\n"));
 }
 
 /// The generated test shapes: box, cylinder, sphere, two random clouds and the demo camera.
