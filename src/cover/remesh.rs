@@ -116,10 +116,10 @@ const NEEDLE: f32 = 1.0 / 3.0;
 /// Faces that stray more than this many tolerances from the hull after the closing rounds
 /// are refined.
 const FAR: f32 = 2.0;
-/// Refinement passes after the closing rounds, each splitting at most one edge per
-/// [`REFINE_SHARE`] requested vertices.
+/// Refinement passes after the closing rounds.
 const REFINE_PASSES: usize = 2;
-/// See [`REFINE_PASSES`].
+/// Each refinement pass splits at most one edge per this many requested vertices, so it mends
+/// a few faces and never remeshes a cover whose vertex count is too low for the tolerance.
 const REFINE_SHARE: usize = 40;
 /// Closing rounds of relaxation and Delaunay flips, after the last split and collapse.
 const FINAL_ROUNDS: usize = 3;
