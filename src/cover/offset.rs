@@ -5,7 +5,9 @@
 //! a face moves out by less than the vertices around it, so moving them out by the play alone
 //! could leave hull points (object points) outside the cover. Vertices therefore move further
 //! where the hull still comes closer than the play to C0, round after round: the play is room
-//! over the hull, and C0 never ends up smaller than the object. On a draping cover the open
+//! over the hull, and C0 never ends up smaller than the object. Where pushing further stops
+//! helping (a play large against G's edges tilts the faces around a corner as they move out),
+//! the best C0 so far is kept, so no vertex shoots out. On a draping cover the open
 //! border moves only sideways, so it stays on the ground.
 
 use crate::mesh::TriMesh;
@@ -26,7 +28,9 @@ const MIN_PUSH_COS: f32 = 0.2;
 /// Moves each vertex of `g` outward along its angle-weighted normal by `play_mm`, and further
 /// wherever `hull` comes closer than the play to the faces around it (at creases, where a face
 /// moves out by less than its vertices, and where G cuts inside the hull), until every hull
-/// vertex and every point sampled on the hull's edges and faces lies the play inside C0.
+/// vertex and every point sampled on the hull's edges and faces lies the play inside C0, or
+/// until pushing further stops helping: where the play is large against G's edges, the least
+/// room stays a little short of the play (on a 5 mm cube with 2 or 5 mm of play, 83 to 86%).
 /// Vertices on the border (a draping cover's bottom) move within the ground plane only.
 pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, SurfaceError> {
     let normals = g.vertex_normals();
@@ -61,9 +65,22 @@ pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, Surf
         faces: g.faces.clone(),
     };
     let mut c0 = moved(&push);
-    for _ in 0..PUSH_ROUNDS {
+    // The least room short of the play so far, and the C0 that had it.
+    let mut best: Option<(f32, TriMesh)> = None;
+    for round in 0..=PUSH_ROUNDS {
         let out = stand_out(&c0, &directions, &points, ROOM_SHARE * play_mm)?;
-        if out.iter().all(|&o| o <= 0.0) {
+        let worst = out.iter().copied().fold(0.0f32, f32::max);
+        if worst <= 0.0 {
+            return Ok(c0);
+        }
+        // Where the play is large against G's edges, the faces around a crease or corner
+        // tilt as their vertices move out, and pushing further brings them closer to the
+        // hull: keep the best C0 rather than let the pushing run away.
+        if best.as_ref().is_some_and(|(least, _)| worst >= *least) {
+            break;
+        }
+        best = Some((worst, c0.clone()));
+        if round == PUSH_ROUNDS {
             break;
         }
         for (p, o) in push.iter_mut().zip(out) {
@@ -71,7 +88,7 @@ pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, Surf
         }
         c0 = moved(&push);
     }
-    Ok(c0)
+    Ok(best.map_or(c0, |(_, mesh)| mesh))
 }
 
 /// Per vertex of `mesh`, how much further along its direction of travel it must move for every

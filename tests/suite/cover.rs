@@ -424,6 +424,46 @@ fn play_moves_the_cover_out_by_that_distance() {
 }
 
 #[test]
+fn a_play_large_against_the_object_rounds_the_cover_without_spikes() {
+    // A 5 mm cube with 2 and 5 mm of play: G's edges are a fraction of a millimetre, so the
+    // faces around each corner tilt as C0 moves out. C0 must still enclose the cube with most
+    // of the play around it, and no vertex may shoot out (pushing further there only brings
+    // the tilted faces closer, and once made a 7 m pattern piece for this cube).
+    let cube = box_points(Vec3::splat(5.0), 10);
+    for play in [2.0f32, 5.0] {
+        let geometry = cover::build(
+            &cube,
+            &CoverParams {
+                play_mm: play,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let largest = geometry
+            .guide
+            .mesh
+            .positions
+            .iter()
+            .zip(&geometry.target.positions)
+            .map(|(g, c)| (*c - *g).length())
+            .fold(0.0f32, f32::max);
+        assert!(
+            largest <= 1.5 * play,
+            "a vertex moved {largest:.2} mm for a {play} mm play"
+        );
+        let c0 = &geometry.target;
+        for &p in &cube {
+            assert!(winding_number(c0, p) > 0.5, "{p} lies outside C0");
+            let room = distance_to_mesh(c0, p);
+            assert!(
+                room >= 0.75 * play,
+                "{p} lies {room:.2} mm inside C0 for a {play} mm play"
+            );
+        }
+    }
+}
+
+#[test]
 fn the_same_input_gives_the_same_cover() {
     let points = random_cloud(3000, true, 9);
     let a = cover::build(&points, &CoverParams::default()).unwrap();
