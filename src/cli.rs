@@ -9,7 +9,7 @@ use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO, flatten, fla
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, write_obj, write_pattern_obj};
 use coverwright::pattern::pdf::Paper;
-use coverwright::pattern::{self, PatternOptions};
+use coverwright::pattern::{self, PatternError, PatternOptions};
 use coverwright::project::{
     CoverReport, Design, ModelReport, PatchReport, PatternReport, Report, SavedSegmentation,
     SeamReport, UncoverReport, write_json,
@@ -121,6 +121,10 @@ enum Command {
         /// Passes of outline smoothing for the pattern (0: outlines follow the mesh edges).
         #[arg(long, default_value_t = 8)]
         smoothing: usize,
+        /// The width of the fabric the pieces are laid out on (mm). Without it, 1400 mm,
+        /// widened (with a warning) to the widest piece of a large object.
+        #[arg(long)]
+        sheet_width: Option<f64>,
         /// Output folder (created if missing).
         #[arg(long)]
         out: PathBuf,
@@ -283,6 +287,7 @@ pub fn run(args: Args) -> Result<()> {
             flatten,
             seam_allowance,
             smoothing,
+            sheet_width,
             out,
         }) => {
             let params = CoverParams {
@@ -312,8 +317,10 @@ pub fn run(args: Args) -> Result<()> {
                 pattern: PatternOptions {
                     seam_allowance_mm: seam_allowance,
                     smoothing,
+                    sheet_width_mm: sheet_width.unwrap_or(PatternOptions::default().sheet_width_mm),
                     ..PatternOptions::default()
                 },
+                sheet_fixed: sheet_width.is_some(),
             };
             design(&model, &load.options(), &choices, &out)
         }
@@ -414,6 +421,8 @@ struct Choices {
     flatten: FlattenOptions,
     /// How the pattern is drawn and laid out.
     pattern: PatternOptions,
+    /// The sheet width was asked for: a piece wider than it is an error, not a wider sheet.
+    sheet_fixed: bool,
 }
 
 fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Result<()> {
@@ -465,15 +474,31 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     let patterns = flatten_patches(&geometry.target, &segmentation, flatten_options)
         .with_context(|| format!("{}", path.display()))?;
     geometry.timings.flatten = started.elapsed().as_secs_f64() * 1000.0;
-    let pattern_options = choices.pattern.clone();
-    let pattern = pattern::build(
-        &geometry.target,
-        &patterns,
-        &seams,
-        &Default::default(),
-        &pattern_options,
-    )
-    .with_context(|| format!("{}", path.display()))?;
+    let mut pattern_options = choices.pattern.clone();
+    let asked = pattern_options.sheet_width_mm;
+    let pattern = loop {
+        match pattern::build(
+            &geometry.target,
+            &patterns,
+            &seams,
+            &Default::default(),
+            &pattern_options,
+        ) {
+            // A car's or a piano's pieces are wider than a roll of fabric: lay them out on a
+            // sheet that takes the widest (the cutter joins widths of fabric).
+            Err(PatternError::TooWide { width, .. }) if !choices.sheet_fixed => {
+                pattern_options.sheet_width_mm = (width + 2.0 * pattern_options.gap_mm).ceil();
+            }
+            result => break result.with_context(|| format!("{}", path.display()))?,
+        }
+    };
+    if pattern_options.sheet_width_mm > asked {
+        eprintln!(
+            "warning: {}: pieces are wider than a {asked:.0} mm sheet, so they are laid out on a {:.0} mm one (join widths of fabric to cut them, or choose the sheet with --sheet-width)",
+            path.display(),
+            pattern_options.sheet_width_mm
+        );
+    }
     write_svg(&out.join("pattern.svg"), &pattern)?;
     let mut patch_reports = Vec::with_capacity(patterns.patches.len());
     for ((patch, mesh), flat) in patterns

@@ -464,6 +464,49 @@ fn a_play_large_against_the_model_is_warned_about() {
 }
 
 #[test]
+fn design_lays_a_large_objects_pieces_out_on_a_wider_sheet() {
+    let dir = temp_dir("wide-pieces");
+    // A 3 m x 1.5 m x 1 m box (a piano, say): its pieces are wider than a 1400 mm roll.
+    let model = dir.join("piano.obj");
+    let mut obj = String::new();
+    for i in 0..8 {
+        let [x, y, z] = [i & 1, (i >> 1) & 1, (i >> 2) & 1].map(|b| b as f32);
+        obj += &format!("v {} {} {}\n", 3000.0 * x, 1500.0 * y, 1000.0 * z);
+    }
+    std::fs::write(&model, obj).unwrap();
+    let out = dir.join("default");
+    let run = coverwright(&[
+        "design",
+        model.to_str().unwrap(),
+        "--vertices",
+        "200",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(stderr(&run).contains("laid out on a"), "{}", stderr(&run));
+    let sheet = read_json(&out.join("design.json"))["pattern"]["sheet_width_mm"]
+        .as_f64()
+        .unwrap();
+    assert!(sheet > 1400.0, "the sheet stayed {sheet} mm wide");
+    assert!(out.join("pattern.svg").exists());
+    // A sheet asked for is kept: too narrow is an error naming the piece.
+    fails_with(
+        &[
+            "design",
+            model.to_str().unwrap(),
+            "--vertices",
+            "200",
+            "--sheet-width",
+            "1400",
+            "--out",
+            dir.join("asked").to_str().unwrap(),
+        ],
+        "does not fit a 1400 mm wide sheet",
+    );
+}
+
+#[test]
 fn uncover_tells_a_large_opening_from_a_slit() {
     let dir = temp_dir("uncover");
     let design_dir = design_demo(&dir.join("camera"), &[]);
