@@ -486,8 +486,10 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
         ) {
             // A car's or a piano's pieces are wider than a roll of fabric: lay them out on a
             // sheet that takes the widest (the cutter joins widths of fabric).
-            Err(PatternError::TooWide { width, .. }) if !choices.sheet_fixed => {
-                pattern_options.sheet_width_mm = (width + 2.0 * pattern_options.gap_mm).ceil();
+            Err(PatternError::TooWide { needed, .. })
+                if !choices.sheet_fixed && needed > pattern_options.sheet_width_mm =>
+            {
+                pattern_options.sheet_width_mm = needed;
             }
             result => break result.with_context(|| format!("{}", path.display()))?,
         }

@@ -19,6 +19,10 @@ pub fn lay_out(
 ) -> Result<DVec2, PatternError> {
     let gap = options.gap_mm;
     let room = options.sheet_width_mm - 2.0 * gap;
+    // The first piece too wide for the sheet (patch, width, height), and the sheet every
+    // piece would fit.
+    let mut too_wide: Option<(u32, f64, f64)> = None;
+    let mut needed = 0.0f64;
     for (piece, &upright) in pieces.iter_mut().zip(uprights) {
         turn(piece, -upright);
         let size = extent(&piece.cut).1;
@@ -26,14 +30,19 @@ pub fn lay_out(
             turn(piece, std::f64::consts::FRAC_PI_2);
         }
         let size = extent(&piece.cut).1;
-        if size.x > room {
-            return Err(PatternError::TooWide {
-                patch: piece.patch.0,
-                width: size.x.min(size.y),
-                height: size.x.max(size.y),
-                sheet: options.sheet_width_mm,
-            });
+        needed = needed.max(size.x.min(size.y) + 2.0 * gap);
+        if size.x > room && too_wide.is_none() {
+            too_wide = Some((piece.patch.0, size.x.min(size.y), size.x.max(size.y)));
         }
+    }
+    if let Some((patch, width, height)) = too_wide {
+        return Err(PatternError::TooWide {
+            patch,
+            width,
+            height,
+            sheet: options.sheet_width_mm,
+            needed: needed.ceil(),
+        });
     }
     // Pieces placed by hand go where they were put (kept on the sheet); the skyline rises
     // over them, so the others are laid out around them.

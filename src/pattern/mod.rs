@@ -176,7 +176,9 @@ pub enum PatternError {
     #[error("patch {0}: its boundary is not one loop")]
     Boundary(u32),
     /// A piece is wider than the sheet whichever way it is turned.
-    #[error("piece {patch} ({width:.0} x {height:.0} mm) does not fit a {sheet:.0} mm wide sheet")]
+    #[error(
+        "piece {patch} ({width:.0} x {height:.0} mm) does not fit a {sheet:.0} mm wide sheet: the pieces need one of {needed:.0} mm"
+    )]
     TooWide {
         /// The patch.
         patch: u32,
@@ -186,6 +188,8 @@ pub enum PatternError {
         height: f64,
         /// The sheet width (mm).
         sheet: f64,
+        /// The narrowest sheet that takes every piece, margins included (mm, whole).
+        needed: f64,
     },
     /// Options out of range.
     #[error("{0}")]

@@ -490,19 +490,24 @@ fn design_lays_a_large_objects_pieces_out_on_a_wider_sheet() {
         .unwrap();
     assert!(sheet > 1400.0, "the sheet stayed {sheet} mm wide");
     assert!(out.join("pattern.svg").exists());
-    // A sheet asked for is kept: too narrow is an error naming the piece.
-    fails_with(
-        &[
-            "design",
-            model.to_str().unwrap(),
-            "--vertices",
-            "200",
-            "--sheet-width",
-            "1400",
-            "--out",
-            dir.join("asked").to_str().unwrap(),
-        ],
-        "does not fit a 1400 mm wide sheet",
+    // A sheet asked for is kept: too narrow is an error naming the piece and the sheet the
+    // pieces need, which is the one the default run widened to.
+    let asked = dir.join("asked");
+    let args = [
+        "design",
+        model.to_str().unwrap(),
+        "--vertices",
+        "200",
+        "--sheet-width",
+        "1400",
+        "--out",
+        asked.to_str().unwrap(),
+    ];
+    fails_with(&args, "does not fit a 1400 mm wide sheet");
+    let message = stderr(&coverwright(&args));
+    assert!(
+        message.contains(&format!("the pieces need one of {sheet:.0} mm")),
+        "{message}"
     );
 }
 
