@@ -12,7 +12,7 @@ use crate::pattern::dxf::to_dxf;
 use crate::pattern::edit::{OutlineChange, add_edit};
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
 use crate::pattern::{
-    Ink, Pattern, PatternOptions, Piece, Placement, build, build_in_place, to_geo,
+    Ink, Pattern, PatternError, PatternOptions, Piece, Placement, build, build_in_place, to_geo,
 };
 use crate::pipeline::Own;
 use crate::segment::PatchId;
@@ -108,10 +108,21 @@ impl PrintView {
             flats: done.iter().map(|(_, f)| (*f).clone()).collect(),
         };
         let seams = &opening.seams;
-        let made = match self.frozen.as_deref() {
-            Some(Ok(like)) => build_in_place(cover, &patterns, seams, &key.2, &self.options, like),
-            _ => build(cover, &patterns, seams, &key.2, &self.options),
+        let frozen = self.frozen.clone();
+        let make = |options: &PatternOptions| match frozen.as_deref() {
+            Some(Ok(like)) => build_in_place(cover, &patterns, seams, &key.2, options, like),
+            _ => build(cover, &patterns, seams, &key.2, options),
         };
+        let mut made = make(&self.options);
+        // A large object's pieces are wider than a roll of fabric: as `design` does, the sheet
+        // widens to the narrowest that takes them all (the cutter joins widths of fabric).
+        if let Err(PatternError::TooWide { needed, .. }) = &made
+            && *needed > self.options.sheet_width_mm
+        {
+            self.options.sheet_width_mm = *needed;
+            key.3 = self.options.clone();
+            made = make(&self.options);
+        }
         let made = Arc::new(made.map_err(|e| e.to_string()));
         self.cache = Some((key, made.clone()));
         Some(made)
@@ -353,10 +364,16 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
         ui.add(
             egui::Slider::new(&mut options.seam_allowance_mm, 0.0..=30.0).text("allowance (mm)"),
         );
+        // The range reaches the sheet a large object's pieces widened it to.
+        let widest = options.sheet_width_mm.max(3000.0);
         ui.add(
-            egui::Slider::new(&mut options.sheet_width_mm, 200.0..=3000.0)
+            egui::Slider::new(&mut options.sheet_width_mm, 200.0..=widest)
                 .logarithmic(true)
                 .text("sheet width (mm)"),
+        )
+        .on_hover_text(
+            "The fabric's width; a sheet narrower than the widest piece widens to it \
+             (join widths of fabric to cut it)",
         );
         ui.add(egui::Slider::new(&mut options.smoothing, 0..=30).text("smoothing"));
     });
