@@ -9,7 +9,7 @@ use coverwright::flatten::{FlattenOptions, Patterns, flatten_patches};
 use coverwright::mesh::TriMesh;
 use coverwright::pattern::svg::to_svg;
 use coverwright::pattern::{
-    self, CALIBRATION_MM, EdgeKind, Pattern, PatternOptions, boundary_loop,
+    self, CALIBRATION_MM, EdgeKind, Pattern, PatternError, PatternOptions, boundary_loop,
 };
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, Seam, SeamId};
@@ -256,6 +256,16 @@ fn the_opening_is_hemmed_and_a_narrow_sheet_lengthens_the_layout() {
     let error =
         pattern::build(&d.cover, &d.patterns, &d.seams, &opening.edges, &too_narrow).unwrap_err();
     assert!(error.to_string().contains("does not fit"), "{error}");
+    // The sheet the error names takes every piece.
+    let PatternError::TooWide { needed, .. } = error else {
+        panic!("{error}")
+    };
+    let fitted = PatternOptions {
+        sheet_width_mm: needed,
+        ..too_narrow
+    };
+    let laid = d.pattern(&opening.edges, &fitted);
+    check("fitted", &d, &laid, &fitted);
 }
 
 /// Length of an SVG path of straight segments (`M x y L x y ...`).
