@@ -9,7 +9,7 @@ use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO, flatten, fla
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, write_obj, write_pattern_obj};
 use coverwright::pattern::pdf::Paper;
-use coverwright::pattern::{self, PatternError, PatternOptions};
+use coverwright::pattern::{self, PatternOptions};
 use coverwright::project::{
     CoverReport, Design, ModelReport, PatchReport, PatternReport, Report, SavedSegmentation,
     SeamReport, UncoverReport, write_json,
@@ -476,24 +476,21 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     geometry.timings.flatten = started.elapsed().as_secs_f64() * 1000.0;
     let mut pattern_options = choices.pattern.clone();
     let asked = pattern_options.sheet_width_mm;
-    let pattern = loop {
-        match pattern::build(
+    let make = |options: &PatternOptions| {
+        pattern::build(
             &geometry.target,
             &patterns,
             &seams,
             &Default::default(),
-            &pattern_options,
-        ) {
-            // A car's or a piano's pieces are wider than a roll of fabric: lay them out on a
-            // sheet that takes the widest (the cutter joins widths of fabric).
-            Err(PatternError::TooWide { needed, .. })
-                if !choices.sheet_fixed && needed > pattern_options.sheet_width_mm =>
-            {
-                pattern_options.sheet_width_mm = needed;
-            }
-            result => break result.with_context(|| format!("{}", path.display()))?,
-        }
+            options,
+        )
     };
+    let pattern = if choices.sheet_fixed {
+        make(&pattern_options)
+    } else {
+        pattern::on_a_wide_enough_sheet(&mut pattern_options, make)
+    }
+    .with_context(|| format!("{}", path.display()))?;
     if pattern_options.sheet_width_mm > asked {
         eprintln!(
             "warning: {}: pieces are wider than a {asked:.0} mm sheet, so they are laid out on a {:.0} mm one (join widths of fabric to cut them, or choose the sheet with --sheet-width)",

@@ -65,8 +65,8 @@ pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, Surf
         faces: g.faces.clone(),
     };
     let mut c0 = moved(&push);
-    // The least room short of the play so far, and the C0 that had it.
-    let mut best: Option<(f32, TriMesh)> = None;
+    // The least room short of the play so far, and the pushes that gave it.
+    let mut best: Option<(f32, Vec<f32>)> = None;
     for round in 0..=PUSH_ROUNDS {
         let out = stand_out(&c0, &directions, &points, ROOM_SHARE * play_mm)?;
         let worst = out.iter().copied().fold(0.0f32, f32::max);
@@ -79,7 +79,7 @@ pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, Surf
         if best.as_ref().is_some_and(|(least, _)| worst >= *least) {
             break;
         }
-        best = Some((worst, c0.clone()));
+        best = Some((worst, push.clone()));
         if round == PUSH_ROUNDS {
             break;
         }
@@ -88,7 +88,7 @@ pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, Surf
         }
         c0 = moved(&push);
     }
-    Ok(best.map_or(c0, |(_, mesh)| mesh))
+    Ok(best.map_or(c0, |(_, push)| moved(&push)))
 }
 
 /// Per vertex of `mesh`, how much further along its direction of travel it must move for every

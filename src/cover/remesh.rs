@@ -403,23 +403,28 @@ impl Work {
     }
 
     /// Splits `edges` at their midpoints, refining the faces around them red-green style; the
-    /// new vertices are crease vertices on crease edges and free elsewhere. Returns them.
-    fn split_edges(&mut self, edges: &[[u32; 2]]) -> Vec<u32> {
+    /// new vertices are crease vertices on crease edges and free elsewhere. Returns each new
+    /// vertex with the crease curve it lies on, if any.
+    fn split_edges(&mut self, edges: &[[u32; 2]]) -> Vec<(u32, Option<u32>)> {
         let mut midpoint: HashMap<[u32; 2], u32> = HashMap::new();
+        let mut added = Vec::with_capacity(edges.len());
         for &[a, b] in edges {
             let m = self.pos.len() as u32;
             self.pos
                 .push(0.5 * (self.pos[a as usize] + self.pos[b as usize]));
             self.size.push(self.wanted(a, b));
-            self.kind.push(match self.creases.remove(&[a, b]) {
-                Some(curve) => {
-                    self.creases.insert(sorted_edge(a, m), curve);
-                    self.creases.insert(sorted_edge(m, b), curve);
-                    VertexKind::Crease
-                }
-                None => VertexKind::Free,
+            let curve = self.creases.remove(&[a, b]);
+            if let Some(curve) = curve {
+                self.creases.insert(sorted_edge(a, m), curve);
+                self.creases.insert(sorted_edge(m, b), curve);
+            }
+            self.kind.push(if curve.is_some() {
+                VertexKind::Crease
+            } else {
+                VertexKind::Free
             });
             midpoint.insert([a, b], m);
+            added.push((m, curve));
         }
         let old = std::mem::take(&mut self.faces);
         for face in old {
@@ -430,8 +435,6 @@ impl Work {
             });
             self.refine_face(face, mid);
         }
-        let mut added: Vec<u32> = midpoint.into_values().collect();
-        added.sort_unstable();
         added
     }
 
@@ -913,18 +916,11 @@ impl Work {
             .collect();
         longest.sort_unstable();
         longest.dedup();
-        for v in self.split_edges(&longest) {
+        for (v, curve) in self.split_edges(&longest) {
             let p = self.pos[v as usize];
-            self.pos[v as usize] = match self.kind[v as usize] {
-                VertexKind::Crease => {
-                    let curve = self
-                        .creases
-                        .iter()
-                        .find(|(e, _)| e.contains(&v))
-                        .map(|(_, &c)| c);
-                    curve.map_or(p, |c| self.project_to_crease(p, [c, c]))
-                }
-                _ => surface.closest_point(p).0,
+            self.pos[v as usize] = match curve {
+                Some(c) => self.project_to_crease(p, [c, c]),
+                None => surface.closest_point(p).0,
             };
         }
         Ok(())

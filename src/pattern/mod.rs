@@ -326,6 +326,22 @@ pub fn build(
     make(cover, patterns, seams, opening, options, None)
 }
 
+/// Makes a pattern with `make` on the sheet of `options`, and where a piece is wider than
+/// that sheet, once more on the narrowest sheet that takes every piece, left in `options`: a
+/// car's or a piano's pieces are wider than a roll of fabric, and the cutter joins widths.
+pub fn on_a_wide_enough_sheet<T>(
+    options: &mut PatternOptions,
+    make: impl Fn(&PatternOptions) -> Result<T, PatternError>,
+) -> Result<T, PatternError> {
+    match make(options) {
+        Err(PatternError::TooWide { needed, .. }) if needed > options.sheet_width_mm => {
+            options.sheet_width_mm = needed;
+            make(options)
+        }
+        made => made,
+    }
+}
+
 /// [`build`] with every piece placed where it is in `like` instead of laid out anew: for the
 /// pattern remade while an outline point is dragged, so nothing moves under the pointer.
 pub fn build_in_place(

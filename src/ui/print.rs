@@ -12,7 +12,8 @@ use crate::pattern::dxf::to_dxf;
 use crate::pattern::edit::{OutlineChange, add_edit};
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
 use crate::pattern::{
-    Ink, Pattern, PatternError, PatternOptions, Piece, Placement, build, build_in_place, to_geo,
+    Ink, Pattern, PatternOptions, Piece, Placement, build, build_in_place, on_a_wide_enough_sheet,
+    to_geo,
 };
 use crate::pipeline::Own;
 use crate::segment::PatchId;
@@ -108,21 +109,13 @@ impl PrintView {
             flats: done.iter().map(|(_, f)| (*f).clone()).collect(),
         };
         let seams = &opening.seams;
-        let frozen = self.frozen.clone();
-        let make = |options: &PatternOptions| match frozen.as_deref() {
+        let make = |options: &PatternOptions| match self.frozen.as_deref() {
             Some(Ok(like)) => build_in_place(cover, &patterns, seams, &key.2, options, like),
             _ => build(cover, &patterns, seams, &key.2, options),
         };
-        let mut made = make(&self.options);
-        // A large object's pieces are wider than a roll of fabric: as `design` does, the sheet
-        // widens to the narrowest that takes them all (the cutter joins widths of fabric).
-        if let Err(PatternError::TooWide { needed, .. }) = &made
-            && *needed > self.options.sheet_width_mm
-        {
-            self.options.sheet_width_mm = *needed;
-            key.3 = self.options.clone();
-            made = make(&self.options);
-        }
+        // As `design` does, a sheet narrower than the widest piece widens to it.
+        let made = on_a_wide_enough_sheet(&mut self.options, make);
+        key.3 = self.options.clone();
         let made = Arc::new(made.map_err(|e| e.to_string()));
         self.cache = Some((key, made.clone()));
         Some(made)
