@@ -6,7 +6,7 @@
 
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
-use coverwright::cloth::relax::{Hull, RelaxParams, relax, relax_outside};
+use coverwright::cloth::relax::{Contact, Hull, RelaxParams, relax, relax_outside};
 use coverwright::cloth::uncover::{Uncover, UncoverParams, test_cover};
 use coverwright::cover::{self, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
@@ -60,7 +60,7 @@ fn bench_tick(c: &mut Criterion) {
         b.iter(|| black_box(&cloth).max_strain())
     });
     group.bench_function("tick", |b| {
-        let (mut moving, mut witness) = (cloth.clone(), Vec::new());
+        let (mut moving, mut witness) = (cloth.clone(), Contact::default());
         b.iter(|| relax_outside(&mut moving, &params, &hull, &mut witness))
     });
     group.bench_function("relax_only", |b| {
@@ -68,13 +68,13 @@ fn bench_tick(c: &mut Criterion) {
         b.iter(|| relax(&mut moving, &params))
     });
     group.bench_function("collide_only", |b| {
-        let (mut moving, mut witness) = (cloth.clone(), Vec::new());
+        let (mut moving, mut witness) = (cloth.clone(), Contact::default());
         b.iter(|| hull.push_out(&mut moving, &mut witness))
     });
     group.bench_function("uncover_tick", |b| {
         let mut moving = cloth.clone();
         let mut test = Uncover::new(&mut moving, &large, &guide).expect("test");
-        let mut witness = Vec::new();
+        let mut witness = Contact::default();
         // Each tick advances a little further; keep the test from ending mid-measurement.
         let endless = UncoverParams {
             max_iterations: usize::MAX,

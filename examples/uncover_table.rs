@@ -7,12 +7,13 @@
 
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
-use coverwright::cloth::relax::{Hull, RelaxParams};
-use coverwright::cloth::uncover::{Uncover, UncoverParams};
+use coverwright::cloth::relax::RelaxParams;
+use coverwright::cloth::uncover::{UncoverParams, test_cover};
 use coverwright::cover::{self, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, Seam};
+use coverwright::sim::uncover::PREVIEW_TICKS;
 use std::time::Instant;
 
 mod common;
@@ -59,7 +60,6 @@ fn main() {
             fraction: 0.1,
             ..around_top[0]
         }];
-        let hull = Hull::new(&geometry.guide.mesh).expect("hull");
         for (what, open) in [
             ("around the top patch", around_top),
             ("around the two highest patches", around_two),
@@ -69,17 +69,18 @@ fn main() {
             let opening =
                 Opening::from_seams(&geometry.target.positions, &seams, &open).expect("opening");
             let started = Instant::now();
-            let mut moving = cloth.clone();
-            let mut test = Uncover::new(&mut moving, &opening, &geometry.guide.mesh).expect("test");
-            let verdict = test
-                .run(
-                    &mut moving,
-                    &hull,
-                    &mut Vec::new(),
-                    &UncoverParams::default(),
-                    &RelaxParams::default(),
-                )
-                .expect("verdict");
+            // As users get it: the CLI's 60 ticks of relaxation, then the cut.
+            let (test, _) = test_cover(
+                cloth.clone(),
+                &geometry.guide.mesh,
+                &opening,
+                PREVIEW_TICKS,
+                &UncoverParams::default(),
+                &RelaxParams::default(),
+                |_| true,
+            )
+            .expect("test");
+            let verdict = test.verdict.expect("verdict");
             let ms = started.elapsed().as_secs_f64() * 1000.0;
             let covered = &test.covered_history;
             let strain = test.strain_history.iter().fold(0.0f32, |a, &b| a.max(b));

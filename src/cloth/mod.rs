@@ -168,9 +168,16 @@ impl Cloth {
         *strains.select_nth_unstable_by(k, f32::total_cmp).1
     }
 
-    /// The largest strain over all edges (negative when every edge is slack).
+    /// The largest strain over all edges (negative when every edge is slack; NaN when any
+    /// strain is NaN, so that a broken cloth never passes for a relaxed one).
     pub fn max_strain(&self) -> f32 {
-        self.edge_strains().fold(f32::NEG_INFINITY, f32::max)
+        self.edge_strains().fold(f32::NEG_INFINITY, |largest, s| {
+            if s.is_nan() || largest.is_nan() {
+                f32::NAN
+            } else {
+                largest.max(s)
+            }
+        })
     }
 }
 

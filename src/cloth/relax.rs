@@ -99,7 +99,7 @@ pub fn relax_outside(
     cloth: &mut Cloth,
     params: &RelaxParams,
     hull: &Hull,
-    witness: &mut Vec<u32>,
+    contact: &mut Contact,
 ) -> usize {
     let one_pass = RelaxParams {
         iterations: 1,
@@ -108,7 +108,7 @@ pub fn relax_outside(
     let mut pushed = 0;
     for _ in 0..params.iterations {
         relax(cloth, &one_pass);
-        pushed = hull.push_out(cloth, witness);
+        pushed = hull.push_out(cloth, contact);
     }
     pushed
 }
@@ -243,6 +243,8 @@ pub struct Hull {
     surface: Surface,
     normals: Vec<Vec3>,
     corners: Vec<Vec3>,
+    /// A length far below G's edges (a thousandth of the mean), for backing up a ray.
+    tolerance: f32,
 }
 
 impl Hull {
@@ -256,6 +258,7 @@ impl Hull {
                 .iter()
                 .map(|f| guide.positions[f[0] as usize])
                 .collect(),
+            tolerance: 1e-3 * guide.mean_edge_length(),
         })
     }
 
@@ -264,26 +267,87 @@ impl Hull {
         self.normals[self.surface.closest_point(p).1 as usize]
     }
 
-    /// Pushes every cloth vertex that lies inside G out onto its surface; returns how many.
+    /// Pushes every cloth vertex that lies inside G back out; returns how many.
     ///
-    /// `witness` caches, per vertex, a face whose plane the vertex was outside of: for a convex
-    /// G one such plane proves a point outside, so a vertex that stays out costs one dot
-    /// product instead of a closest-point query.
-    pub fn push_out(&self, cloth: &mut Cloth, witness: &mut Vec<u32>) -> usize {
-        witness.resize(cloth.positions.len(), u32::MAX);
+    /// A vertex is not sent to the nearest point of G, which for a vertex deeper than half
+    /// the object's thickness lies on the far side (the cloth would hop through a thin
+    /// object): it goes back along its way from where it last was outside G (`contact`) to
+    /// where it entered, and slides from there over the face it met by what is left of its
+    /// move. A vertex with no such past (a cloth just sewn or cut) goes to the nearest point.
+    pub fn push_out(&self, cloth: &mut Cloth, contact: &mut Contact) -> usize {
+        contact.fit(cloth.positions.len());
         let mut pushed = 0;
-        for (p, w) in cloth.positions.iter_mut().zip(witness.iter_mut()) {
+        let Contact { witness, outside } = contact;
+        for ((p, w), last) in cloth
+            .positions
+            .iter_mut()
+            .zip(witness.iter_mut())
+            .zip(outside)
+        {
             let f = *w as usize;
             if *w != u32::MAX && (*p - self.corners[f]).dot(self.normals[f]) > 0.0 {
+                *last = *p;
                 continue;
             }
             let (q, face) = self.surface.closest_point(*p);
-            *w = face;
-            if (*p - q).dot(self.normals[face as usize]) < 0.0 {
-                *p = q;
-                pushed += 1;
+            if (*p - q).dot(self.normals[face as usize]) >= 0.0 {
+                (*w, *last) = (face, *p);
+                continue;
             }
+            let (to, face) = if last.is_finite() {
+                self.swept(*last, *p).unwrap_or((q, face))
+            } else {
+                (q, face)
+            };
+            (*p, *last, *w) = (to, to, face);
+            pushed += 1;
         }
         pushed
+    }
+
+    /// Where a point moving from `from` (outside G) to `to` (inside) ends when it slides over
+    /// G instead of entering: at the point it entered, moved by the rest of its move less the
+    /// part into the face there. `None` when the way does not meet G (it started inside).
+    fn swept(&self, from: Vec3, to: Vec3) -> Option<(Vec3, u32)> {
+        let way = to - from;
+        let length = way.length();
+        let direction = way.try_normalize()?;
+        // Start a hair behind `from`, which may lie exactly on G after an earlier push.
+        let back = self.tolerance;
+        let (time, normal) =
+            self.surface
+                .ray_hit_normal(from - direction * back, direction, length + back)?;
+        let entry = from + direction * (time - back).max(0.0);
+        let rest = to - entry;
+        let slid = entry + rest - normal * rest.dot(normal).min(0.0);
+        // Past an edge of the face it slid on, the slide may end just inside a neighbour:
+        // the nearest point is then close by, on the same side.
+        let (q, face) = self.surface.closest_point(slid);
+        if (slid - q).dot(self.normals[face as usize]) < 0.0 {
+            Some((q, face))
+        } else {
+            Some((slid, face))
+        }
+    }
+}
+
+/// What the hull remembers of each cloth vertex between pushes out of it: a face whose plane
+/// the vertex was outside of (for a convex G one such plane proves a point outside, so a
+/// vertex that stays out costs one dot product), and where the vertex last was outside G,
+/// from which its way is traced when it next ends up inside.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Contact {
+    witness: Vec<u32>,
+    outside: Vec<Vec3>,
+}
+
+impl Contact {
+    /// Fits the cache to a cloth of `vertices` vertices; a cloth of another size (one just
+    /// cut) starts afresh, with no faces and no past positions known.
+    fn fit(&mut self, vertices: usize) {
+        if self.witness.len() != vertices {
+            self.witness = vec![u32::MAX; vertices];
+            self.outside = vec![Vec3::NAN; vertices];
+        }
     }
 }

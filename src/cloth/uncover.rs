@@ -27,7 +27,7 @@
 
 use super::Cloth;
 use super::opening::{Opening, cut};
-use super::relax::{Hull, RelaxParams, relax_outside};
+use super::relax::{Contact, Hull, RelaxParams, relax_outside};
 use crate::mesh::parry_bridge::{Surface, SurfaceError};
 use crate::mesh::union_find::UnionFind;
 use crate::mesh::{TriMesh, sorted_edge};
@@ -147,6 +147,44 @@ impl std::fmt::Display for StuckReason {
     }
 }
 
+/// Why the test has no verdict to give.
+#[derive(Debug, thiserror::Error)]
+pub enum UncoverError {
+    /// The cloth or G cannot be measured.
+    #[error(transparent)]
+    Surface(#[from] SurfaceError),
+    /// The simulation blew up: a cloth vertex is no longer a finite point, or an edge's
+    /// strain is NaN. Such a cloth would pass every comparison against the stretch limit and
+    /// could be judged to come out, so it ends the test with no verdict instead.
+    #[error(
+        "the cloth went non-finite at tick {tick} (vertex {vertex}): the simulation blew up, so the test has no verdict (are the relaxation's parameters sensible?)"
+    )]
+    NonFinite {
+        /// The tick it was found at.
+        tick: usize,
+        /// The first cloth vertex that is not finite (0 where only a strain is NaN).
+        vertex: u32,
+    },
+    /// The stretch limit is not a number: every strain would pass it.
+    #[error("the stretch limit is non-finite ({0}): no strain can be judged against it")]
+    NonFiniteLimit(f32),
+}
+
+/// The cloth's largest edge strain, or the error that the cloth is not finite.
+fn finite_strain(cloth: &Cloth, tick: usize) -> Result<f32, UncoverError> {
+    if let Some(vertex) = cloth.positions.iter().position(|p| !p.is_finite()) {
+        return Err(UncoverError::NonFinite {
+            tick,
+            vertex: vertex as u32,
+        });
+    }
+    let strain = cloth.max_strain();
+    if strain.is_nan() {
+        return Err(UncoverError::NonFinite { tick, vertex: 0 });
+    }
+    Ok(strain)
+}
+
 /// A running uncovering test: everything but the cloth it moves (which lives with the
 /// simulation, see [`Uncover::new`]).
 #[derive(Clone, Debug)]
@@ -196,7 +234,7 @@ impl Uncover {
         cloth: &mut Cloth,
         opening: &Opening,
         guide: &TriMesh,
-    ) -> Result<Uncover, SurfaceError> {
+    ) -> Result<Uncover, UncoverError> {
         let origin = cut(cloth, opening);
         let face_origin = keep_largest_piece(cloth);
         // The cut cloth's border edges that come from the opening, with the corner across each.
@@ -263,6 +301,7 @@ impl Uncover {
             settling: 0,
             step_mm: mean_edge,
         };
+        finite_strain(cloth, 0)?;
         let covered = test.covered(cloth)?;
         test.covered_history.push(covered.len());
         Ok(test)
@@ -274,30 +313,30 @@ impl Uncover {
         &mut self,
         cloth: &mut Cloth,
         hull: &Hull,
-        witness: &mut Vec<u32>,
+        contact: &mut Contact,
         params: &UncoverParams,
         relaxation: &RelaxParams,
-    ) -> Result<Option<Verdict>, SurfaceError> {
+    ) -> Result<Option<Verdict>, UncoverError> {
         if self.verdict.is_none() {
             self.advance_opening(cloth, hull, params);
             self.drag(cloth, params);
-            relax_outside(cloth, relaxation, hull, witness);
+            relax_outside(cloth, relaxation, hull, contact);
         }
         self.detect(cloth, params, relaxation)
     }
 
-    /// Runs to a verdict. `witness` is the hull's push-out hint, carried over from the
+    /// Runs to a verdict. `contact` is the hull's memory of the cloth, carried over from the
     /// relaxation before the cut where there was one (as the simulation's ticks carry it).
     pub fn run(
         &mut self,
         cloth: &mut Cloth,
         hull: &Hull,
-        witness: &mut Vec<u32>,
+        contact: &mut Contact,
         params: &UncoverParams,
         relaxation: &RelaxParams,
-    ) -> Result<Verdict, SurfaceError> {
+    ) -> Result<Verdict, UncoverError> {
         loop {
-            if let Some(verdict) = self.step(cloth, hull, witness, params, relaxation)? {
+            if let Some(verdict) = self.step(cloth, hull, contact, params, relaxation)? {
                 return Ok(verdict);
             }
         }
@@ -388,13 +427,18 @@ impl Uncover {
         cloth: &Cloth,
         params: &UncoverParams,
         relaxation: &RelaxParams,
-    ) -> Result<Option<Verdict>, SurfaceError> {
+    ) -> Result<Option<Verdict>, UncoverError> {
         if self.verdict.is_some() {
             return Ok(self.verdict);
         }
         self.ticks += 1;
+        finite_strain(cloth, self.ticks)?;
+        let limit = relaxation.max_stretch + params.strain_tolerance;
+        if !limit.is_finite() {
+            return Err(UncoverError::NonFiniteLimit(limit));
+        }
         let strain = cloth.strain_quantile(params.strain_quantile);
-        if strain > relaxation.max_stretch + params.strain_tolerance {
+        if strain > limit {
             self.settling += 1;
             if self.settling > params.settle_ticks {
                 self.verdict = Some(Verdict::Stuck(StuckReason::Overstretched));
@@ -613,16 +657,16 @@ pub fn test_cover(
     params: &UncoverParams,
     relaxation: &RelaxParams,
     mut keep_going: impl FnMut(&Uncover) -> bool,
-) -> Result<(Uncover, Cloth), SurfaceError> {
+) -> Result<(Uncover, Cloth), UncoverError> {
     let hull = Hull::new(guide)?;
-    let mut witness = Vec::new();
+    let mut contact = Contact::default();
     for _ in 0..preview_ticks {
-        relax_outside(&mut cloth, relaxation, &hull, &mut witness);
+        relax_outside(&mut cloth, relaxation, &hull, &mut contact);
     }
     let mut test = Uncover::new(&mut cloth, opening, guide)?;
     while keep_going(&test)
         && test
-            .step(&mut cloth, &hull, &mut witness, params, relaxation)?
+            .step(&mut cloth, &hull, &mut contact, params, relaxation)?
             .is_none()
     {}
     Ok((test, cloth))

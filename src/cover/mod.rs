@@ -1,6 +1,7 @@
 //! From a model's points to the cover's geometry: the hull, its resampling G (the collider of
 //! the later simulation) and the enlarged target cover C0.
 
+pub mod girth;
 pub mod hull;
 mod hull_filter;
 pub mod metrics;

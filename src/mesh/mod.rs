@@ -61,6 +61,17 @@ impl TriMesh {
         boundary
     }
 
+    /// The mean length of the edges (0 for a mesh with none): the scale the simulation's
+    /// steps and tolerances are measured in.
+    pub fn mean_edge_length(&self) -> f32 {
+        let edges = self.edges();
+        let total: f32 = edges
+            .iter()
+            .map(|&[a, b]| self.positions[a as usize].distance(self.positions[b as usize]))
+            .sum();
+        total / edges.len().max(1) as f32
+    }
+
     /// Total surface area.
     pub fn area(&self) -> f32 {
         (0..self.faces.len())

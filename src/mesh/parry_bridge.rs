@@ -52,6 +52,27 @@ impl Surface {
         let ray = Ray::new(to_parry(origin), to_parry(direction));
         self.shape.cast_local_ray(&ray, max_distance, false)
     }
+
+    /// Like [`Surface::ray_hit`], with the unit normal of the face hit, turned to face the
+    /// ray's origin.
+    pub fn ray_hit_normal(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        max_distance: f32,
+    ) -> Option<(f32, Vec3)> {
+        let ray = Ray::new(to_parry(origin), to_parry(direction));
+        let hit = self
+            .shape
+            .cast_local_ray_and_get_normal(&ray, max_distance, false)?;
+        let normal = from_parry(hit.normal);
+        let facing = if normal.dot(direction) > 0.0 {
+            -normal
+        } else {
+            normal
+        };
+        Some((hit.time_of_impact, facing.normalize_or_zero()))
+    }
 }
 
 /// Distance from `p` to the triangle `tri` (its closest point, edges and corners included).

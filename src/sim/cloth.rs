@@ -6,7 +6,7 @@
 
 use crate::cloth::Cloth;
 use crate::cloth::pull::Grab;
-use crate::cloth::relax::{Hull, RelaxParams, relax, relax_outside};
+use crate::cloth::relax::{Contact, Hull, RelaxParams, relax, relax_outside};
 use crate::mesh::TriMesh;
 use crate::mesh::parry_bridge::SurfaceError;
 use bevy::app::{App, FixedUpdate, Plugin};
@@ -17,8 +17,9 @@ use bevy::ecs::prelude::*;
 pub struct CoverMesh {
     /// The cloth.
     pub cloth: Cloth,
-    /// Per vertex, a hull face it was last outside of (see [`Hull::push_out`]).
-    pub witness: Vec<u32>,
+    /// The hull's memory of each vertex: a face it was outside of, where it last was
+    /// outside (see [`Hull::push_out`]).
+    pub contact: Contact,
 }
 
 impl CoverMesh {
@@ -26,7 +27,7 @@ impl CoverMesh {
     pub fn new(cloth: Cloth) -> Self {
         CoverMesh {
             cloth,
-            witness: Vec::new(),
+            contact: Contact::default(),
         }
     }
 }
@@ -145,9 +146,9 @@ pub fn relax_cloth(
     stats.pushed = cloths
         .iter_mut()
         .map(|mut cover| {
-            let CoverMesh { cloth, witness } = &mut *cover;
+            let CoverMesh { cloth, contact } = &mut *cover;
             match &hull {
-                Some(hull) => relax_outside(cloth, &settings.0, &hull.hull, witness),
+                Some(hull) => relax_outside(cloth, &settings.0, &hull.hull, contact),
                 None => {
                     relax(cloth, &settings.0);
                     0

@@ -173,7 +173,7 @@ pub fn detect_uncovered(
             Err(e) => {
                 failed.write(UncoverFailed {
                     entity,
-                    error: format!("the uncovering test cannot measure the cover: {e}"),
+                    error: format!("the uncovering test failed: {e}"),
                 });
                 commands.entity(entity).remove::<(Uncovering, OpenCover)>();
                 continue;

@@ -4,7 +4,7 @@
 
 use crate::common::*;
 use coverwright::cloth::opening::{OpenSeam, Opening, cut};
-use coverwright::cloth::relax::{Hull, RelaxParams, relax};
+use coverwright::cloth::relax::{Contact, Hull, RelaxParams, relax};
 use coverwright::cloth::{Cloth, SewError, SewnPiece};
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, Patterns, flatten_patches};
@@ -66,7 +66,7 @@ fn the_sewn_cover_relaxes_outside_the_hull_within_its_stretch() {
             "{name}: seams are marked"
         );
         let hull = Hull::new(&s.guide).unwrap();
-        let mut witness = Vec::new();
+        let mut witness = Contact::default();
         let params = RelaxParams::default();
         let start = cloth.positions.clone();
         for _ in 0..60 {
@@ -95,7 +95,7 @@ fn the_sewn_cover_relaxes_outside_the_hull_within_its_stretch() {
             .fold(0.0, f32::max);
         assert!(moved < 10.0, "{name}: a vertex moved {moved} mm");
         // Deterministic.
-        let (mut again, mut again_witness) = (s.cloth().unwrap(), Vec::new());
+        let (mut again, mut again_witness) = (s.cloth().unwrap(), Contact::default());
         for _ in 0..60 {
             relax(&mut again, &params);
             hull.push_out(&mut again, &mut again_witness);
@@ -256,7 +256,7 @@ fn every_fabric_preset_keeps_the_cloth_within_its_stretch() {
     let hull = Hull::new(&s.guide).unwrap();
     let mut limits = Vec::new();
     for (name, params) in FABRICS {
-        let (mut cloth, mut witness) = (s.cloth().unwrap(), Vec::new());
+        let (mut cloth, mut witness) = (s.cloth().unwrap(), Contact::default());
         for _ in 0..60 {
             relax_outside(&mut cloth, &params, &hull, &mut witness);
         }

@@ -10,6 +10,7 @@ mod loading;
 mod pattern;
 mod pipeline;
 mod segment;
+mod shapes;
 mod shared_meshes;
 mod sim;
 mod uncover;

@@ -524,3 +524,149 @@ fn a_hand_pulling_during_the_test_leaves_its_verdicts() {
         assert!(verdict.is_some(), "no verdict while pulled");
     }
 }
+
+/// A tablet 250 x 175 x 8 mm: thinner than the cover's edges (about 10 mm at 1000 vertices).
+fn tablet() -> Sewn {
+    sewn(&box_points(Vec3::new(250.0, 8.0, 175.0), 11))
+}
+
+/// How deep `p` lies inside the convex mesh `g` (its faces' planes): negative outside.
+fn depth_inside(g: &coverwright::mesh::TriMesh, normals: &[Vec3], p: Vec3) -> f32 {
+    (0..g.faces.len())
+        .map(|f| (g.positions[g.faces[f][0] as usize] - p).dot(normals[f]))
+        .fold(f32::INFINITY, f32::min)
+}
+
+#[test]
+fn a_vertex_pushed_through_a_thin_object_comes_back_on_its_own_side() {
+    use coverwright::cloth::relax::{Contact, Hull};
+    let s = tablet();
+    let g = &s.geometry.guide.mesh;
+    let hull = Hull::new(g).unwrap();
+    let mut cloth = s.cloth.clone();
+    let mut contact = Contact::default();
+    hull.push_out(&mut cloth, &mut contact);
+    // The cloth vertex over the middle of the top face, moved 6 mm down: through the top
+    // face and past the middle of the 8 mm slab, nearer the bottom face than the top.
+    let top = (0..cloth.positions.len())
+        .max_by(|&a, &b| {
+            let score = |v: usize| cloth.positions[v].y - 0.1 * cloth.positions[v].length();
+            score(a).total_cmp(&score(b))
+        })
+        .unwrap();
+    let start = cloth.positions[top];
+    let through = Vec3::new(start.x, -2.0, start.z);
+    cloth.positions[top] = through;
+    hull.push_out(&mut cloth, &mut contact);
+    let back = cloth.positions[top];
+    assert!(
+        back.y > 3.9,
+        "a vertex that went in through the top came out at y = {:.2} (from {start}, pushed to {through})",
+        back.y
+    );
+}
+
+#[test]
+fn no_cloth_vertex_crosses_a_thin_object_during_a_test() {
+    use coverwright::cloth::relax::{Contact, Hull};
+    let s = tablet();
+    let g = &s.geometry.guide.mesh;
+    let normals = g.face_normals();
+    let hull = Hull::new(g).unwrap();
+    let (relax, params) = (RelaxParams::default(), UncoverParams::default());
+    let mut cloth = s.cloth.clone();
+    let mut contact = Contact::default();
+    for _ in 0..PREVIEW_TICKS {
+        coverwright::cloth::relax::relax_outside(&mut cloth, &relax, &hull, &mut contact);
+    }
+    for (what, open) in [("a slit", s.slit()), ("the top patch", s.around_top())] {
+        let mut cloth = cloth.clone();
+        let mut contact = contact.clone();
+        let mut test = Uncover::new(&mut cloth, &s.opening(&open), g).unwrap();
+        let mut before = cloth.positions.clone();
+        // Every tick, recomputed from the positions: no vertex inside G, and no vertex's way
+        // from the last tick passes deep through it (1.5 mm: a slide over a corner cuts it by
+        // well under that; a hop through the 8 mm slab goes 4 mm deep).
+        loop {
+            let verdict = test
+                .step(&mut cloth, &hull, &mut contact, &params, &relax)
+                .unwrap();
+            for (v, (&p, &q)) in cloth.positions.iter().zip(&before).enumerate() {
+                let inside = depth_inside(g, &normals, p);
+                assert!(
+                    inside < 1e-2,
+                    "{what}, tick {}: vertex {v} {inside:.3} mm inside G",
+                    test.ticks
+                );
+                let deepest = (1..16)
+                    .map(|k| depth_inside(g, &normals, q.lerp(p, k as f32 / 16.0)))
+                    .fold(f32::NEG_INFINITY, f32::max);
+                assert!(
+                    deepest < 1.5,
+                    "{what}, tick {}: vertex {v} went {deepest:.2} mm deep through G from {q} to {p}",
+                    test.ticks
+                );
+            }
+            before.clone_from(&cloth.positions);
+            if verdict.is_some() {
+                break;
+            }
+        }
+        if what == "a slit" {
+            assert!(
+                matches!(test.verdict, Some(Verdict::Stuck(_))),
+                "a slit let the tablet out"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_cloth_gone_non_finite_fails_the_test_instead_of_passing_it() {
+    use coverwright::cloth::uncover::UncoverError;
+    let cube = coverwright::mesh::demo::cuboid(Vec3::splat(-50.0), Vec3::splat(50.0)).positions;
+    let s = sewn(&cube);
+    // A cloth whose every vertex is NaN covers nothing and stretches by nothing a comparison
+    // can see: judged as it came, it would "come out".
+    let mut broken = s.cloth.clone();
+    broken.positions.iter_mut().for_each(|p| *p = Vec3::NAN);
+    let plain = test_cover(
+        broken.clone(),
+        &s.geometry.guide.mesh,
+        &s.opening(&s.around_top()),
+        0,
+        &UncoverParams::default(),
+        &RelaxParams::default(),
+        |_| true,
+    );
+    assert!(
+        matches!(plain, Err(UncoverError::NonFinite { .. })),
+        "{:?}",
+        plain.map(|(t, _)| t.verdict)
+    );
+    // Blown up mid-test (a stiffness no cloth has), or judged against a NaN limit, in the
+    // ECS as the window and the CLI run it: an error, never a verdict.
+    for relax in [
+        RelaxParams {
+            stiffness: 1e30,
+            ..RelaxParams::default()
+        },
+        RelaxParams {
+            max_stretch: f32::NAN,
+            ..RelaxParams::default()
+        },
+    ] {
+        let ecs = run_headless(
+            s.cloth.clone(),
+            &s.geometry.guide.mesh,
+            s.opening(&s.around_top()),
+            PREVIEW_TICKS,
+            UncoverParams::default(),
+            relax,
+        );
+        match ecs {
+            Err(e) => assert!(e.contains("non-finite"), "{e}"),
+            Ok((test, _)) => panic!("{relax:?} gave a verdict: {:?}", test.verdict),
+        }
+    }
+}

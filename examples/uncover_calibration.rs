@@ -1,0 +1,220 @@
+//! The uncovering test against geometry: on generated convex shapes, where the verdict flips
+//! for straight slits of 0.6 to 1.6 times the critical length (half the smallest girth), and
+//! how often random zippers of whole seams come out, by the loop they open against the girth.
+//!
+//! `cargo run --release --example uncover_calibration -- [--random N] [--seed S]`: N random
+//! seam paths per shape (default 8). Every test runs as users get it: the CLI's defaults and
+//! its 60 ticks of relaxation before the cut.
+
+use coverwright::cloth::Cloth;
+use coverwright::cloth::opening::{OpenSeam, Opening};
+use coverwright::cloth::relax::RelaxParams;
+use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, test_cover};
+use coverwright::cover::girth::smallest_girth;
+use coverwright::cover::{self, CoverGeometry, CoverParams};
+use coverwright::flatten::{FlattenOptions, flatten_patches};
+use coverwright::segment::auto::{AutoOptions, auto_segment};
+use coverwright::segment::{self, Seam};
+use coverwright::sim::uncover::PREVIEW_TICKS;
+use glam::Vec3;
+use rand::SeedableRng;
+
+#[path = "../tests/suite/openings.rs"]
+#[allow(dead_code)]
+mod openings;
+#[path = "../tests/suite/shapes.rs"]
+#[allow(dead_code)]
+mod shapes;
+
+/// A shape's cover, sewn as `design` and `uncover` do with their defaults.
+struct Sewn {
+    geometry: CoverGeometry,
+    seams: Vec<Seam>,
+    cloth: Cloth,
+    girth: coverwright::cover::girth::Girth,
+}
+
+fn sewn(points: &[Vec3]) -> Sewn {
+    let geometry = cover::build(points, &CoverParams::default()).expect("cover");
+    let segmentation = auto_segment(&geometry.target, &AutoOptions::default()).expect("patches");
+    let patterns = flatten_patches(&geometry.target, &segmentation, &FlattenOptions::default())
+        .expect("flatten");
+    let cloth = Cloth::from_patterns(&geometry.target, &patterns).expect("sewn");
+    let girth = smallest_girth(&geometry.guide.mesh.positions).expect("girth");
+    Sewn {
+        seams: segment::seams(&geometry.target, &segmentation),
+        geometry,
+        cloth,
+        girth,
+    }
+}
+
+impl Sewn {
+    fn test(&self, opening: &Opening) -> Uncover {
+        test_cover(
+            self.cloth.clone(),
+            &self.geometry.guide.mesh,
+            opening,
+            PREVIEW_TICKS,
+            &UncoverParams::default(),
+            &RelaxParams::default(),
+            |_| true,
+        )
+        .expect("test")
+        .0
+    }
+
+    /// A straight slit `length_mm` long across the end the object leaves by.
+    fn slit(&self, length_mm: f32) -> Opening {
+        let g = &self.geometry.guide.mesh.positions;
+        let centre = g.iter().sum::<Vec3>() / g.len() as f32;
+        let axis = self.girth.direction;
+        // Across the widest extent of the end, so the slit opens into the largest loop.
+        let (a, b) = axis.any_orthonormal_pair();
+        let across = (0..36)
+            .map(|k| {
+                let t = (k as f32 * 5.0).to_radians();
+                a * t.cos() + b * t.sin()
+            })
+            .max_by(|u, v| extent(g, *u).total_cmp(&extent(g, *v)))
+            .unwrap_or(a);
+        openings::slit(&self.geometry.target, centre, axis, across, length_mm)
+    }
+}
+
+fn extent(points: &[Vec3], u: Vec3) -> f32 {
+    let (lo, hi) = points.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
+        (lo.min(p.dot(u)), hi.max(p.dot(u)))
+    });
+    hi - lo
+}
+
+fn verdict_text(test: &Uncover) -> String {
+    match test.verdict {
+        Some(Verdict::Success) => format!("out ({})", test.iterations()),
+        Some(Verdict::Stuck(r)) => format!("stuck: {r} ({})", test.iterations()),
+        None => "none".into(),
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let flag = |name: &str, default: u64| {
+        args.iter()
+            .position(|a| a == name)
+            .and_then(|i| args.get(i + 1))
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(default)
+    };
+    let (random, seed) = (flag("--random", 8) as usize, flag("--seed", 1));
+    let limit = RelaxParams::default().max_stretch;
+    let started = std::time::Instant::now();
+
+    println!("## Slits against the critical length\n");
+    let ratios: Vec<f32> = (6..=16).map(|k| k as f32 / 10.0).collect();
+    print!("| shape | girth (mm) |");
+    ratios.iter().for_each(|r| print!(" {r:.1} |"));
+    println!(" flips at |");
+    println!("|---|---:|{}---:|", "---|".repeat(ratios.len()));
+    let calibrated: [(&str, Vec<Vec3>); 3] = [
+        ("sphere r 50", shapes::sphere_points(50.0, 1500, 4)),
+        (
+            "box 120 x 60 x 80",
+            shapes::box_points(Vec3::new(120.0, 60.0, 80.0), 3),
+        ),
+        (
+            "cylinder r 40 h 100",
+            shapes::cylinder_points(40.0, 100.0, 48),
+        ),
+    ];
+    for (name, points) in &calibrated {
+        let s = sewn(points);
+        let critical = 0.5 * s.girth.perimeter_mm;
+        print!("| {name} | {:.0} |", s.girth.perimeter_mm);
+        let mut flip: Option<f32> = None;
+        for &r in &ratios {
+            let opening = s.slit(r * critical);
+            let test = s.test(&opening);
+            let ratio = opening.length_mm / critical;
+            let out = test.verdict == Some(Verdict::Success);
+            print!(" {} {ratio:.2} |", if out { "out" } else { "stuck" });
+            match (out, flip) {
+                (true, None) => flip = Some(ratio),
+                (false, Some(_)) => flip = None,
+                _ => {}
+            }
+        }
+        println!(
+            " {} |",
+            flip.map_or("never".to_string(), |f| format!("{f:.2}"))
+        );
+    }
+
+    println!("\n## Random zippers of whole seams\n");
+    println!("| shape | seams | 2L / girth | verdict | largest strain |");
+    println!("|---|---|---:|---|---:|");
+    let swept: Vec<(&str, Vec<Vec3>)> = vec![
+        ("sphere r 50", shapes::sphere_points(50.0, 1500, 4)),
+        (
+            "box 120 x 60 x 80",
+            shapes::box_points(Vec3::new(120.0, 60.0, 80.0), 3),
+        ),
+        ("cube 100", shapes::box_points(Vec3::splat(100.0), 5)),
+        (
+            "pencil case 200 x 60 x 35",
+            shapes::box_points(Vec3::new(200.0, 35.0, 60.0), 7),
+        ),
+        (
+            "plate 150 x 100 x 12",
+            shapes::box_points(Vec3::new(150.0, 12.0, 100.0), 9),
+        ),
+        (
+            "cylinder r 40 h 100",
+            shapes::cylinder_points(40.0, 100.0, 48),
+        ),
+        (
+            "cylinder r 60 h 40",
+            shapes::cylinder_points(60.0, 40.0, 64),
+        ),
+    ];
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let (mut large, mut large_out, mut small, mut small_out) = (0, 0, 0, 0);
+    for (name, points) in &swept {
+        let s = sewn(points);
+        let mut tried: Vec<Vec<OpenSeam>> = Vec::new();
+        for _ in 0..random {
+            let path = openings::seam_path(&s.seams, 4, &mut rng);
+            if path.is_empty() || tried.contains(&path) {
+                continue;
+            }
+            tried.push(path.clone());
+            let opening =
+                Opening::from_seams(&s.geometry.target.positions, &s.seams, &path).expect("seams");
+            let loop_ratio = 2.0 * opening.length_mm / s.girth.perimeter_mm;
+            let test = s.test(&opening);
+            let out = test.verdict == Some(Verdict::Success);
+            if loop_ratio >= 1.25 {
+                large += 1;
+                large_out += out as usize;
+            }
+            if loop_ratio * (1.0 + limit) < 1.0 {
+                small += 1;
+                small_out += out as usize;
+            }
+            let worst = test.strain_history.iter().fold(0.0f32, |a, &b| a.max(b));
+            let ids: Vec<String> = path.iter().map(|o| o.seam.0.to_string()).collect();
+            println!(
+                "| {name} | {} | {loop_ratio:.2} | {} | {:+.1}% |",
+                ids.join(" "),
+                verdict_text(&test),
+                100.0 * worst
+            );
+        }
+    }
+    println!(
+        "\nloop at least 1.25 x the girth: {large_out} of {large} came out; \
+         loop stretched to the limit still under the girth: {small_out} of {small} came out \
+         ({:.0} s)",
+        started.elapsed().as_secs_f64()
+    );
+}

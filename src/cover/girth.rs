@@ -1,0 +1,151 @@
+//! The smallest girth of a convex body: the least perimeter of its orthogonal projections.
+//!
+//! A closed flexible loop of length l lets a convex body through it if and only if l is at
+//! least the body's smallest projection perimeter (the loop passes the body along the
+//! direction it is projected on). So an opening whose rim, stretched to the fabric's limit, is
+//! shorter than this girth cannot let the object out, however it is pulled: the uncovering
+//! test's calibration measures against it, and it is the least zipper any design could have.
+
+use glam::{Vec2, Vec3};
+
+/// The smallest girth found and the direction the body passes a loop of that length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Girth {
+    /// The least projection perimeter (mm).
+    pub perimeter_mm: f32,
+    /// The unit direction projected along: the body goes through the loop this way.
+    pub direction: Vec3,
+}
+
+/// Directions sampled over the half sphere before the local search.
+const SAMPLES: usize = 600;
+
+/// The smallest girth of the convex hull of `points` (the same as of the points), or `None`
+/// for fewer than three points. Directions are sampled over the half sphere (a projection
+/// along `u` is the projection along `-u`), and the best few are refined by a pattern search;
+/// the perimeter is a smooth function of the direction almost everywhere, so this finds the
+/// minimum to well under a percent.
+pub fn smallest_girth(points: &[Vec3]) -> Option<Girth> {
+    if points.len() < 3 {
+        return None;
+    }
+    let golden = std::f32::consts::PI * (3.0 - 5f32.sqrt());
+    let mut sampled: Vec<(f32, Vec3)> = (0..SAMPLES)
+        .map(|i| {
+            let z = 1.0 - (i as f32 + 0.5) / SAMPLES as f32;
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            let t = golden * i as f32;
+            let u = Vec3::new(r * t.cos(), r * t.sin(), z);
+            (projected_perimeter(points, u), u)
+        })
+        .collect();
+    sampled.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let spacing = (4.0 * std::f32::consts::PI / (2 * SAMPLES) as f32).sqrt();
+    let best = sampled
+        .iter()
+        .take(4)
+        .map(|&(p, u)| refine(points, p, u, spacing))
+        .min_by(|a, b| a.0.total_cmp(&b.0))?;
+    Some(Girth {
+        perimeter_mm: best.0,
+        direction: best.1,
+    })
+}
+
+/// Pattern search around `u`: try moving the direction by `step` radians either way along
+/// two tangent axes, keep any improvement, halve the step when none helps.
+fn refine(points: &[Vec3], mut value: f32, mut u: Vec3, mut step: f32) -> (f32, Vec3) {
+    while step > 1e-4 {
+        let (a, b) = u.any_orthonormal_pair();
+        let better = [a, -a, b, -b]
+            .into_iter()
+            .map(|t| (u + t * step).normalize())
+            .map(|w| (projected_perimeter(points, w), w))
+            .min_by(|x, y| x.0.total_cmp(&y.0))
+            .filter(|&(p, _)| p < value);
+        match better {
+            Some((p, w)) => (value, u) = (p, w),
+            None => step *= 0.5,
+        }
+    }
+    (value, u)
+}
+
+/// The perimeter of the convex hull of `points` projected on the plane normal to `u`.
+pub fn projected_perimeter(points: &[Vec3], u: Vec3) -> f32 {
+    let (a, b) = u.normalize().any_orthonormal_pair();
+    let flat: Vec<Vec2> = points
+        .iter()
+        .map(|p| Vec2::new(p.dot(a), p.dot(b)))
+        .collect();
+    let hull = convex_hull_2d(flat);
+    (0..hull.len())
+        .map(|i| hull[i].distance(hull[(i + 1) % hull.len()]))
+        .sum()
+}
+
+/// Andrew's monotone chain: the convex hull's corners, counter-clockwise.
+fn convex_hull_2d(mut points: Vec<Vec2>) -> Vec<Vec2> {
+    points.sort_by(|p, q| p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y)));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let turn = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
+    let mut hull: Vec<Vec2> = Vec::with_capacity(points.len() + 1);
+    for pass in 0..2 {
+        let start = hull.len();
+        let ordered: Box<dyn Iterator<Item = &Vec2>> = if pass == 0 {
+            Box::new(points.iter())
+        } else {
+            Box::new(points.iter().rev())
+        };
+        for &p in ordered {
+            while hull.len() >= start + 2
+                && turn(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_box_passes_end_first() {
+        // A 40 x 60 x 200 box: its smallest projection is its 40 x 60 end, perimeter 200.
+        let mut corners = Vec::new();
+        for i in 0..8 {
+            let pick = |bit: u32, s: f32| if i & bit != 0 { s / 2.0 } else { -s / 2.0 };
+            corners.push(Vec3::new(pick(1, 40.0), pick(2, 60.0), pick(4, 200.0)));
+        }
+        let girth = smallest_girth(&corners).unwrap();
+        assert!((girth.perimeter_mm - 200.0).abs() < 0.5, "{girth:?}");
+        assert!(girth.direction.z.abs() > 0.999, "{girth:?}");
+    }
+
+    #[test]
+    fn a_circle_of_points_has_its_circumference() {
+        let ring: Vec<Vec3> = (0..360)
+            .flat_map(|d| {
+                let t = (d as f32).to_radians();
+                [
+                    Vec3::new(30.0 * t.cos(), 0.0, 30.0 * t.sin()),
+                    Vec3::new(30.0 * t.cos(), 100.0, 30.0 * t.sin()),
+                ]
+            })
+            .collect();
+        let girth = smallest_girth(&ring).unwrap();
+        let circle = std::f32::consts::TAU * 30.0;
+        assert!(
+            (girth.perimeter_mm - circle).abs() < 0.01 * circle,
+            "{girth:?}"
+        );
+    }
+}
