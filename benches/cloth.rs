@@ -93,7 +93,7 @@ fn bench_tick(c: &mut Criterion) {
         test.run(
             &mut moving,
             &hull,
-            &mut Vec::new(),
+            &mut Contact::default(),
             &uncover_params,
             &params,
         )

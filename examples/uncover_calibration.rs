@@ -17,10 +17,9 @@ use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, Seam};
 use coverwright::sim::uncover::PREVIEW_TICKS;
 use glam::Vec3;
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 
 #[path = "../tests/suite/openings.rs"]
-#[allow(dead_code)]
 mod openings;
 #[path = "../tests/suite/shapes.rs"]
 #[allow(dead_code)]
@@ -183,7 +182,7 @@ fn main() {
         let s = sewn(points);
         let mut tried: Vec<Vec<OpenSeam>> = Vec::new();
         for _ in 0..random {
-            let path = openings::seam_path(&s.seams, 4, &mut rng);
+            let path = seam_path(&s.seams, 4, &mut rng);
             if path.is_empty() || tried.contains(&path) {
                 continue;
             }
@@ -217,4 +216,62 @@ fn main() {
          ({:.0} s)",
         started.elapsed().as_secs_f64()
     );
+}
+
+/// A random simple path of up to `most` whole seams along the seam graph (seams meet at the
+/// vertices where three or more patches do), as one continuous zipper: a seam picked at
+/// random, extended at either end by a random seam that does not come back to a vertex the
+/// path already visits. Closed seams (a ring between two patches) are never picked.
+pub fn seam_path(seams: &[Seam], most: usize, rng: &mut impl Rng) -> Vec<OpenSeam> {
+    let ends = |s: &Seam| [s.edges[0][0], s.edges[s.edges.len() - 1][1]];
+    let open: Vec<&Seam> = seams
+        .iter()
+        .filter(|s| !s.edges.is_empty() && ends(s)[0] != ends(s)[1])
+        .collect();
+    if open.is_empty() {
+        return Vec::new();
+    }
+    let first = open[rng.random_range(0..open.len())];
+    let mut path = vec![first];
+    let [mut head, mut tail] = ends(first);
+    let mut visited: Vec<u32> = vec![head, tail];
+    let target = rng.random_range(1..=most.max(1));
+    while path.len() < target {
+        let candidates: Vec<(&Seam, bool)> = open
+            .iter()
+            .filter(|s| !path.iter().any(|p| p.id == s.id))
+            .filter_map(|&s| {
+                let [a, b] = ends(s);
+                let at_tail =
+                    (a == tail && !visited.contains(&b)) || (b == tail && !visited.contains(&a));
+                let at_head =
+                    (a == head && !visited.contains(&b)) || (b == head && !visited.contains(&a));
+                match (at_tail, at_head) {
+                    (true, _) => Some((s, true)),
+                    (false, true) => Some((s, false)),
+                    _ => None,
+                }
+            })
+            .collect();
+        if candidates.is_empty() {
+            break;
+        }
+        let (next, at_tail) = candidates[rng.random_range(0..candidates.len())];
+        let [a, b] = ends(next);
+        let joint = if at_tail { tail } else { head };
+        let far = if a == joint { b } else { a };
+        visited.push(far);
+        if at_tail {
+            tail = far;
+        } else {
+            head = far;
+        }
+        path.push(next);
+    }
+    path.iter()
+        .map(|s| OpenSeam {
+            seam: s.id,
+            fraction: 1.0,
+        })
+        .collect()
 }

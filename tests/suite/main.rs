@@ -7,6 +7,7 @@ mod cover;
 mod document;
 mod flatten;
 mod loading;
+mod openings;
 mod pattern;
 mod pipeline;
 mod segment;

@@ -670,3 +670,50 @@ fn a_cloth_gone_non_finite_fails_the_test_instead_of_passing_it() {
         }
     }
 }
+
+#[test]
+fn a_sphere_comes_out_of_a_slit_only_past_the_critical_length() {
+    // A loop passes a convex body only if it is as long as the body's smallest girth; a slit
+    // of length L opens a loop of 2 L, stretchable by the test's limit. On a sphere (any way
+    // out is as good) the verdict must not let it out below critical / (1 + limit), and must
+    // at 1.3 x critical and above, as users get the test (60 ticks before the cut).
+    use coverwright::cover::girth::smallest_girth;
+    let s = sewn(&sphere_points(50.0, 1500, 4));
+    let g = &s.geometry.guide.mesh.positions;
+    let girth = smallest_girth(g).unwrap();
+    let critical = 0.5 * girth.perimeter_mm;
+    let limit = RelaxParams::default().max_stretch + UncoverParams::default().strain_tolerance;
+    let centre = g.iter().sum::<Vec3>() / g.len() as f32;
+    let (across, _) = girth.direction.any_orthonormal_pair();
+    for ratio in [0.8, 1.3, 1.6] {
+        let opening = crate::openings::slit(
+            &s.geometry.target,
+            centre,
+            girth.direction,
+            across,
+            ratio * critical,
+        );
+        let real = opening.length_mm / critical;
+        let (test, _) = test_cover(
+            s.cloth.clone(),
+            &s.geometry.guide.mesh,
+            &opening,
+            PREVIEW_TICKS,
+            &UncoverParams::default(),
+            &RelaxParams::default(),
+            |_| true,
+        )
+        .unwrap();
+        let out = test.verdict == Some(Verdict::Success);
+        if real < 1.0 / (1.0 + limit) {
+            assert!(!out, "a slit of {real:.2} x critical let the sphere out");
+        }
+        if real >= 1.3 {
+            assert!(
+                out,
+                "a slit of {real:.2} x critical kept the sphere in: {:?}",
+                test.verdict
+            );
+        }
+    }
+}
