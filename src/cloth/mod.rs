@@ -150,7 +150,7 @@ impl Cloth {
         })
     }
 
-    /// The `q` quantile (0 to 1) of the edges' strains.
+    /// The `q` quantile (0 to 1) of the edges' strains (NaN when any strain is NaN).
     pub fn strain_quantile(&self, q: f32) -> f32 {
         if q >= 1.0 {
             // The largest, without sorting (the test judges by it every tick).
@@ -163,6 +163,9 @@ impl Cloth {
         let mut strains: Vec<f32> = self.edge_strains().collect();
         if strains.is_empty() {
             return 0.0;
+        }
+        if strains.iter().any(|s| s.is_nan()) {
+            return f32::NAN; // as max_strain: a broken cloth never passes for a relaxed one
         }
         let k = ((strains.len() - 1) as f32 * q.clamp(0.0, 1.0)).round() as usize;
         *strains.select_nth_unstable_by(k, f32::total_cmp).1

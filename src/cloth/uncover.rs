@@ -170,15 +170,14 @@ pub enum UncoverError {
     NonFiniteLimit(f32),
 }
 
-/// The cloth's largest edge strain, or the error that the cloth is not finite.
-fn finite_strain(cloth: &Cloth, tick: usize) -> Result<f32, UncoverError> {
+/// `strain` (the cloth's judged strain), or the error that the cloth or it is not finite.
+fn finite(cloth: &Cloth, strain: f32, tick: usize) -> Result<f32, UncoverError> {
     if let Some(vertex) = cloth.positions.iter().position(|p| !p.is_finite()) {
         return Err(UncoverError::NonFinite {
             tick,
             vertex: vertex as u32,
         });
     }
-    let strain = cloth.max_strain();
     if strain.is_nan() {
         return Err(UncoverError::NonFinite { tick, vertex: 0 });
     }
@@ -301,7 +300,7 @@ impl Uncover {
             settling: 0,
             step_mm: mean_edge,
         };
-        finite_strain(cloth, 0)?;
+        finite(cloth, cloth.max_strain(), 0)?;
         let covered = test.covered(cloth)?;
         test.covered_history.push(covered.len());
         Ok(test)
@@ -432,12 +431,15 @@ impl Uncover {
             return Ok(self.verdict);
         }
         self.ticks += 1;
-        finite_strain(cloth, self.ticks)?;
+        let strain = finite(
+            cloth,
+            cloth.strain_quantile(params.strain_quantile),
+            self.ticks,
+        )?;
         let limit = relaxation.max_stretch + params.strain_tolerance;
         if !limit.is_finite() {
             return Err(UncoverError::NonFiniteLimit(limit));
         }
-        let strain = cloth.strain_quantile(params.strain_quantile);
         if strain > limit {
             self.settling += 1;
             if self.settling > params.settle_ticks {

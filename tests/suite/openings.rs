@@ -5,7 +5,8 @@
 use coverwright::cloth::opening::Opening;
 use coverwright::mesh::{TriMesh, sorted_edge};
 use glam::Vec3;
-use std::collections::{BTreeSet, BinaryHeap, HashMap};
+use std::cmp::Reverse;
+use std::collections::{BTreeSet, BinaryHeap};
 
 /// A slit about `length_mm` long, centred where `axis` (a unit direction from `centre`) leaves
 /// the cover and running both ways from there along the plane spanned by `axis` and `across`:
@@ -60,10 +61,10 @@ fn near_plane_paths(
     mean_edge: f32,
 ) -> (Vec<f32>, Vec<u32>) {
     let n = cover.positions.len();
-    let mut neighbours: HashMap<u32, Vec<u32>> = HashMap::new();
+    let mut neighbours = vec![Vec::new(); n];
     for [a, b] in cover.edges() {
-        neighbours.entry(a).or_default().push(b);
-        neighbours.entry(b).or_default().push(a);
+        neighbours[a as usize].push(b);
+        neighbours[b as usize].push(a);
     }
     let mut cost = vec![f32::INFINITY; n];
     let mut length = vec![f32::INFINITY; n];
@@ -71,39 +72,23 @@ fn near_plane_paths(
     let mut heap = BinaryHeap::new();
     cost[start as usize] = 0.0;
     length[start as usize] = 0.0;
-    heap.push(Entry(0.0, start));
-    while let Some(Entry(c, v)) = heap.pop() {
+    // Costs are never negative, so their bits sort as they do (as segment::edit's paths).
+    heap.push(Reverse((0f32.to_bits(), start)));
+    while let Some(Reverse((bits, v))) = heap.pop() {
+        let c = f32::from_bits(bits);
         if c > cost[v as usize] {
             continue;
         }
-        for &w in neighbours.get(&v).into_iter().flatten() {
+        for &w in &neighbours[v as usize] {
             let l = cover.positions[v as usize].distance(cover.positions[w as usize]);
             let penalty = 1.0 + 8.0 * (height(v) + height(w)) / mean_edge;
             if c + l * penalty < cost[w as usize] {
                 cost[w as usize] = c + l * penalty;
                 length[w as usize] = length[v as usize] + l;
                 previous[w as usize] = v;
-                heap.push(Entry(cost[w as usize], w));
+                heap.push(Reverse((cost[w as usize].to_bits(), w)));
             }
         }
     }
     (length, previous)
-}
-
-/// A heap entry, smallest cost first.
-#[derive(PartialEq)]
-struct Entry(f32, u32);
-
-impl Eq for Entry {}
-
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
 }

@@ -598,6 +598,10 @@ fn no_cloth_vertex_crosses_a_thin_object_during_a_test() {
                     "{what}, tick {}: vertex {v} {inside:.3} mm inside G",
                     test.ticks
                 );
+                // Both ends outside: the way can reach no deeper than half its length.
+                if p.distance(q) < 2.9 {
+                    continue;
+                }
                 let deepest = (1..16)
                     .map(|k| depth_inside(g, &normals, q.lerp(p, k as f32 / 16.0)))
                     .fold(f32::NEG_INFINITY, f32::max);
