@@ -582,6 +582,28 @@ fn uncover_tells_a_large_opening_from_a_slit() {
 }
 
 #[test]
+fn uncover_on_a_simulation_that_blows_up_fails_and_keeps_the_design() {
+    // A relaxation stiffness no cloth has sends the cloth to infinity: that is no verdict,
+    // so exit 2 with the reason, and the saved design stays as it was.
+    let dir = temp_dir("uncover-nan");
+    let design_dir = design_demo(&dir.join("camera"), &[]);
+    let path = design_dir.join("design.json");
+    let mut design = read_json(&path);
+    design["relax"]["stiffness"] = 1e30.into();
+    let saved = serde_json::to_string(&design).unwrap();
+    std::fs::write(&path, &saved).unwrap();
+    fails_with(
+        &["uncover", design_dir.to_str().unwrap(), "--open", "0"],
+        "non-finite",
+    );
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), saved);
+    assert!(
+        !design_dir.join("uncover.json").exists(),
+        "no report of a verdict"
+    );
+}
+
+#[test]
 fn a_draping_cover_needs_no_uncovering_test() {
     let dir = design_demo(
         &temp_dir("uncover-draping"),

@@ -555,7 +555,8 @@ fn a_vertex_pushed_through_a_thin_object_comes_back_on_its_own_side() {
         })
         .unwrap();
     let start = cloth.positions[top];
-    let through = Vec3::new(start.x, -2.0, start.z);
+    // Down and 3 mm sideways: it enters the top a quarter of the way along, then slides.
+    let through = start + Vec3::new(3.0, -8.0, 0.0);
     cloth.positions[top] = through;
     hull.push_out(&mut cloth, &mut contact);
     let back = cloth.positions[top];
@@ -563,6 +564,10 @@ fn a_vertex_pushed_through_a_thin_object_comes_back_on_its_own_side() {
         back.y > 3.9,
         "a vertex that went in through the top came out at y = {:.2} (from {start}, pushed to {through})",
         back.y
+    );
+    assert!(
+        back.x - start.x > 2.5,
+        "it slides over the top by what is left of its move: {start} -> {back}"
     );
 }
 
@@ -648,8 +653,27 @@ fn a_cloth_gone_non_finite_fails_the_test_instead_of_passing_it() {
         "{:?}",
         plain.map(|(t, _)| t.verdict)
     );
-    // Blown up mid-test (a stiffness no cloth has), or judged against a NaN limit, in the
-    // ECS as the window and the CLI run it: an error, never a verdict.
+    // Gone non-finite after the cut, checked every tick.
+    {
+        use coverwright::cloth::relax::{Contact, Hull};
+        let (relax, params) = (RelaxParams::default(), UncoverParams::default());
+        let hull = Hull::new(&s.geometry.guide.mesh).unwrap();
+        let (mut cloth, mut contact) = (s.cloth.clone(), Contact::default());
+        let opening = s.opening(&s.slit());
+        let mut test = Uncover::new(&mut cloth, &opening, &s.geometry.guide.mesh).unwrap();
+        for _ in 0..3 {
+            test.step(&mut cloth, &hull, &mut contact, &params, &relax)
+                .unwrap();
+        }
+        cloth.positions[7] = Vec3::NAN;
+        let blown = test.step(&mut cloth, &hull, &mut contact, &params, &relax);
+        assert!(
+            matches!(blown, Err(UncoverError::NonFinite { tick: 4, .. })),
+            "{blown:?}"
+        );
+    }
+    // Blown up in the relaxation before the cut (a stiffness no cloth has), or judged
+    // against a NaN limit, in the ECS as the window and the CLI run it: an error too.
     for relax in [
         RelaxParams {
             stiffness: 1e30,
@@ -680,7 +704,7 @@ fn a_sphere_comes_out_of_a_slit_only_past_the_critical_length() {
     // A loop passes a convex body only if it is as long as the body's smallest girth; a slit
     // of length L opens a loop of 2 L, stretchable by the test's limit. On a sphere (any way
     // out is as good) the verdict must not let it out below critical / (1 + limit), and must
-    // at 1.3 x critical and above, as users get the test (60 ticks before the cut).
+    // at 1.25 x critical and above, as users get the test (60 ticks before the cut).
     use coverwright::cover::girth::smallest_girth;
     let s = sewn(&sphere_points(50.0, 1500, 4));
     let g = &s.geometry.guide.mesh.positions;
@@ -709,10 +733,15 @@ fn a_sphere_comes_out_of_a_slit_only_past_the_critical_length() {
         )
         .unwrap();
         let out = test.verdict == Some(Verdict::Success);
-        if real < 1.0 / (1.0 + limit) {
+        let (short, long) = (real < 1.0 / (1.0 + limit), real >= 1.25);
+        assert!(
+            short || long,
+            "a slit of {real:.2} x critical tests nothing"
+        );
+        if short {
             assert!(!out, "a slit of {real:.2} x critical let the sphere out");
         }
-        if real >= 1.3 {
+        if long {
             assert!(
                 out,
                 "a slit of {real:.2} x critical kept the sphere in: {:?}",
