@@ -342,6 +342,20 @@ pub struct Contact {
 }
 
 impl Contact {
+    /// The memory of a cloth just cut open: each vertex of the cut cloth remembers what the
+    /// vertex it was copied from did (`origin`, as [`super::opening::cut`] returns it), so the
+    /// first push after the cut still traces every vertex's way instead of sending it to the
+    /// nearest face.
+    pub fn follow_cut(&mut self, origin: &[u32]) {
+        if self.witness.is_empty() {
+            return;
+        }
+        let witness = origin.iter().map(|&o| self.witness.get(o as usize));
+        let outside = origin.iter().map(|&o| self.outside.get(o as usize));
+        self.witness = witness.map(|w| w.copied().unwrap_or(u32::MAX)).collect();
+        self.outside = outside.map(|p| p.copied().unwrap_or(Vec3::NAN)).collect();
+    }
+
     /// Fits the cache to a cloth of `vertices` vertices; a cloth of another size (one just
     /// cut) starts afresh, with no faces and no past positions known.
     fn fit(&mut self, vertices: usize) {

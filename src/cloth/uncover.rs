@@ -666,6 +666,7 @@ pub fn test_cover(
         relax_outside(&mut cloth, relaxation, &hull, &mut contact);
     }
     let mut test = Uncover::new(&mut cloth, opening, guide)?;
+    contact.follow_cut(&test.origin);
     while keep_going(&test)
         && test
             .step(&mut cloth, &hull, &mut contact, params, relaxation)?

@@ -118,6 +118,7 @@ pub fn start_uncovering(
         }
         match Uncover::new(&mut cover.cloth, &open.opening, &hull.guide) {
             Ok(test) => {
+                cover.contact.follow_cut(&test.origin);
                 commands.entity(entity).insert(Uncovering(test));
             }
             Err(e) => {

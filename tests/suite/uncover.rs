@@ -588,6 +588,7 @@ fn no_cloth_vertex_crosses_a_thin_object_during_a_test() {
         let mut cloth = cloth.clone();
         let mut contact = contact.clone();
         let mut test = Uncover::new(&mut cloth, &s.opening(&open), g).unwrap();
+        contact.follow_cut(&test.origin);
         let mut before = cloth.positions.clone();
         // Every tick, recomputed from the positions: no vertex inside G, and no vertex's way
         // from the last tick passes deep through it (1.5 mm: a slide over a corner cuts it by
@@ -748,5 +749,50 @@ fn a_sphere_comes_out_of_a_slit_only_past_the_critical_length() {
                 test.verdict
             );
         }
+    }
+}
+
+#[test]
+fn a_cloth_just_cut_still_pushes_its_vertices_back_their_own_way() {
+    use coverwright::cloth::relax::{Contact, Hull, relax_outside};
+    let s = tablet();
+    let g = &s.geometry.guide.mesh;
+    let hull = Hull::new(g).unwrap();
+    let (mut cloth, mut contact) = (s.cloth.clone(), Contact::default());
+    for _ in 0..PREVIEW_TICKS {
+        relax_outside(&mut cloth, &RelaxParams::default(), &hull, &mut contact);
+    }
+    let sewn_vertices = cloth.positions.len();
+    // A slit 100 mm long across the middle of the top face.
+    let slit = crate::openings::slit(&s.geometry.target, Vec3::ZERO, Vec3::Y, Vec3::X, 100.0);
+    let test = Uncover::new(&mut cloth, &slit, g).unwrap();
+    contact.follow_cut(&test.origin);
+    // Every copy the cut made on the top or bottom face, moved through the slab to 2 mm past
+    // its middle (as a first drag after the cut could), must come back on its own side.
+    let copies: Vec<usize> = (sewn_vertices..cloth.positions.len())
+        .filter(|&v| {
+            let p = cloth.positions[v];
+            p.y.abs() > 3.5 && p.x.abs() < 115.0 && p.z.abs() < 78.0
+        })
+        .collect();
+    assert!(
+        !copies.is_empty(),
+        "the cut made copies on the slab's faces"
+    );
+    let sides: Vec<f32> = copies
+        .iter()
+        .map(|&v| cloth.positions[v].y.signum())
+        .collect();
+    for (&v, &side) in copies.iter().zip(&sides) {
+        cloth.positions[v].y = -2.0 * side;
+    }
+    hull.push_out(&mut cloth, &mut contact);
+    for (&v, &side) in copies.iter().zip(&sides) {
+        assert!(
+            cloth.positions[v].y * side > 3.9,
+            "copy {v} of cover vertex {} came out at {} on the far side",
+            test.origin[v],
+            cloth.positions[v]
+        );
     }
 }
