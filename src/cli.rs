@@ -460,16 +460,6 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     };
     geometry.timings.segment = started.elapsed().as_secs_f64() * 1000.0;
     let seams = segment::seams(&geometry.target, &segmentation);
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
-    let write_mesh = |name: &str, mesh: &TriMesh| {
-        let file = out.join(name);
-        write_obj(&file, mesh).with_context(|| format!("{}: cannot write", file.display()))
-    };
-    write_mesh("hull.obj", &geometry.guide.mesh)?;
-    write_mesh("cover.obj", &geometry.target)?;
-    std::fs::create_dir_all(out.join("patches"))
-        .with_context(|| format!("{}: cannot create the patches folder", out.display()))?;
     let started = Instant::now();
     let patterns = flatten_patches(&geometry.target, &segmentation, flatten_options)
         .with_context(|| format!("{}", path.display()))?;
@@ -498,6 +488,16 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
             pattern_options.sheet_width_mm
         );
     }
+    // Everything is computed: only now is anything written, so a design refused above
+    // leaves the folder as it was.
+    std::fs::create_dir_all(out.join("patches"))
+        .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    let write_mesh = |name: &str, mesh: &TriMesh| {
+        let file = out.join(name);
+        write_obj(&file, mesh).with_context(|| format!("{}: cannot write", file.display()))
+    };
+    write_mesh("hull.obj", &geometry.guide.mesh)?;
+    write_mesh("cover.obj", &geometry.target)?;
     write_svg(&out.join("pattern.svg"), &pattern)?;
     let mut patch_reports = Vec::with_capacity(patterns.patches.len());
     for ((patch, mesh), flat) in patterns

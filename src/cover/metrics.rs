@@ -76,3 +76,70 @@ pub fn one_sided_distance(
     }
     worst
 }
+
+/// Pairs of faces of `mesh` that cross each other (faces sharing a corner are not compared):
+/// none for a surface that does not pass through itself. A grid of cells about an edge long
+/// finds the pairs close enough to test.
+pub fn crossing_faces(mesh: &TriMesh) -> Vec<[u32; 2]> {
+    use glam::{IVec3, Vec3};
+    use std::collections::{HashMap, HashSet};
+    let cell = mesh.mean_edge_length().max(f32::MIN_POSITIVE);
+    let mut cells: HashMap<IVec3, Vec<u32>> = HashMap::new();
+    for f in 0..mesh.faces.len() {
+        let [a, b, c] = mesh.triangle(f);
+        let lo = (a.min(b).min(c) / cell).floor().as_ivec3();
+        let hi = (a.max(b).max(c) / cell).floor().as_ivec3();
+        // A face spanning absurdly many cells (a spike) is tested from its corners' cells.
+        let span = hi - lo;
+        if span.max_element() > 64 {
+            for p in [a, b, c] {
+                cells
+                    .entry((p / cell).floor().as_ivec3())
+                    .or_default()
+                    .push(f as u32);
+            }
+            continue;
+        }
+        for x in lo.x..=hi.x {
+            for y in lo.y..=hi.y {
+                for z in lo.z..=hi.z {
+                    cells.entry(IVec3::new(x, y, z)).or_default().push(f as u32);
+                }
+            }
+        }
+    }
+    let segment_crosses = |p: Vec3, q: Vec3, [a, b, c]: [Vec3; 3]| {
+        let n = (b - a).cross(c - a);
+        let (dp, dq) = (n.dot(p - a), n.dot(q - a));
+        if dp * dq > 0.0 || dp == dq {
+            return false;
+        }
+        let x = p + (q - p) * (dp / (dp - dq));
+        [(a, b), (b, c), (c, a)]
+            .iter()
+            .all(|&(u, v)| (v - u).cross(x - u).dot(n) > 0.0)
+    };
+    let crosses = |f: usize, g: usize| {
+        let (tf, tg) = (mesh.triangle(f), mesh.triangle(g));
+        (0..3).any(|i| segment_crosses(tf[i], tf[(i + 1) % 3], tg))
+            || (0..3).any(|i| segment_crosses(tg[i], tg[(i + 1) % 3], tf))
+    };
+    let mut tested = HashSet::new();
+    let mut found = Vec::new();
+    for faces in cells.values() {
+        for (i, &f) in faces.iter().enumerate() {
+            for &g in &faces[i + 1..] {
+                let pair = [f.min(g), f.max(g)];
+                let (ff, fg) = (mesh.faces[f as usize], mesh.faces[g as usize]);
+                if ff.iter().any(|v| fg.contains(v)) || !tested.insert(pair) {
+                    continue;
+                }
+                if crosses(f as usize, g as usize) {
+                    found.push(pair);
+                }
+            }
+        }
+    }
+    found.sort_unstable();
+    found
+}

@@ -81,6 +81,20 @@ pub enum CoverError {
     /// No remesh.
     #[error(transparent)]
     Remesh(#[from] RemeshError),
+    /// C0 passes through itself: sewn, it would fold inside out there.
+    #[error(
+        "the cover would pass through itself ({pairs} pair(s) of its triangles cross, first faces {first:?}): the play ({play_mm} mm) is large against a model {size_mm:.3} mm across, or the model's unit is wrong"
+    )]
+    SelfCrossing {
+        /// Pairs of faces of C0 that cross.
+        pairs: usize,
+        /// The first such pair.
+        first: [u32; 2],
+        /// The play asked for.
+        play_mm: f32,
+        /// The model's bounding-box diagonal.
+        size_mm: f32,
+    },
     /// A play that is not a finite, non-negative length.
     #[error("play must be a finite length of at least 0 mm, got {0}")]
     Play(f32),
@@ -98,7 +112,7 @@ pub fn play_warning(points: &[Vec3], play_mm: f32) -> Option<String> {
     })
 }
 
-/// Builds hull, G and C0 for the model `points`.
+/// Builds hull, G and C0 for the model `points`, refusing a C0 that passes through itself.
 pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, CoverError> {
     if !(params.play_mm.is_finite() && params.play_mm >= 0.0) {
         return Err(CoverError::Play(params.play_mm));
@@ -129,6 +143,15 @@ pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, Cov
     let target =
         offset(&guide.mesh, &hull.mesh, params.play_mm + hull.slack).map_err(RemeshError::from)?;
     let offset_ms = ms(t);
+    let crossing = metrics::crossing_faces(&target);
+    if let Some(&first) = crossing.first() {
+        return Err(CoverError::SelfCrossing {
+            pairs: crossing.len(),
+            first,
+            play_mm: params.play_mm,
+            size_mm: crate::mesh::Aabb::of(points).map_or(0.0, |b| b.diagonal()),
+        });
+    }
     Ok(CoverGeometry {
         hull,
         guide,

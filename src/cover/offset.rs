@@ -7,7 +7,8 @@
 //! where the hull still comes closer than the play to C0, round after round: the play is room
 //! over the hull, and C0 never ends up smaller than the object. Where pushing further stops
 //! helping (a play large against G's edges tilts the faces around a corner as they move out),
-//! the best C0 so far is kept, so no vertex shoots out. On a draping cover the open
+//! the best C0 so far is kept, so no vertex shoots out; and a push that would make C0 pass
+//! through itself (around a sharp tip, such as a teapot's spout) is not taken. On a draping cover the open
 //! border moves only sideways, so it stays on the ground.
 
 use crate::mesh::TriMesh;
@@ -30,7 +31,9 @@ const MIN_PUSH_COS: f32 = 0.2;
 /// moves out by less than its vertices, and where G cuts inside the hull), until every hull
 /// vertex and every point sampled on the hull's edges and faces lies the play inside C0, or
 /// until pushing further stops helping: where the play is large against G's edges, the least
-/// room stays a little short of the play (on a 5 mm cube with 2 or 5 mm of play, 83 to 86%).
+/// room stays a little short of the play (on a 5 mm cube with 2 or 5 mm of play, 83 to 86%),
+/// and where pushing further would make C0 pass through itself, the last push that did not
+/// is kept.
 /// Vertices on the border (a draping cover's bottom) move within the ground plane only.
 pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, SurfaceError> {
     let normals = g.vertex_normals();
@@ -64,31 +67,34 @@ pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, Surf
             .collect(),
         faces: g.faces.clone(),
     };
-    let mut c0 = moved(&push);
-    // The least room short of the play so far, and the pushes that gave it.
-    let mut best: Option<(f32, Vec<f32>)> = None;
+    // Each round's pushes and the least room short of the play they left, roomiest first
+    // once sorted.
+    let mut rounds: Vec<(f32, Vec<f32>)> = Vec::new();
     for round in 0..=PUSH_ROUNDS {
+        let c0 = moved(&push);
         let out = stand_out(&c0, &directions, &points, ROOM_SHARE * play_mm)?;
         let worst = out.iter().copied().fold(0.0f32, f32::max);
-        if worst <= 0.0 {
-            return Ok(c0);
-        }
         // Where the play is large against G's edges, the faces around a crease or corner
         // tilt as their vertices move out, and pushing further brings them closer to the
-        // hull: keep the best C0 rather than let the pushing run away.
-        if best.as_ref().is_some_and(|(least, _)| worst >= *least) {
-            break;
-        }
-        best = Some((worst, push.clone()));
-        if round == PUSH_ROUNDS {
+        // hull: stop rather than let the pushing run away.
+        let stalled = rounds.last().is_some_and(|(least, _)| worst >= *least);
+        rounds.push((worst, push.clone()));
+        if worst <= 0.0 || stalled || round == PUSH_ROUNDS {
             break;
         }
         for (p, o) in push.iter_mut().zip(out) {
             *p += STAND_OUT_MARGIN * o;
         }
-        c0 = moved(&push);
     }
-    Ok(best.map_or(c0, |(_, push)| moved(&push)))
+    // The roomiest C0 that does not pass through itself (pushing hard around a sharp tip,
+    // such as a spout, can fold it); the play alone if every push folds it.
+    rounds.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let play_alone = moved(&vec![play_mm; g.positions.len()]);
+    Ok(rounds
+        .iter()
+        .map(|(_, push)| moved(push))
+        .find(|c0| crate::cover::metrics::crossing_faces(c0).is_empty())
+        .unwrap_or(play_alone))
 }
 
 /// Per vertex of `mesh`, how much further along its direction of travel it must move for every

@@ -96,6 +96,17 @@ pub enum FlattenError {
     /// The linear solver failed (should not happen on a valid disk).
     #[error("the linear solve failed: {0}")]
     Solver(String),
+    /// The pattern has triangles turned over or an outline that crosses itself: cut out, it
+    /// would not lie flat or would overlap itself, so it is refused rather than printed.
+    #[error(
+        "the pattern cannot be sewn: {flipped} triangle(s) turned over, its outline crosses itself at {crossings} place(s) (the cover folds there: is the model's unit right, or the play too large for it?)"
+    )]
+    Unsewable {
+        /// Triangles whose 2D orientation is reversed or degenerate.
+        flipped: usize,
+        /// Pairs of outline segments that cross.
+        crossings: usize,
+    },
 }
 
 /// What to do with a patch that is not a disk.
@@ -107,7 +118,8 @@ fn disk_advice(components: usize, boundaries: usize) -> &'static str {
     }
 }
 
-/// Flattens one patch mesh (a disk). Deterministic: same mesh and options, same result.
+/// Flattens one patch mesh (a disk), refusing a pattern that cannot be sewn (a triangle turned
+/// over, an outline crossing itself). Deterministic: same mesh and options, same result.
 pub fn flatten(mesh: &TriMesh, options: &FlattenOptions) -> Result<FlatPatch, FlattenError> {
     if !(0.5..=1.0).contains(&options.min_ratio) {
         return Err(FlattenError::Options(format!(
@@ -126,6 +138,12 @@ pub fn flatten(mesh: &TriMesh, options: &FlattenOptions) -> Result<FlatPatch, Fl
     };
     let ms = started.elapsed().as_secs_f64() * 1000.0;
     let report = metrics::measure(&disk, &uv, options, history, final_scale, ms);
+    if report.flipped > 0 || report.overlaps > 0 {
+        return Err(FlattenError::Unsewable {
+            flipped: report.flipped,
+            crossings: report.overlaps,
+        });
+    }
     Ok(FlatPatch { uv, report })
 }
 
@@ -141,17 +159,25 @@ pub struct Patterns {
     pub flats: Vec<FlatPatch>,
 }
 
-/// A patch that could not be flattened.
+/// The patches that could not be flattened, each with its reason.
 #[derive(Debug, thiserror::Error)]
-#[error("patch {patch}: {source}")]
+#[error("{}", describe(.failures))]
 pub struct PatchFlattenError {
-    /// The patch's id.
-    pub patch: u32,
-    /// Why.
-    pub source: FlattenError,
+    /// Patch id and why, in patch order.
+    pub failures: Vec<(u32, FlattenError)>,
 }
 
-/// Cuts out and flattens every patch of `segmentation` on `cover`, in patch order.
+/// "patch 3: why; patch 5: why".
+fn describe(failures: &[(u32, FlattenError)]) -> String {
+    failures
+        .iter()
+        .map(|(patch, why)| format!("patch {patch}: {why}"))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Cuts out and flattens every patch of `segmentation` on `cover`, in patch order; fails
+/// naming every patch that could not be flattened or sewn.
 pub fn flatten_patches(
     cover: &TriMesh,
     segmentation: &crate::segment::Segmentation,
@@ -159,16 +185,17 @@ pub fn flatten_patches(
 ) -> Result<Patterns, PatchFlattenError> {
     let patches = segmentation.patches(cover);
     let meshes: Vec<TriMesh> = patches.iter().map(|p| extract_patch(cover, p).0).collect();
-    let flats = patches
-        .iter()
-        .zip(&meshes)
-        .map(|(patch, mesh)| {
-            flatten(mesh, options).map_err(|source| PatchFlattenError {
-                patch: patch.id.0,
-                source,
-            })
-        })
-        .collect::<Result<_, _>>()?;
+    let mut flats = Vec::with_capacity(patches.len());
+    let mut failures = Vec::new();
+    for (patch, mesh) in patches.iter().zip(&meshes) {
+        match flatten(mesh, options) {
+            Ok(flat) => flats.push(flat),
+            Err(why) => failures.push((patch.id.0, why)),
+        }
+    }
+    if !failures.is_empty() {
+        return Err(PatchFlattenError { failures });
+    }
     Ok(Patterns {
         patches,
         meshes,

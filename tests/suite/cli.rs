@@ -734,3 +734,104 @@ fn export_lays_the_pattern_out_on_the_sheet_asked_for() {
         .collect();
     assert!(!changed.is_empty(), "the edits were not drawn");
 }
+
+/// Checks the `design` run on `model` into `out` gave a pattern that can be sewn (every
+/// piece's triangles the right way up, no outline crossing itself, measured from the
+/// written flat pieces) or refused it: exit 2, the file named, and no pattern written.
+fn sewable_or_refused(model: &Path, out: &Path) -> Result<(), String> {
+    let run = coverwright(&[
+        "design",
+        model.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let name = model.file_name().unwrap().to_string_lossy().into_owned();
+    if !run.status.success() {
+        let message = stderr(&run);
+        if run.status.code() != Some(2) || !message.contains(&name) {
+            return Err(format!("{name}: refused badly: {message}"));
+        }
+        if out.join("pattern.svg").exists() {
+            return Err(format!("{name}: refused, but a pattern was written"));
+        }
+        return Ok(());
+    }
+    let mut pieces = 0;
+    for entry in std::fs::read_dir(out.join("patches")).unwrap() {
+        let path = entry.unwrap().path();
+        if !path.to_string_lossy().ends_with(".flat.obj") {
+            continue;
+        }
+        let flat = coverwright::mesh::io::load_obj_exact(&path).unwrap();
+        let uv: Vec<glam::DVec2> = flat
+            .positions
+            .iter()
+            .map(|p| p.truncate().as_dvec2())
+            .collect();
+        let m = crate::flatten::measure(&flat, &uv);
+        if m.flipped > 0 || m.crossings > 0 {
+            return Err(format!(
+                "{name}: exit 0 with {} turned over and {} crossings in {}",
+                m.flipped,
+                m.crossings,
+                path.display()
+            ));
+        }
+        pieces += 1;
+    }
+    if pieces == 0 || !out.join("pattern.svg").exists() {
+        return Err(format!("{name}: exit 0 without pieces or pattern"));
+    }
+    Ok(())
+}
+
+#[test]
+fn no_model_in_any_unit_gets_a_broken_pattern_with_exit_0() {
+    // Read as millimetres, as a user who gives no --unit gets them: small boxes meet the
+    // default 2 mm play, and models in metres come out a fraction of a millimetre across.
+    let dir = temp_dir("cli-any-unit");
+    let mut models = Vec::new();
+    for size in [5.0f32, 9.0, 25.0] {
+        let path = dir.join(format!("box-{size}mm.obj"));
+        let points = crate::shapes::box_points(glam::Vec3::new(1.0, 0.6, 0.4) * size, 3);
+        coverwright::mesh::io::write_obj(
+            &path,
+            &coverwright::mesh::TriMesh {
+                positions: points,
+                faces: Vec::new(),
+            },
+        )
+        .unwrap();
+        models.push(path);
+    }
+    if let Some(shared) = crate::common::shared_meshes() {
+        models.extend(
+            crate::common::shared_mesh_list()
+                .into_iter()
+                .map(|(file, _)| shared.join(file)),
+        );
+    }
+    let failures: Vec<String> = models
+        .iter()
+        .enumerate()
+        .filter_map(|(i, model)| sewable_or_refused(model, &dir.join(format!("out-{i}"))).err())
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn flatten_refuses_a_piece_that_would_overlap_itself() {
+    let dir = temp_dir("cli-flatten-overlap");
+    let (ramp, flat) = (dir.join("ramp.obj"), dir.join("ramp.flat.obj"));
+    coverwright::mesh::io::write_obj(&ramp, &crate::flatten::spiral_ramp()).unwrap();
+    fails_with(
+        &[
+            "flatten",
+            ramp.to_str().unwrap(),
+            "--out",
+            flat.to_str().unwrap(),
+        ],
+        "cannot be sewn",
+    );
+    assert!(!flat.exists(), "a pattern that cannot be sewn was written");
+}

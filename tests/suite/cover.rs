@@ -642,3 +642,39 @@ fn the_same_points_give_the_same_cover_bit_for_bit() {
         }
     }
 }
+
+/// A tetrahedron around `centre`, `size` across, outward-facing.
+fn tetrahedron(centre: Vec3, size: f32) -> TriMesh {
+    TriMesh {
+        positions: [
+            Vec3::new(1.0, 1.0, 1.0),
+            Vec3::new(1.0, -1.0, -1.0),
+            Vec3::new(-1.0, 1.0, -1.0),
+            Vec3::new(-1.0, -1.0, 1.0),
+        ]
+        .map(|p| centre + p * size / 2.0)
+        .to_vec(),
+        faces: vec![[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]],
+    }
+}
+
+#[test]
+fn a_surface_through_itself_is_found() {
+    let one = tetrahedron(Vec3::ZERO, 10.0);
+    assert!(cover::metrics::crossing_faces(&one).is_empty());
+    // Two tetrahedra overlapping by half: their faces cross.
+    let mut two = one.clone();
+    let other = tetrahedron(Vec3::new(4.0, 0.5, 0.0), 10.0);
+    two.faces
+        .extend(other.faces.iter().map(|f| f.map(|v| v + 4)));
+    two.positions.extend(other.positions);
+    assert!(!cover::metrics::crossing_faces(&two).is_empty());
+    // Far apart, they do not.
+    let mut apart = one.clone();
+    let far = tetrahedron(Vec3::new(40.0, 0.0, 0.0), 10.0);
+    apart
+        .faces
+        .extend(far.faces.iter().map(|f| f.map(|v| v + 4)));
+    apart.positions.extend(far.positions);
+    assert!(cover::metrics::crossing_faces(&apart).is_empty());
+}

@@ -17,13 +17,17 @@ use rand::Rng;
 use std::collections::{HashMap, HashSet};
 
 /// What the test measures of a pattern.
-struct Measured {
-    min_ratio: f64,
-    flipped: usize,
-    crossings: usize,
+pub struct Measured {
+    /// Smallest 2D/3D edge length ratio.
+    pub min_ratio: f64,
+    /// Triangles turned over or with no area.
+    pub flipped: usize,
+    /// Pairs of outline edges that cross.
+    pub crossings: usize,
 }
 
-fn measure(mesh: &TriMesh, uv: &[DVec2]) -> Measured {
+/// Measures the pattern `uv` of the patch `mesh` from the coordinates alone.
+pub fn measure(mesh: &TriMesh, uv: &[DVec2]) -> Measured {
     assert_eq!(uv.len(), mesh.positions.len());
     let mut min_ratio = f64::INFINITY;
     for [a, b] in mesh.edges() {
@@ -398,6 +402,59 @@ fn non_disks_are_refused_with_a_reason() {
         flatten(&TriMesh::default(), &options),
         Err(FlattenError::Options(_))
     ));
+}
+
+/// A ramp winding one and a half times around an axis (a strip of a helicoid rising 3 mm a
+/// turn): a disk, but laid flat it winds around one and a half times too, over itself.
+pub fn spiral_ramp() -> TriMesh {
+    let (steps, across) = (180u32, 3u32);
+    let positions = (0..=steps)
+        .flat_map(|i| {
+            let t = 3.0 * std::f32::consts::PI * i as f32 / steps as f32;
+            (0..across).map(move |j| {
+                let r = 40.0 + 10.0 * j as f32;
+                Vec3::new(r * t.cos(), 3.0 * t / std::f32::consts::TAU, r * t.sin())
+            })
+        })
+        .collect();
+    let at = |i: u32, j: u32| i * across + j;
+    let faces = (0..steps)
+        .flat_map(|i| {
+            (0..across - 1).flat_map(move |j| {
+                [
+                    [at(i, j), at(i, j + 1), at(i + 1, j + 1)],
+                    [at(i, j), at(i + 1, j + 1), at(i + 1, j)],
+                ]
+            })
+        })
+        .collect();
+    TriMesh { positions, faces }
+}
+
+#[test]
+fn a_pattern_that_would_overlap_itself_is_refused() {
+    let ramp = spiral_ramp();
+    for method in [Method::ShrinkFree, Method::Lscm] {
+        let options = FlattenOptions {
+            method,
+            ..Default::default()
+        };
+        match flatten(&ramp, &options) {
+            Err(FlattenError::Unsewable { crossings, .. }) => {
+                assert!(crossings > 0, "{method:?}: refused with no crossing")
+            }
+            Err(e) => panic!("{method:?}: refused for another reason: {e}"),
+            Ok(flat) => panic!(
+                "{method:?}: a ramp of one and a half turns flattened, with {} crossings",
+                measure(&ramp, &flat.uv).crossings
+            ),
+        }
+    }
+    // Half a turn of the same ramp lies flat without overlapping: it is not refused.
+    let half = piece_of(&ramp, (0..120).collect());
+    let flat = flatten(&half, &FlattenOptions::default()).expect("half a turn flattens");
+    let m = measure(&half, &flat.uv);
+    assert_eq!((m.flipped, m.crossings), (0, 0));
 }
 
 /// The faces `faces` of `mesh` as their own mesh.
