@@ -7,7 +7,7 @@ use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO, flatten, flatten_patches};
 use coverwright::mesh::TriMesh;
-use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, write_obj, write_pattern_obj};
+use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, units, write_obj, write_pattern_obj};
 use coverwright::pattern::pdf::Paper;
 use coverwright::pattern::{self, PatternOptions};
 use coverwright::project::{
@@ -408,6 +408,15 @@ fn info(path: &Path, opts: &LoadOptions) -> Result<()> {
         "size:      {:.3} x {:.3} x {:.3} mm",
         b.size.x, b.size.y, b.size.z
     );
+    let across = b.size.max_element();
+    let each: Vec<String> = units::UNITS
+        .iter()
+        .map(|&u| format!("{} {}", units::three_digits(across / u.to_mm()), u.name()))
+        .collect();
+    println!("across:    {}", each.join(" = "));
+    if let Some(warning) = units::unit_warning(&model, opts.unit) {
+        eprintln!("warning: {}: {warning}", path.display());
+    }
     Ok(())
 }
 
@@ -438,7 +447,13 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     let load_ms = started.elapsed().as_secs_f64() * 1000.0;
     let mut geometry =
         cover::build(&model.points, params).with_context(|| format!("{}", path.display()))?;
-    if let Some(warning) = cover::play_warning(&model.points, params.play_mm) {
+    for warning in [
+        units::unit_warning(&model, opts.unit),
+        cover::play_warning(&model.points, params.play_mm),
+    ]
+    .into_iter()
+    .flatten()
+    {
         eprintln!("warning: {}: {warning}", path.display());
     }
     geometry.timings.load = load_ms;

@@ -100,14 +100,15 @@ pub enum CoverError {
     Play(f32),
 }
 
-/// A warning when the play is large against the model (over 5% of its bounding-box diagonal):
-/// usually a model read in the wrong unit. The cover is still built, but it barely follows the
-/// model, and its patches flatten poorly.
+/// A warning when the play is more than a tenth of the model's smallest dimension (a thin
+/// object, or a model read in the wrong unit): the cover is still built, but it stands well
+/// off the object, and where the play is large against G's edges its patches flatten poorly.
 pub fn play_warning(points: &[Vec3], play_mm: f32) -> Option<String> {
-    let diagonal = crate::mesh::Aabb::of(points)?.diagonal();
-    (play_mm > 0.05 * diagonal).then(|| {
+    let smallest = crate::mesh::Aabb::of(points)?.size().min_element();
+    (play_mm > 0.1 * smallest).then(|| {
         format!(
-            "the play ({play_mm} mm) is large against the model ({diagonal:.3} mm across): is its unit right?"
+            "the play ({play_mm} mm) is more than a tenth of the model's smallest dimension ({}): the cover stands well off it; is its unit right?",
+            crate::mesh::io::units::length(smallest)
         )
     })
 }

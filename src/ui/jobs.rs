@@ -134,7 +134,13 @@ pub fn poll_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
                     || path.display().to_string(),
                     |n| n.to_string_lossy().into(),
                 );
-                workspace.set_model(name, Some(path), model.points, model.triangles);
+                workspace.set_model(
+                    name,
+                    Some(path),
+                    Some((model.format, model.unit)),
+                    model.points,
+                    model.triangles,
+                );
             }
             Err(message) => workspace.error = Some(message),
         }
@@ -166,7 +172,8 @@ pub fn poll_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
         }
         workspace.cover_generation += 1;
         workspace.segmentation = None;
-        workspace.segmentation_stale = true;
+        // No cover, nothing to cut into patches.
+        workspace.segmentation_stale = workspace.geometry.is_some();
         workspace.segmentation_generation += 1;
     }
     if let Some((auto, cover, task)) = &mut jobs.segment

@@ -33,7 +33,7 @@ mod tools;
 
 use crate::cover::{CoverGeometry, CoverParams};
 use crate::flatten::FlattenOptions;
-use crate::mesh::io::LoadOptions;
+use crate::mesh::io::{Format, LoadOptions, Unit};
 use crate::project::CoverReport;
 use crate::segment::Segmentation;
 use crate::segment::auto::AutoOptions;
@@ -199,6 +199,9 @@ pub struct Workspace {
     pub load: LoadOptions,
     /// The model's points (mm, y up).
     pub points: Vec<Vec3>,
+    /// The format and unit the model file was read in (`None` for the demo), so the panel can
+    /// say how large it would be in each unit.
+    pub read_as: Option<(Format, Unit)>,
     /// The model's triangles, for display.
     pub triangles: Vec<[u32; 3]>,
     /// Bumped whenever a new model is in place, so the scene reframes.
@@ -241,7 +244,7 @@ impl Workspace {
     /// Puts the built-in demo camera in place.
     pub fn use_demo(&mut self) {
         let demo = crate::mesh::demo::camera();
-        self.set_model("demo camera".into(), None, demo.positions, demo.faces);
+        self.set_model("demo camera".into(), None, None, demo.positions, demo.faces);
     }
 
     /// Asks for `path` to be loaded in the background.
@@ -255,11 +258,13 @@ impl Workspace {
         &mut self,
         name: String,
         path: Option<PathBuf>,
+        read_as: Option<(Format, Unit)>,
         points: Vec<Vec3>,
         triangles: Vec<[u32; 3]>,
     ) {
         self.model_name = name;
         self.model_path = path;
+        self.read_as = read_as;
         self.points = points;
         self.triangles = triangles;
         self.model_generation += 1;

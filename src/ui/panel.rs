@@ -17,7 +17,7 @@ use crate::cover::CoverKind;
 use crate::cover::remesh::VERTEX_RANGE;
 use crate::flatten::Method;
 use crate::mesh::Aabb;
-use crate::mesh::io::{Unit, UpAxis};
+use crate::mesh::io::{Unit, UpAxis, units};
 use crate::pipeline::{State, Step, states};
 use crate::sim::cloth::{ClothStats, RelaxSettings, SimControl};
 use crate::sim::uncover::{UncoverSettings, Uncovering};
@@ -189,17 +189,29 @@ fn model_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &mut Jobs) 
             workspace.use_demo();
         }
     });
+    // How large the model is in each unit its file could be in (none for the demo).
+    let across = Aabb::of(&workspace.points).map(|b| b.size().max_element());
+    let read_as = workspace.read_as;
+    let label = |unit: Option<Unit>| {
+        let name = unit.map_or("format default", Unit::name);
+        match (across, read_as) {
+            (Some(across), Some((format, read))) => {
+                let unit = unit.or(format.defined_unit()).unwrap_or_default();
+                let size = units::length(units::reread(across, read, unit));
+                format!("{name}: {size} across")
+            }
+            _ => name.to_string(),
+        }
+    };
     ui.horizontal(|ui| {
         ui.label("Unit");
         let mut unit = workspace.load.unit;
         egui::ComboBox::from_id_salt("unit")
-            .selected_text(
-                unit.map_or("format default".into(), |u| format!("{u:?}").to_lowercase()),
-            )
+            .selected_text(label(unit))
             .show_ui(ui, |ui| {
-                ui.selectable_value(&mut unit, None, "format default");
-                for u in [Unit::Mm, Unit::Cm, Unit::M, Unit::In] {
-                    ui.selectable_value(&mut unit, Some(u), format!("{u:?}").to_lowercase());
+                ui.selectable_value(&mut unit, None, label(None));
+                for u in units::UNITS {
+                    ui.selectable_value(&mut unit, Some(u), label(Some(u)));
                 }
             });
         ui.label("Up");
@@ -214,6 +226,13 @@ fn model_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &mut Jobs) 
             }
         }
     });
+    let unchosen = read_as
+        .filter(|(format, _)| workspace.load.unit.is_none() && format.defined_unit().is_none());
+    if let (Some(across), Some((_, read))) = (across, unchosen)
+        && let Some(warning) = units::implausible_size(across, read)
+    {
+        ui.colored_label(egui::Color32::from_rgb(240, 190, 80), warning);
+    }
 }
 
 fn cover_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &Jobs) {

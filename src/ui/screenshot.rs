@@ -1,4 +1,4 @@
-//! `--screenshot PATH`: after a number of frames (and once the cover is built, and with
+//! `--screenshot PATH`: after a number of frames (and once the cover is built, or a step has failed, and with
 //! `--uncover` once the test has its verdict), save the window to a PNG and quit. Used for the README and to check the GUI under Xvfb.
 
 use super::Workspace;
@@ -61,14 +61,17 @@ pub fn take_screenshot(
         return;
     }
     plan.frames_left = plan.frames_left.saturating_sub(1);
-    let ready = !jobs.busy()
-        && !workspace.cover_stale
-        && !workspace.segmentation_stale
-        && sync.generation == Some(workspace.segmentation_generation)
-        && flattening.is_empty()
-        && (!workspace.preview || cloth.ticks >= PREVIEW_TICKS)
-        && !opening.run_requested
-        && (!plan.verdict || opening.verdict.is_some());
+    // A step that failed (a cover refused, say) shows its reason: nothing more will come.
+    let failed = !jobs.busy() && workspace.error.is_some();
+    let ready = failed
+        || !jobs.busy()
+            && !workspace.cover_stale
+            && !workspace.segmentation_stale
+            && sync.generation == Some(workspace.segmentation_generation)
+            && flattening.is_empty()
+            && (!workspace.preview || cloth.ticks >= PREVIEW_TICKS)
+            && !opening.run_requested
+            && (!plan.verdict || opening.verdict.is_some());
     if plan.frames_left == 0 && ready {
         let _ = std::fs::remove_file(&plan.path);
         commands

@@ -835,3 +835,86 @@ fn flatten_refuses_a_piece_that_would_overlap_itself() {
     );
     assert!(!flat.exists(), "a pattern that cannot be sewn was written");
 }
+
+/// Writes the corners of a box `size` (file units) to an OBJ in `dir`.
+fn box_file(dir: &Path, name: &str, size: [f32; 3]) -> PathBuf {
+    let path = dir.join(name);
+    let corners: String = (0..8)
+        .map(|i| {
+            let c = |k: usize| if i >> k & 1 == 1 { size[k] } else { 0.0 };
+            format!("v {} {} {}\n", c(0), c(1), c(2))
+        })
+        .collect();
+    std::fs::write(&path, corners).unwrap();
+    path
+}
+
+#[test]
+fn a_model_in_the_wrong_unit_is_told_which_unit_fits() {
+    let dir = temp_dir("wrong-unit");
+    // A bottle 0.26 units tall: modelled in metres, read as millimetres without --unit.
+    let bottle = box_file(&dir, "bottle.obj", [0.11, 0.26, 0.11]);
+    let info = coverwright(&["info", bottle.to_str().unwrap()]);
+    assert!(info.status.success(), "{}", stderr(&info));
+    let stdout = String::from_utf8_lossy(&info.stdout);
+    assert!(
+        stdout.contains("across:    0.260 mm = 0.0260 cm = 0.000260 m = 0.0102 in"),
+        "{stdout}"
+    );
+    for run in [
+        info,
+        coverwright(&[
+            "design",
+            bottle.to_str().unwrap(),
+            "--out",
+            dir.join("mm").to_str().unwrap(),
+        ]),
+    ] {
+        let message = stderr(&run);
+        assert!(
+            message.contains("bottle.obj: read in mm, the model is 0.260 mm across")
+                && message.contains("--unit m gives a plausible size"),
+            "{message}"
+        );
+    }
+    // Read in metres it is a plausible bottle, and nothing is said.
+    let run = coverwright(&[
+        "design",
+        bottle.to_str().unwrap(),
+        "--unit",
+        "m",
+        "--out",
+        dir.join("m").to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(!stderr(&run).contains("warning"), "{}", stderr(&run));
+}
+
+#[test]
+fn a_play_over_a_tenth_of_the_thinnest_side_is_warned_about() {
+    let dir = temp_dir("thin-play");
+    // A tablet 8 mm thick: the default 2 mm play is a quarter of its thickness.
+    let tablet = box_file(&dir, "tablet.obj", [250.0, 8.0, 175.0]);
+    let run = coverwright(&[
+        "design",
+        tablet.to_str().unwrap(),
+        "--out",
+        dir.join("2").to_str().unwrap(),
+    ]);
+    assert!(
+        stderr(&run).contains(
+            "the play (2 mm) is more than a tenth of the model's smallest dimension (8.00 mm)"
+        ),
+        "{}",
+        stderr(&run)
+    );
+    let run = coverwright(&[
+        "design",
+        tablet.to_str().unwrap(),
+        "--play",
+        "0.5",
+        "--out",
+        dir.join("0.5").to_str().unwrap(),
+    ]);
+    assert!(!stderr(&run).contains("warning"), "{}", stderr(&run));
+}

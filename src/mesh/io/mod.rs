@@ -8,6 +8,7 @@ mod gltf;
 mod obj;
 mod ply;
 mod stl;
+pub mod units;
 mod xyz;
 
 pub use obj::{write_obj, write_pattern_obj};
