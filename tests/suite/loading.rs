@@ -1,6 +1,7 @@
 //! Every reader on the same known box, written here in each format; units and up axis.
 
 use crate::common::temp_dir;
+use crate::fuzz_inputs;
 use coverwright::mesh::io::{self, Format, LoadOptions, Unit, UpAxis};
 use coverwright::mesh::{Aabb, TriMesh};
 use glam::Vec3;
@@ -342,4 +343,49 @@ fn shared_meshes_load_with_their_documented_counts() {
         (size.x - 19.8).abs() < 0.2 && (size.y - 19.5).abs() < 0.2,
         "boombox is about 2 cm: {size}"
     );
+}
+
+/// Mutations of each seed file per run of the suite (`examples/fuzz_loaders` runs longer).
+const FUZZ_CASES: usize = 300;
+
+#[test]
+fn mutated_files_load_or_fail_cleanly_and_quickly() {
+    let mut rng = crate::shapes::rng(20);
+    let mut failures = Vec::new();
+    for (loader, seeds) in fuzz_inputs::seeds() {
+        for (name, bytes) in &seeds {
+            assert!(
+                matches!(
+                    fuzz_inputs::load_once(name, bytes).0,
+                    fuzz_inputs::Outcome::Loaded
+                ),
+                "{loader}: the seed {name} does not load"
+            );
+            for case in 0..FUZZ_CASES {
+                let mutated = fuzz_inputs::mutate(bytes, &mut rng);
+                let (outcome, took) = fuzz_inputs::load_once(name, &mutated);
+                if let fuzz_inputs::Outcome::Panicked(message) = outcome {
+                    failures.push(format!("{loader} {name} case {case}: panicked: {message}"));
+                } else if took > std::time::Duration::from_secs(5) {
+                    failures.push(format!("{loader} {name} case {case}: took {took:?}"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn allocation_bombs_and_known_crashers_are_refused() {
+    for (name, bytes) in fuzz_inputs::hostile() {
+        let (outcome, took) = fuzz_inputs::load_once(name, &bytes);
+        assert!(
+            matches!(outcome, fuzz_inputs::Outcome::Refused),
+            "{name}: not refused cleanly"
+        );
+        assert!(
+            took < std::time::Duration::from_secs(5),
+            "{name}: took {took:?}"
+        );
+    }
 }

@@ -6,6 +6,7 @@ mod common;
 mod cover;
 mod document;
 mod flatten;
+mod fuzz_inputs;
 mod loading;
 mod openings;
 mod pattern;

@@ -7,8 +7,12 @@ use std::path::Path;
 
 /// Reads all positions and triangles of a glTF or GLB file; `base` resolves external buffers.
 pub(super) fn read(bytes: &[u8], base: Option<&Path>) -> Result<Raw, Problem> {
-    let gltf = gltf::Gltf::from_slice(bytes)
-        .map_err(|e| Problem::Malformed(format!("invalid glTF: {e}")))?;
+    let invalid = |e: gltf::Error| Problem::Malformed(format!("invalid glTF: {e}"));
+    // The glTF crate's own checks, and its reader, index some arrays unchecked: look first.
+    let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
+    check_primitives(unchecked.document.as_json())?;
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(invalid)?;
+    check_buffer_sources(&gltf.document, base)?;
     let buffers = gltf::import_buffers(&gltf.document, base, gltf.blob.clone())
         .map_err(|e| Problem::Malformed(format!("cannot read glTF buffers: {e}")))?;
     let document = &gltf.document;
@@ -26,12 +30,84 @@ pub(super) fn read(bytes: &[u8], base: Option<&Path>) -> Result<Raw, Problem> {
             add_mesh(&mut raw, &mesh, Mat4::IDENTITY, &buffers)?;
         }
     }
+    let mut visits = 0;
     for scene in scenes {
         for node in scene.nodes() {
-            add_node(&mut raw, &node, Mat4::IDENTITY, &buffers, 0)?;
+            add_node(&mut raw, &node, Mat4::IDENTITY, &buffers, 0, &mut visits)?;
         }
     }
     Ok(raw)
+}
+
+/// Refuses a primitive whose attributes or indices name an accessor the file does not have, or
+/// whose indices are not integers: the glTF crate would panic on either.
+fn check_primitives(root: &gltf::json::Root) -> Result<(), Problem> {
+    use gltf::json::accessor::ComponentType;
+    use gltf::json::validation::Checked;
+    let accessors = &root.accessors;
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for primitive in &mesh.primitives {
+            let named = primitive.attributes.values().chain(&primitive.indices);
+            if let Some(missing) = named.map(|a| a.value()).find(|&a| a >= accessors.len()) {
+                return Err(Problem::Malformed(format!(
+                    "glTF mesh {m} uses accessor {missing}, of {}",
+                    accessors.len()
+                )));
+            }
+            let integer = |a: &gltf::json::Accessor| {
+                matches!(
+                    a.component_type,
+                    Checked::Valid(gltf::json::accessor::GenericComponentType(
+                        ComponentType::U8 | ComponentType::U16 | ComponentType::U32
+                    ))
+                )
+            };
+            if primitive
+                .indices
+                .is_some_and(|i| !integer(&accessors[i.value()]))
+            {
+                return Err(Problem::Malformed(format!(
+                    "glTF mesh {m} has indices that are not unsigned integers"
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Most node visits a scene may take: a node may be the child of many others, so a small file
+/// can name 2^64 paths to one node.
+const MAX_NODE_VISITS: usize = 100_000;
+
+/// Refuses external buffers outside the model's folder (an absolute path, a `..`, another
+/// scheme) and ones that are not regular files as long as they say: a crafted file would
+/// otherwise read any file on the machine, or `/dev/zero` forever.
+fn check_buffer_sources(document: &gltf::Document, base: Option<&Path>) -> Result<(), Problem> {
+    use std::path::Component;
+    for buffer in document.buffers() {
+        let gltf::buffer::Source::Uri(uri) = buffer.source() else {
+            continue;
+        };
+        if uri.starts_with("data:") {
+            continue;
+        }
+        let refused = |why: &str| Problem::Malformed(format!("glTF buffer '{uri}' {why}"));
+        let relative = Path::new(uri);
+        if uri.contains(':')
+            || !relative
+                .components()
+                .all(|c| matches!(c, Component::Normal(_) | Component::CurDir))
+        {
+            return Err(refused("is not a file beside the model"));
+        }
+        let file = base.unwrap_or(Path::new(".")).join(relative);
+        let meta =
+            std::fs::metadata(&file).map_err(|e| refused(&format!("cannot be read: {e}")))?;
+        if !meta.is_file() || meta.len() > buffer.length() as u64 + 4 {
+            return Err(refused("is not a file of the length it declares"));
+        }
+    }
+    Ok(())
 }
 
 fn add_node(
@@ -40,18 +116,25 @@ fn add_node(
     parent: Mat4,
     buffers: &[gltf::buffer::Data],
     depth: usize,
+    visits: &mut usize,
 ) -> Result<(), Problem> {
     if depth > 64 {
         return Err(Problem::Malformed(
             "the glTF node hierarchy is deeper than 64 (a cycle?)".into(),
         ));
     }
+    *visits += 1;
+    if *visits > MAX_NODE_VISITS {
+        return Err(Problem::Malformed(format!(
+            "the glTF scene places nodes more than {MAX_NODE_VISITS} times"
+        )));
+    }
     let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
     if let Some(mesh) = node.mesh() {
         add_mesh(raw, &mesh, world, buffers)?;
     }
     for child in node.children() {
-        add_node(raw, &child, world, buffers, depth + 1)?;
+        add_node(raw, &child, world, buffers, depth + 1, visits)?;
     }
     Ok(())
 }
