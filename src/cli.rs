@@ -408,12 +408,14 @@ fn info(path: &Path, opts: &LoadOptions) -> Result<()> {
         "size:      {:.3} x {:.3} x {:.3} mm",
         b.size.x, b.size.y, b.size.z
     );
-    let across = b.size.max_element();
-    let each: Vec<String> = units::UNITS
-        .iter()
-        .map(|&u| format!("{} {}", units::three_digits(across / u.to_mm()), u.name()))
-        .collect();
-    println!("across:    {}", each.join(" = "));
+    for u in units::UNITS {
+        let [x, y, z] = (b.size / u.to_mm()).to_array().map(units::three_digits);
+        println!(
+            "in {:<6} {x} x {y} x {z} {}",
+            format!("{}:", u.name()),
+            u.name()
+        );
+    }
     if let Some(warning) = units::unit_warning(&model, opts.unit) {
         eprintln!("warning: {}: {warning}", path.display());
     }
@@ -445,8 +447,7 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     let started = Instant::now();
     let model = io::load(path, opts)?;
     let load_ms = started.elapsed().as_secs_f64() * 1000.0;
-    let mut geometry =
-        cover::build(&model.points, params).with_context(|| format!("{}", path.display()))?;
+    // Before the cover, which a model read in the wrong unit may well fail.
     for warning in [
         units::unit_warning(&model, opts.unit),
         cover::play_warning(&model.points, params.play_mm),
@@ -456,6 +457,8 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     {
         eprintln!("warning: {}: {warning}", path.display());
     }
+    let mut geometry =
+        cover::build(&model.points, params).with_context(|| format!("{}", path.display()))?;
     geometry.timings.load = load_ms;
     let started = Instant::now();
     let segmentation =

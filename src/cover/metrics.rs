@@ -78,20 +78,23 @@ pub fn one_sided_distance(
 }
 
 /// Pairs of faces of `mesh` that cross each other (faces sharing a corner are not compared):
-/// none for a surface that does not pass through itself. A grid of cells about an edge long
+/// none for a surface that does not pass through itself (nor for one with a non-finite
+/// position, which has no surface to speak of). A grid of cells about an edge long
 /// finds the pairs close enough to test.
 pub fn crossing_faces(mesh: &TriMesh) -> Vec<[u32; 2]> {
     use glam::{IVec3, Vec3};
     use std::collections::{HashMap, HashSet};
-    let cell = mesh.mean_edge_length().max(f32::MIN_POSITIVE);
+    let cell = mesh.mean_edge_length();
+    if !(cell.is_finite() && cell > 0.0) || !mesh.positions.iter().all(|p| p.is_finite()) {
+        return Vec::new();
+    }
     let mut cells: HashMap<IVec3, Vec<u32>> = HashMap::new();
     for f in 0..mesh.faces.len() {
         let [a, b, c] = mesh.triangle(f);
         let lo = (a.min(b).min(c) / cell).floor().as_ivec3();
         let hi = (a.max(b).max(c) / cell).floor().as_ivec3();
         // A face spanning absurdly many cells (a spike) is tested from its corners' cells.
-        let span = hi - lo;
-        if span.max_element() > 64 {
+        if (hi.as_dvec3() - lo.as_dvec3()).max_element() > 64.0 {
             for p in [a, b, c] {
                 cells
                     .entry((p / cell).floor().as_ivec3())

@@ -226,8 +226,7 @@ fn model_section(ui: &mut egui::Ui, workspace: &mut Workspace, jobs: &mut Jobs) 
             }
         }
     });
-    let unchosen = read_as
-        .filter(|(format, _)| workspace.load.unit.is_none() && format.defined_unit().is_none());
+    let unchosen = read_as.filter(|_| workspace.load.unit.is_none());
     if let (Some(across), Some((_, read))) = (across, unchosen)
         && let Some(warning) = units::implausible_size(across, read)
     {

@@ -62,7 +62,7 @@ pub fn take_screenshot(
     }
     plan.frames_left = plan.frames_left.saturating_sub(1);
     // A step that failed (a cover refused, say) shows its reason: nothing more will come.
-    let failed = !jobs.busy() && workspace.error.is_some();
+    let failed = !jobs.busy() && flattening.is_empty() && workspace.error.is_some();
     let ready = failed
         || !jobs.busy()
             && !workspace.cover_stale

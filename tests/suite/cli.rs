@@ -739,6 +739,9 @@ fn export_lays_the_pattern_out_on_the_sheet_asked_for() {
 /// piece's triangles the right way up, no outline crossing itself, measured from the
 /// written flat pieces) or refused it: exit 2, the file named, and no pattern written.
 fn sewable_or_refused(model: &Path, out: &Path) -> Result<(), String> {
+    // Something the user saved there before: a refusal must leave the folder as it was.
+    std::fs::create_dir_all(out).unwrap();
+    std::fs::write(out.join("keep.txt"), "mine").unwrap();
     let run = coverwright(&[
         "design",
         model.to_str().unwrap(),
@@ -748,11 +751,21 @@ fn sewable_or_refused(model: &Path, out: &Path) -> Result<(), String> {
     let name = model.file_name().unwrap().to_string_lossy().into_owned();
     if !run.status.success() {
         let message = stderr(&run);
-        if run.status.code() != Some(2) || !message.contains(&name) {
+        let why = ["cannot be sewn", "pass through itself"];
+        if run.status.code() != Some(2)
+            || !message.contains(&name)
+            || !why.iter().any(|w| message.contains(w))
+        {
             return Err(format!("{name}: refused badly: {message}"));
         }
-        if out.join("pattern.svg").exists() {
-            return Err(format!("{name}: refused, but a pattern was written"));
+        let left: Vec<_> = std::fs::read_dir(out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        if left != ["keep.txt"] {
+            return Err(format!(
+                "{name}: refused, but the folder now holds {left:?}"
+            ));
         }
         return Ok(());
     }
@@ -811,11 +824,16 @@ fn no_model_in_any_unit_gets_a_broken_pattern_with_exit_0() {
                 .map(|(file, _)| shared.join(file)),
         );
     }
-    let failures: Vec<String> = models
+    let mut failures: Vec<String> = models
         .iter()
         .enumerate()
         .filter_map(|(i, model)| sewable_or_refused(model, &dir.join(format!("out-{i}"))).err())
         .collect();
+    // The generated boxes design cleanly: a refusal of everything would pass the loop.
+    failures.extend((0..3).filter_map(|i| {
+        let svg = dir.join(format!("out-{i}/pattern.svg"));
+        (!svg.exists()).then(|| format!("{}: no pattern", models[i].display()))
+    }));
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
@@ -857,10 +875,14 @@ fn a_model_in_the_wrong_unit_is_told_which_unit_fits() {
     let info = coverwright(&["info", bottle.to_str().unwrap()]);
     assert!(info.status.success(), "{}", stderr(&info));
     let stdout = String::from_utf8_lossy(&info.stdout);
-    assert!(
-        stdout.contains("across:    0.260 mm = 0.0260 cm = 0.000260 m = 0.0102 in"),
-        "{stdout}"
-    );
+    for line in [
+        "in mm:    0.110 x 0.260 x 0.110 mm",
+        "in cm:    0.0110 x 0.0260 x 0.0110 cm",
+        "in m:     0.000110 x 0.000260 x 0.000110 m",
+        "in in:    0.00433 x 0.0102 x 0.00433 in",
+    ] {
+        assert!(stdout.contains(line), "{line}: {stdout}");
+    }
     for run in [
         info,
         coverwright(&[
@@ -916,5 +938,6 @@ fn a_play_over_a_tenth_of_the_thinnest_side_is_warned_about() {
         "--out",
         dir.join("0.5").to_str().unwrap(),
     ]);
+    assert!(run.status.success(), "{}", stderr(&run));
     assert!(!stderr(&run).contains("warning"), "{}", stderr(&run));
 }

@@ -669,6 +669,14 @@ fn a_surface_through_itself_is_found() {
         .extend(other.faces.iter().map(|f| f.map(|v| v + 4)));
     two.positions.extend(other.positions);
     assert!(!cover::metrics::crossing_faces(&two).is_empty());
+    // One inside the other, in the same grid cells, with no corner shared: no face crosses.
+    let mut nested = one.clone();
+    let inner = tetrahedron(Vec3::new(0.3, -0.2, 0.1), 3.0);
+    nested
+        .faces
+        .extend(inner.faces.iter().map(|f| f.map(|v| v + 4)));
+    nested.positions.extend(inner.positions);
+    assert!(cover::metrics::crossing_faces(&nested).is_empty());
     // Far apart, they do not.
     let mut apart = one.clone();
     let far = tetrahedron(Vec3::new(40.0, 0.0, 0.0), 10.0);
@@ -677,4 +685,55 @@ fn a_surface_through_itself_is_found() {
         .extend(far.faces.iter().map(|f| f.map(|v| v + 4)));
     apart.positions.extend(far.positions);
     assert!(cover::metrics::crossing_faces(&apart).is_empty());
+}
+
+/// Whether any two faces of `mesh` without a shared corner cross, tested pair by pair (no
+/// grid): a second opinion on `crossing_faces`.
+fn crosses_itself_pair_by_pair(mesh: &TriMesh) -> bool {
+    let segment_crosses = |p: Vec3, q: Vec3, [a, b, c]: [Vec3; 3]| {
+        let n = (b - a).cross(c - a);
+        let (dp, dq) = (n.dot(p - a), n.dot(q - a));
+        if dp * dq >= 0.0 {
+            return false;
+        }
+        let x = p + (q - p) * (dp / (dp - dq));
+        [(a, b), (b, c), (c, a)]
+            .iter()
+            .all(|&(u, v)| (v - u).cross(x - u).dot(n) >= 0.0)
+    };
+    (0..mesh.faces.len()).any(|f| {
+        (f + 1..mesh.faces.len()).any(|g| {
+            let (ff, fg) = (mesh.faces[f], mesh.faces[g]);
+            if ff.iter().any(|v| fg.contains(v)) {
+                return false;
+            }
+            let (tf, tg) = (mesh.triangle(f), mesh.triangle(g));
+            (0..3).any(|i| segment_crosses(tf[i], tf[(i + 1) % 3], tg))
+                || (0..3).any(|i| segment_crosses(tg[i], tg[(i + 1) % 3], tf))
+        })
+    })
+}
+
+#[test]
+fn a_cover_through_itself_is_refused_never_built() {
+    // A cloud 5 mm across with 10 mm of play: C0 folds through itself there (the offset
+    // along the normals cannot follow so tight a ball), and is refused; the same cloud at
+    // 100 mm is built, and its C0, checked pair by pair, does not cross itself.
+    let cloud = random_cloud(2000, true, 5);
+    let diagonal = Aabb::of(&cloud).unwrap().diagonal();
+    let scaled = |size: f32| -> Vec<Vec3> { cloud.iter().map(|p| *p * size / diagonal).collect() };
+    let params = |play_mm| CoverParams {
+        play_mm,
+        ..Default::default()
+    };
+    match cover::build(&scaled(5.0), &params(10.0)) {
+        Err(cover::CoverError::SelfCrossing { pairs, .. }) => assert!(pairs > 0),
+        Err(e) => panic!("refused for another reason: {e}"),
+        Ok(g) => panic!(
+            "built, crossing itself pair by pair: {}",
+            crosses_itself_pair_by_pair(&g.target)
+        ),
+    }
+    let built = cover::build(&scaled(100.0), &params(2.0)).expect("a 100 mm cloud");
+    assert!(!crosses_itself_pair_by_pair(&built.target));
 }

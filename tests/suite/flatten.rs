@@ -450,8 +450,9 @@ fn a_pattern_that_would_overlap_itself_is_refused() {
             ),
         }
     }
-    // Half a turn of the same ramp lies flat without overlapping: it is not refused.
-    let half = piece_of(&ramp, (0..120).collect());
+    // Half a turn of the same ramp (60 of its 180 steps, 4 faces each) lies flat without
+    // overlapping: it is not refused.
+    let half = piece_of(&ramp, (0..240).collect());
     let flat = flatten(&half, &FlattenOptions::default()).expect("half a turn flattens");
     let m = measure(&half, &flat.uv);
     assert_eq!((m.flipped, m.crossings), (0, 0));

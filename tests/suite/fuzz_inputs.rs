@@ -6,7 +6,6 @@
 use coverwright::mesh::io::{LoadOptions, load_bytes};
 use rand::Rng;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// The loaders fuzzed, by name, each with its valid seed files (file name, bytes).
@@ -201,8 +200,7 @@ pub fn hostile() -> Vec<(&'static str, Vec<u8>)> {
     let mut ply_list = ply_header("binary_little_endian").into_bytes();
     ply_list.extend([0u8; 48]);
     ply_list.push(255);
-    let huge_gltf = gltf_json(Some("data:application/octet-stream;base64,AAAA".into()))
-        .replace(r#""count":4,"#, r#""count":4000000000,"#);
+    let huge_gltf = gltf().replace_bytes(r#""count":4,"#, r#""count":4000000000,"#);
     // Nodes 2k and 2k + 1 both have nodes 2k + 2 and 2k + 3 as children: 2^32 paths.
     let nodes: Vec<String> = (0..64)
         .map(|i| {
@@ -229,7 +227,7 @@ pub fn hostile() -> Vec<(&'static str, Vec<u8>)> {
             "bomb.obj",
             b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4000000000\n".to_vec(),
         ),
-        ("bomb.gltf", huge_gltf.into_bytes()),
+        ("bomb.gltf", huge_gltf),
         ("bomb.glb", glb_bomb),
         ("dag.gltf", dag),
         // The glTF crate's checks index the POSITION accessor unchecked, and its reader
@@ -319,17 +317,33 @@ pub fn mutate(bytes: &[u8], rng: &mut impl Rng) -> Vec<u8> {
     out
 }
 
-/// Swaps two whitespace-separated tokens of a text, or replaces one with an odd token.
+/// Swaps two tokens of a text (runs of letters, digits and `.+-_`), or replaces one with an
+/// odd token, keeping everything between them: a count in a header, a number in a JSON.
 fn retoken(bytes: &[u8], rng: &mut impl Rng) -> Vec<u8> {
-    let text = String::from_utf8_lossy(bytes);
-    let mut tokens: Vec<String> = text.split(' ').map(str::to_string).collect();
-    let n = tokens.len();
-    if rng.random_bool(0.5) {
-        tokens.swap(rng.random_range(0..n), rng.random_range(0..n));
-    } else {
-        tokens[rng.random_range(0..n)] = ODD_TOKENS[rng.random_range(0..ODD_TOKENS.len())].into();
+    let is_token = |b: u8| b.is_ascii_alphanumeric() || b"._+-".contains(&b);
+    // Alternating runs of token and other bytes.
+    let mut runs: Vec<Vec<u8>> = Vec::new();
+    for &b in bytes {
+        match runs.last_mut() {
+            Some(run) if is_token(run[0]) == is_token(b) => run.push(b),
+            _ => runs.push(vec![b]),
+        }
     }
-    tokens.join(" ").into_bytes()
+    let tokens: Vec<usize> = (0..runs.len()).filter(|&i| is_token(runs[i][0])).collect();
+    if tokens.is_empty() {
+        return bytes.to_vec();
+    }
+    let pick = |rng: &mut dyn rand::RngCore| tokens[rng.random_range(0..tokens.len())];
+    if rng.random_bool(0.5) {
+        let (i, j) = (pick(rng), pick(rng));
+        runs.swap(i, j);
+    } else {
+        let i = pick(rng);
+        runs[i] = ODD_TOKENS[rng.random_range(0..ODD_TOKENS.len())]
+            .as_bytes()
+            .to_vec();
+    }
+    runs.concat()
 }
 
 /// How one load ended.
@@ -342,10 +356,13 @@ pub enum Outcome {
     Panicked(String),
 }
 
-/// Loads `bytes` as the file `name` (in a folder that does not exist, so no external glTF
-/// buffer is found) and says how it ended and how long it took.
+/// Loads `bytes` as the file `name` in an empty folder of its own (so a glTF buffer named
+/// beside it is not found, and one named with `..` or an absolute path would be) and says
+/// how it ended and how long it took.
 pub fn load_once(name: &str, bytes: &[u8]) -> (Outcome, Duration) {
-    let path = Path::new("/nonexistent-coverwright-fuzz").join(name);
+    let folder = std::env::temp_dir().join("coverwright-fuzz-models");
+    let _ = std::fs::create_dir_all(&folder);
+    let path = folder.join(name);
     let started = Instant::now();
     let result = catch_unwind(AssertUnwindSafe(|| {
         load_bytes(bytes, &path, &LoadOptions::default()).is_ok()

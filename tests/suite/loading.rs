@@ -350,28 +350,35 @@ const FUZZ_CASES: usize = 300;
 
 #[test]
 fn mutated_files_load_or_fail_cleanly_and_quickly() {
-    let mut rng = crate::shapes::rng(20);
-    let mut failures = Vec::new();
-    for (loader, seeds) in fuzz_inputs::seeds() {
-        for (name, bytes) in &seeds {
-            assert!(
-                matches!(
+    // On a thread of its own, so a load that hangs fails the test instead of stalling it.
+    let (done, finished) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut rng = crate::shapes::rng(20);
+        let mut failures = Vec::new();
+        for (loader, seeds) in fuzz_inputs::seeds() {
+            for (name, bytes) in &seeds {
+                if !matches!(
                     fuzz_inputs::load_once(name, bytes).0,
                     fuzz_inputs::Outcome::Loaded
-                ),
-                "{loader}: the seed {name} does not load"
-            );
-            for case in 0..FUZZ_CASES {
-                let mutated = fuzz_inputs::mutate(bytes, &mut rng);
-                let (outcome, took) = fuzz_inputs::load_once(name, &mutated);
-                if let fuzz_inputs::Outcome::Panicked(message) = outcome {
-                    failures.push(format!("{loader} {name} case {case}: panicked: {message}"));
-                } else if took > std::time::Duration::from_secs(5) {
-                    failures.push(format!("{loader} {name} case {case}: took {took:?}"));
+                ) {
+                    failures.push(format!("{loader}: the seed {name} does not load"));
+                }
+                for case in 0..FUZZ_CASES {
+                    let mutated = fuzz_inputs::mutate(bytes, &mut rng);
+                    let (outcome, took) = fuzz_inputs::load_once(name, &mutated);
+                    if let fuzz_inputs::Outcome::Panicked(message) = outcome {
+                        failures.push(format!("{loader} {name} case {case}: panicked: {message}"));
+                    } else if took > std::time::Duration::from_secs(5) {
+                        failures.push(format!("{loader} {name} case {case}: took {took:?}"));
+                    }
                 }
             }
         }
-    }
+        let _ = done.send(failures);
+    });
+    let failures = finished
+        .recv_timeout(std::time::Duration::from_secs(300))
+        .expect("a mutated file hung its loader");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 

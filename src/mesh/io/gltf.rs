@@ -39,41 +39,70 @@ pub(super) fn read(bytes: &[u8], base: Option<&Path>) -> Result<Raw, Problem> {
     Ok(raw)
 }
 
-/// Refuses a primitive whose attributes or indices name an accessor the file does not have, or
-/// whose indices are not integers: the glTF crate would panic on either.
+/// Refuses a primitive the glTF crate would panic on: attributes or indices naming an accessor
+/// the file does not have, positions that are not one float VEC3 each, indices that are not
+/// unsigned integer scalars, an empty or sparse accessor, or a buffer view whose stride is
+/// shorter than its element.
 fn check_primitives(root: &gltf::json::Root) -> Result<(), Problem> {
-    use gltf::json::accessor::ComponentType;
+    use gltf::json::accessor::{ComponentType, GenericComponentType, Type};
     use gltf::json::validation::Checked;
     let accessors = &root.accessors;
     for (m, mesh) in root.meshes.iter().enumerate() {
+        let refused = |why: String| Problem::Malformed(format!("glTF mesh {m}: {why}"));
         for primitive in &mesh.primitives {
             let named = primitive.attributes.values().chain(&primitive.indices);
             if let Some(missing) = named.map(|a| a.value()).find(|&a| a >= accessors.len()) {
-                return Err(Problem::Malformed(format!(
-                    "glTF mesh {m} uses accessor {missing}, of {}",
+                return Err(refused(format!(
+                    "accessor {missing} of {}",
                     accessors.len()
                 )));
             }
-            let integer = |a: &gltf::json::Accessor| {
-                matches!(
-                    a.component_type,
-                    Checked::Valid(gltf::json::accessor::GenericComponentType(
-                        ComponentType::U8 | ComponentType::U16 | ComponentType::U32
-                    ))
-                )
-            };
-            if primitive
-                .indices
-                .is_some_and(|i| !integer(&accessors[i.value()]))
-            {
-                return Err(Problem::Malformed(format!(
-                    "glTF mesh {m} has indices that are not unsigned integers"
-                )));
+            let positions = primitive
+                .attributes
+                .iter()
+                .find(|(semantic, _)| {
+                    matches!(
+                        semantic,
+                        Checked::Valid(gltf::json::mesh::Semantic::Positions)
+                    )
+                })
+                .map(|(_, a)| a.value());
+            let used = positions
+                .map(|a| (a, "positions", Type::Vec3, &[ComponentType::F32][..], 12))
+                .into_iter()
+                .chain(primitive.indices.map(|a| {
+                    let integers = &[ComponentType::U8, ComponentType::U16, ComponentType::U32];
+                    (a.value(), "indices", Type::Scalar, &integers[..], 1)
+                }));
+            for (a, what, kind, components, element) in used {
+                let accessor = &accessors[a];
+                let component_ok = matches!(
+                    accessor.component_type,
+                    Checked::Valid(GenericComponentType(c)) if components.contains(&c)
+                );
+                if accessor.type_ != Checked::Valid(kind) || !component_ok {
+                    return Err(refused(format!("its {what} are not of the type glTF says")));
+                }
+                if accessor.count.0 == 0 || accessor.sparse.is_some() {
+                    return Err(refused(format!("its {what} are empty or sparse")));
+                }
+                let stride = accessor
+                    .buffer_view
+                    .and_then(|v| root.buffer_views.get(v.value()))
+                    .and_then(|v| v.byte_stride);
+                if stride.is_some_and(|s| s.0 < element) {
+                    return Err(refused(format!(
+                        "its {what} overlap (byte stride too short)"
+                    )));
+                }
             }
         }
     }
     Ok(())
 }
+
+/// Most points a scene may place (a mesh may be placed by many nodes).
+const MAX_POINTS: usize = 50_000_000;
 
 /// Most node visits a scene may take: a node may be the child of many others, so a small file
 /// can name 2^64 paths to one node.
@@ -92,8 +121,9 @@ fn check_buffer_sources(document: &gltf::Document, base: Option<&Path>) -> Resul
             continue;
         }
         let refused = |why: &str| Problem::Malformed(format!("glTF buffer '{uri}' {why}"));
-        let relative = Path::new(uri);
-        if uri.contains(':')
+        let decoded = percent_decoded(uri).ok_or_else(|| refused("is not a valid URI"))?;
+        let relative = Path::new(&decoded);
+        if decoded.contains(':')
             || !relative
                 .components()
                 .all(|c| matches!(c, Component::Normal(_) | Component::CurDir))
@@ -150,6 +180,11 @@ fn add_mesh(
         let Some(positions) = reader.read_positions() else {
             continue;
         };
+        if raw.points.len() + positions.len() > MAX_POINTS {
+            return Err(Problem::Malformed(format!(
+                "the glTF scene places more than {MAX_POINTS} points"
+            )));
+        }
         let first = raw.points.len();
         raw.points
             .extend(positions.map(|p| world.transform_point3(Vec3::from(p))));
@@ -175,4 +210,23 @@ fn add_mesh(
         }
     }
     Ok(())
+}
+
+/// `uri` with its %XX escapes decoded, or `None` if one is malformed or the result is not
+/// UTF-8 (the glTF crate panics on those).
+fn percent_decoded(uri: &str) -> Option<String> {
+    let bytes = uri.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
 }

@@ -28,10 +28,11 @@ pub fn reread(mm: f32, read_in: Unit, unit: Unit) -> f32 {
     mm / read_in.to_mm() * unit.to_mm()
 }
 
-/// A one-line warning when `model` was read in a unit nobody chose (none was `asked` for and
-/// its format defines none) and is implausibly small or large that way.
+/// A one-line warning when `model` was read in a unit nobody chose (none was `asked` for: the
+/// format's own, or millimetres) and is implausibly small or large that way. A glTF file is in
+/// metres by its specification, but exporters write millimetres into it too.
 pub fn unit_warning(model: &Model, asked: Option<Unit>) -> Option<String> {
-    if asked.is_some() || model.format.defined_unit().is_some() {
+    if asked.is_some() {
         return None;
     }
     implausible_size(model.bbox().size().max_element(), model.unit)
