@@ -2,7 +2,8 @@
 //! convex hull with and without the extreme-point filter (parry alone is the baseline),
 //! load + hull + remesh + offset for each shared mesh when `../shared/meshes` is present (in
 //! the units the tests read them in), and
-//! the automatic segmentation of a 2000-vertex cover (one region-growing pass is the baseline).
+//! the automatic segmentation of a 2000-vertex cover (one region-growing pass is the baseline),
+//! and the check that C0 does not pass through itself (building the cover is the baseline).
 
 use coverwright::cover::{self, CoverParams};
 use coverwright::mesh::io::{self, LoadOptions};
@@ -132,5 +133,27 @@ fn segmentation(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, million_points, shared_meshes, segmentation);
+/// What refusing a cover that passes through itself costs: the crossing check on the demo's
+/// C0, against building that cover (hull, remesh and offset) as the baseline.
+fn crossing_check(c: &mut Criterion) {
+    let camera = coverwright::mesh::demo::camera();
+    let params = CoverParams::default();
+    let built = cover::build(&camera.positions, &params).expect("cover");
+    let mut group = c.benchmark_group("crossing_check_1000");
+    group.bench_function("build_cover", |b| {
+        b.iter(|| black_box(cover::build(&camera.positions, &params).expect("cover")))
+    });
+    group.bench_function("crossing_faces", |b| {
+        b.iter(|| black_box(cover::metrics::crossing_faces(&built.target)))
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    million_points,
+    shared_meshes,
+    segmentation,
+    crossing_check
+);
 criterion_main!(benches);

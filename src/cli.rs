@@ -447,18 +447,24 @@ fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &Path) -> Res
     let started = Instant::now();
     let model = io::load(path, opts)?;
     let load_ms = started.elapsed().as_secs_f64() * 1000.0;
-    // Before the cover, which a model read in the wrong unit may well fail.
-    for warning in [
-        units::unit_warning(&model, opts.unit),
-        cover::play_warning(&model.points, params.play_mm),
-    ]
-    .into_iter()
-    .flatten()
-    {
-        eprintln!("warning: {}: {warning}", path.display());
+    let warn = || {
+        for warning in [
+            units::unit_warning(&model, opts.unit),
+            cover::play_warning(&model.points, params.play_mm),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            eprintln!("warning: {}: {warning}", path.display());
+        }
+    };
+    let built = cover::build(&model.points, params);
+    // A cover refused for crossing itself is what a wrong unit does: say so first. Other
+    // refusals (a flat model, say) stay one line.
+    if matches!(built, Ok(_) | Err(cover::CoverError::SelfCrossing { .. })) {
+        warn();
     }
-    let mut geometry =
-        cover::build(&model.points, params).with_context(|| format!("{}", path.display()))?;
+    let mut geometry = built.with_context(|| format!("{}", path.display()))?;
     geometry.timings.load = load_ms;
     let started = Instant::now();
     let segmentation =

@@ -223,6 +223,11 @@ pub fn hostile() -> Vec<(&'static str, Vec<u8>)> {
         ("bomb.ply", ply("ascii")),
         ("bomb.ply", ply("binary_little_endian")),
         ("list.ply", ply_list),
+        // Billions of records of nothing: no memory, but hours of counting them.
+        (
+            "empty.ply",
+            b"ply\nformat ascii 1.0\nelement junk 4000000000\nend_header\n".to_vec(),
+        ),
         (
             "bomb.obj",
             b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4000000000\n".to_vec(),

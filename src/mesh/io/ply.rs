@@ -234,8 +234,13 @@ pub(super) fn read(bytes: &[u8]) -> Result<Raw, Problem> {
                 }
             }
         }
-        // A binary body cannot hold more records than bytes: refuse absurd counts early.
-        if header.encoding != Encoding::Ascii && element.count > bytes.len() {
+        // Records of no properties hold nothing: a count of billions of them would only
+        // take time.
+        if element.properties.is_empty() {
+            continue;
+        }
+        // Every record takes at least a byte: refuse absurd counts early.
+        if element.count > bytes.len() {
             return Err(Problem::Truncated {
                 expected: element.count as u64,
                 found: bytes.len() as u64,
