@@ -223,10 +223,10 @@ pub fn hostile() -> Vec<(&'static str, Vec<u8>)> {
         ("bomb.ply", ply("ascii")),
         ("bomb.ply", ply("binary_little_endian")),
         ("list.ply", ply_list),
-        // Billions of records of nothing: no memory, but hours of counting them.
+        // Forty billion records of nothing: no memory, but minutes of counting them.
         (
             "empty.ply",
-            b"ply\nformat ascii 1.0\nelement junk 4000000000\nend_header\n".to_vec(),
+            b"ply\nformat ascii 1.0\nelement junk 40000000000\nend_header\n".to_vec(),
         ),
         (
             "bomb.obj",

@@ -234,12 +234,8 @@ pub(super) fn read(bytes: &[u8]) -> Result<Raw, Problem> {
                 }
             }
         }
-        // Records of no properties hold nothing: a count of billions of them would only
-        // take time.
-        if element.properties.is_empty() {
-            continue;
-        }
-        // Every record takes at least a byte: refuse absurd counts early.
+        // Every record takes at least a byte (or, of no properties, would only take time to
+        // count through): refuse absurd counts early.
         if element.count > bytes.len() {
             return Err(Problem::Truncated {
                 expected: element.count as u64,
