@@ -61,13 +61,13 @@ fn main() {
         let (mut slowest, mut most) = (Duration::ZERO, 0usize);
         let end = Instant::now() + Duration::from_secs_f64(minutes * 60.0);
         // Hostile files first, then mutants of the seeds (and of earlier mutants) until time is up.
-        let mut inputs: Vec<(&str, Vec<u8>)> = fuzz_inputs::hostile()
+        let mut inputs: Vec<fuzz_inputs::File> = fuzz_inputs::hostile()
             .into_iter()
             .filter(|(name, _)| {
                 name.contains(loader) || (loader == "gltf" && name.ends_with(".glb"))
             })
             .collect();
-        let mut pool: Vec<(&str, Vec<u8>)> = seeds.clone();
+        let mut pool: Vec<fuzz_inputs::File> = seeds.clone();
         while Instant::now() < end {
             let (name, bytes) = inputs.pop().unwrap_or_else(|| {
                 let (name, parent) = &pool[rand::Rng::random_range(&mut rng, 0..pool.len())];

@@ -85,7 +85,7 @@ pub fn crossing_faces(mesh: &TriMesh) -> Vec<[u32; 2]> {
     use glam::{IVec3, Vec3};
     use std::collections::{HashMap, HashSet};
     let cell = mesh.mean_edge_length();
-    if !(cell.is_finite() && cell > 0.0) || !mesh.positions.iter().all(|p| p.is_finite()) {
+    if !(cell.is_finite() && cell > 0.0 && mesh.positions.iter().all(|p| p.is_finite())) {
         return Vec::new();
     }
     let mut cells: HashMap<IVec3, Vec<u32>> = HashMap::new();

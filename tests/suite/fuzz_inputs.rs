@@ -8,8 +8,11 @@ use rand::Rng;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::{Duration, Instant};
 
-/// The loaders fuzzed, by name, each with its valid seed files (file name, bytes).
-pub fn seeds() -> Vec<(&'static str, Vec<(&'static str, Vec<u8>)>)> {
+/// A file to load: its name (which gives the format's extension) and its bytes.
+pub type File = (&'static str, Vec<u8>);
+
+/// The loaders fuzzed, by name, each with its valid seed files.
+pub fn seeds() -> Vec<(&'static str, Vec<File>)> {
     vec![
         ("obj", vec![("seed.obj", obj())]),
         (
@@ -159,11 +162,11 @@ fn gltf() -> Vec<u8> {
 
 fn glb() -> Vec<u8> {
     let mut json = gltf_json(None).into_bytes();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let mut bin = gltf_buffer();
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();
@@ -190,7 +193,7 @@ fn xyz() -> Vec<u8> {
 /// Headers announcing billions of elements, references far past the file's end or outside the
 /// model's folder, and files the fuzzer once crashed a loader with: each must be refused, and
 /// without allocating what it announces.
-pub fn hostile() -> Vec<(&'static str, Vec<u8>)> {
+pub fn hostile() -> Vec<File> {
     let mut stl = vec![0u8; 80];
     stl.extend(4_000_000_000u32.to_le_bytes());
     stl.extend([0u8; 100]);
