@@ -8,7 +8,7 @@ use coverwright::mesh::{TriMesh, sorted_edge};
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{PatchId, SegmentError, Segmentation, seams, validate};
 use glam::Vec3;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// A box's wrapping cover and its automatic six-patch segmentation (one patch per side).
 fn box_sides() -> (TriMesh, Segmentation) {
@@ -27,6 +27,73 @@ fn box_sides() -> (TriMesh, Segmentation) {
     (mesh, sides)
 }
 
+/// Checks, without the crate's own test, that the faces `faces` of `mesh` form a disk: connected
+/// across edges, V - E + F = 1, and a boundary that is one loop with two boundary edges at
+/// each of its vertices.
+fn assert_disk(name: &str, mesh: &TriMesh, faces: &[u32]) {
+    let mut uses: HashMap<[u32; 2], Vec<u32>> = HashMap::new();
+    for &f in faces {
+        let [a, b, c] = mesh.faces[f as usize];
+        for (u, v) in [(a, b), (b, c), (c, a)] {
+            uses.entry(sorted_edge(u, v)).or_default().push(f);
+        }
+    }
+    let vertices: HashSet<u32> = faces.iter().flat_map(|&f| mesh.faces[f as usize]).collect();
+    let euler = vertices.len() as i64 - uses.len() as i64 + faces.len() as i64;
+    assert_eq!(
+        euler,
+        1,
+        "{name}: a patch of {} faces has V - E + F = {euler}",
+        faces.len()
+    );
+    // Connected across edges: a walk from the first face reaches them all.
+    let mut reached = HashSet::from([faces[0]]);
+    let mut stack = vec![faces[0]];
+    while let Some(f) = stack.pop() {
+        let [a, b, c] = mesh.faces[f as usize];
+        for (u, v) in [(a, b), (b, c), (c, a)] {
+            for &g in &uses[&sorted_edge(u, v)] {
+                if reached.insert(g) {
+                    stack.push(g);
+                }
+            }
+        }
+    }
+    assert_eq!(reached.len(), faces.len(), "{name}: a patch in pieces");
+    // One boundary loop: every boundary vertex on two boundary edges, and a walk along the
+    // boundary from one edge covers every boundary edge.
+    let boundary: Vec<[u32; 2]> = uses
+        .iter()
+        .filter(|(_, f)| f.len() == 1)
+        .map(|(e, _)| *e)
+        .collect();
+    let mut at: HashMap<u32, Vec<u32>> = HashMap::new();
+    for &[a, b] in &boundary {
+        at.entry(a).or_default().push(b);
+        at.entry(b).or_default().push(a);
+    }
+    assert!(
+        at.values().all(|n| n.len() == 2),
+        "{name}: a patch's boundary touches itself"
+    );
+    let start = boundary[0][0];
+    let (mut previous, mut current, mut walked) = (start, at[&start][0], 1);
+    while current != start {
+        let next = at[&current]
+            .iter()
+            .copied()
+            .find(|&n| n != previous)
+            .unwrap_or(previous);
+        (previous, current) = (current, next);
+        walked += 1;
+    }
+    assert_eq!(
+        walked,
+        boundary.len(),
+        "{name}: a patch with several boundary loops"
+    );
+}
+
 /// Every face in one patch, every patch a disk, and the seams exactly the edges between
 /// patches, each chain joining one pair of patches.
 fn check_segmentation(name: &str, mesh: &TriMesh, segmentation: &Segmentation) {
@@ -43,6 +110,9 @@ fn check_segmentation(name: &str, mesh: &TriMesh, segmentation: &Segmentation) {
         "{name}: the patches partition the faces"
     );
     validate(mesh, segmentation).unwrap_or_else(|e| panic!("{name}: {e}"));
+    for patch in &patches {
+        assert_disk(name, mesh, &patch.faces);
+    }
     // Independently: the edges whose two faces have different labels.
     let faces_of = edge_faces(mesh);
     let mut between: HashMap<[u32; 2], [PatchId; 2]> = HashMap::new();
@@ -629,4 +699,25 @@ fn repairs_merge_slivers_into_their_neighbours() {
         "the sliver is merged back"
     );
     assert_no_slivers("repaired", &mesh, &repaired);
+}
+
+#[test]
+fn the_independent_disk_check_refuses_what_is_no_disk() {
+    let closed = cover_of(&sphere_points(30.0, 500, 1), CoverKind::Wrapping);
+    let all: Vec<u32> = (0..closed.faces.len() as u32).collect();
+    // A band of faces around the sphere's middle is a ring; two faces far apart are pieces.
+    let band: Vec<u32> = all
+        .iter()
+        .copied()
+        .filter(|&f| {
+            let y = closed.triangle(f as usize).iter().map(|p| p.y).sum::<f32>() / 3.0;
+            y.abs() < 8.0
+        })
+        .collect();
+    let apart = vec![band[0], *all.last().unwrap()];
+    for (what, faces) in [("closed", all.clone()), ("ring", band), ("pieces", apart)] {
+        let caught = std::panic::catch_unwind(|| assert_disk(what, &closed, &faces));
+        assert!(caught.is_err(), "{what}: passed as a disk");
+    }
+    assert_disk("one face", &closed, &all[..1]);
 }
