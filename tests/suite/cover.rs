@@ -572,6 +572,7 @@ fn big_clouds_keep_every_point_within_the_hull_slack() {
 #[test]
 fn tiny_and_nearly_flat_clouds_give_a_cover_or_an_error_never_a_panic() {
     let mut r = rng(21);
+    let (mut solid, mut built) = (0, 0);
     for case in 0..120 {
         let count = 4 + case % 12;
         let flatness = [1.0, 1e-2, 1e-4, 1e-6, 0.0][case % 5];
@@ -587,16 +588,40 @@ fn tiny_and_nearly_flat_clouds_give_a_cover_or_an_error_never_a_panic() {
                 vertices: 200,
                 ..Default::default()
             };
-            if let Ok(geometry) = cover::build(&points, &params) {
-                let finite = geometry.target.positions.iter().all(|p| p.is_finite());
-                assert!(finite, "case {case} {kind:?}: non-finite cover vertex");
-                assert!(
-                    !geometry.target.faces.is_empty(),
-                    "case {case} {kind:?}: empty cover"
-                );
+            let result = cover::build(&points, &params);
+            let result_ok = result.is_ok();
+            match result {
+                Ok(geometry) => {
+                    let finite = geometry.target.positions.iter().all(|p| p.is_finite());
+                    assert!(finite, "case {case} {kind:?}: non-finite cover vertex");
+                    assert!(
+                        !geometry.target.faces.is_empty(),
+                        "case {case} {kind:?}: empty cover"
+                    );
+                    assert!(
+                        flatness > 0.0,
+                        "case {case} {kind:?}: a flat cloud got a cover"
+                    );
+                }
+                // A solid cloud gets a cover, or is refused for the one reason a solid can
+                // be: at 2 mm of play, the offset of a sharp 20 mm tetrahedron crosses itself.
+                Err(e) => assert!(
+                    flatness < 1.0 || matches!(e, cover::CoverError::SelfCrossing { .. }),
+                    "case {case} {kind:?}: a solid cloud got no cover: {e}"
+                ),
+            }
+            if flatness == 1.0 {
+                solid += 1;
+                built += usize::from(result_ok);
             }
         }
     }
+    // A loop that errs on every case would pass the checks above.
+    println!("{built} of {solid} solid clouds got a cover");
+    assert!(
+        2 * built >= solid,
+        "only {built} of {solid} solid clouds got a cover"
+    );
 }
 
 #[test]
