@@ -75,7 +75,9 @@ fn check_cover_at(
         CoverKind::Draping => closed_with_cap(m, ground - 1e-3 * diagonal),
     };
     let (g_closed, c0_closed) = (close(g), close(c0));
-    let sample = subsample(points, 1500);
+    // 1500 model points, and every vertex of the hull: the model points furthest out.
+    let mut sample = subsample(points, 1500);
+    sample.extend_from_slice(&geometry.hull.mesh.positions);
 
     // A cover is never smaller than its object.
     let outside_c0 = sample
