@@ -141,10 +141,9 @@ pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, Cov
     )?;
     let remesh_ms = ms(t);
     let t = Instant::now();
-    let target =
+    let (target, crossing) =
         offset(&guide.mesh, &hull.mesh, params.play_mm + hull.slack).map_err(RemeshError::from)?;
     let offset_ms = ms(t);
-    let crossing = metrics::crossing_faces(&target);
     if let Some(&first) = crossing.first() {
         return Err(CoverError::SelfCrossing {
             pairs: crossing.len(),

@@ -33,9 +33,14 @@ const MIN_PUSH_COS: f32 = 0.2;
 /// until pushing further stops helping: where the play is large against G's edges, the least
 /// room stays a little short of the play (on a 5 mm cube with 2 or 5 mm of play, 83 to 86%),
 /// and where pushing further would make C0 pass through itself, the last push that did not
-/// is kept.
+/// is kept. Returns C0 and the pairs of its faces that cross (none unless even the play alone
+/// folds it).
 /// Vertices on the border (a draping cover's bottom) move within the ground plane only.
-pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, SurfaceError> {
+pub fn offset(
+    g: &TriMesh,
+    hull: &TriMesh,
+    play_mm: f32,
+) -> Result<(TriMesh, Vec<[u32; 2]>), SurfaceError> {
     let normals = g.vertex_normals();
     let mut on_border = vec![false; g.positions.len()];
     for [a, b] in g.boundary_edges() {
@@ -67,9 +72,8 @@ pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, Surf
             .collect(),
         faces: g.faces.clone(),
     };
-    // Each round's pushes and the least room short of the play they left, roomiest first
-    // once sorted.
-    let mut rounds: Vec<(f32, Vec<f32>)> = Vec::new();
+    // Each round's C0 and the least room short of the play it left.
+    let mut rounds: Vec<(f32, TriMesh)> = Vec::new();
     for round in 0..=PUSH_ROUNDS {
         let c0 = moved(&push);
         let out = stand_out(&c0, &directions, &points, ROOM_SHARE * play_mm)?;
@@ -78,7 +82,7 @@ pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, Surf
         // tilt as their vertices move out, and pushing further brings them closer to the
         // hull: stop rather than let the pushing run away.
         let stalled = rounds.last().is_some_and(|(least, _)| worst >= *least);
-        rounds.push((worst, push.clone()));
+        rounds.push((worst, c0));
         if worst <= 0.0 || stalled || round == PUSH_ROUNDS {
             break;
         }
@@ -87,14 +91,20 @@ pub fn offset(g: &TriMesh, hull: &TriMesh, play_mm: f32) -> Result<TriMesh, Surf
         }
     }
     // The roomiest C0 that does not pass through itself (pushing hard around a sharp tip,
-    // such as a spout, can fold it); the play alone if every push folds it.
-    rounds.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let play_alone = moved(&vec![play_mm; g.positions.len()]);
-    Ok(rounds
-        .iter()
-        .map(|(_, push)| moved(push))
-        .find(|c0| crate::cover::metrics::crossing_faces(c0).is_empty())
-        .unwrap_or(play_alone))
+    // such as a spout, can fold it); the play alone, with its crossings, if every one does.
+    let mut order: Vec<usize> = (0..rounds.len()).collect();
+    order.sort_by(|&a, &b| rounds[a].0.total_cmp(&rounds[b].0));
+    let mut play_alone = Vec::new();
+    for i in order {
+        let crossing = crate::cover::metrics::crossing_faces(&rounds[i].1);
+        if crossing.is_empty() {
+            return Ok((rounds.swap_remove(i).1, crossing));
+        }
+        if i == 0 {
+            play_alone = crossing;
+        }
+    }
+    Ok((rounds.swap_remove(0).1, play_alone))
 }
 
 /// Per vertex of `mesh`, how much further along its direction of travel it must move for every

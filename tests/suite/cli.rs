@@ -22,11 +22,7 @@ fn demo_model() -> PathBuf {
 
 /// Runs `design` on the demo model with `options` into `out`; returns `out`.
 fn design_demo(out: &Path, options: &[&str]) -> PathBuf {
-    let model = demo_model();
-    let mut args = vec!["design", model.to_str().unwrap()];
-    args.extend(options);
-    args.extend(["--out", out.to_str().unwrap()]);
-    let run = coverwright(&args);
+    let run = design(&demo_model(), options, out);
     assert!(run.status.success(), "{}", stderr(&run));
     out.to_path_buf()
 }
@@ -735,6 +731,14 @@ fn export_lays_the_pattern_out_on_the_sheet_asked_for() {
     assert!(!changed.is_empty(), "the edits were not drawn");
 }
 
+/// Runs `design` on `model` with `options` into `out`.
+fn design(model: &Path, options: &[&str], out: &Path) -> Output {
+    let mut args = vec!["design", model.to_str().unwrap()];
+    args.extend(options);
+    args.extend(["--out", out.to_str().unwrap()]);
+    coverwright(&args)
+}
+
 /// Checks the `design` run on `model` into `out` gave a pattern that can be sewn (every
 /// piece's triangles the right way up, no outline crossing itself, measured from the
 /// written flat pieces) or refused it: exit 2, the file named, and no pattern written.
@@ -742,12 +746,7 @@ fn sewable_or_refused(model: &Path, out: &Path) -> Result<(), String> {
     // Something the user saved there before: a refusal must leave the folder as it was.
     std::fs::create_dir_all(out).unwrap();
     std::fs::write(out.join("keep.txt"), "mine").unwrap();
-    let run = coverwright(&[
-        "design",
-        model.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let run = design(model, &[], out);
     let name = model.file_name().unwrap().to_string_lossy().into_owned();
     if !run.status.success() {
         let message = stderr(&run);
@@ -883,15 +882,7 @@ fn a_model_in_the_wrong_unit_is_told_which_unit_fits() {
     ] {
         assert!(stdout.contains(line), "{line}: {stdout}");
     }
-    for run in [
-        info,
-        coverwright(&[
-            "design",
-            bottle.to_str().unwrap(),
-            "--out",
-            dir.join("mm").to_str().unwrap(),
-        ]),
-    ] {
+    for run in [info, design(&bottle, &[], &dir.join("mm"))] {
         let message = stderr(&run);
         assert!(
             message.contains("bottle.obj: read in mm, the model is 0.260 mm across")
@@ -900,14 +891,7 @@ fn a_model_in_the_wrong_unit_is_told_which_unit_fits() {
         );
     }
     // Read in metres it is a plausible bottle, and nothing is said.
-    let run = coverwright(&[
-        "design",
-        bottle.to_str().unwrap(),
-        "--unit",
-        "m",
-        "--out",
-        dir.join("m").to_str().unwrap(),
-    ]);
+    let run = design(&bottle, &["--unit", "m"], &dir.join("m"));
     assert!(run.status.success(), "{}", stderr(&run));
     assert!(!stderr(&run).contains("warning"), "{}", stderr(&run));
 }
@@ -917,12 +901,7 @@ fn a_play_over_a_tenth_of_the_thinnest_side_is_warned_about() {
     let dir = temp_dir("thin-play");
     // A tablet 8 mm thick: the default 2 mm play is a quarter of its thickness.
     let tablet = box_file(&dir, "tablet.obj", [250.0, 8.0, 175.0]);
-    let run = coverwright(&[
-        "design",
-        tablet.to_str().unwrap(),
-        "--out",
-        dir.join("2").to_str().unwrap(),
-    ]);
+    let run = design(&tablet, &[], &dir.join("2"));
     assert!(
         stderr(&run).contains(
             "the play (2 mm) is more than a tenth of the model's smallest dimension (8.00 mm)"
@@ -930,14 +909,7 @@ fn a_play_over_a_tenth_of_the_thinnest_side_is_warned_about() {
         "{}",
         stderr(&run)
     );
-    let run = coverwright(&[
-        "design",
-        tablet.to_str().unwrap(),
-        "--play",
-        "0.5",
-        "--out",
-        dir.join("0.5").to_str().unwrap(),
-    ]);
+    let run = design(&tablet, &["--play", "0.5"], &dir.join("0.5"));
     assert!(run.status.success(), "{}", stderr(&run));
     assert!(!stderr(&run).contains("warning"), "{}", stderr(&run));
 }
