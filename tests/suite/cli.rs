@@ -340,7 +340,7 @@ fn flatten_keeps_the_patch_order_and_reports() {
     let dir = temp_dir("flatten");
     let design_dir = design_demo(&dir.join("design"), &[]);
     let patch = design_dir.join("patches/patch-0.obj");
-    for (method, floor) in [("shrink-free", "1.0"), ("lscm", "0.94")] {
+    for (method, floor) in [("shrink-free", "1.0"), ("lscm", "1.0")] {
         let flat = dir.join(format!("{method}.obj"));
         let report = dir.join(format!("{method}.json"));
         let out = coverwright(&[
@@ -377,7 +377,7 @@ fn flatten_keeps_the_patch_order_and_reports() {
                 (c.next().unwrap(), c.next().unwrap())
             })
             .collect();
-        let worst = input
+        let ratios: Vec<f64> = input
             .edges()
             .iter()
             .map(|&[a, b]| {
@@ -387,10 +387,30 @@ fn flatten_keeps_the_patch_order_and_reports() {
                     .as_dvec3()
                     .distance(input.positions[b].as_dvec3())
             })
-            .fold(f64::INFINITY, f64::min);
+            .collect();
+        let worst = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+        // The report tells the truth about the pattern written, whichever the method.
+        let floor: f64 = floor.parse().unwrap();
+        let below = |slack: f64| ratios.iter().filter(|&&r| r < floor + slack).count();
+        let shortened = report["shortened_edges"].as_u64().unwrap() as usize;
+        assert!(
+            (below(-1e-6)..=below(1e-6)).contains(&shortened),
+            "{method}: {shortened} edges reported under {floor}, {} measured",
+            below(0.0)
+        );
+        let reported = report["min_ratio"].as_f64().unwrap();
+        assert!(
+            (reported - worst).abs() < 1e-4,
+            "{method}: {reported} against {worst}"
+        );
         if method == "shrink-free" {
             assert!(worst >= 1.0, "{worst}");
-            assert_eq!(report["shortened_edges"], 0);
+            assert_eq!(shortened, 0);
+        } else {
+            // LSCM is conformal and scaled to the area: on a curved patch it must shorten some
+            // edges.
+            assert!(worst < 1.0, "LSCM's worst ratio {worst}");
+            assert!(shortened > 0);
         }
     }
     // Two triangles that share an edge only by position: a seam split, as exporters write it.

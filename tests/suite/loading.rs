@@ -41,11 +41,20 @@ fn stl_binary(m: &TriMesh) -> Vec<u8> {
     b
 }
 
+/// `m` as PLY in `encoding`, its faces as a face element where `m` has any (a mesh with no
+/// faces is written as points only: no face element at all).
 fn ply(m: &TriMesh, encoding: &str) -> Vec<u8> {
+    let faces = if m.faces.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "element face {}\nproperty list uchar int vertex_indices\n",
+            m.faces.len()
+        )
+    };
     let mut b = format!(
-        "ply\nformat {encoding} 1.0\ncomment test\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+        "ply\nformat {encoding} 1.0\ncomment test\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\n{faces}end_header\n",
         m.positions.len(),
-        m.faces.len()
     )
     .into_bytes();
     let big = encoding == "binary_big_endian";
@@ -188,6 +197,10 @@ fn every_format_reads_the_same_box() {
         .iter()
         .map(|p| format!("{}, {}, {} 0 0 1\n", p.x, p.y, p.z))
         .collect();
+    let points = TriMesh {
+        positions: m.positions.clone(),
+        faces: Vec::new(),
+    };
     let cases: Vec<(&str, Vec<u8>, Format, usize)> = vec![
         ("box.obj", obj(&m), Format::Obj, 12),
         ("box_ascii.stl", stl_ascii(&m), Format::StlAscii, 12),
@@ -204,6 +217,18 @@ fn every_format_reads_the_same_box() {
             ply(&m, "binary_big_endian"),
             Format::PlyBinary,
             12,
+        ),
+        (
+            "points_ascii.ply",
+            ply(&points, "ascii"),
+            Format::PlyAscii,
+            0,
+        ),
+        (
+            "points_le.ply",
+            ply(&points, "binary_little_endian"),
+            Format::PlyBinary,
+            0,
         ),
         (
             "box.xyz",

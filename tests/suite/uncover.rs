@@ -625,7 +625,11 @@ fn no_cloth_vertex_crosses_a_thin_object_during_a_test() {
         if what == "a slit" {
             assert!(
                 matches!(test.verdict, Some(Verdict::Stuck(_))),
-                "a slit let the tablet out"
+                "a slit let the tablet out: {:?} after {} iterations, covered {:?}, {} mm",
+                test.verdict,
+                test.iterations(),
+                test.covered_history,
+                test.opening_length_mm
             );
         }
     }
@@ -794,5 +798,41 @@ fn a_cloth_just_cut_still_pushes_its_vertices_back_their_own_way() {
             test.origin[v],
             cloth.positions[v]
         );
+    }
+}
+
+#[test]
+fn a_patch_whose_seams_are_all_open_falls_away() {
+    let s = sewn(&box_points(Vec3::new(120.0, 60.0, 80.0), 3));
+    let opening = s.opening(&s.around_top());
+    // Recomputed from the sewn cloth: the pieces whose every edge to another piece is open.
+    let mut across = std::collections::HashMap::<[u32; 2], Vec<u32>>::new();
+    for (face, &piece) in s.cloth.faces.iter().zip(&s.cloth.piece) {
+        for k in 0..3 {
+            let edge = coverwright::mesh::sorted_edge(face[k], face[(k + 1) % 3]);
+            across.entry(edge).or_default().push(piece);
+        }
+    }
+    let mut sewn_shut = std::collections::HashSet::new();
+    for (edge, pieces) in &across {
+        if pieces.len() == 2 && pieces[0] != pieces[1] && !opening.edges.contains(edge) {
+            sewn_shut.extend(pieces.iter().copied());
+        }
+    }
+    let loose: Vec<u32> = (0..s.cloth.piece.iter().max().unwrap() + 1)
+        .filter(|p| !sewn_shut.contains(p))
+        .collect();
+    assert_eq!(
+        loose.len(),
+        1,
+        "opening every seam of the top patch frees it"
+    );
+    let mut cloth = s.cloth.clone();
+    let test = Uncover::new(&mut cloth, &opening, &s.geometry.guide.mesh).unwrap();
+    let loose_faces = s.cloth.piece.iter().filter(|p| loose.contains(p)).count();
+    assert_eq!(cloth.faces.len(), s.cloth.faces.len() - loose_faces);
+    assert!(cloth.piece.iter().all(|p| !loose.contains(p)));
+    for (k, &f) in test.face_origin.iter().enumerate() {
+        assert_eq!(cloth.piece[k], s.cloth.piece[f as usize]);
     }
 }
