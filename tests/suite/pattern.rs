@@ -13,7 +13,7 @@ use coverwright::pattern::{
 };
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, Seam, SeamId};
-use geo::{Area, BooleanOps};
+use geo::{Area, BooleanOps, Contains};
 use glam::{DVec2, Vec3};
 use std::collections::{BTreeSet, HashMap};
 
@@ -60,6 +60,17 @@ impl Design {
     }
 }
 
+/// The distance from `q` to the closed outline `points`.
+fn distance_to_outline(q: DVec2, points: &[DVec2]) -> f64 {
+    (0..points.len())
+        .map(|i| {
+            let (a, b) = (points[i], points[(i + 1) % points.len()]);
+            let t = ((q - a).dot(b - a) / (b - a).length_squared().max(1e-300)).clamp(0.0, 1.0);
+            q.distance(a + t * (b - a))
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 fn perimeter(points: &[DVec2]) -> f64 {
     (0..points.len())
         .map(|i| points[i].distance(points[(i + 1) % points.len()]))
@@ -99,13 +110,30 @@ fn check(name: &str, d: &Design, p: &Pattern, options: &PatternOptions) {
             pattern::signed_area(&piece.stitch) > 0.0,
             "{name}: counter-clockwise, right side up"
         );
-        // The cut line stands the allowance outside the stitch line, all round.
-        let grown = pattern::polygon_area(&piece.cut);
-        let stitch = pattern::polygon_area(&piece.stitch);
-        assert!(
-            grown >= stitch + 0.9 * options.seam_allowance_mm * perimeter(&piece.stitch) * 0.5,
-            "{name}: the allowance is missing"
-        );
+        // The cut line stands the allowance outside the stitch line, all round: it encloses
+        // every stitch point, and each of its points (its corners, and the middle of each of
+        // its straight pieces, where a rounded corner's chord sags most) lies at the allowance
+        // from the stitch line.
+        let allowance = options.seam_allowance_mm;
+        let cut = pattern::to_geo(&piece.cut);
+        for q in &piece.stitch {
+            assert!(
+                cut.contains(&geo::Point::new(q.x, q.y)),
+                "{name}: piece {} has a stitch point outside its cut line",
+                piece.patch.0
+            );
+        }
+        for (i, &a) in piece.cut.iter().enumerate() {
+            let b = piece.cut[(i + 1) % piece.cut.len()];
+            for (q, low) in [(a, 0.99), (0.5 * (a + b), 0.97)] {
+                let d = distance_to_outline(q, &piece.stitch);
+                assert!(
+                    (low * allowance..=1.01 * allowance).contains(&d),
+                    "{name}: piece {}: a cut point {d:.3} mm from the stitch line, not {allowance}",
+                    piece.patch.0
+                );
+            }
+        }
         // On the sheet.
         for q in &piece.cut {
             assert!(
@@ -117,6 +145,26 @@ fn check(name: &str, d: &Design, p: &Pattern, options: &PatternOptions) {
         }
     }
     no_overlaps(name, p);
+    // The share of the fabric used, recomputed: the cut pieces' area over the sheet, whose
+    // width is the fabric's and whose length ends a gap past the farthest piece.
+    let area: f64 = p
+        .pieces
+        .iter()
+        .map(|q| pattern::to_geo(&q.cut).unsigned_area())
+        .sum();
+    let farthest = p.pieces.iter().flat_map(|q| &q.cut).map(|q| q.y);
+    let farthest = farthest.fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        (p.sheet_mm.y - (farthest + options.gap_mm)).abs() < 1e-6,
+        "{name}: the sheet is {} mm long, the pieces end at {farthest}",
+        p.sheet_mm.y
+    );
+    assert!(
+        (p.utilisation - area / (p.sheet_mm.x * p.sheet_mm.y)).abs() < 1e-9,
+        "{name}: utilisation {} against {} recomputed",
+        p.utilisation,
+        area / (p.sheet_mm.x * p.sheet_mm.y)
+    );
     // Each seam on exactly the two pieces that meet there, numbered and notched alike.
     for seam in &d.seams {
         let kind = EdgeKind::Seam(seam.id);
