@@ -65,27 +65,13 @@ impl Sewn {
 
     /// A straight slit `length_mm` long across the end the object leaves by.
     fn slit(&self, length_mm: f32) -> Opening {
-        let g = &self.geometry.guide.mesh.positions;
-        let centre = g.iter().sum::<Vec3>() / g.len() as f32;
-        let axis = self.girth.direction;
-        // Across the widest extent of the end, so the slit opens into the largest loop.
-        let (a, b) = axis.any_orthonormal_pair();
-        let across = (0..36)
-            .map(|k| {
-                let t = (k as f32 * 5.0).to_radians();
-                a * t.cos() + b * t.sin()
-            })
-            .max_by(|u, v| extent(g, *u).total_cmp(&extent(g, *v)))
-            .unwrap_or(a);
-        openings::slit(&self.geometry.target, centre, axis, across, length_mm)
+        openings::slit_across_end(
+            &self.geometry.target,
+            &self.geometry.guide.mesh.positions,
+            self.girth.direction,
+            length_mm,
+        )
     }
-}
-
-fn extent(points: &[Vec3], u: Vec3) -> f32 {
-    let (lo, hi) = points.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
-        (lo.min(p.dot(u)), hi.max(p.dot(u)))
-    });
-    hi - lo
 }
 
 fn verdict_text(test: &Uncover) -> String {

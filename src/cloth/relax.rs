@@ -262,9 +262,12 @@ impl Hull {
         })
     }
 
-    /// The outward normal of the face of G nearest to `p`.
-    pub fn normal_near(&self, p: Vec3) -> Vec3 {
-        self.normals[self.surface.closest_point(p).1 as usize]
+    /// The nearest point of G's surface to `p`, the outward normal of its face, and whether
+    /// `p` lies inside G.
+    pub fn nearest(&self, p: Vec3) -> (Vec3, Vec3, bool) {
+        let (q, face) = self.surface.closest_point(p);
+        let normal = self.normals[face as usize];
+        (q, normal, (p - q).dot(normal) < 0.0)
     }
 
     /// Pushes every cloth vertex that lies inside G back out; returns how many.

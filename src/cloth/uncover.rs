@@ -205,10 +205,16 @@ pub struct Uncover {
     /// Ticks run so far (iterations and the ticks spent waiting for the cloth to give).
     pub ticks: usize,
     guide_normals: Vec<Vec3>,
-    /// Per G vertex, where its coverage ray starts: just inside G, and a little toward the
-    /// middle of a face at the vertex, so the ray does not pass exactly through the cover's
-    /// own vertex above it (C0 stands off G along the same normals), where a hit is a toss-up.
+    /// Per G vertex, where its coverage ray starts: inside G, a little toward the middle of a
+    /// face at the vertex, so the ray does not pass exactly through the cover's own vertex
+    /// above it (C0 stands off G along the same normals), where a hit is a toss-up; and up to
+    /// an edge deep (half G's thickness there at most), so that cloth whose edges cut across
+    /// a sharp edge of G, as over the rim of a thin object, still covers the vertices there:
+    /// the cloth is kept out of G at its vertices only.
     ray_origins: Vec<Vec3>,
+    /// Per G vertex, how far its coverage ray looks: from its origin out to a few edges
+    /// past G.
+    ray_reach: Vec<f32>,
     /// Per cloth vertex, the opening vertex it follows.
     leader: Vec<u32>,
     /// Per cloth vertex, its distance to that vertex through the cloth.
@@ -273,13 +279,19 @@ impl Uncover {
                 }
             }
         }
-        let ray_origins = guide
+        let solid = Surface::new(guide)?;
+        let (ray_origins, ray_reach) = guide
             .positions
             .iter()
             .zip(&guide_normals)
             .zip(&toward_face)
-            .map(|((&p, &n), &t)| p + 0.01 * t - n * (0.05 * mean_edge))
-            .collect();
+            .map(|((&p, &n), &t)| {
+                let start = p + 0.01 * t - n * (0.05 * mean_edge);
+                let thickness = solid.ray_hit(start, -n, 2.0 * mean_edge).unwrap_or(0.0);
+                let deeper = (0.5 * thickness).min(mean_edge);
+                (start - n * deeper, deeper + COVER_REACH_EDGES * mean_edge)
+            })
+            .unzip();
         let mut test = Uncover {
             moved: vec![Vec3::ZERO; cloth.positions.len()],
             is_opening,
@@ -294,6 +306,7 @@ impl Uncover {
             ticks: 0,
             guide_normals,
             ray_origins,
+            ray_reach,
             leader,
             distance,
             size_mm,
@@ -369,26 +382,42 @@ impl Uncover {
         if !self.advancing() {
             return;
         }
-        // Away from the opening: into the faces along it, across the open edges.
+        // Away from the opening: into the faces along it, across the open edges, as the mean
+        // of the open edges' inward directions at the vertex. Not normalised: at the end of an
+        // open chain the two sides' directions nearly cancel, and the end moves by what is
+        // left (a full step there would tear the slit further and stretch the cloth round it).
         let mut away = vec![Vec3::ZERO; cloth.positions.len()];
+        let mut edges = vec![0u32; cloth.positions.len()];
         for &[a, b, c] in &self.open_edges {
             let [pa, pb, pc] = [a, b, c].map(|v| cloth.positions[v as usize]);
             let along = (pb - pa).normalize_or_zero();
             let inward = ((pc - pa) - along * (pc - pa).dot(along)).normalize_or_zero();
-            away[a as usize] += inward;
-            away[b as usize] += inward;
+            for v in [a, b] {
+                away[v as usize] += inward;
+                edges[v as usize] += 1;
+            }
         }
         let distance = params.step * self.step_mm;
         for &v in &self.opening_vertices {
-            let p = &mut cloth.positions[v as usize];
-            let n = hull.normal_near(*p);
-            let a = away[v as usize].normalize_or_zero();
-            // Along G: the direction lies in the cloth, which lies on G; only a part pointing
-            // into G is taken out (at a crease the nearest face's plane is the wrong one to
-            // project onto: it would turn a move down the side into one off the edge).
-            let along = (a - n * a.dot(n)).normalize_or_zero();
-            self.moved[v as usize] = along * distance;
-            *p += self.moved[v as usize];
+            let p = cloth.positions[v as usize];
+            let a = away[v as usize] / edges[v as usize].max(1) as f32;
+            // Along G. A move that ends just inside G (over a curve, or down the side from a
+            // crease) goes to the nearest point there; projecting it onto the plane of the face
+            // nearest to the vertex would, at a crease, take the other side's plane and turn a
+            // move down the side into one off the edge, or cancel it. A move that ends deeper
+            // (past the rim of a thin object, whose far side may be nearer) keeps to that plane
+            // instead, less only a part into it.
+            let to = p + a * distance;
+            let to = match hull.nearest(to) {
+                (q, _, true) if q.distance(to) > SHALLOW * distance => {
+                    let (_, n, _) = hull.nearest(p);
+                    p + (a - n * a.dot(n).min(0.0)) * distance
+                }
+                (q, _, true) => q,
+                _ => to,
+            };
+            self.moved[v as usize] = to - p;
+            cloth.positions[v as usize] = to;
         }
     }
 
@@ -482,12 +511,11 @@ impl Uncover {
     /// The G vertices the cloth still lies over.
     pub fn covered(&self, cloth: &Cloth) -> Result<Vec<u32>, SurfaceError> {
         let surface = Surface::new(&cloth.mesh())?;
-        let reach = 4.0 * self.step_mm;
         Ok((0..self.ray_origins.len() as u32)
             .filter(|&v| {
                 let n = self.guide_normals[v as usize];
                 surface
-                    .ray_hit(self.ray_origins[v as usize], n, reach)
+                    .ray_hit(self.ray_origins[v as usize], n, self.ray_reach[v as usize])
                     .is_some()
             })
             .collect())
@@ -520,6 +548,13 @@ pub fn one_side(normals: &[Vec3], tolerance: f32) -> bool {
     }
     false
 }
+
+/// The deepest an opening vertex's move may end inside G, as a fraction of the move, and
+/// still be brought back to the nearest point of G (see [`Uncover::advance_opening`]).
+const SHALLOW: f32 = 0.25;
+
+/// How far past G the coverage rays look for cloth, in mean edge lengths.
+const COVER_REACH_EDGES: f32 = 4.0;
 
 /// Refinement steps of [`one_side`]'s search for a direction.
 const SIDE_SEARCH_STEPS: usize = 32;

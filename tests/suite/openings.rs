@@ -51,6 +51,28 @@ pub fn slit(cover: &TriMesh, centre: Vec3, axis: Vec3, across: Vec3, length_mm: 
     Opening { edges, length_mm }
 }
 
+/// The slit the calibration cuts: `length_mm` long where `axis` leaves G (`guide`, the
+/// vertices of G) from its centre, across the widest extent of that end (the direction, in 5
+/// degree steps, along which G is widest), so the slit opens into the largest loop.
+pub fn slit_across_end(cover: &TriMesh, guide: &[Vec3], axis: Vec3, length_mm: f32) -> Opening {
+    let centre = guide.iter().sum::<Vec3>() / guide.len() as f32;
+    let extent = |u: Vec3| {
+        let (lo, hi) = guide.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
+            (lo.min(p.dot(u)), hi.max(p.dot(u)))
+        });
+        hi - lo
+    };
+    let (a, b) = axis.any_orthonormal_pair();
+    let across = (0..36)
+        .map(|k| {
+            let t = (k as f32 * 5.0).to_radians();
+            a * t.cos() + b * t.sin()
+        })
+        .max_by(|u, v| extent(*u).total_cmp(&extent(*v)))
+        .unwrap_or(a);
+    slit(cover, centre, axis, across, length_mm)
+}
+
 /// Dijkstra from `start` over the cover's edges, each edge costing its length times a penalty
 /// that grows with its ends' distance from the plane (`height`): paths that follow the plane.
 /// Returns per vertex the path's length along the cover (not its cost) and its previous vertex.

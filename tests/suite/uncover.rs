@@ -705,53 +705,56 @@ fn a_cloth_gone_non_finite_fails_the_test_instead_of_passing_it() {
 }
 
 #[test]
-fn a_sphere_comes_out_of_a_slit_only_past_the_critical_length() {
+fn sphere_box_and_cylinder_come_out_of_a_slit_only_past_the_critical_length() {
     // A loop passes a convex body only if it is as long as the body's smallest girth; a slit
-    // of length L opens a loop of 2 L, stretchable by the test's limit. On a sphere (any way
-    // out is as good) the verdict must not let it out below critical / (1 + limit), and must
-    // at 1.25 x critical and above, as users get the test (60 ticks before the cut).
+    // of length L opens a loop of 2 L, stretchable by the test's limit. The verdict must not
+    // let the body out below critical / (1 + limit), and must at 1.25 x critical and above,
+    // as users get the test (60 ticks before the cut), with the slit the calibration cuts.
     use coverwright::cover::girth::smallest_girth;
-    let s = sewn(&sphere_points(50.0, 1500, 4));
-    let g = &s.geometry.guide.mesh.positions;
-    let girth = smallest_girth(g).unwrap();
-    let critical = 0.5 * girth.perimeter_mm;
     let limit = RelaxParams::default().max_stretch + UncoverParams::default().strain_tolerance;
-    let centre = g.iter().sum::<Vec3>() / g.len() as f32;
-    let (across, _) = girth.direction.any_orthonormal_pair();
-    for ratio in [0.8, 1.3, 1.6] {
-        let opening = crate::openings::slit(
-            &s.geometry.target,
-            centre,
-            girth.direction,
-            across,
-            ratio * critical,
-        );
-        let real = opening.length_mm / critical;
-        let (test, _) = test_cover(
-            s.cloth.clone(),
-            &s.geometry.guide.mesh,
-            &opening,
-            PREVIEW_TICKS,
-            &UncoverParams::default(),
-            &RelaxParams::default(),
-            |_| true,
-        )
-        .unwrap();
-        let out = test.verdict == Some(Verdict::Success);
-        let (short, long) = (real < 1.0 / (1.0 + limit), real >= 1.25);
-        assert!(
-            short || long,
-            "a slit of {real:.2} x critical tests nothing"
-        );
-        if short {
-            assert!(!out, "a slit of {real:.2} x critical let the sphere out");
-        }
-        if long {
-            assert!(
-                out,
-                "a slit of {real:.2} x critical kept the sphere in: {:?}",
-                test.verdict
+    for (name, points) in [
+        ("sphere", sphere_points(50.0, 1500, 4)),
+        ("box", box_points(Vec3::new(120.0, 60.0, 80.0), 3)),
+        ("cylinder", cylinder_points(40.0, 100.0, 48)),
+    ] {
+        let s = sewn(&points);
+        let g = &s.geometry.guide.mesh.positions;
+        let girth = smallest_girth(g).unwrap();
+        let critical = 0.5 * girth.perimeter_mm;
+        for ratio in [0.8, 1.3, 1.6] {
+            let opening = crate::openings::slit_across_end(
+                &s.geometry.target,
+                g,
+                girth.direction,
+                ratio * critical,
             );
+            let real = opening.length_mm / critical;
+            let (test, _) = test_cover(
+                s.cloth.clone(),
+                &s.geometry.guide.mesh,
+                &opening,
+                PREVIEW_TICKS,
+                &UncoverParams::default(),
+                &RelaxParams::default(),
+                |_| true,
+            )
+            .unwrap();
+            let out = test.verdict == Some(Verdict::Success);
+            let (short, long) = (real < 1.0 / (1.0 + limit), real >= 1.25);
+            assert!(
+                short || long,
+                "{name}: a slit of {real:.2} x critical tests nothing"
+            );
+            if short {
+                assert!(!out, "{name}: a slit of {real:.2} x critical let it out");
+            }
+            if long {
+                assert!(
+                    out,
+                    "{name}: a slit of {real:.2} x critical kept it in: {:?}",
+                    test.verdict
+                );
+            }
         }
     }
 }
