@@ -9,13 +9,12 @@
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cloth::relax::RelaxParams;
-use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, test_cover};
+use coverwright::cloth::uncover::{Uncover, Verdict};
 use coverwright::cover::girth::smallest_girth;
 use coverwright::cover::{self, CoverGeometry, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, Seam};
-use coverwright::sim::uncover::PREVIEW_TICKS;
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 
@@ -50,17 +49,7 @@ fn sewn(points: &[Vec3]) -> Sewn {
 
 impl Sewn {
     fn test(&self, opening: &Opening) -> Uncover {
-        test_cover(
-            self.cloth.clone(),
-            &self.geometry.guide.mesh,
-            opening,
-            PREVIEW_TICKS,
-            &UncoverParams::default(),
-            &RelaxParams::default(),
-            |_| true,
-        )
-        .expect("test")
-        .0
+        openings::test_as_users_get_it(&self.cloth, &self.geometry.guide.mesh, opening)
     }
 
     /// A straight slit `length_mm` long across the end the object leaves by.

@@ -4,6 +4,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
+use coverwright::cloth::uncover::StuckReason;
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO, flatten, flatten_patches};
 use coverwright::mesh::TriMesh;
@@ -793,7 +794,8 @@ fn uncover(
         }
     };
     let ms = started.elapsed().as_secs_f64() * 1000.0;
-    let report = UncoverReport::new(&test, open, ms);
+    let limit = design.uncover.strain_limit(&design.relax);
+    let report = UncoverReport::new(&test, open, limit, ms);
     write_json(report_path, &report)
         .with_context(|| format!("{}: cannot write", report_path.display()))?;
     design.save(design_path)?;
@@ -803,7 +805,17 @@ fn uncover(
         report.verdict,
         report
             .reason
-            .map(|r| format!(" ({r}: make the opening larger)"))
+            .map(|r| match r {
+                StuckReason::TooSmall => format!(
+                    " ({r}: it opens a hole {:.0} mm round; the object's smallest girth is {:.0} \
+                     mm, so with the fabric's {:.0}% of stretch the hole must be {:.0} mm round)",
+                    report.hole_mm,
+                    report.girth_mm,
+                    100.0 * design.relax.max_stretch,
+                    report.girth_mm / (1.0 + design.relax.max_stretch)
+                ),
+                _ => format!(" ({r}: make the opening larger)"),
+            })
             .unwrap_or_default(),
         report.iterations,
         report.ticks,

@@ -214,6 +214,21 @@ pub struct UncoverReport {
     pub opening_length_mm: f32,
     /// The opening as chosen.
     pub opening: Vec<OpenSeam>,
+    /// The largest strain the test accepted (the fabric's maximum stretch and the test's
+    /// tolerance), and the largest it judged after any iteration.
+    #[serde(default)]
+    pub strain_limit: f32,
+    /// See `strain_limit`.
+    #[serde(default)]
+    pub largest_strain: f32,
+    /// The rest length of the longest hole the opening makes, and the object's smallest
+    /// girth, in millimetres: a hole shorter than the girth, stretched by the fabric's limit,
+    /// cannot let the object out.
+    #[serde(default)]
+    pub hole_mm: f32,
+    /// See `hole_mm`.
+    #[serde(default)]
+    pub girth_mm: f32,
 }
 
 impl UncoverReport {
@@ -230,11 +245,15 @@ impl UncoverReport {
             ms: 0.0,
             opening_length_mm,
             opening: opening.to_vec(),
+            strain_limit: 0.0,
+            largest_strain: 0.0,
+            hole_mm: 0.0,
+            girth_mm: 0.0,
         }
     }
 
-    /// The report of a finished test.
-    pub fn new(test: &Uncover, opening: &[OpenSeam], ms: f64) -> Self {
+    /// The report of a finished test that accepted strains up to `strain_limit`.
+    pub fn new(test: &Uncover, opening: &[OpenSeam], strain_limit: f32, ms: f64) -> Self {
         let verdict = test.verdict;
         UncoverReport {
             verdict: verdict.map_or("unfinished", |v| v.name()).to_string(),
@@ -250,6 +269,10 @@ impl UncoverReport {
             ms,
             opening_length_mm: test.opening_length_mm,
             opening: opening.to_vec(),
+            strain_limit,
+            largest_strain: test.strain_history.iter().copied().fold(0.0, f32::max),
+            hole_mm: test.hole_mm,
+            girth_mm: test.girth_mm,
         }
     }
 }

@@ -109,9 +109,19 @@ pub fn relax_outside(
     for _ in 0..params.iterations {
         relax(cloth, &one_pass);
         pushed = hull.push_out(cloth, contact);
+        // The stretch limit and G meet where the cloth is tight over the object: a sweep of
+        // the one then a push out of the other, a few times, settles them far sooner than
+        // the pass's own sweeps before a single push out.
+        for _ in 0..CONTACT_SWEEPS {
+            limit_stretch(cloth, params.max_stretch);
+            pushed = hull.push_out(cloth, contact);
+        }
     }
     pushed
 }
+
+/// Rounds of one hard-limit sweep and one push out of G that end each pass against G.
+const CONTACT_SWEEPS: usize = 16;
 
 /// Gauss-Seidel sweeps of the hard stretch limit per pass.
 const LIMIT_SWEEPS: usize = 4;

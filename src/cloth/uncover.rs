@@ -15,9 +15,12 @@
 //!
 //! Success: every covered vertex's normal within 90 degrees of one direction (their mean, as
 //! the paper checks, or one found from it: see [`one_side`]), so the cloth lies on one side of
-//! G, or none covered. Stuck: the covered count has not dropped for
+//! G, or none covered, and some hole of the cut cloth, stretched by the fabric's limit, at
+//! least as long as G's smallest girth (else no loop could pass it). Stuck: the covered
+//! count has not dropped for
 //! `stuck_window` iterations, or the iteration cap is reached, or the cloth stays stretched
-//! past the relaxation's maximum stretch: when an iteration leaves it so, the opening waits
+//! past the fabric's limit (and the test's tolerance): when an iteration leaves it so, the
+//! opening waits
 //! (up to `settle_ticks` ticks of relaxation alone, as a person pulls slowly where the cloth is
 //! tight) and, if the cloth still cannot give, a real cloth would not either: the verdict errs
 //! on the safe side. A patch whose seams are all open falls away before the test.
@@ -28,6 +31,7 @@
 use super::Cloth;
 use super::opening::{Opening, cut};
 use super::relax::{Contact, Hull, RelaxParams, relax_outside};
+use crate::cover::girth::smallest_girth;
 use crate::mesh::parry_bridge::{Surface, SurfaceError};
 use crate::mesh::union_find::UnionFind;
 use crate::mesh::{TriMesh, sorted_edge};
@@ -46,8 +50,10 @@ pub struct UncoverParams {
     pub stuck_window: usize,
     /// Give up after this many iterations.
     pub max_iterations: usize,
-    /// Strain past the relaxation's maximum stretch that still counts as plausible.
-    pub strain_tolerance: f32,
+    /// How far past the fabric's maximum stretch the cloth may be found and still count as
+    /// plausible, as a share of that stretch (0.2: a woven cotton's 5% may read 6%, a
+    /// canvas's 1% 1.2%): the relaxation holds the stretch limit against G only so closely.
+    pub stretch_tolerance: f32,
     /// Which quantile of the edge strains judges plausibility (1: the largest); a lower one
     /// lets a few edges at the ends of the opening, where the strain gathers, stretch more.
     pub strain_quantile: f32,
@@ -69,7 +75,7 @@ impl UncoverParams {
         step: 0.5,
         stuck_window: 10,
         max_iterations: 600,
-        strain_tolerance: 0.05,
+        stretch_tolerance: 0.2,
         strain_quantile: 1.0,
         settle_ticks: 30,
         side_tolerance: 0.09,
@@ -98,6 +104,14 @@ pub const TEST_PRESETS: [(&str, UncoverParams); 3] = [
     ("standard", UncoverParams::STANDARD),
     ("thorough", UncoverParams::THOROUGH),
 ];
+
+impl UncoverParams {
+    /// The largest strain the test accepts in a fabric of `relaxation`: its maximum stretch
+    /// and the tolerance's share of it.
+    pub fn strain_limit(&self, relaxation: &RelaxParams) -> f32 {
+        relaxation.max_stretch * (1.0 + self.stretch_tolerance)
+    }
+}
 
 impl Default for UncoverParams {
     fn default() -> Self {
@@ -135,6 +149,10 @@ pub enum StuckReason {
     Overstretched,
     /// The iteration cap.
     IterationCap,
+    /// The cloth seemed to come off, but no hole in the cut cloth is long enough to pass the
+    /// object, even stretched by the fabric's limit: a loop passes a convex body only if it is
+    /// at least as long as its smallest girth.
+    TooSmall,
 }
 
 impl std::fmt::Display for StuckReason {
@@ -143,6 +161,7 @@ impl std::fmt::Display for StuckReason {
             StuckReason::NoProgress => "the cover stopped coming off",
             StuckReason::Overstretched => "the cloth would have to stretch too far",
             StuckReason::IterationCap => "the iteration cap was reached",
+            StuckReason::TooSmall => "the opening is too short to pass the object",
         })
     }
 }
@@ -196,6 +215,12 @@ pub struct Uncover {
     pub opening_vertices: Vec<u32>,
     /// The opening's length in millimetres.
     pub opening_length_mm: f32,
+    /// The rest length of the longest hole in the cut cloth (a loop of its border: a slit of
+    /// length L opens one of 2 L), in millimetres.
+    pub hole_mm: f32,
+    /// G's smallest girth (the least perimeter of its projections), in millimetres: a hole
+    /// shorter than it, stretched as far as the fabric gives, cannot let the object out.
+    pub girth_mm: f32,
     /// G vertices still covered after each iteration (the first entry before any).
     pub covered_history: Vec<usize>,
     /// The judged strain (see [`UncoverParams::strain_quantile`]) after each iteration.
@@ -242,6 +267,8 @@ impl Uncover {
     ) -> Result<Uncover, UncoverError> {
         let origin = cut(cloth, opening);
         let face_origin = keep_largest_piece(cloth);
+        let hole_mm = longest_hole(cloth);
+        let girth_mm = smallest_girth(&guide.positions).map_or(0.0, |g| g.perimeter_mm);
         // The cut cloth's border edges that come from the opening, with the corner across each.
         let open_edges: Vec<[u32; 3]> = cloth
             .edges
@@ -300,6 +327,8 @@ impl Uncover {
             face_origin,
             opening_vertices,
             opening_length_mm: opening.length_mm,
+            hole_mm,
+            girth_mm,
             covered_history: Vec::new(),
             strain_history: Vec::new(),
             verdict: None,
@@ -465,7 +494,7 @@ impl Uncover {
             cloth.strain_quantile(params.strain_quantile),
             self.ticks,
         )?;
-        let limit = relaxation.max_stretch + params.strain_tolerance;
+        let limit = params.strain_limit(relaxation);
         if !limit.is_finite() {
             return Err(UncoverError::NonFiniteLimit(limit));
         }
@@ -481,6 +510,14 @@ impl Uncover {
         let covered = self.covered(cloth)?;
         self.covered_history.push(covered.len());
         self.verdict = self.judge(&covered, params);
+        // What the cloth seems to do cannot beat geometry: no loop shorter than the girth
+        // lets the object through (the cloth is kept out of G at its vertices only, and its
+        // edges can cut a thin object's rim).
+        if self.verdict == Some(Verdict::Success)
+            && self.hole_mm * (1.0 + relaxation.max_stretch) < self.girth_mm
+        {
+            self.verdict = Some(Verdict::Stuck(StuckReason::TooSmall));
+        }
         Ok(self.verdict)
     }
 
@@ -638,6 +675,21 @@ impl PartialOrd for Entry {
     fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
         Some(self.cmp(other))
     }
+}
+
+/// The rest length of the longest loop of the cloth's border (edges with one face), each
+/// loop found as the border edges joined at their vertices.
+fn longest_hole(cloth: &Cloth) -> f32 {
+    let mut loops = UnionFind::new(cloth.positions.len());
+    let border = || cloth.edges.iter().filter(|e| e.opposite[1] == u32::MAX);
+    for e in border() {
+        loops.union(e.vertices[0] as usize, e.vertices[1] as usize);
+    }
+    let mut length = vec![0.0f32; cloth.positions.len()];
+    for e in border() {
+        length[loops.find(e.vertices[0] as usize)] += e.rest;
+    }
+    length.into_iter().fold(0.0, f32::max)
 }
 
 /// Drops every part of the cloth that the opening cut loose (a patch whose seams are all open

@@ -130,7 +130,7 @@ pub fn pull_grabbed(
     test: Res<super::uncover::UncoverSettings>,
     mut cloths: Query<(&mut CoverMesh, &Grabbed)>,
 ) {
-    let limit = relax.0.max_stretch + test.0.strain_tolerance;
+    let limit = test.0.strain_limit(&relax.0);
     for (mut cover, grabbed) in &mut cloths {
         grabbed.0.pull(&mut cover.cloth, limit);
     }

@@ -405,7 +405,11 @@ pub fn uncover_section(
         };
         slider(&mut params.step, 0.05..=2.0, "advance (edges per tick)");
         slider(&mut params.drag_radius, 0.05..=1.5, "drag reach");
-        slider(&mut params.strain_tolerance, 0.0..=0.3, "stretch tolerance");
+        slider(
+            &mut params.stretch_tolerance,
+            0.0..=1.0,
+            "stretch tolerance (share of the fabric's)",
+        );
         ui.add(egui::Slider::new(&mut params.stuck_window, 3..=40).text("stuck after"));
         ui.add(egui::Slider::new(&mut params.settle_ticks, 0..=120).text("wait for tight cloth"));
         ui.add(egui::Slider::new(&mut params.max_iterations, 50..=2000).text("iteration cap"));

@@ -2,8 +2,12 @@
 //! cover along a plane, of any length and not tied to the seams. No crate-internal paths, so
 //! an example can include this file too.
 
+use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::Opening;
+use coverwright::cloth::relax::RelaxParams;
+use coverwright::cloth::uncover::{Uncover, UncoverParams, test_cover};
 use coverwright::mesh::{TriMesh, sorted_edge};
+use coverwright::sim::uncover::PREVIEW_TICKS;
 use glam::Vec3;
 use std::cmp::Reverse;
 use std::collections::{BTreeSet, BinaryHeap};
@@ -49,6 +53,22 @@ pub fn slit(cover: &TriMesh, centre: Vec3, axis: Vec3, across: Vec3, length_mm: 
         .map(|&[a, b]| cover.positions[a as usize].distance(cover.positions[b as usize]))
         .sum();
     Opening { edges, length_mm }
+}
+
+/// The plain uncovering test of `opening` in the freshly sewn `cloth` over G (`guide`), with
+/// the defaults and the preview users get (the CLI's and the window's), to its verdict.
+pub fn test_as_users_get_it(cloth: &Cloth, guide: &TriMesh, opening: &Opening) -> Uncover {
+    test_cover(
+        cloth.clone(),
+        guide,
+        opening,
+        PREVIEW_TICKS,
+        &UncoverParams::default(),
+        &RelaxParams::default(),
+        |_| true,
+    )
+    .expect("the test runs")
+    .0
 }
 
 /// The slit the calibration cuts: `length_mm` long where `axis` leaves G (`guide`, the

@@ -91,6 +91,11 @@ impl Sewn {
         }]
     }
 
+    /// The plain test of `opening` with the defaults and the preview users get, to a verdict.
+    fn test_as_users_get_it(&self, opening: &Opening) -> Uncover {
+        crate::openings::test_as_users_get_it(&self.cloth, &self.geometry.guide.mesh, opening)
+    }
+
     fn opening(&self, open: &[OpenSeam]) -> Opening {
         Opening::from_seams(&self.geometry.target.positions, &self.seams, open).unwrap()
     }
@@ -142,7 +147,7 @@ fn check_sound(name: &str, test: &Uncover, cloth: &Cloth) {
         );
     }
     if test.verdict == Some(Verdict::Success) {
-        let limit = RelaxParams::default().max_stretch + UncoverParams::default().strain_tolerance;
+        let limit = UncoverParams::default().strain_limit(&RelaxParams::default());
         let worst = test.strain_history.iter().fold(0.0f32, |a, &b| a.max(b));
         assert!(
             worst <= limit,
@@ -490,7 +495,7 @@ fn a_grabbed_cloth_follows_the_hand_and_resists_it() {
     }
     let moved = start.y - grabbed(&app).y;
     let cloth = &app.world().get::<CoverMesh>(cover).unwrap().cloth;
-    let limit = RelaxParams::default().max_stretch + UncoverParams::default().strain_tolerance;
+    let limit = UncoverParams::default().strain_limit(&RelaxParams::default());
     assert!(moved > 3.0, "the cloth follows: moved {moved:.1} mm");
     assert!(
         moved < 40.0,
@@ -711,7 +716,7 @@ fn sphere_box_and_cylinder_come_out_of_a_slit_only_past_the_critical_length() {
     // let the body out below critical / (1 + limit), and must at 1.25 x critical and above,
     // as users get the test (60 ticks before the cut), with the slit the calibration cuts.
     use coverwright::cover::girth::smallest_girth;
-    let limit = RelaxParams::default().max_stretch + UncoverParams::default().strain_tolerance;
+    let limit = UncoverParams::default().strain_limit(&RelaxParams::default());
     for (name, points) in [
         ("sphere", sphere_points(50.0, 1500, 4)),
         ("box", box_points(Vec3::new(120.0, 60.0, 80.0), 3)),
@@ -729,16 +734,7 @@ fn sphere_box_and_cylinder_come_out_of_a_slit_only_past_the_critical_length() {
                 ratio * critical,
             );
             let real = opening.length_mm / critical;
-            let (test, _) = test_cover(
-                s.cloth.clone(),
-                &s.geometry.guide.mesh,
-                &opening,
-                PREVIEW_TICKS,
-                &UncoverParams::default(),
-                &RelaxParams::default(),
-                |_| true,
-            )
-            .unwrap();
+            let test = s.test_as_users_get_it(&opening);
             let out = test.verdict == Some(Verdict::Success);
             let (short, long) = (real < 1.0 / (1.0 + limit), real >= 1.25);
             assert!(
@@ -838,4 +834,34 @@ fn a_patch_whose_seams_are_all_open_falls_away() {
     for (k, &f) in test.face_origin.iter().enumerate() {
         assert_eq!(cloth.piece[k], s.cloth.piece[f as usize]);
     }
+}
+
+#[test]
+fn no_zipper_shorter_than_the_girth_lets_a_thin_plate_out() {
+    // A loop passes a convex body only if it is at least the body's smallest girth. On a
+    // plate 12 mm thick the cloth's edges can cut the rim's corners (it is kept out of G at
+    // its vertices only), so the cloth alone once let the plate out of a rim seam whose loop,
+    // stretched by the fabric's 5%, was 2% short of the girth.
+    use coverwright::cover::girth::smallest_girth;
+    let s = sewn(&box_points(Vec3::new(150.0, 12.0, 100.0), 9));
+    let girth = smallest_girth(&s.geometry.guide.mesh.positions).unwrap();
+    let stretch = 1.0 + RelaxParams::default().max_stretch;
+    let mut tried = 0;
+    for seam in &s.seams {
+        let opening = s.opening(&[whole(seam)]);
+        if 2.0 * opening.length_mm * stretch >= girth.perimeter_mm {
+            continue;
+        }
+        tried += 1;
+        let test = s.test_as_users_get_it(&opening);
+        assert_ne!(
+            test.verdict,
+            Some(Verdict::Success),
+            "seam {} ({:.0} mm, girth {:.0} mm) let the plate out",
+            seam.id.0,
+            opening.length_mm,
+            girth.perimeter_mm
+        );
+    }
+    assert!(tried >= 4, "only {tried} seams are short enough to test");
 }
