@@ -108,7 +108,7 @@ pub fn relax_outside(
     let mut pushed = 0;
     for _ in 0..params.iterations {
         relax(cloth, &one_pass);
-        pushed = hull.push_out(cloth, contact);
+        hull.push_out(cloth, contact);
         // The stretch limit and G meet where the cloth is tight over the object: a sweep of
         // the one then a push out of the other, a few times, settles them far sooner than
         // the pass's own sweeps before a single push out.

@@ -96,6 +96,12 @@ impl UncoverParams {
         settle_ticks: 60,
         ..UncoverParams::STANDARD
     };
+
+    /// The largest strain the test accepts in a fabric of `relaxation`: its maximum stretch
+    /// and the tolerance's share of it.
+    pub fn strain_limit(&self, relaxation: &RelaxParams) -> f32 {
+        relaxation.max_stretch * (1.0 + self.stretch_tolerance)
+    }
 }
 
 /// The test's presets the designer offers, from quickest to most patient.
@@ -104,14 +110,6 @@ pub const TEST_PRESETS: [(&str, UncoverParams); 3] = [
     ("standard", UncoverParams::STANDARD),
     ("thorough", UncoverParams::THOROUGH),
 ];
-
-impl UncoverParams {
-    /// The largest strain the test accepts in a fabric of `relaxation`: its maximum stretch
-    /// and the tolerance's share of it.
-    pub fn strain_limit(&self, relaxation: &RelaxParams) -> f32 {
-        relaxation.max_stretch * (1.0 + self.stretch_tolerance)
-    }
-}
 
 impl Default for UncoverParams {
     fn default() -> Self {
