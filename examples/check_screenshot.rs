@@ -1,8 +1,10 @@
-//! CI's check that a screenshot of the window is not blank: the panel and the 3D view are
-//! both there and differ, and the view shows something besides its background (the cover).
+//! CI's check that a screenshot of the window shows what it should: the panel and the 3D view
+//! are both there and differ, the view shows something besides its background (the cover),
+//! and, with `--verdict success|stuck`, the uncovering verdict is written over the top of the
+//! view in its colour (and the other verdict's is not).
 //!
-//! `cargo run --example check_screenshot -- SHOT.png` prints what it measured and exits 1
-//! when the screenshot fails a check.
+//! `cargo run --example check_screenshot -- SHOT.png [--verdict V]` prints what it measured
+//! and exits 1 when the screenshot fails a check.
 
 use std::process::ExitCode;
 
@@ -10,13 +12,24 @@ use std::process::ExitCode;
 const PANEL: u32 = 250;
 /// The view's background, as `ClearColor` sets it (sRGB bytes).
 const BACKGROUND: [u8; 3] = [41, 43, 48];
+/// The colours of the verdict over the view (`status_overlay` in `src/ui/opening.rs`):
+/// success, stuck.
+const VERDICT_COLOURS: [(&str, [u8; 3]); 2] =
+    [("success", [110, 220, 120]), ("stuck", [255, 110, 100])];
+/// The verdict is written in the top this share of the view.
+const VERDICT_BAND: f64 = 0.15;
 
 fn main() -> ExitCode {
-    let Some(path) = std::env::args().nth(1) else {
-        eprintln!("usage: check_screenshot SHOT.png");
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some(path) = args.first() else {
+        eprintln!("usage: check_screenshot SHOT.png [--verdict success|stuck]");
         return ExitCode::from(2);
     };
-    match check(&path) {
+    let verdict = args
+        .iter()
+        .position(|a| a == "--verdict")
+        .and_then(|i| args.get(i + 1));
+    match check(path, verdict.map(String::as_str)) {
         Ok(summary) => {
             println!("{path}: {summary}");
             ExitCode::SUCCESS
@@ -89,7 +102,43 @@ fn mean(pixels: impl Iterator<Item = [u8; 3]>) -> [f64; 3] {
     sum.map(|s| s / n.max(1.0))
 }
 
-fn check(path: &str) -> Result<String, String> {
+/// Pixels of the view's top band within a few levels of `colour` in every channel.
+fn in_colour(shot: &Shot, view: std::ops::Range<u32>, colour: [u8; 3]) -> usize {
+    let band = (VERDICT_BAND * shot.height as f64) as u32;
+    let near = |p: [u8; 3]| (0..3).all(|c| (p[c] as i32 - colour[c] as i32).abs() <= 12);
+    (0..band)
+        .flat_map(|y| view.clone().map(move |x| (x, y)))
+        .filter(|&(x, y)| near(shot.rgb[(y * shot.width + x) as usize]))
+        .count()
+}
+
+/// That the verdict `expected` is written over the view and the other is not.
+fn check_verdict(
+    shot: &Shot,
+    view: std::ops::Range<u32>,
+    expected: &str,
+) -> Result<String, String> {
+    let (mut shown, mut other) = (0, 0);
+    for (name, colour) in VERDICT_COLOURS {
+        let n = in_colour(shot, view.clone(), colour);
+        if name == expected {
+            shown = n;
+        } else {
+            other = other.max(n);
+        }
+    }
+    if !VERDICT_COLOURS.iter().any(|(name, _)| *name == expected) {
+        return Err(format!("no verdict is called {expected}"));
+    }
+    let summary =
+        format!("{shown} pixels of the {expected} colour over the view, {other} of the other");
+    if shown < 80 || 4 * other > shown {
+        return Err(format!("the verdict {expected} is not shown: {summary}"));
+    }
+    Ok(summary)
+}
+
+fn check(path: &str, verdict: Option<&str>) -> Result<String, String> {
     let shot = Shot::read(path)?;
     if shot.width < 2 * PANEL || shot.height < 100 {
         return Err(format!("{}×{} is too small", shot.width, shot.height));
@@ -119,5 +168,11 @@ fn check(path: &str) -> Result<String, String> {
     if panel_vs_view < 6.0 {
         return Err(format!("the panel looks like the view: {summary}"));
     }
-    Ok(summary)
+    match verdict {
+        Some(expected) => Ok(format!(
+            "{summary}; {}",
+            check_verdict(&shot, PANEL + 100..shot.width, expected)?
+        )),
+        None => Ok(summary),
+    }
 }

@@ -1,11 +1,11 @@
 //! CI's check of a recorded uncovering GIF against the test's report (`uncover.json`): one
 //! frame per iteration, each frame different from the one before, and the first showing the
 //! cover on (drawn over most of the object, as the report's coverage after the first
-//! iteration says).
+//! iteration says); with `--verdict V`, the report's verdict is V (`success` or `stuck`).
 //!
-//! `cargo run --example check_video -- VIDEO.gif uncover.json [--dump DIR]` prints what it
-//! measured (and with `--dump` writes the frames as PNGs to look at), and exits 1 when the
-//! video fails a check.
+//! `cargo run --example check_video -- VIDEO.gif uncover.json [--verdict V] [--dump DIR]`
+//! prints what it measured (and with `--dump` writes the frames as PNGs to look at), and exits
+//! 1 when the video fails a check.
 
 use std::process::ExitCode;
 
@@ -15,14 +15,14 @@ const BACKGROUND: [u8; 3] = [41, 43, 48];
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let (Some(video), Some(report)) = (args.first(), args.get(1)) else {
-        eprintln!("usage: check_video VIDEO.gif uncover.json [--dump DIR]");
+        eprintln!("usage: check_video VIDEO.gif uncover.json [--verdict V] [--dump DIR]");
         return ExitCode::from(2);
     };
-    let dump = args
-        .iter()
-        .position(|a| a == "--dump")
-        .and_then(|i| args.get(i + 1));
-    match check(video, report, dump.map(String::as_str)) {
+    let option = |name: &str| {
+        let at = args.iter().position(|a| a == name)?;
+        args.get(at + 1).map(String::as_str)
+    };
+    match check(video, report, option("--verdict"), option("--dump")) {
         Ok(summary) => {
             println!("{video}: {summary}");
             ExitCode::SUCCESS
@@ -56,10 +56,23 @@ fn frames(path: &str) -> Result<(u16, u16, Vec<Vec<u8>>), String> {
     Ok((width, height, all))
 }
 
-fn check(video: &str, report: &str, dump: Option<&str>) -> Result<String, String> {
+fn check(
+    video: &str,
+    report: &str,
+    verdict: Option<&str>,
+    dump: Option<&str>,
+) -> Result<String, String> {
     let text = std::fs::read_to_string(report).map_err(|e| format!("{report}: {e}"))?;
     let json: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| format!("{report}: {e}"))?;
+    let reported = json["verdict"]
+        .as_str()
+        .ok_or("the report has no verdict")?;
+    if let Some(expected) = verdict
+        && reported != expected
+    {
+        return Err(format!("{report} says {reported}, not {expected}"));
+    }
     let iterations = json["iterations"]
         .as_u64()
         .ok_or("the report has no iterations")? as usize;
@@ -116,8 +129,8 @@ fn check(video: &str, report: &str, dump: Option<&str>) -> Result<String, String
         ));
     }
     Ok(format!(
-        "{} frames of {width}×{height} for {iterations} iterations, each different from the last; \
-         the first {:.0}% drawn with {:.0}% of the coverage on",
+        "{reported}: {} frames of {width}×{height} for {iterations} iterations, each different \
+         from the last; the first {:.0}% drawn with {:.0}% of the coverage on",
         frames.len(),
         100.0 * first_drawn,
         100.0 * kept

@@ -2,61 +2,46 @@
 //! for straight slits of 0.6 to 1.6 times the critical length (half the smallest girth), and
 //! how often random zippers of whole seams come out, by the loop they open against the girth.
 //!
-//! `cargo run --release --example uncover_calibration -- [--random N] [--seed S]`: N random
-//! seam paths per shape (default 8). Every test runs as users get it: the CLI's defaults and
-//! its 60 ticks of relaxation before the cut.
+//! `cargo run --release --example uncover_calibration -- [--random N] [--seed S]
+//! [--set KEY=VALUE]...`: N random seam paths per shape (default 8). Every test runs as users
+//! get it: the CLI's defaults and its 60 ticks of relaxation before the cut; `--set` changes
+//! one of the test's parameters (as named in a design's `uncover.json`, e.g.
+//! `--set settle_ticks=60`), which is how the defaults are chosen on these shapes and the demo.
 
-use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cloth::relax::RelaxParams;
-use coverwright::cloth::uncover::{Uncover, Verdict};
+use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict};
 use coverwright::cover::girth::smallest_girth;
-use coverwright::cover::{self, CoverGeometry, CoverParams};
-use coverwright::flatten::{FlattenOptions, flatten_patches};
-use coverwright::segment::auto::{AutoOptions, auto_segment};
-use coverwright::segment::{self, Seam};
+use coverwright::segment::Seam;
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 
 #[path = "../tests/suite/openings.rs"]
+#[allow(dead_code)]
 mod openings;
 #[path = "../tests/suite/shapes.rs"]
 #[allow(dead_code)]
 mod shapes;
 
-/// A shape's cover, sewn as `design` and `uncover` do with their defaults.
-struct Sewn {
-    geometry: CoverGeometry,
-    seams: Vec<Seam>,
-    cloth: Cloth,
+/// A shape's cover, sewn as `design` and `uncover` do with their defaults, and its girth.
+struct Calibrated {
+    sewn: openings::Sewn,
     girth: coverwright::cover::girth::Girth,
 }
 
-fn sewn(points: &[Vec3]) -> Sewn {
-    let geometry = cover::build(points, &CoverParams::default()).expect("cover");
-    let segmentation = auto_segment(&geometry.target, &AutoOptions::default()).expect("patches");
-    let patterns = flatten_patches(&geometry.target, &segmentation, &FlattenOptions::default())
-        .expect("flatten");
-    let cloth = Cloth::from_patterns(&geometry.target, &patterns).expect("sewn");
-    let girth = smallest_girth(&geometry.guide.mesh.positions).expect("girth");
-    Sewn {
-        seams: segment::seams(&geometry.target, &segmentation),
-        geometry,
-        cloth,
-        girth,
-    }
+fn measured(points: &[Vec3]) -> Calibrated {
+    let sewn = openings::sewn(points);
+    let girth = smallest_girth(&sewn.geometry.guide.mesh.positions).expect("girth");
+    Calibrated { sewn, girth }
 }
 
-impl Sewn {
-    fn test(&self, opening: &Opening) -> Uncover {
-        openings::test_as_users_get_it(&self.cloth, &self.geometry.guide.mesh, opening)
-    }
-
+impl Calibrated {
     /// A straight slit `length_mm` long across the end the object leaves by.
     fn slit(&self, length_mm: f32) -> Opening {
+        let geometry = &self.sewn.geometry;
         openings::slit_across_end(
-            &self.geometry.target,
-            &self.geometry.guide.mesh.positions,
+            &geometry.target,
+            &geometry.guide.mesh.positions,
             self.girth.direction,
             length_mm,
         )
@@ -81,6 +66,7 @@ fn main() {
             .unwrap_or(default)
     };
     let (random, seed) = (flag("--random", 8) as usize, flag("--seed", 1));
+    let params = with_settings(&args);
     let limit = RelaxParams::default().max_stretch;
     let started = std::time::Instant::now();
 
@@ -101,14 +87,15 @@ fn main() {
             shapes::cylinder_points(40.0, 100.0, 48),
         ),
     ];
+    let mut flips = Vec::new();
     for (name, points) in &calibrated {
-        let s = sewn(points);
+        let s = measured(points);
         let critical = 0.5 * s.girth.perimeter_mm;
         print!("| {name} | {:.0} |", s.girth.perimeter_mm);
         let mut flip: Option<f32> = None;
         for &r in &ratios {
             let opening = s.slit(r * critical);
-            let test = s.test(&opening);
+            let test = s.sewn.test_with(&opening, &params);
             let ratio = opening.length_mm / critical;
             let out = test.verdict == Some(Verdict::Success);
             print!(" {} {ratio:.2} |", if out { "out" } else { "stuck" });
@@ -118,10 +105,9 @@ fn main() {
                 _ => {}
             }
         }
-        println!(
-            " {} |",
-            flip.map_or("never".to_string(), |f| format!("{f:.2}"))
-        );
+        let flip = flip.map_or("never".to_string(), |f| format!("{f:.2}"));
+        println!(" {flip} |");
+        flips.push(flip);
     }
 
     println!("\n## Random zippers of whole seams\n");
@@ -154,18 +140,17 @@ fn main() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let (mut large, mut large_out, mut small, mut small_out) = (0, 0, 0, 0);
     for (name, points) in &swept {
-        let s = sewn(points);
+        let s = measured(points);
         let mut tried: Vec<Vec<OpenSeam>> = Vec::new();
         for _ in 0..random {
-            let path = seam_path(&s.seams, 4, &mut rng);
+            let path = seam_path(&s.sewn.seams, 4, &mut rng);
             if path.is_empty() || tried.contains(&path) {
                 continue;
             }
             tried.push(path.clone());
-            let opening =
-                Opening::from_seams(&s.geometry.target.positions, &s.seams, &path).expect("seams");
+            let opening = s.sewn.opening(&path);
             let loop_ratio = 2.0 * opening.length_mm / s.girth.perimeter_mm;
-            let test = s.test(&opening);
+            let test = s.sewn.test_with(&opening, &params);
             let out = test.verdict == Some(Verdict::Success);
             if loop_ratio >= 1.25 {
                 large += 1;
@@ -185,12 +170,36 @@ fn main() {
             );
         }
     }
+    println!("\n## The demo camera's openings\n");
+    let demo = openings::sewn(&coverwright::mesh::demo::camera().positions);
+    let mut demo_out = 0;
+    for (what, open) in openings::TABLE_OPENINGS {
+        let test = demo.test_with(&demo.opening(&open(&demo)), &params);
+        demo_out += (test.verdict == Some(Verdict::Success)) as usize;
+        println!("- {what}: {}", verdict_text(&test));
+    }
+    println!("\nflips at {}; demo: {demo_out} of 4 out", flips.join(", "));
     println!(
-        "\nloop at least 1.25 x the girth: {large_out} of {large} came out; \
+        "loop at least 1.25 x the girth: {large_out} of {large} came out; \
          loop stretched to the limit still under the girth: {small_out} of {small} came out \
          ({:.0} s)",
         started.elapsed().as_secs_f64()
     );
+}
+
+/// The test's defaults with every `--set KEY=VALUE` of `args` applied (a key of
+/// [`UncoverParams`], a number).
+fn with_settings(args: &[String]) -> UncoverParams {
+    let mut json = serde_json::to_value(UncoverParams::default()).expect("params");
+    for pair in args.windows(2).filter(|w| w[0] == "--set") {
+        let (key, value) = pair[1].split_once('=').expect("--set KEY=VALUE");
+        let number: serde_json::Value = serde_json::from_str(value).expect("a number");
+        assert!(json.get(key).is_some(), "no parameter {key}");
+        json[key] = number;
+    }
+    let params = serde_json::from_value(json).expect("params");
+    println!("parameters: {params:?}\n");
+    params
 }
 
 /// A random simple path of up to `most` whole seams along the seam graph (seams meet at the

@@ -1,16 +1,173 @@
-//! Openings the uncovering tests and the calibration example cut: straight slits across the
-//! cover along a plane, of any length and not tied to the seams. No crate-internal paths, so
-//! an example can include this file too.
+//! Covers sewn as `design` sews them, and the openings the uncovering tests and examples cut:
+//! whole seams around the highest patches, half the seams, part of one seam, and straight
+//! slits across the cover along a plane, of any length and not tied to the seams. No
+//! crate-internal paths, so an example can include this file too.
 
 use coverwright::cloth::Cloth;
-use coverwright::cloth::opening::Opening;
+use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cloth::relax::RelaxParams;
 use coverwright::cloth::uncover::{Uncover, UncoverParams, test_cover};
+use coverwright::cover::{self, CoverGeometry, CoverParams};
+use coverwright::flatten::{FlattenOptions, flatten_patches};
 use coverwright::mesh::{TriMesh, sorted_edge};
+use coverwright::segment::auto::{AutoOptions, auto_segment};
+use coverwright::segment::{self, PatchId, Seam};
 use coverwright::sim::uncover::PREVIEW_TICKS;
 use glam::Vec3;
 use std::cmp::Reverse;
 use std::collections::{BTreeSet, BinaryHeap};
+
+/// A wrapping cover sewn from its patterns as `design` sews it with its defaults, with its
+/// seams and its patches highest first.
+pub struct Sewn {
+    /// The cover (C0) and G.
+    pub geometry: CoverGeometry,
+    /// The seams between the automatic patches.
+    pub seams: Vec<Seam>,
+    /// The cloth sewn from the flattened patches.
+    pub cloth: Cloth,
+    /// The patches by the mean height of their faces, highest first.
+    pub by_height: Vec<PatchId>,
+}
+
+/// The cover of `points`, segmented, flattened and sewn with the CLI's defaults.
+pub fn sewn(points: &[Vec3]) -> Sewn {
+    let geometry = cover::build(points, &CoverParams::default()).expect("cover");
+    let segmentation = auto_segment(&geometry.target, &AutoOptions::default()).expect("patches");
+    let patterns = flatten_patches(&geometry.target, &segmentation, &FlattenOptions::default())
+        .expect("flatten");
+    let cloth = Cloth::from_patterns(&geometry.target, &patterns).expect("sewn");
+    let height = |faces: &[u32]| {
+        let sum: f32 = faces
+            .iter()
+            .map(|&f| geometry.target.triangle(f as usize)[0].y)
+            .sum();
+        sum / faces.len() as f32
+    };
+    let mut by_height: Vec<_> = patterns.patches.iter().collect();
+    by_height.sort_by(|a, b| height(&b.faces).total_cmp(&height(&a.faces)));
+    let by_height = by_height.into_iter().map(|p| p.id).collect();
+    Sewn {
+        seams: segment::seams(&geometry.target, &segmentation),
+        geometry,
+        cloth,
+        by_height,
+    }
+}
+
+/// The whole of `seam`, open.
+pub fn whole(seam: &Seam) -> OpenSeam {
+    OpenSeam {
+        seam: seam.id,
+        fraction: 1.0,
+    }
+}
+
+/// The openings of the README's uncovering table, by the names it gives them.
+pub const TABLE_OPENINGS: [(&str, fn(&Sewn) -> Vec<OpenSeam>); 4] = [
+    ("around the top patch", Sewn::around_top),
+    ("around the two highest patches", |s| s.around_highest(2)),
+    ("half the seams", Sewn::half),
+    ("a tenth of one seam", Sewn::slit),
+];
+
+impl Sewn {
+    /// Every seam around the `n` highest patches.
+    pub fn around_highest(&self, n: usize) -> Vec<OpenSeam> {
+        let highest = &self.by_height[..n];
+        let around = self
+            .seams
+            .iter()
+            .filter(|s| s.patches.iter().any(|p| highest.contains(p)));
+        around.map(whole).collect()
+    }
+
+    /// Every seam around the top patch.
+    pub fn around_top(&self) -> Vec<OpenSeam> {
+        self.around_highest(1)
+    }
+
+    /// The first half of the seams.
+    pub fn half(&self) -> Vec<OpenSeam> {
+        let half = &self.seams[..self.seams.len() / 2];
+        half.iter().map(whole).collect()
+    }
+
+    /// The middle tenth of the top patch's first seam.
+    pub fn slit(&self) -> Vec<OpenSeam> {
+        vec![OpenSeam {
+            fraction: 0.1,
+            ..self.around_top()[0]
+        }]
+    }
+
+    /// The opening made of `open`.
+    pub fn opening(&self, open: &[OpenSeam]) -> Opening {
+        Opening::from_seams(&self.geometry.target.positions, &self.seams, open).expect("opening")
+    }
+
+    /// The plain test of `opening` with the defaults and the preview users get (the CLI's
+    /// and the window's), to a verdict.
+    pub fn test_as_users_get_it(&self, opening: &Opening) -> Uncover {
+        self.test_with(opening, &UncoverParams::default())
+    }
+
+    /// The same with the test's parameters `params` (the relaxation's defaults).
+    pub fn test_with(&self, opening: &Opening, params: &UncoverParams) -> Uncover {
+        let guide = &self.geometry.guide.mesh;
+        let relaxation = RelaxParams::default();
+        let run = test_cover(
+            self.cloth.clone(),
+            guide,
+            opening,
+            PREVIEW_TICKS,
+            params,
+            &relaxation,
+            |_, _| true,
+        );
+        run.expect("the test runs").0
+    }
+
+    /// The same test, watched: before every tick and at the end, the iterations run so far
+    /// and the cloth's largest strain, recomputed from its positions and the rest triangles
+    /// of its faces (an edge on a seam takes the shorter of its two pieces' lengths, as it
+    /// would stretch first). Returns the test, the cut cloth and that record.
+    pub fn watched_as_users_get_it(
+        &self,
+        opening: &Opening,
+    ) -> (Uncover, Cloth, Vec<(usize, f32)>) {
+        let mut record = Vec::new();
+        let (test, cloth) = test_cover(
+            self.cloth.clone(),
+            &self.geometry.guide.mesh,
+            opening,
+            PREVIEW_TICKS,
+            &UncoverParams::default(),
+            &RelaxParams::default(),
+            |test, cloth| {
+                record.push((test.iterations(), largest_strain(cloth)));
+                true
+            },
+        )
+        .expect("the test runs");
+        record.push((test.iterations(), largest_strain(&cloth)));
+        (test, cloth, record)
+    }
+}
+
+/// The largest strain of any face's edge in `cloth`: its length over its length in the
+/// face's rest triangle, less one.
+pub fn largest_strain(cloth: &Cloth) -> f32 {
+    let mut largest = f32::NEG_INFINITY;
+    for (face, rest) in cloth.faces.iter().zip(&cloth.rest) {
+        for k in 0..3 {
+            let (a, b) = (face[k] as usize, face[(k + 1) % 3] as usize);
+            let length = cloth.positions[a].distance(cloth.positions[b]);
+            largest = largest.max(length / rest[k].distance(rest[(k + 1) % 3]) - 1.0);
+        }
+    }
+    largest
+}
 
 /// A slit about `length_mm` long, centred where `axis` (a unit direction from `centre`) leaves
 /// the cover and running both ways from there along the plane spanned by `axis` and `across`:
@@ -53,22 +210,6 @@ pub fn slit(cover: &TriMesh, centre: Vec3, axis: Vec3, across: Vec3, length_mm: 
         .map(|&[a, b]| cover.positions[a as usize].distance(cover.positions[b as usize]))
         .sum();
     Opening { edges, length_mm }
-}
-
-/// The plain uncovering test of `opening` in the freshly sewn `cloth` over G (`guide`), with
-/// the defaults and the preview users get (the CLI's and the window's), to its verdict.
-pub fn test_as_users_get_it(cloth: &Cloth, guide: &TriMesh, opening: &Opening) -> Uncover {
-    test_cover(
-        cloth.clone(),
-        guide,
-        opening,
-        PREVIEW_TICKS,
-        &UncoverParams::default(),
-        &RelaxParams::default(),
-        |_| true,
-    )
-    .expect("the test runs")
-    .0
 }
 
 /// The slit the calibration cuts: `length_mm` long where `axis` leaves G (`guide`, the

@@ -3,103 +3,20 @@
 //! the ECS gives the plain function's result bit for bit and announces it; pause and step.
 
 use crate::common::*;
+use crate::openings::{Sewn, sewn, whole};
 use bevy::prelude::*;
 use coverwright::cloth::Cloth;
-use coverwright::cloth::opening::{OpenSeam, Opening};
+use coverwright::cloth::opening::OpenSeam;
 use coverwright::cloth::relax::RelaxParams;
 use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, one_side, test_cover};
-use coverwright::cover::{self, CoverGeometry, CoverParams};
-use coverwright::flatten::{FlattenOptions, flatten_patches};
 use coverwright::mesh::io::{self};
-use coverwright::segment::auto::{AutoOptions, auto_segment};
-use coverwright::segment::{self, PatchId, Seam};
 use coverwright::sim::SimPlugin;
 use coverwright::sim::cloth::{CoverMesh, HullCollider, SimControl};
 use coverwright::sim::uncover::{
     OpenCover, PREVIEW_TICKS, UncoverStuck, UncoverSucceeded, Uncovering, run_headless,
 };
 
-/// A wrapping cover sewn from its patterns, with its seams and its patches highest first.
-struct Sewn {
-    geometry: CoverGeometry,
-    seams: Vec<Seam>,
-    cloth: Cloth,
-    /// The patches by the mean height of their faces, highest first.
-    by_height: Vec<PatchId>,
-}
-
-fn sewn(points: &[Vec3]) -> Sewn {
-    let geometry = cover::build(points, &CoverParams::default()).unwrap();
-    let segmentation = auto_segment(&geometry.target, &AutoOptions::default()).unwrap();
-    let patterns =
-        flatten_patches(&geometry.target, &segmentation, &FlattenOptions::default()).unwrap();
-    let cloth = Cloth::from_patterns(&geometry.target, &patterns).unwrap();
-    let height = |faces: &[u32]| {
-        faces
-            .iter()
-            .map(|&f| geometry.target.triangle(f as usize)[0].y)
-            .sum::<f32>()
-            / faces.len() as f32
-    };
-    let mut by_height: Vec<_> = patterns.patches.iter().collect();
-    by_height.sort_by(|a, b| height(&b.faces).total_cmp(&height(&a.faces)));
-    let by_height = by_height.into_iter().map(|p| p.id).collect();
-    Sewn {
-        seams: segment::seams(&geometry.target, &segmentation),
-        geometry,
-        cloth,
-        by_height,
-    }
-}
-
-fn whole(seam: &Seam) -> OpenSeam {
-    OpenSeam {
-        seam: seam.id,
-        fraction: 1.0,
-    }
-}
-
 impl Sewn {
-    /// Every seam around the `n` highest patches.
-    fn around_highest(&self, n: usize) -> Vec<OpenSeam> {
-        let highest = &self.by_height[..n];
-        let around = self
-            .seams
-            .iter()
-            .filter(|s| s.patches.iter().any(|p| highest.contains(p)));
-        around.map(whole).collect()
-    }
-
-    /// Every seam around the top patch.
-    fn around_top(&self) -> Vec<OpenSeam> {
-        self.around_highest(1)
-    }
-
-    /// The first half of the seams.
-    fn half(&self) -> Vec<OpenSeam> {
-        self.seams[..self.seams.len() / 2]
-            .iter()
-            .map(whole)
-            .collect()
-    }
-
-    /// The middle tenth of the top patch's first seam.
-    fn slit(&self) -> Vec<OpenSeam> {
-        vec![OpenSeam {
-            fraction: 0.1,
-            ..self.around_top()[0]
-        }]
-    }
-
-    /// The plain test of `opening` with the defaults and the preview users get, to a verdict.
-    fn test_as_users_get_it(&self, opening: &Opening) -> Uncover {
-        crate::openings::test_as_users_get_it(&self.cloth, &self.geometry.guide.mesh, opening)
-    }
-
-    fn opening(&self, open: &[OpenSeam]) -> Opening {
-        Opening::from_seams(&self.geometry.target.positions, &self.seams, open).unwrap()
-    }
-
     /// The test as the window runs it (the headless ECS), to its verdict after `preview`
     /// relaxation ticks.
     fn test(&self, open: &[OpenSeam], preview: usize) -> (Uncover, Cloth) {
@@ -123,7 +40,7 @@ impl Sewn {
             preview,
             &UncoverParams::default(),
             &RelaxParams::default(),
-            |_| true,
+            |_, _| true,
         )
         .unwrap()
     }
@@ -132,8 +49,10 @@ impl Sewn {
 /// What every finished test must show: no NaN, coverage that never rises by more than noise
 /// (2% of G's vertices between iterations: rays along the opening's rim graze the cloth's
 /// edge and flip with the slightest move), and, when it succeeded, a cloth that never
-/// stretched past the plausible limit.
-fn check_sound(name: &str, test: &Uncover, cloth: &Cloth) {
+/// stretched past the limit: at every tick after which the opening went on, the largest
+/// strain recomputed from the cloth (`watch`, from [`Sewn::watched_as_users_get_it`]) was
+/// within it.
+fn check_sound(name: &str, test: &Uncover, cloth: &Cloth, watch: &[(usize, f32)]) {
     let noise = test.ray_count() / 50;
     assert!(
         cloth.positions.iter().all(|p| p.is_finite()),
@@ -148,12 +67,23 @@ fn check_sound(name: &str, test: &Uncover, cloth: &Cloth) {
     }
     if test.verdict == Some(Verdict::Success) {
         let limit = UncoverParams::default().strain_limit(&RelaxParams::default());
-        let worst = test.strain_history.iter().fold(0.0f32, |a, &b| a.max(b));
-        assert!(
-            worst <= limit,
-            "{name}: came out only by stretching {worst:.3} (limit {limit})"
-        );
+        assert_eq!(watch.last().map(|w| w.0), Some(test.iterations()));
+        for (tick, w) in watch.windows(2).enumerate() {
+            let ((before, _), (after, strain)) = (w[0], w[1]);
+            assert!(
+                after == before || strain <= limit,
+                "{name}: the opening went on after tick {tick} with the cloth stretched \
+                 {strain:.4} (limit {limit})"
+            );
+        }
     }
+}
+
+/// The test of `open` as users get it, checked sound.
+fn sound_verdict(name: &str, s: &Sewn, open: &[OpenSeam]) -> Uncover {
+    let (test, cloth, watch) = s.watched_as_users_get_it(&s.opening(open));
+    check_sound(name, &test, &cloth, &watch);
+    test
 }
 
 #[test]
@@ -169,22 +99,20 @@ fn large_openings_come_off_and_slits_stay_stuck() {
     for (name, points, top) in shapes {
         let s = sewn(&points);
         let large = if top { s.around_top() } else { s.half() };
-        let (test, cloth) = s.test(&large, 0);
+        let test = sound_verdict(name, &s, &large);
         assert_eq!(
             test.verdict,
             Some(Verdict::Success),
             "{name}: covered {:?}",
             test.covered_history
         );
-        check_sound(name, &test, &cloth);
-        let (slit, slit_cloth) = s.test(&s.slit(), 0);
+        let slit = sound_verdict(name, &s, &s.slit());
         assert!(
             matches!(slit.verdict, Some(Verdict::Stuck(_))),
             "{name}: a {:.0} mm slit let it out: covered {:?}",
             slit.opening_length_mm,
             slit.covered_history
         );
-        check_sound(name, &slit, &slit_cloth);
     }
 }
 
@@ -216,7 +144,7 @@ fn an_opening_too_small_to_pass_is_stuck() {
         !open.is_empty(),
         "one seam of the top patch is already too long"
     );
-    let (test, cloth) = s.test(&open, 0);
+    let test = sound_verdict("sphere", &s, &open);
     assert!(
         matches!(test.verdict, Some(Verdict::Stuck(_))),
         "a {:.0} mm cut (a {:.0} mm rim) passed a {equator:.0} mm equator: covered {:?}",
@@ -224,44 +152,68 @@ fn an_opening_too_small_to_pass_is_stuck() {
         2.0 * test.opening_length_mm,
         test.covered_history
     );
-    check_sound("sphere", &test, &cloth);
 }
 
-/// Each shared mesh comes out of one of three large openings (the top patch, the two highest
-/// patches, half the seams), and a slit keeps it in.
+/// The verdict as the README's table writes it.
+fn verdict_text(verdict: Option<Verdict>) -> String {
+    match verdict {
+        Some(Verdict::Success) => "success".into(),
+        Some(Verdict::Stuck(reason)) => format!("stuck: {reason}"),
+        None => "none".into(),
+    }
+}
+
+/// Every row of the README's uncovering table, as users get the test: the opening has the
+/// length the row gives, and the verdict. The demo camera's rows always; the shared meshes'
+/// where this checkout has them.
 #[test]
-fn shared_meshes_come_out_of_a_large_opening_and_not_a_slit() {
-    let Some(dir) = shared_meshes() else { return };
-    let mut failures = Vec::new();
-    for (name, opts) in shared_mesh_list() {
-        let model = io::load(&dir.join(name), &opts).unwrap();
-        let s = sewn(&model.points);
-        let (top, top_cloth) = s.test(&s.around_top(), 0);
-        check_sound(name, &top, &top_cloth);
-        let (half, half_cloth) = s.test(&s.half(), 0);
-        check_sound(name, &half, &half_cloth);
-        // Where the top patch is only part of the top (the milk truck's roof, without its
-        // sloping front), the opening a user would try next.
-        let (two, two_cloth) = s.test(&s.around_highest(2), 0);
-        check_sound(name, &two, &two_cloth);
-        let out = [&top, &half, &two]
-            .iter()
-            .any(|t| t.verdict == Some(Verdict::Success));
-        if !out {
-            failures.push(format!(
-                "{name}: stuck with the top patch open ({:?}) and with half the seams ({:?})",
-                top.verdict, half.verdict
-            ));
-        }
-        let (slit, slit_cloth) = s.test(&s.slit(), 0);
-        check_sound(name, &slit, &slit_cloth);
-        if !matches!(slit.verdict, Some(Verdict::Stuck(_))) {
-            failures.push(format!(
-                "{name}: a {:.0} mm slit let it out",
-                slit.opening_length_mm
-            ));
+fn every_row_of_the_readme_uncovering_table_holds() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+        .expect("README.md");
+    let openings: std::collections::HashMap<&str, fn(&Sewn) -> Vec<OpenSeam>> =
+        crate::openings::TABLE_OPENINGS.into_iter().collect();
+    // Rows: | model | opening | length (mm) | verdict | iterations | ...
+    let mut rows: Vec<(String, Vec<String>)> = Vec::new();
+    for line in readme.lines() {
+        let cells: Vec<String> = line.split('|').map(|c| c.trim().to_string()).collect();
+        if cells.len() == 11 && openings.contains_key(cells[2].as_str()) {
+            match rows.last_mut() {
+                Some((model, more)) if *model == cells[1] => more.push(line.to_string()),
+                _ => rows.push((cells[1].clone(), vec![line.to_string()])),
+            }
         }
     }
+    let shared = shared_meshes();
+    let (mut checked, mut failures) = (0, Vec::new());
+    for (model, lines) in &rows {
+        let points = if model == "demo camera" {
+            coverwright::mesh::demo::camera().positions
+        } else {
+            let Some(dir) = &shared else { continue };
+            let (_, opts) = shared_mesh_list()
+                .into_iter()
+                .find(|(name, _)| name == model)
+                .unwrap_or_else(|| panic!("the README's table names an unknown model {model}"));
+            io::load(&dir.join(model), &opts).unwrap().points
+        };
+        let s = sewn(&points);
+        for line in lines {
+            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+            let name = format!("{model}, {}", cells[2]);
+            let opening = s.opening(&openings[cells[2]](&s));
+            let length = format!("{:.0}", opening.length_mm);
+            let test = sound_verdict(&name, &s, &openings[cells[2]](&s));
+            let verdict = verdict_text(test.verdict);
+            if length != cells[3] || verdict != cells[4] {
+                failures.push(format!(
+                    "{name}: {length} mm, {verdict} (the README: {} mm, {})",
+                    cells[3], cells[4]
+                ));
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 4, "only {checked} rows of the table were found");
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
 
@@ -407,7 +359,7 @@ fn a_background_test_stops_when_told() {
         PREVIEW_TICKS,
         &UncoverParams::default(),
         &RelaxParams::default(),
-        |test| test.ticks < 5,
+        |test, _| test.ticks < 5,
     )
     .unwrap();
     assert_eq!(test.verdict, None, "stopped before its verdict");
@@ -428,10 +380,10 @@ fn every_test_preset_agrees_on_the_clear_cases() {
                 s.cloth.clone(),
                 guide,
                 &s.opening(open),
-                0,
+                PREVIEW_TICKS,
                 &params,
                 &relax,
-                |_| true,
+                |_, _| true,
             );
             run.unwrap().0.verdict
         };
@@ -656,7 +608,7 @@ fn a_cloth_gone_non_finite_fails_the_test_instead_of_passing_it() {
         0,
         &UncoverParams::default(),
         &RelaxParams::default(),
-        |_| true,
+        |_, _| true,
     );
     assert!(
         matches!(plain, Err(UncoverError::NonFinite { .. })),
