@@ -24,6 +24,10 @@ pub struct Measured {
     pub flipped: usize,
     /// Pairs of outline edges that cross.
     pub crossings: usize,
+    /// The pattern's area (mm²).
+    pub area_2d: f64,
+    /// The patch's area on the cover (mm²).
+    pub area_3d: f64,
 }
 
 /// Measures the pattern `uv` of the patch `mesh` from the coordinates alone.
@@ -44,10 +48,19 @@ pub fn measure(mesh: &TriMesh, uv: &[DVec2]) -> Measured {
             (b - a).perp_dot(c - a) <= 0.0
         })
         .count();
+    let (mut area_3d, mut area_2d) = (0.0, 0.0);
+    for face in &mesh.faces {
+        let [a, b, c] = face.map(|v| mesh.positions[v as usize].as_dvec3());
+        area_3d += 0.5 * (b - a).cross(c - a).length();
+        let [a, b, c] = face.map(|v| uv[v as usize]);
+        area_2d += 0.5 * (b - a).perp_dot(c - a);
+    }
     Measured {
         min_ratio,
         flipped,
         crossings: boundary_crossings(mesh, uv),
+        area_2d,
+        area_3d,
     }
 }
 
@@ -72,16 +85,51 @@ fn boundary_crossings(mesh: &TriMesh, uv: &[DVec2]) -> usize {
     count
 }
 
-/// Flattens every automatic patch of `mesh` with `options` and checks the floor, flips and
-/// crossings; returns how many patches were checked.
+/// The most cloth a floor may cost, as pattern area over surface area: per patch, and for all
+/// of a cover's patches together.
+#[derive(Clone, Copy)]
+struct Cost {
+    patch_area: f64,
+    cover_area: f64,
+}
+
+/// The costs of the paper's floor (0.94) and of 1.0 on the shared meshes, as the README gives
+/// them (1.000 to 1.011, and up to 1.065, of the cover's area).
+const SHARED_COSTS: [Cost; 2] = [
+    Cost {
+        patch_area: 1.05,
+        cover_area: 1.012,
+    },
+    Cost {
+        patch_area: 1.10,
+        cover_area: 1.07,
+    },
+];
+
+/// The same on generated shapes: at 1.0 a sphere cut in six is the dearest (1.11 of its area).
+const GENERATED_COSTS: [Cost; 2] = [
+    SHARED_COSTS[0],
+    Cost {
+        patch_area: 1.12,
+        cover_area: 1.11,
+    },
+];
+
+/// The uniform scale that finishes a pattern stays this small: the refinement does the work.
+const MAX_FINAL_SCALE: f64 = 1.01;
+
+/// Flattens every automatic patch of `mesh` with `options` and checks the floor, flips,
+/// crossings and what the floor cost (`cost`); returns how many patches were checked.
 fn check_all_patches(
     name: &str,
     mesh: &TriMesh,
     auto: &AutoOptions,
     options: &FlattenOptions,
+    cost: Cost,
 ) -> usize {
     let segmentation = auto_segment(mesh, auto).unwrap();
     let patches = segmentation.patches(mesh);
+    let mut pooled = [0.0; 2];
     for patch in &patches {
         let (piece, _) = extract_patch(mesh, patch);
         let flat =
@@ -99,7 +147,28 @@ fn check_all_patches(
         assert_eq!(m.flipped, 0, "{label}: flipped triangles");
         assert_eq!(m.crossings, 0, "{label}: the boundary crosses itself");
         assert_eq!(flat.report.shortened_edges, 0, "{label}: report disagrees");
+        // What the floor costs: the cloth it adds, and the uniform scale that finishes it.
+        let (area, scale) = (m.area_2d / m.area_3d, flat.report.final_scale);
+        assert!(
+            area <= cost.patch_area,
+            "{label}: the pattern is {area:.4} x the patch's area (at most {})",
+            cost.patch_area
+        );
+        assert!(
+            (1.0..=MAX_FINAL_SCALE).contains(&scale),
+            "{label}: finished by a uniform scale of {scale:.4}"
+        );
+        pooled[0] += m.area_2d;
+        pooled[1] += m.area_3d;
     }
+    let area = pooled[0] / pooled[1];
+    assert!(
+        area <= cost.cover_area,
+        "{name} seed {} floor {}: the patterns are {area:.4} x the cover's area (at most {})",
+        auto.seed,
+        options.min_ratio,
+        cost.cover_area
+    );
     patches.len()
 }
 
@@ -121,12 +190,12 @@ fn generated_covers_flatten_shrink_free() {
     for (name, points) in shapes {
         for (kind, patches) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
             let mesh = cover_of(&points, kind);
-            for options in floors() {
+            for (options, cost) in floors().into_iter().zip(GENERATED_COSTS) {
                 let auto = AutoOptions {
                     patches,
                     ..Default::default()
                 };
-                check_all_patches(&format!("{name} {kind:?}"), &mesh, &auto, &options);
+                check_all_patches(&format!("{name} {kind:?}"), &mesh, &auto, &options, cost);
             }
         }
     }
@@ -140,13 +209,13 @@ fn shared_mesh_patches_flatten_shrink_free() {
         for (kind, patches) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
             let mesh = cover_of(&model.points, kind);
             for seed in [0, 1, 2] {
-                for options in floors() {
+                for (options, cost) in floors().into_iter().zip(SHARED_COSTS) {
                     let auto = AutoOptions {
                         patches,
                         seed,
                         ..Default::default()
                     };
-                    check_all_patches(&format!("{file} {kind:?}"), &mesh, &auto, &options);
+                    check_all_patches(&format!("{file} {kind:?}"), &mesh, &auto, &options, cost);
                 }
             }
         }
