@@ -1,13 +1,14 @@
-//! CI's check of a recorded uncovering GIF against the test's report (`uncover.json`): one
-//! frame per iteration, each frame different from the one before, and the first showing the
-//! cover on (drawn over most of the object, as the report's coverage after the first
-//! iteration says); with `--verdict V`, the report's verdict is V (`success` or `stuck`).
+//! CI's check of a recorded uncovering video (GIF, or MP4 read through ffmpeg) against the
+//! test's report (`uncover.json`): one frame per iteration, each frame different from the one
+//! before, and the first showing the cover on (drawn over most of the object, as the report's
+//! coverage after the first iteration says); with `--verdict V`, the report's verdict is V
+//! (`success` or `stuck`); with `--size WxH` and `--fps F`, the video's frame size and rate.
 //!
-//! `cargo run --example check_video -- VIDEO.gif uncover.json [--verdict V] [--dump DIR]`
-//! prints what it measured (and with `--dump` writes the frames as PNGs to look at), and exits
-//! 1 when the video fails a check.
+//! `cargo run --example check_video -- VIDEO uncover.json [--verdict V] [--size WxH] [--fps F]
+//! [--dump DIR]` prints what it measured (and with `--dump` writes the frames as PNGs to look
+//! at), and exits 1 when the video fails a check.
 
-use std::process::ExitCode;
+use std::process::{Command, ExitCode};
 
 /// The view's background, as the recording's `ClearColor` sets it (sRGB bytes).
 const BACKGROUND: [u8; 3] = [41, 43, 48];
@@ -15,14 +16,21 @@ const BACKGROUND: [u8; 3] = [41, 43, 48];
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let (Some(video), Some(report)) = (args.first(), args.get(1)) else {
-        eprintln!("usage: check_video VIDEO.gif uncover.json [--verdict V] [--dump DIR]");
+        eprintln!(
+            "usage: check_video VIDEO uncover.json [--verdict V] [--size WxH] [--fps F] [--dump DIR]"
+        );
         return ExitCode::from(2);
     };
     let option = |name: &str| {
         let at = args.iter().position(|a| a == name)?;
         args.get(at + 1).map(String::as_str)
     };
-    match check(video, report, option("--verdict"), option("--dump")) {
+    let wanted = Wanted {
+        verdict: option("--verdict"),
+        size: option("--size"),
+        fps: option("--fps"),
+    };
+    match check(video, report, &wanted, option("--dump")) {
         Ok(summary) => {
             println!("{video}: {summary}");
             ExitCode::SUCCESS
@@ -34,8 +42,23 @@ fn main() -> ExitCode {
     }
 }
 
-/// Every frame of the GIF, RGBA, with its size.
-fn frames(path: &str) -> Result<(u16, u16, Vec<Vec<u8>>), String> {
+/// What the command line asks of the video besides the report's own checks.
+struct Wanted<'a> {
+    verdict: Option<&'a str>,
+    size: Option<&'a str>,
+    fps: Option<&'a str>,
+}
+
+/// A decoded video: its frames as RGBA, its size and its frame rate.
+struct Video {
+    width: u32,
+    height: u32,
+    fps: f64,
+    frames: Vec<Vec<u8>>,
+}
+
+/// Every frame of the GIF; its rate from the first frame's delay (the last one is held).
+fn read_gif(path: &str) -> Result<Video, String> {
     let file = std::fs::File::open(path).map_err(|e| format!("cannot open: {e}"))?;
     let mut options = gif::DecodeOptions::new();
     options.set_color_output(gif::ColorOutput::RGBA);
@@ -43,7 +66,7 @@ fn frames(path: &str) -> Result<(u16, u16, Vec<Vec<u8>>), String> {
         .read_info(file)
         .map_err(|e| format!("not a GIF: {e}"))?;
     let (width, height) = (decoder.width(), decoder.height());
-    let mut all = Vec::new();
+    let (mut frames, mut delay) = (Vec::new(), None);
     while let Some(frame) = decoder
         .read_next_frame()
         .map_err(|e| format!("bad GIF: {e}"))?
@@ -51,24 +74,84 @@ fn frames(path: &str) -> Result<(u16, u16, Vec<Vec<u8>>), String> {
         if (frame.width, frame.height, frame.left, frame.top) != (width, height, 0, 0) {
             return Err("a frame does not cover the whole picture".into());
         }
-        all.push(frame.buffer.to_vec());
+        delay.get_or_insert(frame.delay);
+        frames.push(frame.buffer.to_vec());
     }
-    Ok((width, height, all))
+    Ok(Video {
+        width: width.into(),
+        height: height.into(),
+        fps: 100.0 / delay.unwrap_or(0).max(1) as f64,
+        frames,
+    })
 }
 
-fn check(
-    video: &str,
-    report: &str,
-    verdict: Option<&str>,
-    dump: Option<&str>,
-) -> Result<String, String> {
+/// Every frame of the MP4, decoded by ffmpeg; its size and rate as ffprobe reads them.
+fn read_mp4(path: &str) -> Result<Video, String> {
+    let run = |program: &str, args: &[&str]| -> Result<Vec<u8>, String> {
+        let out = Command::new(program)
+            .args(args)
+            .output()
+            .map_err(|e| format!("cannot run {program}: {e}"))?;
+        if !out.status.success() {
+            return Err(format!(
+                "{program}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            ));
+        }
+        Ok(out.stdout)
+    };
+    let entries = "stream=width,height,r_frame_rate";
+    let probe = run(
+        "ffprobe",
+        &[
+            "-v",
+            "error",
+            "-select_streams",
+            "v:0",
+            "-show_entries",
+            entries,
+            "-of",
+            "csv=p=0",
+            path,
+        ],
+    )?;
+    let probe = String::from_utf8_lossy(&probe);
+    let fields: Vec<&str> = probe.trim().split(',').collect();
+    let [width, height, rate] = fields[..] else {
+        return Err(format!("ffprobe says {probe:?}"));
+    };
+    let number = |s: &str| {
+        s.parse::<f64>()
+            .map_err(|_| format!("ffprobe says {probe:?}"))
+    };
+    let (width, height) = (number(width)? as u32, number(height)? as u32);
+    let fps = match rate.split_once('/') {
+        Some((n, d)) => number(n)? / number(d)?.max(1.0),
+        None => number(rate)?,
+    };
+    let raw = run(
+        "ffmpeg",
+        &[
+            "-v", "error", "-i", path, "-f", "rawvideo", "-pix_fmt", "rgba", "-",
+        ],
+    )?;
+    let frame_bytes = (4 * width * height).max(1) as usize;
+    Ok(Video {
+        width,
+        height,
+        fps,
+        frames: raw.chunks(frame_bytes).map(<[u8]>::to_vec).collect(),
+    })
+}
+
+fn check(video: &str, report: &str, wanted: &Wanted, dump: Option<&str>) -> Result<String, String> {
     let text = std::fs::read_to_string(report).map_err(|e| format!("{report}: {e}"))?;
     let json: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| format!("{report}: {e}"))?;
     let reported = json["verdict"]
         .as_str()
         .ok_or("the report has no verdict")?;
-    if let Some(expected) = verdict
+    if let Some(expected) = wanted.verdict
         && reported != expected
     {
         return Err(format!("{report} says {reported}, not {expected}"));
@@ -82,13 +165,35 @@ fn check(
         .iter()
         .filter_map(|c| c.as_u64())
         .collect();
-    let (width, height, frames) = frames(video)?;
+    let Video {
+        width,
+        height,
+        fps,
+        frames,
+    } = if video.ends_with(".mp4") {
+        read_mp4(video)?
+    } else {
+        read_gif(video)?
+    };
+    if let Some(size) = wanted.size
+        && size != format!("{width}x{height}")
+    {
+        return Err(format!("{width}x{height} frames, not {size}"));
+    }
+    if let Some(rate) = wanted.fps {
+        let rate: f64 = rate
+            .parse()
+            .map_err(|_| format!("--fps {rate}: not a number"))?;
+        if (fps - rate).abs() > 0.01 * rate {
+            return Err(format!("{fps:.2} frames a second, not {rate}"));
+        }
+    }
     if let Some(dir) = dump {
         std::fs::create_dir_all(dir).map_err(|e| format!("{dir}: {e}"))?;
         for (k, rgba) in frames.iter().enumerate() {
             let frame = coverwright::video::Frame {
-                width: width as u32,
-                height: height as u32,
+                width,
+                height,
                 rgba: rgba.clone(),
             };
             coverwright::video::write_png(
@@ -129,8 +234,9 @@ fn check(
         ));
     }
     Ok(format!(
-        "{reported}: {} frames of {width}×{height} for {iterations} iterations, each different \
-         from the last; the first {:.0}% drawn with {:.0}% of the coverage on",
+        "{reported}: {} frames of {width}×{height} at {fps:.1} a second for {iterations} \
+         iterations, each different from the last; the first {:.0}% drawn with {:.0}% of the \
+         coverage on",
         frames.len(),
         100.0 * first_drawn,
         100.0 * kept

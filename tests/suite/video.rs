@@ -99,25 +99,48 @@ fn frames_go_to_numbered_pngs() {
     assert_eq!(names, ["frame_00001.png", "frame_00002.png"]);
 }
 
+/// Set (to anything) where ffmpeg must be installed, as in CI: the MP4 test then has to write
+/// a real video instead of checking the error that says ffmpeg is missing.
+const REQUIRE_FFMPEG: &str = "COVERWRIGHT_REQUIRE_FFMPEG";
+
 #[test]
-fn mp4_needs_ffmpeg_and_says_so() {
+fn mp4_is_written_through_ffmpeg_or_says_it_needs_it() {
     let out = tempdir().join("test.mp4");
     let has_ffmpeg = std::process::Command::new("ffmpeg")
         .arg("-version")
         .output()
         .is_ok();
-    // An odd side too (a window's view can be any size).
+    assert!(
+        has_ffmpeg || std::env::var_os(REQUIRE_FFMPEG).is_none(),
+        "{REQUIRE_FFMPEG} is set, and ffmpeg is not installed"
+    );
+    // An odd side too (a window's view can be any size): H.264 keeps the even part.
     match VideoWriter::create(&out, 63, 47, 10) {
         Ok(mut writer) => {
             assert!(has_ffmpeg);
-            writer.push(&frame(0).crop([0, 0, 63, 47])).unwrap();
+            for at in [0, 20, 40] {
+                writer.push(&frame(at).crop([0, 0, 63, 47])).unwrap();
+            }
             writer.finish().unwrap();
-            assert!(std::fs::metadata(&out).unwrap().len() > 0);
+            // Read back by ffprobe: three frames of 62 x 46 at 10 a second.
+            let probe = std::process::Command::new("ffprobe")
+                .args(["-v", "error", "-select_streams", "v:0", "-count_frames"])
+                .args([
+                    "-show_entries",
+                    "stream=width,height,r_frame_rate,nb_read_frames",
+                ])
+                .args(["-of", "csv=p=0"])
+                .arg(&out)
+                .output()
+                .expect("ffprobe comes with ffmpeg");
+            let probe = String::from_utf8_lossy(&probe.stdout);
+            assert_eq!(probe.trim(), "62,46,10/1,3", "ffprobe reads {probe:?}");
         }
         Err(e) => {
             assert!(!has_ffmpeg, "{e}");
             assert!(matches!(e, VideoError::NoFfmpeg(_)));
             assert!(e.to_string().contains("ffmpeg"), "{e}");
+            assert!(!out.exists(), "nothing is written without ffmpeg");
         }
     }
 }
