@@ -127,8 +127,9 @@ fn base64(bytes: &[u8]) -> String {
     out
 }
 
-/// A glTF document with the box under a node translated by (100, 0, 0) and scaled by 2, plus
-/// its binary buffer.
+/// A glTF document with two meshes of the box: one under a node translated by (100, 0, 0)
+/// whose child scales it by 2, the other turned a quarter about y (x to -z) and moved by
+/// (0, 0, -50); plus its binary buffer.
 fn gltf_parts(m: &TriMesh, uri: Option<String>) -> (String, Vec<u8>) {
     let mut bin = Vec::new();
     for p in &m.positions {
@@ -145,9 +146,11 @@ fn gltf_parts(m: &TriMesh, uri: Option<String>) -> (String, Vec<u8>) {
     }
     let uri = uri.map_or(String::new(), |u| format!(r#","uri":"{u}""#));
     let json = format!(
-        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],
-"nodes":[{{"children":[1],"translation":[100,0,0]}},{{"mesh":0,"scale":[2,2,2]}}],
-"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}}],
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0,2]}}],
+"nodes":[{{"children":[1],"translation":[100,0,0]}},{{"mesh":0,"scale":[2,2,2]}},
+{{"mesh":1,"rotation":[0,0.70710678,0,0.70710678],"translation":[0,0,-50]}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}},
+{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}}],
 "buffers":[{{"byteLength":{len}{uri}}}],
 "bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":{index_offset}}},{{"buffer":0,"byteOffset":{index_offset},"byteLength":{ilen}}}],
 "accessors":[{{"bufferView":0,"componentType":5126,"count":{n},"type":"VEC3","min":[0,0,0],"max":[30,20,10]}},
@@ -292,11 +295,35 @@ fn gltf_applies_node_transforms_and_metres() {
         let model = load(&dir, name, &bytes, &LoadOptions::default());
         assert_eq!(model.format, format);
         assert_eq!(model.unit, Unit::M, "glTF is in metres");
-        let b = model.bbox();
-        // x: (0..30)·2 + 100 = 100..160 m; in millimetres.
-        assert_eq!(b.min, Vec3::new(100_000.0, 0.0, 0.0), "{name}");
-        assert_eq!(b.max, Vec3::new(160_000.0, 40_000.0, 20_000.0), "{name}");
-        assert_eq!(model.triangles.len(), 12);
+        // Each mesh where its nodes put it, in millimetres: the first at x (0..30)·2 + 100 =
+        // 100..160 m; the second turned (x 0..10 m from its z, z -30..0 from its x) and moved.
+        let box_of = |triangles: &[[u32; 3]]| {
+            let corners = triangles
+                .iter()
+                .flatten()
+                .map(|&v| model.points[v as usize]);
+            Aabb::of(&corners.collect::<Vec<_>>()).unwrap()
+        };
+        assert_eq!(model.triangles.len(), 24, "{name}: both meshes");
+        let (first, second) = model.triangles.split_at(12);
+        let near = |a: Vec3, b: Vec3| (a - b).abs().max_element() < 0.1;
+        for (got, min, max) in [
+            (
+                box_of(first),
+                Vec3::new(100e3, 0.0, 0.0),
+                Vec3::new(160e3, 40e3, 20e3),
+            ),
+            (
+                box_of(second),
+                Vec3::new(0.0, 0.0, -80e3),
+                Vec3::new(10e3, 20e3, -50e3),
+            ),
+        ] {
+            assert!(
+                near(got.min, min) && near(got.max, max),
+                "{name}: {got:?}, not {min}..{max}"
+            );
+        }
     }
 }
 

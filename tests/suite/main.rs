@@ -11,6 +11,7 @@ mod loading;
 mod openings;
 mod pattern;
 mod pipeline;
+mod saving;
 mod segment;
 mod shapes;
 mod shared_meshes;
