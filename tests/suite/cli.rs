@@ -933,3 +933,114 @@ fn a_play_over_a_tenth_of_the_thinnest_side_is_warned_about() {
     assert!(run.status.success(), "{}", stderr(&run));
     assert!(!stderr(&run).contains("warning"), "{}", stderr(&run));
 }
+
+/// The README's walk through the demo, through the command line: 30% of one seam of the left
+/// end is stuck, every seam of the left end comes out; `export` then draws that opening (the
+/// one `uncover` recorded last) as hems, and `--format pdf` tiles the pattern onto the pages
+/// `--paper` names.
+#[test]
+fn the_demo_openings_and_their_export_hold_through_the_cli() {
+    use coverwright::pattern::pdf::{MARGIN_MM, OVERLAP_MM};
+    let dir = temp_dir("walkthrough");
+    let design_dir = design_demo(&dir.join("camera"), &[]);
+    let d = design_dir.to_str().unwrap();
+    let uncover = |open: &[&str]| {
+        let mut args = vec!["uncover", d];
+        open.iter().for_each(|o| args.extend(["--open", o]));
+        let out = coverwright(&args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        read_json(&design_dir.join("uncover.json"))["verdict"].clone()
+    };
+    let left_end = ["0", "4", "5", "6"];
+    assert_eq!(uncover(&["0:0.3"]), "stuck");
+    assert_eq!(uncover(&left_end), "success");
+
+    // Hems exactly where the opening is: no stitch run of an open seam is left, and the
+    // pieces on either side of them, and only those, have hems.
+    let svg_path = dir.join("pattern.svg");
+    let export = |extra: &[&str], out: &Path| {
+        let mut args = vec!["export", d, "--sheet-width", "400", "--out"];
+        args.push(out.to_str().unwrap());
+        args.extend(extra);
+        let run = coverwright(&args);
+        assert!(run.status.success(), "{}", stderr(&run));
+    };
+    export(&[], &svg_path);
+    let svg = std::fs::read_to_string(&svg_path).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let report = read_json(&design_dir.join("report.json"));
+    let open_seams: Vec<&str> = left_end.to_vec();
+    let mut beside: Vec<String> = report["seams"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| open_seams.contains(&s["id"].to_string().as_str()))
+        .flat_map(|s| {
+            s["patches"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| p.to_string())
+        })
+        .collect();
+    beside.sort();
+    beside.dedup();
+    let mut hemmed = Vec::new();
+    for piece in doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("piece"))
+    {
+        let runs: Vec<_> = piece
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("stitch"))
+            .collect();
+        for run in &runs {
+            let seam = run.attribute("data-seam").unwrap_or("");
+            assert!(
+                run.attribute("data-kind") == Some("hem") || !open_seams.contains(&seam),
+                "open seam {seam} is still sewn on piece {:?}",
+                piece.attribute("id")
+            );
+        }
+        if runs.iter().any(|r| r.attribute("data-kind") == Some("hem")) {
+            hemmed.push(piece.attribute("data-patch").unwrap().to_string());
+        }
+    }
+    hemmed.sort();
+    assert_eq!(hemmed, beside, "hems on the pieces beside the opening");
+
+    // PDF, asked by --format whatever the extension says, on the pages --paper names: as
+    // many as the drawing (the SVG's size) needs across and down, each the paper's size.
+    let size = |attribute: &str| {
+        let text = doc.root_element().attribute(attribute).unwrap();
+        text.trim_end_matches("mm").parse::<f64>().unwrap()
+    };
+    let drawing = glam::DVec2::new(size("width"), size("height"));
+    for (paper, page) in [
+        ("a4", Some(glam::DVec2::new(210.0, 297.0))),
+        ("letter", Some(glam::DVec2::new(215.9, 279.4))),
+        ("none", None),
+    ] {
+        let out = dir.join(format!("pattern-{paper}.print"));
+        export(&["--format", "pdf", "--paper", paper], &out);
+        let pages = crate::pattern::page_sizes_mm(&std::fs::read(&out).unwrap());
+        let expected = match page {
+            Some(page) => {
+                let window = page - glam::DVec2::splat(2.0 * MARGIN_MM);
+                let need = |extent: f64, w: f64| {
+                    (((extent - OVERLAP_MM) / (w - OVERLAP_MM)).ceil() as usize).max(1)
+                };
+                need(drawing.x, window.x) * need(drawing.y, window.y)
+            }
+            None => 1,
+        };
+        assert_eq!(pages.len(), expected, "{paper}: {} pages", pages.len());
+        let page = page.unwrap_or(drawing);
+        for mm in pages {
+            assert!(
+                (mm - page).abs().max_element() < 0.5,
+                "{paper}: a page of {mm} mm"
+            );
+        }
+    }
+}

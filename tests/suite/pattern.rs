@@ -428,30 +428,9 @@ fn the_pdf_tiles_onto_pages_at_true_scale() {
         // Every part of the drawing lands on some page's window.
         assert!(across as f64 * (window.x - OVERLAP_MM) + OVERLAP_MM >= drawing.x);
         assert!(down as f64 * (window.y - OVERLAP_MM) + OVERLAP_MM >= drawing.y);
-        let bytes = to_pdf(&p, paper);
-        let doc = lopdf::Document::load_mem(&bytes).expect("the PDF parses");
-        let pages = doc.get_pages();
+        let pages = page_sizes_mm(&to_pdf(&p, paper));
         assert_eq!(pages.len(), across * down, "{paper:?}");
-        for &id in pages.values() {
-            let media = doc
-                .get_object(id)
-                .unwrap()
-                .as_dict()
-                .unwrap()
-                .get(b"MediaBox")
-                .unwrap();
-            let size: Vec<f64> = media
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|v| {
-                    v.as_float()
-                        .map(f64::from)
-                        .or_else(|_| v.as_i64().map(|i| i as f64))
-                        .unwrap()
-                })
-                .collect();
-            let mm = DVec2::new(size[2], size[3]) * 25.4 / 72.0;
+        for mm in pages {
             assert!(
                 (mm - page).abs().max_element() < 0.01,
                 "{paper:?} page is {mm} mm"
@@ -459,8 +438,27 @@ fn the_pdf_tiles_onto_pages_at_true_scale() {
         }
     }
     // Unpaged: one page the size of the drawing.
-    let doc = lopdf::Document::load_mem(&to_pdf(&p, Paper::None)).unwrap();
-    assert_eq!(doc.get_pages().len(), 1);
+    assert_eq!(page_sizes_mm(&to_pdf(&p, Paper::None)).len(), 1);
+}
+
+/// The size of each page of the PDF `bytes` in millimetres, from its media box.
+pub fn page_sizes_mm(bytes: &[u8]) -> Vec<DVec2> {
+    let doc = lopdf::Document::load_mem(bytes).expect("the PDF parses");
+    let number = |v: &lopdf::Object| {
+        v.as_float()
+            .map(f64::from)
+            .or_else(|_| v.as_i64().map(|i| i as f64))
+            .unwrap()
+    };
+    doc.get_pages()
+        .values()
+        .map(|&id| {
+            let page = doc.get_object(id).unwrap().as_dict().unwrap();
+            let media = page.get(b"MediaBox").unwrap().as_array().unwrap();
+            let size: Vec<f64> = media.iter().map(number).collect();
+            DVec2::new(size[2] - size[0], size[3] - size[1]) * 25.4 / 72.0
+        })
+        .collect()
 }
 
 /// No two cut outlines overlap.
