@@ -317,12 +317,29 @@ fn design_makes_symmetric_patches_or_says_why_not() {
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let design = coverwright::project::Design::open(&out_dir.join("design.json")).unwrap();
-    let mirror = design
-        .segmentation
-        .unwrap()
-        .mirror
-        .expect("the mirror plane is saved");
+    let saved = design.segmentation.unwrap();
+    let mirror = saved.mirror.expect("the mirror plane is saved");
     assert_eq!((mirror.axis, mirror.offset), (0, 0.0));
+    // And the patches written are mirror images: the cover it wrote, with the saved labels.
+    let options = coverwright::mesh::io::LoadOptions {
+        unit: Some(coverwright::mesh::io::Unit::Mm),
+        up: coverwright::mesh::io::UpAxis::Y,
+    };
+    let cover = coverwright::mesh::io::load(&out_dir.join("cover.obj"), &options).unwrap();
+    let cover = coverwright::mesh::TriMesh {
+        positions: cover.points,
+        faces: cover.triangles,
+    };
+    assert_eq!(saved.labels.len(), cover.faces.len());
+    let segmentation = coverwright::segment::Segmentation {
+        labels: saved.labels,
+    };
+    let agreement = crate::segment::mirror_agreement(&cover, &segmentation, &mirror);
+    assert!(
+        agreement > 0.95,
+        "only {:.1}% of the area mirrors onto one patch",
+        100.0 * agreement
+    );
     // The demo camera has no mirror plane: a clear error, exit 2.
     let out = coverwright(&[
         "design",

@@ -491,7 +491,7 @@ fn symmetric_model() -> cover::CoverGeometry {
 /// The share of the area whose mirror image lies in the patch its own patch mirrors onto
 /// most: 1 for a perfectly symmetric segmentation. Computed by pairing each face with the
 /// face nearest its mirror image.
-fn mirror_agreement(
+pub fn mirror_agreement(
     mesh: &TriMesh,
     segmentation: &Segmentation,
     mirror: &coverwright::segment::symmetry::Mirror,
