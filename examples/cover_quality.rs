@@ -11,7 +11,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let models = common::models(&args);
     println!(
-        "| model | cover | vertices | min angle | >=30 deg | <15 deg (not at a corner) | edge CV | hull distance / diagonal |"
+        "| model | cover | vertices | min angle | >=30 deg | <15 deg (not beside two close corners) | edge CV | hull distance / diagonal |"
     );
     println!("|---|---|---:|---:|---:|---:|---:|---:|");
     for (name, points) in models {
@@ -32,12 +32,18 @@ fn main() {
             let slivers: Vec<usize> = (0..g.faces.len())
                 .filter(|&f| (0..3).any(|i| corner_angle(g.triangle(f), i).to_degrees() < 15.0))
                 .collect();
+            // Excused: a triangle with two corners G keeps fixed closer than half an edge.
+            let corner = |v: u32| geometry.guide.kinds[v as usize] == VertexKind::Corner;
+            let half_edge = 0.5 * g.mean_edge_length();
             let free_slivers = slivers
                 .iter()
                 .filter(|&&f| {
-                    g.faces[f]
-                        .iter()
-                        .all(|&v| geometry.guide.kinds[v as usize] != VertexKind::Corner)
+                    let face = g.faces[f];
+                    !(0..3).any(|i| {
+                        let (a, b) = (face[i], face[(i + 1) % 3]);
+                        let close = g.positions[a as usize].distance(g.positions[b as usize]);
+                        close < half_edge && corner(a) && corner(b)
+                    })
                 })
                 .count();
             let diagonal = Aabb::of(&points).map_or(1.0, |b| b.diagonal());

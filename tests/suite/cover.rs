@@ -190,18 +190,27 @@ fn check_quality(
             .iter()
             .any(|&h| (h - p).length() <= 1e-5 * diagonal)
     };
+    // An angle under 15 degrees is excused only on a triangle with an edge shorter than half
+    // G's mean edge whose two ends sit on hull vertices: two hull corners that close, which G
+    // keeps, leave every triangle on that edge a needle or a cap.
+    let half_edge = 0.5 * g.mean_edge_length();
     let slivers = (0..g.faces.len())
         .filter(|&f| (0..3).any(|i| corner_angle(g.triangle(f), i).to_degrees() < 15.0))
         .filter(|&f| {
-            !g.faces[f]
-                .iter()
-                .any(|&v| on_hull_vertex(g.positions[v as usize]))
+            let face = g.faces[f];
+            !(0..3).any(|i| {
+                let [a, b] = [face[i], face[(i + 1) % 3]].map(|v| g.positions[v as usize]);
+                a.distance(b) < half_edge && on_hull_vertex(a) && on_hull_vertex(b)
+            })
         })
         .count();
     if slivers > 0 {
         fail(
             "min angle",
-            format!("{slivers} triangles have an angle under 15 degrees away from any hull corner"),
+            format!(
+                "{slivers} triangles have an angle under 15 degrees without two hull corners \
+                 closer than half an edge"
+            ),
         );
     }
     let q = metrics::quality(g);
