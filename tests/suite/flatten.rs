@@ -345,10 +345,13 @@ fn lscm_shortens_edges_that_shrink_free_keeps() {
     );
     assert!(lscm.report.shortened_edges > 0);
     assert!(s.min_ratio >= PAPER_MIN_RATIO);
+    // Recomputed from the pattern, and as the report gives it.
+    let area = l.area_2d / l.area_3d;
     assert!(
-        (lscm.report.area_ratio - 1.0).abs() < 1e-6,
-        "LSCM is scaled to the area"
+        (area - 1.0).abs() < 1e-6,
+        "LSCM is scaled to the area: {area}"
     );
+    assert!((lscm.report.area_ratio - area).abs() < 1e-9);
     // The history starts with the shortened edges of the ARAP start and ends at none.
     assert_eq!(shrink_free.report.history.last(), Some(&0));
 }
