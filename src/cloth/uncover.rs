@@ -70,7 +70,9 @@ pub struct UncoverParams {
 }
 
 impl UncoverParams {
-    /// The paper's test as tuned on the shared meshes (the default).
+    /// The default: the paper's step (half an edge) and stuck window (10 iterations); the rest
+    /// chosen on generated shapes and the demo (`examples/uncover_calibration --set`, the
+    /// README's "How the defaults were chosen"), never on the shared meshes, which test them.
     pub const STANDARD: UncoverParams = UncoverParams {
         step: 0.5,
         stuck_window: 10,
