@@ -1,6 +1,7 @@
 //! CI's check of a recorded uncovering video (GIF, or MP4 read through ffmpeg) against the
-//! test's report (`uncover.json`): one frame per iteration, each frame different from the one
-//! before, and the first showing the cover on (drawn over most of the object, as the report's
+//! test's report (`uncover.json`): one frame per iteration, each frame's picture (below the
+//! caption) different from the one before and a good part of it changed from the first to the
+//! last (the cover coming off), and the first showing the cover on (drawn over most of the object, as the report's
 //! coverage after the first iteration says); with `--verdict V`, the report's verdict is V
 //! (`success` or `stuck`); with `--size WxH` and `--fps F`, the video's frame size and rate.
 //!
@@ -12,6 +13,12 @@ use std::process::{Command, ExitCode};
 
 /// The view's background, as the recording's `ClearColor` sets it (sRGB bytes).
 const BACKGROUND: [u8; 3] = [41, 43, 48];
+/// The caption is stamped over the top this share of each frame (two lines at a 24th of the
+/// height, `Frame::stamp`).
+const CAPTION_BAND: f64 = 0.2;
+/// The least share of the picture below the caption that changes from the first frame to the
+/// last: the cover coming off the object.
+const MIN_CHANGE: f64 = 0.02;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -208,9 +215,39 @@ fn check(video: &str, report: &str, wanted: &Wanted, dump: Option<&str>) -> Resu
             frames.len()
         ));
     }
-    let same = frames.windows(2).filter(|w| w[0] == w[1]).count();
+    // Below the caption band (which differs on every frame, as it counts the iterations):
+    // the picture itself moves from each frame to the next, and the cover, coming off,
+    // changes a good part of it between the first frame and the last.
+    let below = (CAPTION_BAND * height as f64) as usize * width as usize * 4;
+    let changed = |a: &[u8], b: &[u8]| {
+        let (a, b) = (&a[below.min(a.len())..], &b[below.min(b.len())..]);
+        let differs = |(p, q): (&[u8], &[u8])| {
+            (0..3)
+                .map(|c| (p[c] as i32 - q[c] as i32).abs())
+                .sum::<i32>()
+                > 30
+        };
+        a.chunks(4)
+            .zip(b.chunks(4))
+            .filter(|&pq| differs(pq))
+            .count() as f64
+            / (a.len() / 4).max(1) as f64
+    };
+    let same = frames
+        .windows(2)
+        .filter(|w| changed(&w[0], &w[1]) == 0.0)
+        .count();
     if same > 0 {
-        return Err(format!("{same} frames repeat the one before"));
+        return Err(format!(
+            "{same} frames repeat the picture of the one before"
+        ));
+    }
+    let came_off = changed(&frames[0], &frames[frames.len() - 1]);
+    if came_off < MIN_CHANGE {
+        return Err(format!(
+            "the first and the last frame differ in only {:.1}% of the picture",
+            100.0 * came_off
+        ));
     }
     let drawn = |rgba: &[u8]| {
         let differs = |p: &[u8]| {
@@ -235,9 +272,10 @@ fn check(video: &str, report: &str, wanted: &Wanted, dump: Option<&str>) -> Resu
     }
     Ok(format!(
         "{reported}: {} frames of {width}×{height} at {fps:.1} a second for {iterations} \
-         iterations, each different from the last; the first {:.0}% drawn with {:.0}% of the \
-         coverage on",
+         iterations, each picture different from the last and {:.0}% of it changed from the \
+         first to the last; the first {:.0}% drawn with {:.0}% of the coverage on",
         frames.len(),
+        100.0 * came_off,
         100.0 * first_drawn,
         100.0 * kept
     ))

@@ -5,7 +5,6 @@
 //! before and after, the largest judged strain and the time. Each argument is `FILE`,
 //! `FILE:UNIT` or `FILE:UNIT:UP`.
 
-use coverwright::cloth::uncover::Verdict;
 use std::time::Instant;
 
 mod common;
@@ -26,24 +25,9 @@ fn main() {
             let started = Instant::now();
             // As users get it: the CLI's defaults and 60 ticks of relaxation, then the cut.
             let test = s.test_as_users_get_it(&opening);
-            let verdict = test.verdict.expect("verdict");
             let ms = started.elapsed().as_secs_f64() * 1000.0;
-            let covered = &test.covered_history;
-            let strain = test.strain_history.iter().fold(0.0f32, |a, &b| a.max(b));
-            println!(
-                "| {name} | {what} | {:.0} | {} | {} | {} | {} → {} of {} | {:+.1}% | {ms:.0} |",
-                opening.length_mm,
-                match verdict {
-                    Verdict::Success => "success".to_string(),
-                    Verdict::Stuck(reason) => format!("stuck: {reason}"),
-                },
-                test.iterations(),
-                test.ticks,
-                covered[0],
-                covered[covered.len() - 1],
-                test.ray_count(),
-                100.0 * strain
-            );
+            let cells = openings::table_cells(&opening, &test).join(" | ");
+            println!("| {name} | {what} | {cells} | {ms:.0} |");
         }
     }
 }

@@ -5,8 +5,8 @@
 
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
-use coverwright::cloth::relax::RelaxParams;
-use coverwright::cloth::uncover::{Uncover, UncoverParams, test_cover};
+use coverwright::cloth::relax::{Contact, Hull, RelaxParams, relax_outside};
+use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, test_cover};
 use coverwright::cover::{self, CoverGeometry, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
 use coverwright::mesh::{TriMesh, sorted_edge};
@@ -128,31 +128,71 @@ impl Sewn {
         run.expect("the test runs").0
     }
 
-    /// The same test, watched: before every tick and at the end, the iterations run so far
-    /// and the cloth's largest strain, recomputed from its positions and the rest triangles
+    /// The same test, watched: run step by step as [`Uncover::step`] runs it, and before each
+    /// step the cloth's largest strain, recomputed from its positions and the rest triangles
     /// of its faces (an edge on a seam takes the shorter of its two pieces' lengths, as it
-    /// would stretch first). Returns the test, the cut cloth and that record.
-    pub fn watched_as_users_get_it(
-        &self,
-        opening: &Opening,
-    ) -> (Uncover, Cloth, Vec<(usize, f32)>) {
+    /// would stretch first), and whether the step's advance moved the opening, seen from the
+    /// positions. Returns the test, the cut cloth and that record, one entry per tick; the
+    /// verdict is checked to be the plain test's.
+    pub fn watched_as_users_get_it(&self, opening: &Opening) -> (Uncover, Cloth, Vec<Watched>) {
+        let (params, relaxation) = (UncoverParams::default(), RelaxParams::default());
+        let guide = &self.geometry.guide.mesh;
+        let hull = Hull::new(guide).expect("G");
+        let (mut cloth, mut contact) = (self.cloth.clone(), Contact::default());
+        for _ in 0..PREVIEW_TICKS {
+            relax_outside(&mut cloth, &relaxation, &hull, &mut contact);
+        }
+        let mut test = Uncover::new(&mut cloth, opening, guide).expect("the test starts");
+        contact.follow_cut(&test.origin);
         let mut record = Vec::new();
-        let (test, cloth) = test_cover(
-            self.cloth.clone(),
-            &self.geometry.guide.mesh,
-            opening,
-            PREVIEW_TICKS,
-            &UncoverParams::default(),
-            &RelaxParams::default(),
-            |test, cloth| {
-                record.push((test.iterations(), largest_strain(cloth)));
-                true
-            },
-        )
-        .expect("the test runs");
-        record.push((test.iterations(), largest_strain(&cloth)));
+        while test.verdict.is_none() {
+            let (before, strain) = (cloth.positions.clone(), largest_strain(&cloth));
+            test.advance_opening(&mut cloth, &hull, &params);
+            let advanced = cloth.positions != before;
+            record.push(Watched { strain, advanced });
+            test.drag(&mut cloth, &params);
+            relax_outside(&mut cloth, &relaxation, &hull, &mut contact);
+            test.detect(&cloth, &params, &relaxation)
+                .expect("a verdict");
+        }
+        let plain = self.test_as_users_get_it(opening);
+        assert_eq!(test.verdict, plain.verdict, "the steps are the test's");
         (test, cloth, record)
     }
+}
+
+/// The README uncovering table's cells for `test` of `opening`, after the model and the
+/// opening's name: length (mm), verdict, iterations, ticks, covered before → after, and the
+/// largest judged strain.
+pub fn table_cells(opening: &Opening, test: &Uncover) -> [String; 6] {
+    let covered = &test.covered_history;
+    let strain = test.strain_history.iter().fold(0.0f32, |a, &b| a.max(b));
+    let verdict = match test.verdict {
+        Some(Verdict::Success) => "success".to_string(),
+        Some(Verdict::Stuck(reason)) => format!("stuck: {reason}"),
+        None => "none".to_string(),
+    };
+    [
+        format!("{:.0}", opening.length_mm),
+        verdict,
+        test.iterations().to_string(),
+        test.ticks.to_string(),
+        format!(
+            "{} → {} of {}",
+            covered[0],
+            covered[covered.len() - 1],
+            test.ray_count()
+        ),
+        format!("{:+.1}%", 100.0 * strain),
+    ]
+}
+
+/// One tick of a watched test: the largest strain before it, and whether it moved the opening.
+pub struct Watched {
+    /// The cloth's largest strain before the tick.
+    pub strain: f32,
+    /// Whether the tick's advance moved any vertex.
+    pub advanced: bool,
 }
 
 /// The largest strain of any face's edge in `cloth`: its length over its length in the

@@ -3,7 +3,7 @@
 //! the ECS gives the plain function's result bit for bit and announces it; pause and step.
 
 use crate::common::*;
-use crate::openings::{Sewn, sewn, whole};
+use crate::openings::{Sewn, Watched, sewn, whole};
 use bevy::prelude::*;
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::OpenSeam;
@@ -49,10 +49,10 @@ impl Sewn {
 /// What every finished test must show: no NaN, coverage that never rises by more than noise
 /// (2% of G's vertices between iterations: rays along the opening's rim graze the cloth's
 /// edge and flip with the slightest move), and, when it succeeded, a cloth that never
-/// stretched past the limit: at every tick after which the opening went on, the largest
-/// strain recomputed from the cloth (`watch`, from [`Sewn::watched_as_users_get_it`]) was
-/// within it.
-fn check_sound(name: &str, test: &Uncover, cloth: &Cloth, watch: &[(usize, f32)]) {
+/// stretched past the limit: no tick moved the opening (seen from the positions, `watch`,
+/// from [`Sewn::watched_as_users_get_it`]) while the largest strain recomputed from the cloth
+/// was past it.
+fn check_sound(name: &str, test: &Uncover, cloth: &Cloth, watch: &[Watched]) {
     let noise = test.ray_count() / 50;
     assert!(
         cloth.positions.iter().all(|p| p.is_finite()),
@@ -67,13 +67,14 @@ fn check_sound(name: &str, test: &Uncover, cloth: &Cloth, watch: &[(usize, f32)]
     }
     if test.verdict == Some(Verdict::Success) {
         let limit = UncoverParams::default().strain_limit(&RelaxParams::default());
-        assert_eq!(watch.last().map(|w| w.0), Some(test.iterations()));
-        for (tick, w) in watch.windows(2).enumerate() {
-            let ((before, _), (after, strain)) = (w[0], w[1]);
+        let advances = watch.iter().filter(|w| w.advanced).count();
+        assert!(advances > 0, "{name}: came out without the opening moving");
+        for (tick, w) in watch.iter().enumerate() {
             assert!(
-                after == before || strain <= limit,
-                "{name}: the opening went on after tick {tick} with the cloth stretched \
-                 {strain:.4} (limit {limit})"
+                !w.advanced || w.strain <= limit,
+                "{name}: the opening moved at tick {tick} with the cloth stretched {:.4} \
+                 (limit {limit})",
+                w.strain
             );
         }
     }
@@ -154,18 +155,10 @@ fn an_opening_too_small_to_pass_is_stuck() {
     );
 }
 
-/// The verdict as the README's table writes it.
-fn verdict_text(verdict: Option<Verdict>) -> String {
-    match verdict {
-        Some(Verdict::Success) => "success".into(),
-        Some(Verdict::Stuck(reason)) => format!("stuck: {reason}"),
-        None => "none".into(),
-    }
-}
-
 /// Every row of the README's uncovering table, as users get the test: the opening has the
-/// length the row gives, and the verdict. The demo camera's rows always; the shared meshes'
-/// where this checkout has them.
+/// length the row gives, the verdict, the iterations and ticks, the covered counts and the
+/// largest strain (all but the time). The demo camera's rows always; the shared meshes' where
+/// this checkout has them.
 #[test]
 fn every_row_of_the_readme_uncovering_table_holds() {
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
@@ -201,13 +194,13 @@ fn every_row_of_the_readme_uncovering_table_holds() {
             let cells: Vec<&str> = line.split('|').map(str::trim).collect();
             let name = format!("{model}, {}", cells[2]);
             let opening = s.opening(&openings[cells[2]](&s));
-            let length = format!("{:.0}", opening.length_mm);
             let test = sound_verdict(&name, &s, &openings[cells[2]](&s));
-            let verdict = verdict_text(test.verdict);
-            if length != cells[3] || verdict != cells[4] {
+            let measured = crate::openings::table_cells(&opening, &test);
+            if measured[..] != cells[3..9] {
                 failures.push(format!(
-                    "{name}: {length} mm, {verdict} (the README: {} mm, {})",
-                    cells[3], cells[4]
+                    "{name}: {} (the README: {})",
+                    measured.join(" | "),
+                    cells[3..9].join(" | ")
                 ));
             }
             checked += 1;
