@@ -63,8 +63,11 @@ pub fn whole(seam: &Seam) -> OpenSeam {
     }
 }
 
+/// An opening of a sewn cover, picked among its seams.
+pub type PickOpening = fn(&Sewn) -> Vec<OpenSeam>;
+
 /// The openings of the README's uncovering table, by the names it gives them.
-pub const TABLE_OPENINGS: [(&str, fn(&Sewn) -> Vec<OpenSeam>); 4] = [
+pub const TABLE_OPENINGS: [(&str, PickOpening); 4] = [
     ("around the top patch", Sewn::around_top),
     ("around the two highest patches", |s| s.around_highest(2)),
     ("half the seams", Sewn::half),

@@ -163,7 +163,7 @@ fn an_opening_too_small_to_pass_is_stuck() {
 fn every_row_of_the_readme_uncovering_table_holds() {
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
         .expect("README.md");
-    let openings: std::collections::HashMap<&str, fn(&Sewn) -> Vec<OpenSeam>> =
+    let openings: std::collections::HashMap<&str, crate::openings::PickOpening> =
         crate::openings::TABLE_OPENINGS.into_iter().collect();
     // Rows: | model | opening | length (mm) | verdict | iterations | ...
     let mut rows: Vec<(String, Vec<String>)> = Vec::new();
