@@ -111,7 +111,7 @@ fn bench_tick(c: &mut Criterion) {
                 PREVIEW_TICKS,
                 &uncover_params,
                 &params,
-                |_, _| true,
+                |_| true,
             );
             test.expect("verdict").0.verdict
         })

@@ -123,12 +123,7 @@ pub(super) fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &P
     write_mesh("cover.obj", &geometry.target)?;
     write_svg(&out.join("pattern.svg"), &pattern)?;
     let mut patch_reports = Vec::with_capacity(patterns.patches.len());
-    for ((patch, mesh), flat) in patterns
-        .patches
-        .iter()
-        .zip(&patterns.meshes)
-        .zip(&patterns.flats)
-    {
+    for (patch, mesh, flat) in patterns.each() {
         write_mesh(&format!("patches/patch-{}.obj", patch.id.0), mesh)?;
         let flat_file = out.join(format!("patches/patch-{}.flat.obj", patch.id.0));
         write_pattern_obj(&flat_file, &flat.uv, &mesh.faces)

@@ -74,11 +74,8 @@ impl Cloth {
         patterns: &crate::flatten::Patterns,
     ) -> Result<Cloth, SewError> {
         let pieces: Vec<SewnPiece> = patterns
-            .patches
-            .iter()
-            .zip(&patterns.meshes)
-            .zip(&patterns.flats)
-            .map(|((patch, mesh), flat)| SewnPiece {
+            .each()
+            .map(|(patch, mesh, flat)| SewnPiece {
                 faces: &patch.faces,
                 local_faces: &mesh.faces,
                 uv: &flat.uv,

@@ -734,8 +734,7 @@ fn keep_largest_piece(cloth: &mut Cloth) -> Vec<u32> {
 
 /// The whole uncovering test on a freshly sewn `cloth`, as plain functions: it relaxes
 /// against G (`guide`) for `preview_ticks` ticks, is cut along `opening`, and is pulled off
-/// tick by tick while `keep_going` (shown the test and the cut cloth before each tick) says
-/// so, to a verdict.
+/// tick by tick while `keep_going` (shown the test before each tick) says so, to a verdict.
 /// The same steps as the simulation's systems, so the same verdict: what the window runs in
 /// the background whenever the opening changes. Returns the test (without a verdict if
 /// stopped) and the cut cloth as it ended.
@@ -746,7 +745,7 @@ pub fn test_cover(
     preview_ticks: usize,
     params: &UncoverParams,
     relaxation: &RelaxParams,
-    mut keep_going: impl FnMut(&Uncover, &Cloth) -> bool,
+    mut keep_going: impl FnMut(&Uncover) -> bool,
 ) -> Result<(Uncover, Cloth), UncoverError> {
     let hull = Hull::new(guide)?;
     let mut contact = Contact::default();
@@ -755,7 +754,7 @@ pub fn test_cover(
     }
     let mut test = Uncover::new(&mut cloth, opening, guide)?;
     contact.follow_cut(&test.origin);
-    while keep_going(&test, &cloth)
+    while keep_going(&test)
         && test
             .step(&mut cloth, &hull, &mut contact, params, relaxation)?
             .is_none()

@@ -159,6 +159,14 @@ pub struct Patterns {
     pub flats: Vec<FlatPatch>,
 }
 
+impl Patterns {
+    /// Each patch with its own mesh and its pattern, in order.
+    pub fn each(&self) -> impl Iterator<Item = (&Patch, &TriMesh, &FlatPatch)> + '_ {
+        let meshes = self.patches.iter().zip(&self.meshes);
+        meshes.zip(&self.flats).map(|((p, m), f)| (p, m, f))
+    }
+}
+
 /// The patches that could not be flattened, each with its reason.
 #[derive(Debug, thiserror::Error)]
 #[error("{}", describe(.failures))]

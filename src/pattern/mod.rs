@@ -381,12 +381,7 @@ fn make(
         .flat_map(|s| s.edges.iter().map(move |&[a, b]| (sorted_edge(a, b), s)))
         .collect();
     let mut pieces = Vec::with_capacity(patterns.patches.len());
-    for ((patch, mesh), flat) in patterns
-        .patches
-        .iter()
-        .zip(&patterns.meshes)
-        .zip(&patterns.flats)
-    {
+    for (patch, mesh, flat) in patterns.each() {
         let (_, global) = extract_patch(cover, patch);
         let uv = &flat.uv;
         let loop_ = boundary_loop(mesh).ok_or(PatternError::Boundary(patch.id.0))?;

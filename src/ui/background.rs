@@ -207,7 +207,7 @@ pub fn run_background_test(
     let (task_stop, task_iteration) = (stop.clone(), Arc::clone(&iteration));
     let (params, relaxation) = (inputs.params, inputs.relaxation);
     let task = AsyncComputeTaskPool::get().spawn(async move {
-        let keep_going = |test: &crate::cloth::uncover::Uncover, _: &crate::cloth::Cloth| {
+        let keep_going = |test: &crate::cloth::uncover::Uncover| {
             task_iteration.store(test.iterations(), Ordering::Relaxed);
             !task_stop.load(Ordering::Relaxed)
         };

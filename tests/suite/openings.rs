@@ -126,7 +126,7 @@ impl Sewn {
             PREVIEW_TICKS,
             params,
             &relaxation,
-            |_, _| true,
+            |_| true,
         );
         run.expect("the test runs").0
     }

@@ -40,7 +40,7 @@ impl Sewn {
             preview,
             &UncoverParams::default(),
             &RelaxParams::default(),
-            |_, _| true,
+            |_| true,
         )
         .unwrap()
     }
@@ -352,7 +352,7 @@ fn a_background_test_stops_when_told() {
         PREVIEW_TICKS,
         &UncoverParams::default(),
         &RelaxParams::default(),
-        |test, _| test.ticks < 5,
+        |test| test.ticks < 5,
     )
     .unwrap();
     assert_eq!(test.verdict, None, "stopped before its verdict");
@@ -376,7 +376,7 @@ fn every_test_preset_agrees_on_the_clear_cases() {
                 PREVIEW_TICKS,
                 &params,
                 &relax,
-                |_, _| true,
+                |_| true,
             );
             run.unwrap().0.verdict
         };
@@ -601,7 +601,7 @@ fn a_cloth_gone_non_finite_fails_the_test_instead_of_passing_it() {
         0,
         &UncoverParams::default(),
         &RelaxParams::default(),
-        |_, _| true,
+        |_| true,
     );
     assert!(
         matches!(plain, Err(UncoverError::NonFinite { .. })),
