@@ -3,7 +3,9 @@
 //! load + hull + remesh + offset for each shared mesh when `../shared/meshes` is present (in
 //! the units the tests read them in), and
 //! the automatic segmentation of a 2000-vertex cover (one region-growing pass is the baseline),
-//! and the check that C0 does not pass through itself (building the cover is the baseline).
+//! the check that C0 does not pass through itself (building the cover is the baseline), and
+//! C0 itself on the demo camera at its size and shrunk to 25 mm across, where the play is
+//! large against G's edges (the paper's offset along the normals is the baseline).
 
 use coverwright::cover::{self, CoverParams};
 use coverwright::mesh::io::{self, LoadOptions};
@@ -149,11 +151,44 @@ fn crossing_check(c: &mut Criterion) {
     group.finish();
 }
 
+/// C0 from G: the offset against the paper's offset along the normals (the baseline), on the
+/// demo camera at its size (the offset keeps the paper's C0 there, after checking it) and
+/// shrunk to 25 mm across (a 2 mm play is then about two of G's edges: the offset rounds the
+/// hull and remeshes it).
+fn offset(c: &mut Criterion) {
+    let camera = coverwright::mesh::demo::camera().positions;
+    let diagonal = coverwright::mesh::Aabb::of(&camera)
+        .expect("points")
+        .diagonal();
+    let small: Vec<Vec3> = camera.iter().map(|p| *p * 25.0 / diagonal).collect();
+    for (name, points) in [("offset_demo_1000", camera), ("offset_25mm_1000", small)] {
+        let kind = cover::CoverKind::Wrapping;
+        let hull = cover::hull(&points, kind).expect("hull");
+        let guide = cover::remesh(&hull.mesh, &cover::RemeshOptions::default()).expect("G");
+        let mut group = c.benchmark_group(name);
+        group.sample_size(10);
+        group.bench_function("along_normals", |b| {
+            b.iter(|| {
+                black_box(cover::along_normals::along_normals(
+                    &guide.mesh,
+                    &hull.mesh,
+                    2.0,
+                ))
+            })
+        });
+        group.bench_function("offset", |b| {
+            b.iter(|| black_box(cover::offset(&guide.mesh, &hull.mesh, kind, 2.0, 1000)))
+        });
+        group.finish();
+    }
+}
+
 criterion_group!(
     benches,
     million_points,
     shared_meshes,
     segmentation,
-    crossing_check
+    crossing_check,
+    offset
 );
 criterion_main!(benches);

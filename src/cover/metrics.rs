@@ -1,7 +1,9 @@
 //! Quality figures of a cover mesh, as report.json and the tests state them.
 
 use crate::mesh::{TriMesh, corner_angle};
+use glam::DVec3;
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 
 /// Triangle shape and size statistics of a mesh.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -145,4 +147,64 @@ pub fn crossing_faces(mesh: &TriMesh) -> Vec<[u32; 2]> {
     }
     found.sort_unstable();
     found
+}
+
+/// How sharply the faces (a, b, c) and (b, a, d) (wound alike, sharing the edge ab) fold
+/// inward, in degrees; 0 where they bend outward or lie flat.
+fn inward_fold_deg([a, b, c, d]: [DVec3; 4]) -> f64 {
+    let n = (b - a).cross(c - a).normalize_or_zero();
+    let m = (a - b).cross(d - b).normalize_or_zero();
+    if n.dot(d - a) > 0.0 {
+        n.dot(m).clamp(-1.0, 1.0).acos().to_degrees()
+    } else {
+        0.0
+    }
+}
+
+/// The face holding each directed edge a→b in its winding, keyed by [a, b].
+fn directed_faces(mesh: &TriMesh) -> HashMap<[u32; 2], usize> {
+    let mut face_of = HashMap::new();
+    for (f, face) in mesh.faces.iter().enumerate() {
+        for i in 0..3 {
+            face_of.insert([face[i], face[(i + 1) % 3]], f);
+        }
+    }
+    face_of
+}
+
+/// The corner of `face` that is neither `a` nor `b`.
+fn third(face: [u32; 3], a: u32, b: u32) -> u32 {
+    *face
+        .iter()
+        .find(|&&v| v != a && v != b)
+        .expect("a face has three corners")
+}
+
+/// Every interior edge of `mesh` whose two faces fold inward, with how sharply, in degrees. A
+/// near-equilateral mesh of a convex surface ripples inward by a few degrees where its chords
+/// cross a cylinder; moved out along its normals where the play is large against its edges,
+/// it folds by tens of degrees, and past a right angle it turns back over itself.
+pub fn inward_folds(mesh: &TriMesh) -> Vec<([u32; 2], f64)> {
+    let pos: Vec<DVec3> = mesh.positions.iter().map(|p| p.as_dvec3()).collect();
+    let face_of = directed_faces(mesh);
+    let mut folds: Vec<([u32; 2], f64)> = face_of
+        .iter()
+        .filter(|(edge, _)| edge[0] < edge[1])
+        .filter_map(|(&[a, b], &f)| {
+            let g = *face_of.get(&[b, a])?;
+            let [c, d] = [third(mesh.faces[f], a, b), third(mesh.faces[g], a, b)];
+            let fold = inward_fold_deg([a, b, c, d].map(|v| pos[v as usize]));
+            (fold > 0.0).then_some(([a, b], fold))
+        })
+        .collect();
+    folds.sort_unstable_by_key(|&(edge, _)| edge);
+    folds
+}
+
+/// The sharpest of [`inward_folds`], in degrees (0 where every edge bends outward).
+pub fn sharpest_fold_deg(mesh: &TriMesh) -> f64 {
+    inward_folds(mesh)
+        .iter()
+        .map(|&(_, fold)| fold)
+        .fold(0.0, f64::max)
 }

@@ -1,6 +1,7 @@
 //! From a model's points to the cover's geometry: the hull, its resampling G (the collider of
 //! the later simulation) and the enlarged target cover C0.
 
+pub mod along_normals;
 pub mod girth;
 pub mod hull;
 mod hull_filter;
@@ -81,6 +82,9 @@ pub enum CoverError {
     /// No remesh.
     #[error(transparent)]
     Remesh(#[from] RemeshError),
+    /// No C0.
+    #[error(transparent)]
+    Offset(#[from] offset::OffsetError),
     /// C0 passes through itself: sewn, it would fold inside out there.
     #[error(
         "the cover would pass through itself ({pairs} pair(s) of its triangles cross, first faces {first:?}): the play ({play_mm} mm) is large against a model {size_mm:.3} mm across, or the model's unit is wrong"
@@ -141,9 +145,16 @@ pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, Cov
     )?;
     let remesh_ms = ms(t);
     let t = Instant::now();
-    let (target, crossing) =
-        offset(&guide.mesh, &hull.mesh, params.play_mm + hull.slack).map_err(RemeshError::from)?;
+    let target = offset(
+        &guide.mesh,
+        &hull.mesh,
+        params.kind,
+        params.play_mm + hull.slack,
+        params.vertices,
+    )?;
     let offset_ms = ms(t);
+    // C0 is convex by construction; this guard keeps a fault there from reaching a pattern.
+    let crossing = metrics::crossing_faces(&target);
     if let Some(&first) = crossing.first() {
         return Err(CoverError::SelfCrossing {
             pairs: crossing.len(),

@@ -1,156 +1,246 @@
-//! The target cover C0 (paper 3.2): the resampled hull G with every vertex moved outward along
-//! its normal, so the sewn cover has room around the object.
+//! The target cover C0 (paper 3.2): a surface standing the play off the hull, so the sewn
+//! cover has room around the object, and one that does not fold back over itself, whatever
+//! the play and the object's size.
 //!
-//! G's vertices lie on the hull, but its flat triangles cut a little inside it, and at a crease
-//! a face moves out by less than the vertices around it, so moving them out by the play alone
-//! could leave hull points (object points) outside the cover. Vertices therefore move further
-//! where the hull still comes closer than the play to C0, round after round: the play is room
-//! over the hull, and C0 never ends up smaller than the object. Where pushing further stops
-//! helping (a play large against G's edges tilts the faces around a corner as they move out),
-//! the best C0 so far is kept, so no vertex shoots out; and a push that would make C0 pass
-//! through itself (around a sharp tip, such as a teapot's spout) is not taken. On a draping cover the open
-//! border moves only sideways, so it stays on the ground.
+//! Where the play is small against G's edges (the usual case: a 2 mm play on anything larger
+//! than a few centimetres), C0 is the paper's: G's vertices moved out along their normals
+//! ([`along_normals`]). Where the play is large against them (a small object, or a model read
+//! in the wrong unit), faces moved out that way tilt around every corner, fold back over each
+//! other and leave the object short of room. C0 is then built as the offset surface itself:
+//! the hull rounded by the play (its Minkowski sum with a ball, convex and smooth), taken as
+//! the convex hull of the hull's support points pushed out along sampled directions, and
+//! remeshed into as many near-equilateral triangles as G has. The same is done wherever G
+//! moved out folds back, passes through itself (around a sharp tip, such as a teapot's
+//! spout) or leaves less than [`ACCEPTED_ROOM`] of the play.
+//!
+//! The remeshed surface cuts a little inside the rounded hull (as G does inside the hull), so
+//! its room is measured and the rounding grown by what is missing, until every hull point
+//! lies [`ROOM_SHARE`] of the play inside it. On a draping cover the rounding keeps to the
+//! directions that do not point down and is draped again, so its border lies on the ground.
 
+use crate::cover::along_normals::along_normals;
+use crate::cover::hull::{CoverKind, HullError, hull};
+use crate::cover::metrics::{inward_folds, sharpest_fold_deg};
+use crate::cover::remesh::{RemeshError, RemeshOptions, remesh};
 use crate::mesh::TriMesh;
-use crate::mesh::parry_bridge::{Surface, SurfaceError};
+use crate::mesh::parry_bridge::Surface;
 use glam::Vec3;
 
-/// Margin on the measured stand-out, for the normals not being exactly the face normals.
-const STAND_OUT_MARGIN: f32 = 1.15;
 /// Share of the play that every hull point must end up inside C0 (a little under all of it,
-/// so the pushing ends).
-const ROOM_SHARE: f32 = 0.99;
-/// Rounds of pushing out the vertices that hull points still stand out of.
-const PUSH_ROUNDS: usize = 4;
-/// Smallest cosine between a vertex's direction of travel and a face it pushes out: at a sharp
-/// crease the face moves out only by this share of the vertex's move.
-const MIN_PUSH_COS: f32 = 0.2;
+/// so the growing ends).
+pub const ROOM_SHARE: f32 = 0.99;
+/// Play, in G's mean edges, above which C0 is the rounded hull rather than G moved out (the
+/// shared test meshes, in their units, reach 1.7).
+pub const ROUND_ABOVE: f32 = 2.0;
+/// Sharpest inward fold (degrees) between two faces of G moved out that is kept: past a right
+/// angle the surface turns back over itself, and C0 is the rounded hull.
+pub const MAX_FOLD_DEG: f64 = 90.0;
+/// Least room, as a share of the play, that G moved out must leave every hull point to be
+/// kept (where the play is large against the edges it stalls at 83% to 86%).
+pub const ACCEPTED_ROOM: f32 = 0.95;
+/// Rounds of growing the rounding by the room still missing.
+const GROW_ROUNDS: usize = 4;
+/// Rounds of moving folded-back corners of the remeshed rounding to their neighbours.
+const UNFOLD_ROUNDS: usize = 3;
+/// Most directions sampled to round the hull (about 3 degrees apart).
+const MAX_DIRECTIONS: usize = 4096;
 
-/// Moves each vertex of `g` outward along its angle-weighted normal by `play_mm`, and further
-/// wherever `hull` comes closer than the play to the faces around it (at creases, where a face
-/// moves out by less than its vertices, and where G cuts inside the hull), until every hull
-/// vertex and every point sampled on the hull's edges and faces lies the play inside C0, or
-/// until pushing further stops helping: where the play is large against G's edges, the least
-/// room stays a little short of the play (on a 5 mm cube with 2 or 5 mm of play, 83 to 86%),
-/// and where pushing further would make C0 pass through itself, the last push that did not
-/// is kept. Returns C0 and the pairs of its faces that cross (none unless even the play alone
-/// folds it).
-/// Vertices on the border (a draping cover's bottom) move within the ground plane only.
-pub fn offset(
-    g: &TriMesh,
-    hull: &TriMesh,
-    play_mm: f32,
-) -> Result<(TriMesh, Vec<[u32; 2]>), SurfaceError> {
-    let normals = g.vertex_normals();
-    let mut on_border = vec![false; g.positions.len()];
-    for [a, b] in g.boundary_edges() {
-        on_border[a as usize] = true;
-        on_border[b as usize] = true;
-    }
-    let directions: Vec<Vec3> = normals
-        .iter()
-        .zip(&on_border)
-        .map(|(&n, &border)| {
-            if border {
-                Vec3::new(n.x, 0.0, n.z).normalize_or_zero()
-            } else {
-                n
-            }
-        })
-        .collect();
-    let spacing = crate::cover::metrics::quality(g)
-        .mean_edge_mm
-        .max(f32::MIN_POSITIVE)
-        / 4.0;
-    // G's own vertices lie on the hull too: C0 must hold them with the same room.
-    let mut points = hull_points(hull, spacing);
-    points.extend_from_slice(&g.positions);
-    let mut push = vec![play_mm; g.positions.len()];
-    let moved = |push: &[f32]| TriMesh {
-        positions: (0..g.positions.len())
-            .map(|v| g.positions[v] + directions[v] * push[v])
-            .collect(),
-        faces: g.faces.clone(),
-    };
-    // Each round's C0 and the least room short of the play it left.
-    let mut rounds: Vec<(f32, TriMesh)> = Vec::new();
-    for round in 0..=PUSH_ROUNDS {
-        let c0 = moved(&push);
-        let out = stand_out(&c0, &directions, &points, ROOM_SHARE * play_mm)?;
-        let worst = out.iter().copied().fold(0.0f32, f32::max);
-        // Where the play is large against G's edges, the faces around a crease or corner
-        // tilt as their vertices move out, and pushing further brings them closer to the
-        // hull: stop rather than let the pushing run away.
-        let stalled = rounds.last().is_some_and(|(least, _)| worst >= *least);
-        rounds.push((worst, c0));
-        if worst <= 0.0 || stalled || round == PUSH_ROUNDS {
-            break;
-        }
-        for (p, o) in push.iter_mut().zip(out) {
-            *p += STAND_OUT_MARGIN * o;
-        }
-    }
-    // The roomiest C0 that does not pass through itself (pushing hard around a sharp tip,
-    // such as a spout, can fold it); the play alone, with its crossings, if every one does.
-    let mut order: Vec<usize> = (0..rounds.len()).collect();
-    order.sort_by(|&a, &b| rounds[a].0.total_cmp(&rounds[b].0));
-    let mut play_alone = Vec::new();
-    for i in order {
-        let crossing = crate::cover::metrics::crossing_faces(&rounds[i].1);
-        if crossing.is_empty() {
-            return Ok((rounds.swap_remove(i).1, crossing));
-        }
-        if i == 0 {
-            play_alone = crossing;
-        }
-    }
-    Ok((rounds.swap_remove(0).1, play_alone))
+/// Why C0 could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum OffsetError {
+    /// The rounded hull could not be measured or remeshed.
+    #[error(transparent)]
+    Remesh(#[from] RemeshError),
+    /// The rounded hull's own hull failed.
+    #[error(transparent)]
+    Hull(#[from] HullError),
 }
 
-/// Per vertex of `mesh`, how much further along its direction of travel it must move for every
-/// point of `points` to lie at least `room` inside the faces that use the vertex or one of its
-/// neighbours.
-fn stand_out(
-    mesh: &TriMesh,
-    directions: &[Vec3],
-    points: &[Vec3],
-    room: f32,
-) -> Result<Vec<f32>, SurfaceError> {
-    let surface = Surface::new(mesh)?;
-    let normals = mesh.face_normals();
-    let mut face_out = vec![0.0f32; mesh.faces.len()];
-    for &p in points {
-        let (q, face) = surface.closest_point(p);
-        let outside = (p - q).dot(normals[face as usize]) + room;
-        face_out[face as usize] = face_out[face as usize].max(outside);
-    }
-    // Spread to the neighbouring faces, so a face is pushed out wholly, not at one corner.
-    let mut vertex_out = vec![0.0f32; mesh.positions.len()];
-    for (f, face) in mesh.faces.iter().enumerate() {
-        for &v in face {
-            vertex_out[v as usize] = vertex_out[v as usize].max(face_out[f]);
+/// C0 for G `guide` (with `vertices` vertices asked for) over `hull`, a `kind` cover standing
+/// `play_mm` off the hull: G moved out along its normals where the play is at most
+/// [`ROUND_ABOVE`] edges and that neither folds sharper than [`MAX_FOLD_DEG`], passes through
+/// itself nor leaves less than [`ACCEPTED_ROOM`] of the play; otherwise the hull rounded by
+/// the play and remeshed, with every hull point at least [`ROOM_SHARE`] of the play inside.
+pub fn offset(
+    guide: &TriMesh,
+    hull: &TriMesh,
+    kind: CoverKind,
+    play_mm: f32,
+    vertices: usize,
+) -> Result<TriMesh, OffsetError> {
+    let edge = guide.mean_edge_length().max(f32::MIN_POSITIVE);
+    // G's own vertices lie on the hull too: C0 must hold them with the same room.
+    let mut probes = hull_points(hull, edge / 4.0);
+    probes.extend_from_slice(&guide.positions);
+    if play_mm <= ROUND_ABOVE * edge {
+        let (c0, crossing) = along_normals(guide, hull, play_mm).map_err(RemeshError::from)?;
+        if crossing.is_empty()
+            && sharpest_fold_deg(&c0) <= MAX_FOLD_DEG
+            && least_room(&c0, &probes)? >= ACCEPTED_ROOM * play_mm
+        {
+            return Ok(c0);
         }
     }
-    let mut out = vec![0.0f32; mesh.positions.len()];
-    for (f, face) in mesh.faces.iter().enumerate() {
-        let needed = face
+    let mut radius = play_mm;
+    let mut best: Option<(f32, TriMesh)> = None;
+    for _ in 0..GROW_ROUNDS {
+        let c0 = rounded(hull, kind, radius, edge, vertices)?;
+        let room = least_room(&c0, &probes)?;
+        let enough = room >= ROOM_SHARE * play_mm;
+        if best.as_ref().is_none_or(|(r, _)| room > *r) {
+            best = Some((room, c0));
+        }
+        if enough {
+            break;
+        }
+        radius += play_mm - room;
+    }
+    Ok(best.expect("at least one round").1)
+}
+
+/// The hull rounded by `radius`, remeshed into `vertices` near-equilateral triangles: the
+/// convex hull of the hull's support point in each of many directions moved out along that
+/// direction, and of its faces moved out (so flat parts stay flat). Directions are sampled
+/// about half an edge (`edge`) of the rounding apart, at most [`MAX_DIRECTIONS`]; a draping
+/// cover's rounding keeps to the directions that do not point down, and its hull is draped
+/// again, so its border lies on the ground.
+fn rounded(
+    hull_mesh: &TriMesh,
+    kind: CoverKind,
+    radius: f32,
+    edge: f32,
+    vertices: usize,
+) -> Result<TriMesh, OffsetError> {
+    let spacing = 0.5 * edge / radius;
+    let count =
+        ((4.0 * std::f32::consts::PI / (spacing * spacing)) as usize).clamp(64, MAX_DIRECTIONS);
+    let golden = std::f32::consts::PI * (3.0 - 5f32.sqrt());
+    let mut points = Vec::new();
+    for i in 0..count {
+        let y = 1.0 - 2.0 * (i as f32 + 0.5) / count as f32;
+        let ring = (1.0 - y * y).max(0.0).sqrt();
+        let turn = golden * i as f32;
+        let d = Vec3::new(ring * turn.cos(), y, ring * turn.sin());
+        if kind == CoverKind::Draping && d.y < 0.0 {
+            continue;
+        }
+        let support = hull_mesh
+            .positions
             .iter()
-            .map(|&v| vertex_out[v as usize])
-            .fold(0.0, f32::max);
-        if needed > 0.0 {
-            for &v in face {
-                let cos = directions[v as usize].dot(normals[f]).max(MIN_PUSH_COS);
-                out[v as usize] = out[v as usize].max(needed / cos);
+            .copied()
+            .max_by(|a, b| a.dot(d).total_cmp(&b.dot(d)))
+            .expect("a hull has vertices");
+        points.push(support + d * radius);
+    }
+    // Faces larger than a triangle of C0 are moved out whole, so flat sides stay exactly
+    // flat (moving out every small face of a curved hull adds clusters of near-duplicate
+    // points instead).
+    for (f, n) in hull_mesh.face_normals().into_iter().enumerate() {
+        let triangle = hull_mesh.triangle(f);
+        if crate::mesh::triangle_area(triangle) > edge * edge {
+            points.extend(triangle.map(|p| p + n * radius));
+        }
+    }
+    if kind == CoverKind::Draping {
+        // The rounding's shadow on the ground, so the border lies on the ground plane itself.
+        // The walls stand upright: points within a quarter edge of the ground go down onto
+        // it, rather than stand beside their shadows in slivers.
+        let ground = hull_mesh
+            .positions
+            .iter()
+            .map(|p| p.y)
+            .fold(f32::INFINITY, f32::min);
+        for p in &mut points {
+            if p.y < ground + 0.25 * edge {
+                p.y = ground;
             }
         }
+        let shadows: Vec<Vec3> = points
+            .iter()
+            .filter(|p| p.y > ground)
+            .map(|p| Vec3::new(p.x, ground, p.z))
+            .collect();
+        points.extend(shadows);
     }
-    Ok(out)
+    let body = hull(&points, kind)?;
+    let mut c0 = remesh(
+        &body.mesh,
+        &RemeshOptions {
+            target_vertices: vertices,
+            ..Default::default()
+        },
+    )?
+    .mesh;
+    unfold(&mut c0, &body.mesh)?;
+    Ok(c0)
+}
+
+/// Moves the corners of every pair of faces of `c0` that fold back over each other (the
+/// remesher, on a rounding much tighter than the object, now and then leaves a triangle
+/// turned over its neighbour) to the middle of their neighbours, back on `surface`, for a few
+/// rounds. The open border stays where it is.
+fn unfold(c0: &mut TriMesh, surface: &TriMesh) -> Result<(), OffsetError> {
+    let surface = Surface::new(surface).map_err(RemeshError::from)?;
+    let mut neighbours = vec![Vec::new(); c0.positions.len()];
+    for [a, b] in c0.edges() {
+        neighbours[a as usize].push(b);
+        neighbours[b as usize].push(a);
+    }
+    let border: std::collections::HashSet<u32> =
+        c0.boundary_edges().into_iter().flatten().collect();
+    for _ in 0..UNFOLD_ROUNDS {
+        let folded: std::collections::BTreeSet<u32> = inward_folds(c0)
+            .into_iter()
+            .filter(|&(_, fold)| fold > MAX_FOLD_DEG)
+            .flat_map(|([a, b], _)| {
+                c0.faces
+                    .iter()
+                    .filter(move |f| f.contains(&a) && f.contains(&b))
+                    .flatten()
+                    .copied()
+                    .collect::<Vec<_>>()
+            })
+            .filter(|v| !border.contains(v))
+            .collect();
+        if folded.is_empty() {
+            break;
+        }
+        for v in folded {
+            let around = &neighbours[v as usize];
+            let middle = around
+                .iter()
+                .map(|&n| c0.positions[n as usize])
+                .sum::<Vec3>()
+                / around.len().max(1) as f32;
+            c0.positions[v as usize] = surface.closest_point(middle).0;
+        }
+    }
+    Ok(())
+}
+
+/// The least room any of `probes` has inside `c0`: its distance to the surface, negative for
+/// a point outside.
+fn least_room(c0: &TriMesh, probes: &[Vec3]) -> Result<f32, OffsetError> {
+    let surface = Surface::new(c0).map_err(RemeshError::from)?;
+    let normals = c0.face_normals();
+    Ok(probes
+        .iter()
+        .map(|&p| {
+            let (q, face) = surface.closest_point(p);
+            let room = (q - p).length();
+            if (q - p).dot(normals[face as usize]) >= 0.0 {
+                room
+            } else {
+                -room
+            }
+        })
+        .fold(f32::INFINITY, f32::min))
 }
 
 /// The hull's vertices, points along its edges about `spacing` apart (where its folds stand
 /// out of a coarser mesh) and points inside its faces twice as far apart (where a slightly
 /// dented C0 could let the object through).
-fn hull_points(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
+pub(crate) fn hull_points(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
     let mut points = hull.positions.clone();
     for [a, b] in hull.edges() {
         let (pa, pb) = (hull.positions[a as usize], hull.positions[b as usize]);

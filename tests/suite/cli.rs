@@ -865,8 +865,9 @@ fn no_model_in_any_unit_gets_a_broken_pattern_with_exit_0() {
         .enumerate()
         .filter_map(|(i, model)| sewable_or_refused(model, &dir.join(format!("out-{i}"))).err())
         .collect();
-    // The generated boxes design cleanly: a refusal of everything would pass the loop.
-    failures.extend((0..3).filter_map(|i| {
+    // Every model designs: a small object gets a rounded cover rather than a refusal (and a
+    // refusal of everything would pass the loop).
+    failures.extend((0..models.len()).filter_map(|i| {
         let svg = dir.join(format!("out-{i}/pattern.svg"));
         (!svg.exists()).then(|| format!("{}: no pattern", models[i].display()))
     }));

@@ -436,10 +436,11 @@ fn play_moves_the_cover_out_by_that_distance() {
 
 #[test]
 fn a_play_large_against_the_object_rounds_the_cover_without_spikes() {
-    // A 5 mm cube with 2 and 5 mm of play: G's edges are a fraction of a millimetre, so the
-    // faces around each corner tilt as C0 moves out. C0 must still enclose the cube with most
-    // of the play around it, and no vertex may shoot out (pushing further there only brings
-    // the tilted faces closer, and once made a 7 m pattern piece for this cube).
+    // A 5 mm cube with 2 and 5 mm of play: G's edges are a fraction of a millimetre, and
+    // moved out along the normals its faces tilt around each corner, leaving the cube 83% to
+    // 86% of the play. C0 is the cube rounded by the play instead: every point of the cube
+    // has the play around it, and no vertex shoots out (one once made a 7 m pattern piece for
+    // this cube).
     let cube = box_points(Vec3::splat(5.0), 10);
     for play in [2.0f32, 5.0] {
         let geometry = cover::build(
@@ -450,24 +451,23 @@ fn a_play_large_against_the_object_rounds_the_cover_without_spikes() {
             },
         )
         .unwrap();
+        let hull = Surface::new(&geometry.hull.mesh).unwrap();
         let largest = geometry
-            .guide
-            .mesh
+            .target
             .positions
             .iter()
-            .zip(&geometry.target.positions)
-            .map(|(g, c)| (*c - *g).length())
+            .map(|&c| hull.distance(c))
             .fold(0.0f32, f32::max);
         assert!(
             largest <= 1.5 * play,
-            "a vertex moved {largest:.2} mm for a {play} mm play"
+            "a vertex stands {largest:.2} mm off the cube for a {play} mm play"
         );
         let c0 = &geometry.target;
         for &p in &cube {
             assert!(winding_number(c0, p) > 0.5, "{p} lies outside C0");
             let room = distance_to_mesh(c0, p);
             assert!(
-                room >= 0.75 * play,
+                room >= 0.95 * play,
                 "{p} lies {room:.2} mm inside C0 for a {play} mm play"
             );
         }
@@ -724,7 +724,7 @@ fn a_surface_through_itself_is_found() {
 }
 
 /// Whether any two faces of `mesh` without a shared corner cross, tested pair by pair (no
-/// grid): a second opinion on `crossing_faces`.
+/// grid; only pairs whose extents along x overlap): a second opinion on `crossing_faces`.
 fn crosses_itself_pair_by_pair(mesh: &TriMesh) -> bool {
     let segment_crosses = |p: Vec3, q: Vec3, [a, b, c]: [Vec3; 3]| {
         let n = (b - a).cross(c - a);
@@ -737,39 +737,185 @@ fn crosses_itself_pair_by_pair(mesh: &TriMesh) -> bool {
             .iter()
             .all(|&(u, v)| (v - u).cross(x - u).dot(n) >= 0.0)
     };
-    (0..mesh.faces.len()).any(|f| {
-        (f + 1..mesh.faces.len()).any(|g| {
-            let (ff, fg) = (mesh.faces[f], mesh.faces[g]);
-            if ff.iter().any(|v| fg.contains(v)) {
-                return false;
-            }
-            let (tf, tg) = (mesh.triangle(f), mesh.triangle(g));
-            (0..3).any(|i| segment_crosses(tf[i], tf[(i + 1) % 3], tg))
-                || (0..3).any(|i| segment_crosses(tg[i], tg[(i + 1) % 3], tf))
-        })
+    let extent = |f: usize| {
+        let t = mesh.triangle(f);
+        let xs = t.map(|p| p.x);
+        (xs[0].min(xs[1]).min(xs[2]), xs[0].max(xs[1]).max(xs[2]))
+    };
+    let mut order: Vec<usize> = (0..mesh.faces.len()).collect();
+    order.sort_by(|&f, &g| extent(f).0.total_cmp(&extent(g).0));
+    (0..order.len()).any(|i| {
+        let f = order[i];
+        let reach = extent(f).1;
+        order[i + 1..]
+            .iter()
+            .take_while(|&&g| extent(g).0 <= reach)
+            .any(|&g| {
+                let (ff, fg) = (mesh.faces[f], mesh.faces[g]);
+                if ff.iter().any(|v| fg.contains(v)) {
+                    return false;
+                }
+                let (tf, tg) = (mesh.triangle(f), mesh.triangle(g));
+                (0..3).any(|i| segment_crosses(tf[i], tf[(i + 1) % 3], tg))
+                    || (0..3).any(|i| segment_crosses(tg[i], tg[(i + 1) % 3], tf))
+            })
     })
 }
 
+/// The sharpest inward fold between two faces of `mesh` on one edge, in degrees: over 90 the
+/// surface turns back over itself.
+fn sharpest_inward_fold(mesh: &TriMesh) -> f32 {
+    let faces = edge_faces(mesh);
+    let normals = mesh.face_normals();
+    let mut sharpest = 0.0f32;
+    for (&[a, _], on_edge) in &faces {
+        let &[f, g] = &on_edge[..] else { continue };
+        let beyond = mesh.faces[g]
+            .iter()
+            .find(|v| !mesh.faces[f].contains(v))
+            .expect("two faces on an edge differ in a corner");
+        let d = mesh.positions[*beyond as usize] - mesh.positions[a as usize];
+        if normals[f].dot(d) > 0.0 {
+            let angle = normals[f].dot(normals[g]).clamp(-1.0, 1.0).acos();
+            sharpest = sharpest.max(angle.to_degrees());
+        }
+    }
+    sharpest
+}
+
 #[test]
-fn a_cover_through_itself_is_refused_never_built() {
-    // A cloud 5 mm across with 10 mm of play: C0 folds through itself there (the offset
-    // along the normals cannot follow so tight a ball), and is refused; the same cloud at
-    // 100 mm is built, and its C0, checked pair by pair, does not cross itself.
-    let cloud = random_cloud(2000, true, 5);
-    let diagonal = Aabb::of(&cloud).unwrap().diagonal();
-    let scaled = |size: f32| -> Vec<Vec3> { cloud.iter().map(|p| *p * size / diagonal).collect() };
-    let params = |play_mm| CoverParams {
-        play_mm,
+fn small_objects_and_large_plays_get_covers_that_do_not_fold() {
+    // Boxes, spheres and clouds from 5 mm to 5 m across at 0.5, 2 and 10 mm of play, with the
+    // user's default vertex count: the paper's offset along the normals folds back, crosses
+    // itself or leaves the object short of room when the play is large against G's edges.
+    // Every C0 must hold every model point 95% of the play inside, fold inward nowhere past a
+    // right angle, not pass through itself, stand no further off than 1.5 plays (plus 0.5% of
+    // the diagonal, for G's own sag on a big object), keep well-shaped triangles (90% with
+    // every angle of at least 30 degrees, none under 5) and flatten into pieces that can be
+    // sewn.
+    let shapes = [
+        ("box", box_points(Vec3::new(1.0, 0.6, 0.8), 1)),
+        ("sphere", sphere_points(1.0, 3000, 2)),
+        ("cloud", random_cloud(3000, true, 3)),
+    ];
+    let mut failures = Vec::new();
+    for (name, unit) in &shapes {
+        let diagonal = Aabb::of(unit).unwrap().diagonal();
+        for size in [5.0f32, 50.0, 500.0, 5000.0] {
+            let points: Vec<Vec3> = unit.iter().map(|p| *p * size / diagonal).collect();
+            for play in [0.5f32, 2.0, 10.0] {
+                for (kind, patches) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
+                    let label = format!("{name} {size} mm, {play} mm play, {kind:?}");
+                    let params = CoverParams {
+                        kind,
+                        play_mm: play,
+                        ..Default::default()
+                    };
+                    let geometry = match cover::build(&points, &params) {
+                        Ok(g) => g,
+                        Err(e) => {
+                            failures.push(format!("{label}: {e}"));
+                            continue;
+                        }
+                    };
+                    failures.extend(
+                        check_unfolded(&geometry, &points, kind, play, patches)
+                            .into_iter()
+                            .map(|f| format!("{label}: {f}")),
+                    );
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
+
+/// What [`small_objects_and_large_plays_get_covers_that_do_not_fold`] asks of one cover.
+fn check_unfolded(
+    geometry: &CoverGeometry,
+    points: &[Vec3],
+    kind: CoverKind,
+    play: f32,
+    patches: usize,
+) -> Vec<String> {
+    use coverwright::flatten::{FlattenOptions, extract_patch, flatten};
+    use coverwright::segment::auto::{AutoOptions, auto_segment};
+    let mut failures = Vec::new();
+    let c0 = &geometry.target;
+    let diagonal = Aabb::of(points).unwrap().diagonal();
+    let ground = points.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+    let closed = match kind {
+        CoverKind::Wrapping => c0.clone(),
+        CoverKind::Draping => closed_with_cap(c0, ground - 1e-3 * diagonal),
+    };
+    let mut sample = subsample(points, 1500);
+    sample.extend_from_slice(&geometry.hull.mesh.positions);
+    // Measured to the cover itself: a draping cover's open bottom is no wall.
+    let least_room = sample
+        .iter()
+        .map(|&p| {
+            let room = distance_to_mesh(c0, p);
+            if winding_number(&closed, p) > 0.5 {
+                room
+            } else {
+                -room
+            }
+        })
+        .fold(f32::INFINITY, f32::min);
+    if least_room < 0.95 * play {
+        failures.push(format!("a model point has {least_room:.3} mm of room"));
+    }
+    let fold = sharpest_inward_fold(c0);
+    if fold > 90.0 {
+        failures.push(format!("C0 folds back by {fold:.0} degrees"));
+    }
+    if crosses_itself_pair_by_pair(c0) {
+        failures.push("C0 passes through itself".into());
+    }
+    let hull = Surface::new(&geometry.hull.mesh).unwrap();
+    let furthest = c0
+        .positions
+        .iter()
+        .map(|&p| hull.distance(p))
+        .fold(0.0f32, f32::max);
+    if furthest > 1.5 * play + 0.005 * diagonal {
+        failures.push(format!("C0 stands {furthest:.2} mm off the hull"));
+    }
+    let angles = |f: usize| (0..3).map(move |i| corner_angle(c0.triangle(f), i).to_degrees());
+    let thin = (0..c0.faces.len())
+        .filter(|&f| angles(f).any(|a| a < 5.0))
+        .count();
+    let good = (0..c0.faces.len())
+        .filter(|&f| angles(f).all(|a| a >= 30.0))
+        .count();
+    if thin > 0 || (good as f32) < 0.9 * c0.faces.len() as f32 {
+        failures.push(format!(
+            "{thin} triangles with an angle under 5 degrees, {good} of {} with all of 30",
+            c0.faces.len()
+        ));
+    }
+    let auto = AutoOptions {
+        patches,
         ..Default::default()
     };
-    match cover::build(&scaled(5.0), &params(10.0)) {
-        Err(cover::CoverError::SelfCrossing { pairs, .. }) => assert!(pairs > 0),
-        Err(e) => panic!("refused for another reason: {e}"),
-        Ok(g) => panic!(
-            "built, crossing itself pair by pair: {}",
-            crosses_itself_pair_by_pair(&g.target)
-        ),
+    let segmentation = match auto_segment(c0, &auto) {
+        Ok(s) => s,
+        Err(e) => return [failures, vec![format!("no patches: {e}")]].concat(),
+    };
+    for patch in segmentation.patches(c0) {
+        let (piece, _) = extract_patch(c0, &patch);
+        match flatten(&piece, &FlattenOptions::default()) {
+            Ok(flat) => {
+                let m = crate::flatten::measure(&piece, &flat.uv);
+                if m.flipped > 0 || m.crossings > 0 {
+                    failures.push(format!(
+                        "patch {:?}: {} triangles turned over, {} crossings",
+                        patch.id, m.flipped, m.crossings
+                    ));
+                }
+            }
+            Err(e) => failures.push(format!("patch {:?}: {e}", patch.id)),
+        }
     }
-    let built = cover::build(&scaled(100.0), &params(2.0)).expect("a 100 mm cloud");
-    assert!(!crosses_itself_pair_by_pair(&built.target));
+    failures
 }
