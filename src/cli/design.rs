@@ -58,7 +58,7 @@ pub(super) fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &P
         }
     };
     let built = cover::build(&model.points, params);
-    // A cover refused for crossing itself is what a wrong unit does: say so first. Other
+    // A cover refused for crossing itself may come of a wrong unit: say so first. Other
     // refusals (a flat model, say) stay one line.
     if matches!(built, Ok(_) | Err(cover::CoverError::SelfCrossing { .. })) {
         warn();

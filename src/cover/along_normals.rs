@@ -1,7 +1,7 @@
-//! The paper's C0 (3.2), as Coverwright built it before [`super::offset`]: the resampled hull
-//! G with every vertex moved outward along its normal, so the sewn cover has room around the
-//! object. Kept as the baseline the offset is measured against (its bench and
-//! `examples/offset_compare`): it folds where the play is large against G's edges.
+//! The paper's C0 (3.2): the resampled hull G with every vertex moved outward along its
+//! normal, so the sewn cover has room around the object. [`super::offset`] takes it where the
+//! play is small against G's edges, and rounds the hull instead where it folds; it is also the
+//! baseline the offset is measured against (`benches/cover.rs`, `examples/offset_compare`).
 //!
 //! G's vertices lie on the hull, but its flat triangles cut a little inside it, and at a crease
 //! a face moves out by less than the vertices around it, so moving them out by the play alone
@@ -13,7 +13,6 @@
 //! through itself (around a sharp tip, such as a teapot's spout) is not taken. On a draping cover the open
 //! border moves only sideways, so it stays on the ground.
 
-use super::offset::hull_points;
 use crate::mesh::TriMesh;
 use crate::mesh::parry_bridge::{Surface, SurfaceError};
 use glam::Vec3;
@@ -22,7 +21,7 @@ use glam::Vec3;
 const STAND_OUT_MARGIN: f32 = 1.15;
 /// Share of the play that every hull point must end up inside C0 (a little under all of it,
 /// so the pushing ends).
-const ROOM_SHARE: f32 = 0.99;
+pub(crate) const ROOM_SHARE: f32 = 0.99;
 /// Rounds of pushing out the vertices that hull points still stand out of.
 const PUSH_ROUNDS: usize = 4;
 /// Smallest cosine between a vertex's direction of travel and a face it pushes out: at a sharp
@@ -148,4 +147,43 @@ fn stand_out(
         }
     }
     Ok(out)
+}
+
+/// The hull's vertices, points along its edges about `spacing` apart (where its folds stand
+/// out of a coarser mesh) and points inside its faces twice as far apart (where a slightly
+/// dented C0 could let the object through).
+pub(crate) fn hull_points(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
+    let mut points = hull.positions.clone();
+    for [a, b] in hull.edges() {
+        let (pa, pb) = (hull.positions[a as usize], hull.positions[b as usize]);
+        let n = ((pa - pb).length() / spacing).ceil().min(64.0) as usize;
+        points.extend((1..n).map(|i| pa.lerp(pb, i as f32 / n as f32)));
+    }
+    // From the end of a face's shortest edge, a grid along that edge and the next: as many
+    // points as the face's area needs, however thin the face.
+    let step = 2.0 * spacing;
+    for f in 0..hull.faces.len() {
+        let [p0, p1, p2] = hull.triangle(f);
+        let lengths = [(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()];
+        let shortest = (0..3)
+            .min_by(|&i, &j| lengths[i].total_cmp(&lengths[j]))
+            .unwrap_or(0);
+        let corners = [p0, p1, p2];
+        let (a, b, c) = (
+            corners[shortest],
+            corners[(shortest + 1) % 3],
+            corners[(shortest + 2) % 3],
+        );
+        let n = ((b - a).length() / step).ceil().min(64.0) as usize;
+        let m = ((c - a).length() / step).ceil().min(64.0) as usize;
+        for i in 1..n {
+            for j in 1..m {
+                let (u, v) = (i as f32 / n as f32, j as f32 / m as f32);
+                if u + v < 1.0 {
+                    points.push(a + (b - a) * u + (c - a) * v);
+                }
+            }
+        }
+    }
+    points
 }

@@ -48,7 +48,8 @@ pub struct CoverGeometry {
     pub hull: Hull,
     /// G: the hull resampled into near-equilateral triangles.
     pub guide: Remeshed,
-    /// C0: G enlarged by the play.
+    /// C0: the surface standing the play off the hull (G moved out along its normals, or the
+    /// hull rounded by the play and remeshed where the play is large against G's edges).
     pub target: TriMesh,
     /// How long each step took.
     pub timings: StageTimings,
@@ -87,7 +88,7 @@ pub enum CoverError {
     Offset(#[from] offset::OffsetError),
     /// C0 passes through itself: sewn, it would fold inside out there.
     #[error(
-        "the cover would pass through itself ({pairs} pair(s) of its triangles cross, first faces {first:?}): the play ({play_mm} mm) is large against a model {size_mm:.3} mm across, or the model's unit is wrong"
+        "the cover would pass through itself ({pairs} pair(s) of its triangles cross, first faces {first:?}) with {play_mm} mm of play around a model {size_mm:.3} mm across: try another play or vertex count, and check the model's unit"
     )]
     SelfCrossing {
         /// Pairs of faces of C0 that cross.
@@ -105,8 +106,8 @@ pub enum CoverError {
 }
 
 /// A warning when the play is more than a tenth of the model's smallest dimension (a thin
-/// object, or a model read in the wrong unit): the cover is still built, but it stands well
-/// off the object, and where the play is large against G's edges its patches flatten poorly.
+/// object, or a model read in the wrong unit): the cover is still built, rounded, but it
+/// stands well off the object.
 pub fn play_warning(points: &[Vec3], play_mm: f32) -> Option<String> {
     let smallest = crate::mesh::Aabb::of(points)?.size().min_element();
     (play_mm > 0.1 * smallest).then(|| {
@@ -153,7 +154,8 @@ pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, Cov
         params.vertices,
     )?;
     let offset_ms = ms(t);
-    // C0 is convex by construction; this guard keeps a fault there from reaching a pattern.
+    // The offset keeps the paper's C0 only where it does not cross itself and rounds the hull
+    // otherwise: this guard keeps a fault of the remeshing from reaching a pattern.
     let crossing = metrics::crossing_faces(&target);
     if let Some(&first) = crossing.first() {
         return Err(CoverError::SelfCrossing {

@@ -1,6 +1,6 @@
 //! The target cover C0 (paper 3.2): a surface standing the play off the hull, so the sewn
-//! cover has room around the object, and one that does not fold back over itself, whatever
-//! the play and the object's size.
+//! cover has room around the object, and one that does not fold back over itself whatever
+//! the play and the object's size (`tests/suite/cover.rs` tries 5 mm to 5 m, 0.5 to 10 mm).
 //!
 //! Where the play is small against G's edges (the usual case: a 2 mm play on anything larger
 //! than a few centimetres), C0 is the paper's: G's vertices moved out along their normals
@@ -9,7 +9,9 @@
 //! other and leave the object short of room. C0 is then built as the offset surface itself:
 //! the hull rounded by the play (its Minkowski sum with a ball, convex and smooth), taken as
 //! the convex hull of the hull's support points pushed out along sampled directions, and
-//! remeshed into as many near-equilateral triangles as G has. The same is done wherever G
+//! remeshed into near-equilateral triangles, as many vertices as G was asked for, with any
+//! triangle the remesher left turned over its neighbour smoothed back. The same is done
+//! wherever G
 //! moved out folds back, passes through itself (around a sharp tip, such as a teapot's
 //! spout) or leaves less than [`ACCEPTED_ROOM`] of the play.
 //!
@@ -17,27 +19,25 @@
 //! its room is measured and the rounding grown by what is missing, until every hull point
 //! lies [`ROOM_SHARE`] of the play inside it. On a draping cover the rounding keeps to the
 //! directions that do not point down and is draped again, so its border lies on the ground.
+//! Every candidate is measured alike (crossings, folds, room), and the best is kept.
 
-use crate::cover::along_normals::along_normals;
+use crate::cover::along_normals::{ROOM_SHARE, along_normals, hull_points};
 use crate::cover::hull::{CoverKind, HullError, hull};
-use crate::cover::metrics::{inward_folds, sharpest_fold_deg};
+use crate::cover::metrics::{crossing_faces, inward_folds, sharpest_fold_deg};
 use crate::cover::remesh::{RemeshError, RemeshOptions, remesh};
 use crate::mesh::TriMesh;
 use crate::mesh::parry_bridge::Surface;
 use glam::Vec3;
 
-/// Share of the play that every hull point must end up inside C0 (a little under all of it,
-/// so the growing ends).
-pub const ROOM_SHARE: f32 = 0.99;
 /// Play, in G's mean edges, above which C0 is the rounded hull rather than G moved out (the
 /// shared test meshes, in their units, reach 1.7).
-pub const ROUND_ABOVE: f32 = 2.0;
+const ROUND_ABOVE: f32 = 2.0;
 /// Sharpest inward fold (degrees) between two faces of G moved out that is kept: past a right
 /// angle the surface turns back over itself, and C0 is the rounded hull.
-pub const MAX_FOLD_DEG: f64 = 90.0;
+const MAX_FOLD_DEG: f64 = 90.0;
 /// Least room, as a share of the play, that G moved out must leave every hull point to be
 /// kept (where the play is large against the edges it stalls at 83% to 86%).
-pub const ACCEPTED_ROOM: f32 = 0.95;
+const ACCEPTED_ROOM: f32 = 0.95;
 /// Rounds of growing the rounding by the room still missing.
 const GROW_ROUNDS: usize = 4;
 /// Rounds of moving folded-back corners of the remeshed rounding to their neighbours.
@@ -57,10 +57,12 @@ pub enum OffsetError {
 }
 
 /// C0 for G `guide` (with `vertices` vertices asked for) over `hull`, a `kind` cover standing
-/// `play_mm` off the hull: G moved out along its normals where the play is at most
-/// [`ROUND_ABOVE`] edges and that neither folds sharper than [`MAX_FOLD_DEG`], passes through
-/// itself nor leaves less than [`ACCEPTED_ROOM`] of the play; otherwise the hull rounded by
-/// the play and remeshed, with every hull point at least [`ROOM_SHARE`] of the play inside.
+/// `play_mm` (finite, at least 0) off the hull: G moved out along its normals where the play
+/// is at most [`ROUND_ABOVE`] edges and that neither folds sharper than [`MAX_FOLD_DEG`],
+/// passes through itself nor leaves less than [`ACCEPTED_ROOM`] of the play. Otherwise the
+/// hull rounded by the play and remeshed, grown for [`GROW_ROUNDS`] rounds at most until every
+/// hull point has [`ROOM_SHARE`] of the play: the best C0 found, sound (no crossing, no fold
+/// past [`MAX_FOLD_DEG`]) before roomy, which the caller still checks for crossings.
 pub fn offset(
     guide: &TriMesh,
     hull: &TriMesh,
@@ -72,36 +74,63 @@ pub fn offset(
     // G's own vertices lie on the hull too: C0 must hold them with the same room.
     let mut probes = hull_points(hull, edge / 4.0);
     probes.extend_from_slice(&guide.positions);
+    let judge = |c0: TriMesh, crossing: Vec<[u32; 2]>| -> Result<Candidate, OffsetError> {
+        Ok(Candidate {
+            sound: crossing.is_empty() && sharpest_fold_deg(&c0) <= MAX_FOLD_DEG,
+            room: least_room(&c0, &probes)?,
+            c0,
+        })
+    };
+    let mut best: Option<Candidate> = None;
     if play_mm <= ROUND_ABOVE * edge {
         let (c0, crossing) = along_normals(guide, hull, play_mm).map_err(RemeshError::from)?;
-        if crossing.is_empty()
-            && sharpest_fold_deg(&c0) <= MAX_FOLD_DEG
-            && least_room(&c0, &probes)? >= ACCEPTED_ROOM * play_mm
-        {
-            return Ok(c0);
+        let paper = judge(c0, crossing)?;
+        if paper.sound && paper.room >= ACCEPTED_ROOM * play_mm {
+            return Ok(paper.c0);
         }
+        best = Some(paper);
     }
     let mut radius = play_mm;
-    let mut best: Option<(f32, TriMesh)> = None;
     for _ in 0..GROW_ROUNDS {
         let c0 = rounded(hull, kind, radius, edge, vertices)?;
-        let room = least_room(&c0, &probes)?;
-        let enough = room >= ROOM_SHARE * play_mm;
-        if best.as_ref().is_none_or(|(r, _)| room > *r) {
-            best = Some((room, c0));
+        let crossing = crossing_faces(&c0);
+        let candidate = judge(c0, crossing)?;
+        let (enough, room) = (
+            candidate.sound && candidate.room >= ROOM_SHARE * play_mm,
+            candidate.room,
+        );
+        if best.as_ref().is_none_or(|b| candidate.beats(b)) {
+            best = Some(candidate);
         }
-        if enough {
+        if enough || !room.is_finite() {
             break;
         }
         radius += play_mm - room;
     }
-    Ok(best.expect("at least one round").1)
+    Ok(best.expect("at least one round").c0)
 }
 
-/// The hull rounded by `radius`, remeshed into `vertices` near-equilateral triangles: the
-/// convex hull of the hull's support point in each of many directions moved out along that
-/// direction, and of its faces moved out (so flat parts stay flat). Directions are sampled
-/// about half an edge (`edge`) of the rounding apart, at most [`MAX_DIRECTIONS`]; a draping
+/// A C0 the offset may choose, with what it measured of it.
+struct Candidate {
+    c0: TriMesh,
+    /// No two faces cross and no fold passes [`MAX_FOLD_DEG`].
+    sound: bool,
+    /// The least room of any hull point inside it.
+    room: f32,
+}
+
+impl Candidate {
+    /// Sound before roomy: a fold or a crossing is worse than a little room short.
+    fn beats(&self, other: &Candidate) -> bool {
+        (self.sound, self.room) > (other.sound, other.room)
+    }
+}
+
+/// The hull rounded by `radius`, remeshed into near-equilateral triangles with `vertices`
+/// vertices: the convex hull of the hull's support point in each of many directions moved out
+/// along that direction, and of its large faces moved out (so flat parts stay flat).
+/// Directions are sampled about half an edge (`edge`) of the rounding apart, and an edge of
+/// the hull, at most [`MAX_DIRECTIONS`]; a draping
 /// cover's rounding keeps to the directions that do not point down, and its hull is draped
 /// again, so its border lies on the ground.
 fn rounded(
@@ -111,7 +140,10 @@ fn rounded(
     edge: f32,
     vertices: usize,
 ) -> Result<TriMesh, OffsetError> {
-    let spacing = 0.5 * edge / radius;
+    // Half an edge along the rounding, and no coarser than an edge across the hull itself,
+    // so a large hull's support points follow it as closely as G does.
+    let reach = crate::mesh::Aabb::of(&hull_mesh.positions).map_or(radius, |b| 0.5 * b.diagonal());
+    let spacing = (0.5 * edge / radius).min(edge / reach);
     let count =
         ((4.0 * std::f32::consts::PI / (spacing * spacing)) as usize).clamp(64, MAX_DIRECTIONS);
     let golden = std::f32::consts::PI * (3.0 - 5f32.sqrt());
@@ -133,8 +165,8 @@ fn rounded(
         points.push(support + d * radius);
     }
     // Faces larger than a triangle of C0 are moved out whole, so flat sides stay exactly
-    // flat (moving out every small face of a curved hull adds clusters of near-duplicate
-    // points instead).
+    // flat (moving out every small face, or every vertex, of a curved hull adds clusters of
+    // near-duplicate points instead, and the remesher leaves slivers among them).
     for (f, n) in hull_mesh.face_normals().into_iter().enumerate() {
         let triangle = hull_mesh.triangle(f);
         if crate::mesh::triangle_area(triangle) > edge * edge {
@@ -235,43 +267,4 @@ fn least_room(c0: &TriMesh, probes: &[Vec3]) -> Result<f32, OffsetError> {
             }
         })
         .fold(f32::INFINITY, f32::min))
-}
-
-/// The hull's vertices, points along its edges about `spacing` apart (where its folds stand
-/// out of a coarser mesh) and points inside its faces twice as far apart (where a slightly
-/// dented C0 could let the object through).
-pub(crate) fn hull_points(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
-    let mut points = hull.positions.clone();
-    for [a, b] in hull.edges() {
-        let (pa, pb) = (hull.positions[a as usize], hull.positions[b as usize]);
-        let n = ((pa - pb).length() / spacing).ceil().min(64.0) as usize;
-        points.extend((1..n).map(|i| pa.lerp(pb, i as f32 / n as f32)));
-    }
-    // From the end of a face's shortest edge, a grid along that edge and the next: as many
-    // points as the face's area needs, however thin the face.
-    let step = 2.0 * spacing;
-    for f in 0..hull.faces.len() {
-        let [p0, p1, p2] = hull.triangle(f);
-        let lengths = [(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()];
-        let shortest = (0..3)
-            .min_by(|&i, &j| lengths[i].total_cmp(&lengths[j]))
-            .unwrap_or(0);
-        let corners = [p0, p1, p2];
-        let (a, b, c) = (
-            corners[shortest],
-            corners[(shortest + 1) % 3],
-            corners[(shortest + 2) % 3],
-        );
-        let n = ((b - a).length() / step).ceil().min(64.0) as usize;
-        let m = ((c - a).length() / step).ceil().min(64.0) as usize;
-        for i in 1..n {
-            for j in 1..m {
-                let (u, v) = (i as f32 / n as f32, j as f32 / m as f32);
-                if u + v < 1.0 {
-                    points.push(a + (b - a) * u + (c - a) * v);
-                }
-            }
-        }
-    }
-    points
 }

@@ -805,6 +805,13 @@ fn sewable_or_refused(model: &Path, out: &Path) -> Result<(), String> {
         }
         return Ok(());
     }
+    if std::fs::read_to_string(out.join("keep.txt"))
+        .ok()
+        .as_deref()
+        != Some("mine")
+    {
+        return Err(format!("{name}: designed, but the user's file is gone"));
+    }
     let mut pieces = 0;
     for entry in std::fs::read_dir(out.join("patches")).unwrap() {
         let path = entry.unwrap().path();

@@ -614,10 +614,9 @@ fn tiny_and_nearly_flat_clouds_give_a_cover_or_an_error_never_a_panic() {
                         "case {case} {kind:?}: a flat cloud got a cover"
                     );
                 }
-                // A solid cloud gets a cover, or is refused for the one reason a solid can
-                // be: at 2 mm of play, the offset of a sharp 20 mm tetrahedron crosses itself.
+                // A solid cloud gets a cover, sharp 20 mm tetrahedra at 2 mm of play too.
                 Err(e) => assert!(
-                    flatness < 1.0 || matches!(e, cover::CoverError::SelfCrossing { .. }),
+                    flatness < 1.0,
                     "case {case} {kind:?}: a solid cloud got no cover: {e}"
                 ),
             }
@@ -628,9 +627,8 @@ fn tiny_and_nearly_flat_clouds_give_a_cover_or_an_error_never_a_panic() {
         }
     }
     // A loop that errs on every case would pass the checks above.
-    println!("{built} of {solid} solid clouds got a cover");
-    assert!(
-        2 * built >= solid,
+    assert_eq!(
+        built, solid,
         "only {built} of {solid} solid clouds got a cover"
     );
 }
@@ -788,7 +786,8 @@ fn small_objects_and_large_plays_get_covers_that_do_not_fold() {
     // Boxes, spheres and clouds from 5 mm to 5 m across at 0.5, 2 and 10 mm of play, with the
     // user's default vertex count: the paper's offset along the normals folds back, crosses
     // itself or leaves the object short of room when the play is large against G's edges.
-    // Every C0 must hold every model point 95% of the play inside, fold inward nowhere past a
+    // Every C0 must hold the model points (1500 of them, and every hull vertex) 95% of the
+    // play inside, fold inward nowhere past a
     // right angle, not pass through itself, stand no further off than 1.5 plays (plus 0.5% of
     // the diagonal, for G's own sag on a big object), keep well-shaped triangles (90% with
     // every angle of at least 30 degrees, none under 5) and flatten into pieces that can be
