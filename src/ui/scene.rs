@@ -267,8 +267,11 @@ pub fn show_model(
     }
 }
 
+/// How many times the model's size a new cover must be for the view to frame it instead.
+const FRAME_COVER_ABOVE: f32 = 1.5;
+
 /// Replaces the cover meshes when a new cover or new patches are ready: coloured by patch,
-/// with the seams drawn, once segmented.
+/// with the seams drawn, once segmented; frames a new cover much larger than its model.
 #[expect(
     clippy::too_many_arguments,
     reason = "a Bevy system: one parameter per resource and entity it touches"
@@ -282,6 +285,7 @@ pub fn show_cover(
     surface: Single<Entity, With<CoverSurface>>,
     wireframe: Single<Entity, With<CoverWireframe>>,
     seam_lines: Single<Entity, With<SeamLines>>,
+    mut camera: Single<&mut PanOrbitCamera>,
 ) {
     // The preview draws the cloth over these meshes; turning it off redraws C0.
     let now = (
@@ -292,6 +296,7 @@ pub fn show_cover(
     if *seen == now {
         return;
     }
+    let new_cover = seen.0 != now.0;
     *seen = now;
     let Some(geometry) = &workspace.geometry else {
         for entity in [*surface, *wireframe, *seam_lines] {
@@ -300,6 +305,18 @@ pub fn show_cover(
         return;
     };
     let cover = &geometry.target;
+    // A cover much larger than its model (a small object, or one read in the wrong unit,
+    // under the play) would fill the view framed on the model: frame the cover instead.
+    if let (true, Some(around), Some(model)) = (
+        new_cover,
+        Aabb::of(&cover.positions),
+        Aabb::of(&workspace.points),
+    ) && around.diagonal() > FRAME_COVER_ABOVE * model.diagonal()
+    {
+        camera.target_focus = 0.5 * (around.min + around.max);
+        camera.target_radius = 1.4 * around.diagonal();
+        camera.force_update = true;
+    }
     commands
         .entity(*wireframe)
         .insert(Mesh3d(meshes.add(edge_lines(cover))));
