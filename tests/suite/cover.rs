@@ -355,6 +355,56 @@ fn shared_meshes_get_valid_covers() {
     assert_all(failures);
 }
 
+#[test]
+fn where_the_play_is_small_against_the_edges_c0_is_the_papers() {
+    // The usual case keeps the paper's C0, mesh for mesh: the demo camera, a 500 mm box and
+    // every shared mesh in its unit, wrapping and draping, at the defaults. A 5 mm box at the
+    // same play does not: its cover is the rounded hull.
+    let mut models = vec![
+        (
+            "demo camera".to_string(),
+            coverwright::mesh::demo::camera().positions,
+        ),
+        (
+            "box 500 mm".to_string(),
+            box_points(Vec3::new(500.0, 300.0, 400.0), 1),
+        ),
+    ];
+    if let Some(dir) = shared_meshes() {
+        for (file, opts) in shared_mesh_list() {
+            let model = io::load(&dir.join(file), &opts).unwrap_or_else(|e| panic!("{e}"));
+            models.push((file.to_string(), model.points));
+        }
+    }
+    let papers = |points: &[Vec3], kind| {
+        let params = CoverParams {
+            kind,
+            ..Default::default()
+        };
+        let built = cover::build(points, &params).unwrap();
+        let (paper, _) = cover::along_normals::along_normals(
+            &built.guide.mesh,
+            &built.hull.mesh,
+            params.play_mm + built.hull.slack,
+        )
+        .unwrap();
+        built.target == paper
+    };
+    for (name, points) in &models {
+        for kind in [CoverKind::Wrapping, CoverKind::Draping] {
+            assert!(
+                papers(points, kind),
+                "{name} {kind:?}: C0 is not the paper's"
+            );
+        }
+    }
+    let small = box_points(Vec3::new(5.0, 3.0, 4.0), 1);
+    assert!(
+        !papers(&small, CoverKind::Wrapping),
+        "a 5 mm box kept the paper's C0"
+    );
+}
+
 /// Vertex counts besides the default at which the hard checks must hold too (the closeness
 /// and quality thresholds are the for the default count): the low end of the range,
 /// and the counts at which crease vertices used to slide onto a neighbouring crease and lay
