@@ -60,7 +60,7 @@ fn main() {
                 let old = cover::along_normals::along_normals(&guide.mesh, &hull.mesh, radius);
                 let old_ms = t.elapsed().as_secs_f64() * 1e3;
                 for (method, c0, ms) in [
-                    ("offset", new.ok(), new_ms),
+                    ("offset", new.ok().map(|(c, _)| c), new_ms),
                     ("along normals (baseline)", old.ok().map(|(c, _)| c), old_ms),
                 ] {
                     let Some(c0) = c0 else {
@@ -106,29 +106,6 @@ fn measure(c0: &TriMesh, hull: &TriMesh, points: &[Vec3], play: f32) -> Row {
             in_front = in_front.max(n.dot(*p - a));
         }
     }
-    // The sharpest inward fold between two faces on an edge, degrees.
-    let mut fold = 0.0f64;
-    let mut by_edge: std::collections::HashMap<[u32; 2], Vec<usize>> = Default::default();
-    for (f, face) in c0.faces.iter().enumerate() {
-        for i in 0..3 {
-            let (a, b) = (face[i], face[(i + 1) % 3]);
-            by_edge.entry([a.min(b), a.max(b)]).or_default().push(f);
-        }
-    }
-    let normal = |f: usize| {
-        let [a, b, c] = c0.faces[f].map(|v| pos[v as usize]);
-        (b - a).cross(c - a).normalize_or_zero()
-    };
-    for faces in by_edge.values() {
-        if let [f, g] = faces[..] {
-            let other = c0.faces[g].iter().find(|v| !c0.faces[f].contains(v));
-            let Some(&d) = other else { continue };
-            let (n, m) = (normal(f), normal(g));
-            if n.dot(pos[d as usize] - pos[c0.faces[f][0] as usize]) > 0.0 {
-                fold = fold.max(n.dot(m).clamp(-1.0, 1.0).acos().to_degrees());
-            }
-        }
-    }
     let crossing = metrics::crossing_faces(c0).len();
     let surface = Surface::new(c0).unwrap();
     let normals = c0.face_normals();
@@ -156,7 +133,7 @@ fn measure(c0: &TriMesh, hull: &TriMesh, points: &[Vec3], play: f32) -> Row {
     let q = metrics::quality(c0);
     Row {
         in_front: in_front / diagonal,
-        fold,
+        fold: metrics::sharpest_fold_deg(c0),
         crossing,
         room: room / play,
         furthest: furthest / play,

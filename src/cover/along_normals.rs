@@ -43,6 +43,27 @@ pub fn along_normals(
     hull: &TriMesh,
     play_mm: f32,
 ) -> Result<(TriMesh, Vec<[u32; 2]>), SurfaceError> {
+    along_normals_around(g, &room_probes(g, hull), play_mm)
+}
+
+/// The points whose room C0 is measured by: the hull's points ([`hull_points`], a quarter of
+/// G's mean edge apart) and G's own vertices, which lie on the hull too.
+pub(crate) fn room_probes(g: &TriMesh, hull: &TriMesh) -> Vec<Vec3> {
+    let spacing = crate::cover::metrics::quality(g)
+        .mean_edge_mm
+        .max(f32::MIN_POSITIVE)
+        / 4.0;
+    let mut points = hull_points(hull, spacing);
+    points.extend_from_slice(&g.positions);
+    points
+}
+
+/// [`along_normals`] with the room measured at `points` (the [`room_probes`]).
+pub(crate) fn along_normals_around(
+    g: &TriMesh,
+    points: &[Vec3],
+    play_mm: f32,
+) -> Result<(TriMesh, Vec<[u32; 2]>), SurfaceError> {
     let normals = g.vertex_normals();
     let mut on_border = vec![false; g.positions.len()];
     for [a, b] in g.boundary_edges() {
@@ -60,13 +81,6 @@ pub fn along_normals(
             }
         })
         .collect();
-    let spacing = crate::cover::metrics::quality(g)
-        .mean_edge_mm
-        .max(f32::MIN_POSITIVE)
-        / 4.0;
-    // G's own vertices lie on the hull too: C0 must hold them with the same room.
-    let mut points = hull_points(hull, spacing);
-    points.extend_from_slice(&g.positions);
     let mut push = vec![play_mm; g.positions.len()];
     let moved = |push: &[f32]| TriMesh {
         positions: (0..g.positions.len())
@@ -78,7 +92,7 @@ pub fn along_normals(
     let mut rounds: Vec<(f32, TriMesh)> = Vec::new();
     for round in 0..=PUSH_ROUNDS {
         let c0 = moved(&push);
-        let out = stand_out(&c0, &directions, &points, ROOM_SHARE * play_mm)?;
+        let out = stand_out(&c0, &directions, points, ROOM_SHARE * play_mm)?;
         let worst = out.iter().copied().fold(0.0f32, f32::max);
         // Where the play is large against G's edges, the faces around a crease or corner
         // tilt as their vertices move out, and pushing further brings them closer to the
@@ -152,7 +166,7 @@ fn stand_out(
 /// The hull's vertices, points along its edges about `spacing` apart (where its folds stand
 /// out of a coarser mesh) and points inside its faces twice as far apart (where a slightly
 /// dented C0 could let the object through).
-pub(crate) fn hull_points(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
+fn hull_points(hull: &TriMesh, spacing: f32) -> Vec<Vec3> {
     let mut points = hull.positions.clone();
     for [a, b] in hull.edges() {
         let (pa, pb) = (hull.positions[a as usize], hull.positions[b as usize]);

@@ -180,24 +180,33 @@ fn third(face: [u32; 3], a: u32, b: u32) -> u32 {
         .expect("a face has three corners")
 }
 
-/// Every interior edge of `mesh` whose two faces fold inward, with how sharply, in degrees. A
+/// Two faces on an edge that fold inward: the edge's ends and the two far corners.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InwardFold {
+    /// The edge `[a, b]` and the far corners `c` of the face (a, b, c) and `d` of (b, a, d).
+    pub quad: [u32; 4],
+    /// How sharply they fold, in degrees.
+    pub degrees: f64,
+}
+
+/// Every interior edge of `mesh` whose two faces fold inward, in edge order. A
 /// near-equilateral mesh of a convex surface ripples inward by a few degrees where its chords
 /// cross a cylinder; moved out along its normals where the play is large against its edges,
 /// it folds by tens of degrees, and past a right angle it turns back over itself.
-pub fn inward_folds(mesh: &TriMesh) -> Vec<([u32; 2], f64)> {
+pub fn inward_folds(mesh: &TriMesh) -> Vec<InwardFold> {
     let pos: Vec<DVec3> = mesh.positions.iter().map(|p| p.as_dvec3()).collect();
     let face_of = directed_faces(mesh);
-    let mut folds: Vec<([u32; 2], f64)> = face_of
+    let mut folds: Vec<InwardFold> = face_of
         .iter()
         .filter(|(edge, _)| edge[0] < edge[1])
         .filter_map(|(&[a, b], &f)| {
             let g = *face_of.get(&[b, a])?;
-            let [c, d] = [third(mesh.faces[f], a, b), third(mesh.faces[g], a, b)];
-            let fold = inward_fold_deg([a, b, c, d].map(|v| pos[v as usize]));
-            (fold > 0.0).then_some(([a, b], fold))
+            let quad = [a, b, third(mesh.faces[f], a, b), third(mesh.faces[g], a, b)];
+            let degrees = inward_fold_deg(quad.map(|v| pos[v as usize]));
+            (degrees > 0.0).then_some(InwardFold { quad, degrees })
         })
         .collect();
-    folds.sort_unstable_by_key(|&(edge, _)| edge);
+    folds.sort_unstable_by_key(|fold| [fold.quad[0], fold.quad[1]]);
     folds
 }
 
@@ -205,6 +214,6 @@ pub fn inward_folds(mesh: &TriMesh) -> Vec<([u32; 2], f64)> {
 pub fn sharpest_fold_deg(mesh: &TriMesh) -> f64 {
     inward_folds(mesh)
         .iter()
-        .map(|&(_, fold)| fold)
+        .map(|fold| fold.degrees)
         .fold(0.0, f64::max)
 }

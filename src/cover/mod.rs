@@ -146,7 +146,9 @@ pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, Cov
     )?;
     let remesh_ms = ms(t);
     let t = Instant::now();
-    let target = offset(
+    // The offset keeps the paper's C0 only where it does not cross itself and rounds the hull
+    // otherwise; should every C0 it tried cross itself, it is refused here.
+    let (target, crossing) = offset(
         &guide.mesh,
         &hull.mesh,
         params.kind,
@@ -154,9 +156,6 @@ pub fn build(points: &[Vec3], params: &CoverParams) -> Result<CoverGeometry, Cov
         params.vertices,
     )?;
     let offset_ms = ms(t);
-    // The offset keeps the paper's C0 only where it does not cross itself and rounds the hull
-    // otherwise: this guard keeps a fault of the remeshing from reaching a pattern.
-    let crossing = metrics::crossing_faces(&target);
     if let Some(&first) = crossing.first() {
         return Err(CoverError::SelfCrossing {
             pairs: crossing.len(),

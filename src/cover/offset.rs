@@ -21,7 +21,7 @@
 //! directions that do not point down and is draped again, so its border lies on the ground.
 //! Every candidate is measured alike (crossings, folds, room), and the best is kept.
 
-use crate::cover::along_normals::{ROOM_SHARE, along_normals, hull_points};
+use crate::cover::along_normals::{ROOM_SHARE, along_normals_around, room_probes};
 use crate::cover::hull::{CoverKind, HullError, hull};
 use crate::cover::metrics::{crossing_faces, inward_folds, sharpest_fold_deg};
 use crate::cover::remesh::{RemeshError, RemeshOptions, remesh};
@@ -62,31 +62,32 @@ pub enum OffsetError {
 /// passes through itself nor leaves less than [`ACCEPTED_ROOM`] of the play. Otherwise the
 /// hull rounded by the play and remeshed, grown for [`GROW_ROUNDS`] rounds at most until every
 /// hull point has [`ROOM_SHARE`] of the play: the best C0 found, sound (no crossing, no fold
-/// past [`MAX_FOLD_DEG`]) before roomy, which the caller still checks for crossings.
+/// past [`MAX_FOLD_DEG`]) before roomy, with the pairs of its faces that cross (none unless
+/// every C0 tried crosses itself).
 pub fn offset(
     guide: &TriMesh,
     hull: &TriMesh,
     kind: CoverKind,
     play_mm: f32,
     vertices: usize,
-) -> Result<TriMesh, OffsetError> {
+) -> Result<(TriMesh, Vec<[u32; 2]>), OffsetError> {
     let edge = guide.mean_edge_length().max(f32::MIN_POSITIVE);
-    // G's own vertices lie on the hull too: C0 must hold them with the same room.
-    let mut probes = hull_points(hull, edge / 4.0);
-    probes.extend_from_slice(&guide.positions);
+    let probes = room_probes(guide, hull);
     let judge = |c0: TriMesh, crossing: Vec<[u32; 2]>| -> Result<Candidate, OffsetError> {
         Ok(Candidate {
             sound: crossing.is_empty() && sharpest_fold_deg(&c0) <= MAX_FOLD_DEG,
             room: least_room(&c0, &probes)?,
             c0,
+            crossing,
         })
     };
     let mut best: Option<Candidate> = None;
     if play_mm <= ROUND_ABOVE * edge {
-        let (c0, crossing) = along_normals(guide, hull, play_mm).map_err(RemeshError::from)?;
+        let (c0, crossing) =
+            along_normals_around(guide, &probes, play_mm).map_err(RemeshError::from)?;
         let paper = judge(c0, crossing)?;
         if paper.sound && paper.room >= ACCEPTED_ROOM * play_mm {
-            return Ok(paper.c0);
+            return Ok((paper.c0, paper.crossing));
         }
         best = Some(paper);
     }
@@ -107,12 +108,15 @@ pub fn offset(
         }
         radius += play_mm - room;
     }
-    Ok(best.expect("at least one round").c0)
+    let best = best.expect("at least one round");
+    Ok((best.c0, best.crossing))
 }
 
 /// A C0 the offset may choose, with what it measured of it.
 struct Candidate {
     c0: TriMesh,
+    /// The pairs of its faces that cross.
+    crossing: Vec<[u32; 2]>,
     /// No two faces cross and no fold passes [`MAX_FOLD_DEG`].
     sound: bool,
     /// The least room of any hull point inside it.
@@ -223,15 +227,8 @@ fn unfold(c0: &mut TriMesh, surface: &TriMesh) -> Result<(), OffsetError> {
     for _ in 0..UNFOLD_ROUNDS {
         let folded: std::collections::BTreeSet<u32> = inward_folds(c0)
             .into_iter()
-            .filter(|&(_, fold)| fold > MAX_FOLD_DEG)
-            .flat_map(|([a, b], _)| {
-                c0.faces
-                    .iter()
-                    .filter(move |f| f.contains(&a) && f.contains(&b))
-                    .flatten()
-                    .copied()
-                    .collect::<Vec<_>>()
-            })
+            .filter(|fold| fold.degrees > MAX_FOLD_DEG)
+            .flat_map(|fold| fold.quad)
             .filter(|v| !border.contains(v))
             .collect();
         if folded.is_empty() {
