@@ -1,7 +1,7 @@
 //! The pattern as DXF, for cutters and CAD programs: every line of [`Pattern::marks`] as a
 //! lightweight polyline in millimetres (the header says so: `$INSUNITS` millimetres,
 //! `$MEASUREMENT` metric), y up as on the sheet, on a layer by what it is, so a cutter can cut
-//! `CUT`, mark `NOTCH` and draw or skip the rest. Lettering is polylines too (no fonts).
+//! `CUT`, mark `NOTCH` and `GRAIN` and draw or skip the rest. Lettering is polylines too (no fonts).
 
 use super::{Ink, Pattern};
 use dxf::entities::{Entity, EntityType, LwPolyline};
@@ -10,12 +10,13 @@ use dxf::tables::Layer;
 use dxf::{Color, Drawing, LwPolylineVertex};
 
 /// The layer of each kind of line, and its colour (AutoCAD colour index).
-pub const LAYERS: [(Ink, &str, u8); 5] = [
+pub const LAYERS: [(Ink, &str, u8); 6] = [
     (Ink::Cut, "CUT", 7),
     (Ink::Seam, "STITCH", 8),
     (Ink::Hem, "HEM", 5),
     (Ink::Notch, "NOTCH", 1),
     (Ink::Lettering, "TEXT", 3),
+    (Ink::Grain, "GRAIN", 6),
 ];
 
 /// The layer a line of `ink` goes on.

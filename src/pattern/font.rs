@@ -54,8 +54,7 @@ fn glyph(c: char) -> &'static str {
 pub fn strokes(text: &str, centre: DVec2, height: f64) -> Vec<Vec<DVec2>> {
     let unit = height / 6.0;
     let advance = 5.0 * unit;
-    let count = text.chars().count() as f64;
-    let origin = centre - DVec2::new(0.5 * (count * advance - unit), 0.5 * height);
+    let origin = centre - DVec2::new(0.5 * width(text, height), 0.5 * height);
     text.chars()
         .enumerate()
         .flat_map(|(i, c)| {
@@ -74,6 +73,12 @@ pub fn strokes(text: &str, centre: DVec2, height: f64) -> Vec<Vec<DVec2>> {
                 .collect::<Vec<Vec<DVec2>>>()
         })
         .collect()
+}
+
+/// The width of `text` drawn with letters `height` tall.
+pub fn width(text: &str, height: f64) -> f64 {
+    let unit = height / 6.0;
+    (text.chars().count() as f64 * 5.0 * unit - unit).max(0.0)
 }
 
 /// Whether every character of `text` has a glyph (a space draws nothing and is fine).

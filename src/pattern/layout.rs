@@ -1,38 +1,65 @@
 //! Lays the pieces out on a sheet of a given width, as a cutter lays them on fabric: each
-//! piece turned so its smallest enclosing rectangle is upright (long side across the sheet,
-//! or along it when too wide), then placed largest first where its top ends lowest on the
-//! skyline of what is already placed (bottom-left skyline packing of the rectangles, each
-//! tried both ways round).
+//! piece turned as the fabric's grain allows (its grain line along the selvage; on a fabric
+//! without grain, its smallest enclosing rectangle upright), then placed largest first where
+//! its top ends lowest on the skyline of what is already placed (bottom-left skyline packing
+//! of the rectangles; without grain each is tried both ways round). Where asked, the cut
+//! lines are then nested ([`super::nest`]) and the shorter layout kept.
 
+use super::grain::GrainRule;
 use super::{PatternError, PatternOptions, Piece};
 use geo::MinimumRotatedRect;
 use glam::DVec2;
+use std::f64::consts::{FRAC_PI_2, PI};
 
-/// Places `pieces` (rotating and moving them) and returns the sheet used: the given width and
-/// the length needed.
+/// Places `pieces` (turning and moving them) and returns the sheet used: the given width and
+/// the length needed. Each piece is turned as `options.grain` allows; pieces placed by hand
+/// stay where they were put. The bounding rectangles are packed first (the skyline); when
+/// `options.nest_seconds` is positive the cut lines are then nested ([`super::nest`]) and the
+/// shorter of the two layouts is kept. `progress` hears the nesting's progress (see
+/// [`super::nest::nest`]).
 /// `uprights` holds each piece's [`upright_angle`] (taken before hand edits of its outline, so
 /// an edit does not turn the piece).
 pub fn lay_out(
     pieces: &mut [Piece],
     uprights: &[f64],
     options: &PatternOptions,
+    progress: &mut dyn FnMut(f64, f64) -> bool,
 ) -> Result<DVec2, PatternError> {
     let gap = options.gap_mm;
     let room = options.sheet_width_mm - 2.0 * gap;
-    // The first piece too wide for the sheet (patch, width, height), and the sheet every
-    // piece would fit.
+    let rule = options.grain;
+    // Each piece's turns, the skyline's first (for a free fabric, its smallest enclosing
+    // rectangle upright, or a quarter from that when it is too wide that way).
+    let turns: Vec<Vec<f64>> = pieces
+        .iter()
+        .zip(uprights)
+        .map(|(piece, &upright)| match rule {
+            GrainRule::Free => {
+                let mut turns = vec![
+                    -upright,
+                    FRAC_PI_2 - upright,
+                    PI - upright,
+                    -FRAC_PI_2 - upright,
+                ];
+                if turned_size(piece, turns[0]).x > room {
+                    turns.swap(0, 1);
+                }
+                turns.extend(rule.turns(piece.grain));
+                turns
+            }
+            _ => rule.turns(piece.grain),
+        })
+        .collect();
+    // The first piece too wide for the sheet in every turn it may take (patch, width,
+    // height), and the sheet every piece would fit.
     let mut too_wide: Option<(u32, f64, f64)> = None;
     let mut needed = 0.0f64;
-    for (piece, &upright) in pieces.iter_mut().zip(uprights) {
-        turn(piece, -upright);
-        let size = extent(&piece.cut).1;
-        if size.x > room {
-            turn(piece, std::f64::consts::FRAC_PI_2);
-        }
-        let size = extent(&piece.cut).1;
-        needed = needed.max(size.x.min(size.y) + 2.0 * gap);
-        if size.x > room && too_wide.is_none() {
-            too_wide = Some((piece.patch.0, size.x.min(size.y), size.x.max(size.y)));
+    for (piece, turns) in pieces.iter().zip(&turns) {
+        let sizes: Vec<DVec2> = turns.iter().map(|&t| turned_size(piece, t)).collect();
+        let narrowest = sizes.iter().map(|s| s.x).fold(f64::INFINITY, f64::min);
+        needed = needed.max(narrowest + 2.0 * gap);
+        if narrowest > room && too_wide.is_none() {
+            too_wide = Some((piece.patch.0, narrowest, sizes[0].y));
         }
     }
     if let Some((patch, width, height)) = too_wide {
@@ -44,16 +71,13 @@ pub fn lay_out(
             needed: needed.ceil(),
         });
     }
-    // Pieces placed by hand go where they were put (kept on the sheet); the skyline rises
-    // over them, so the others are laid out around them.
-    let mut skyline = Skyline::new(room);
-    let mut placed = vec![false; pieces.len()];
+    let mut pinned = vec![false; pieces.len()];
     for placement in &options.placements {
         let Some(i) = pieces.iter().position(|p| p.patch == placement.patch) else {
             continue;
         };
-        let by = placement.angle - pieces[i].turn;
-        turn(&mut pieces[i], by);
+        let angle = rule.nearest_turn(pieces[i].grain, placement.angle);
+        turn(&mut pieces[i], angle);
         let (min, size) = extent(&pieces[i].cut);
         let centre = min + 0.5 * size;
         // Its centre where it was put, but the whole piece on the sheet.
@@ -61,24 +85,64 @@ pub fn lay_out(
         let highest = DVec2::new(gap + room - 0.5 * size.x, f64::INFINITY);
         let at = placement.centre.clamp(lowest, highest.max(lowest));
         shift(&mut pieces[i], at - centre);
-        let (min, size) = extent(&pieces[i].cut);
+        pinned[i] = true;
+    }
+    let mut packed = pieces.to_vec();
+    let mut sheet = skyline(&mut packed, &turns, &pinned, options);
+    if options.nest_seconds > 0.0 {
+        let mut nested = pieces.to_vec();
+        if let Some(done) = super::nest::nest(&mut nested, &turns, &pinned, options, progress) {
+            if done.sheet_mm.y <= sheet.y + 1e-9 {
+                packed = nested;
+                sheet = done.sheet_mm;
+            }
+        }
+    }
+    pieces.clone_from_slice(&packed);
+    Ok(sheet)
+}
+
+/// The skyline layout: the pieces not `pinned` largest first, each in the first of its
+/// `turns` (a quarter from it too, for a free fabric), where its top ends lowest on the
+/// skyline of what is already placed, leftmost on ties; the skyline rises over the pinned
+/// pieces, so the others go around them.
+fn skyline(
+    pieces: &mut [Piece],
+    turns: &[Vec<f64>],
+    pinned: &[bool],
+    options: &PatternOptions,
+) -> DVec2 {
+    let gap = options.gap_mm;
+    let room = options.sheet_width_mm - 2.0 * gap;
+    let mut skyline = Skyline::new(room);
+    for piece in pieces
+        .iter()
+        .zip(pinned)
+        .filter(|(_, p)| **p)
+        .map(|(piece, _)| piece)
+    {
+        let (min, size) = extent(&piece.cut);
         // In the skyline's frame (the sheet less its margin), with a gap on either side.
         skyline.raise(min.x - 2.0 * gap, size.x + 2.0 * gap, min.y + size.y);
-        placed[i] = true;
     }
-    // The others largest first, each where its top ends lowest on the skyline (turned a
-    // quarter if that is lower), leftmost on ties.
-    let mut order: Vec<usize> = (0..pieces.len()).filter(|&i| !placed[i]).collect();
+    for (i, piece) in pieces.iter_mut().enumerate() {
+        if !pinned[i] {
+            turn(piece, turns[i][0]);
+        }
+    }
+    let mut order: Vec<usize> = (0..pieces.len()).filter(|&i| !pinned[i]).collect();
     let area = |i: usize| {
         let size = extent(&pieces[i].cut).1;
         size.x * size.y
     };
     order.sort_by(|&a, &b| area(b).total_cmp(&area(a)).then(a.cmp(&b)));
+    let quarter_too = options.grain == GrainRule::Free;
     for i in order {
         let upright = extent(&pieces[i].cut).1;
         let turned = DVec2::new(upright.y, upright.x);
         let best = [(upright, false), (turned, true)]
             .into_iter()
+            .filter(|&(_, quarter)| quarter_too || !quarter)
             .filter(|(size, _)| size.x <= room)
             .filter_map(|(size, turn)| skyline.lowest(size).map(|(x, y)| (x, y, size, turn)))
             .min_by(|a, b| {
@@ -87,10 +151,10 @@ pub fn lay_out(
                     .then(a.0.total_cmp(&b.0))
             });
         let Some((x, y, size, quarter)) = best else {
-            continue; // every piece fits upright: checked above
+            continue; // every piece fits in its first turn: checked above
         };
         if quarter {
-            turn(&mut pieces[i], std::f64::consts::FRAC_PI_2);
+            turn(&mut pieces[i], FRAC_PI_2);
         }
         let min = extent(&pieces[i].cut).0;
         let offset = DVec2::new(gap + x, gap + y) - min;
@@ -104,7 +168,14 @@ pub fn lay_out(
             min.y + size.y
         })
         .fold(0.0, f64::max);
-    Ok(DVec2::new(options.sheet_width_mm, top + gap))
+    DVec2::new(options.sheet_width_mm, top + gap)
+}
+
+/// The size of a piece's cut line's bounding box once turned by `angle`.
+fn turned_size(piece: &Piece, angle: f64) -> DVec2 {
+    let by = DVec2::from_angle(angle);
+    let cut: Vec<DVec2> = piece.cut.iter().map(|&p| by.rotate(p)).collect();
+    extent(&cut).1
 }
 
 /// Places `pieces` as the same pieces are placed in `like` (same turn and shift), for a
@@ -218,7 +289,7 @@ pub fn upright_angle(outline: &[DVec2]) -> f64 {
 }
 
 /// Turns a piece about the origin by `angle` (counter-clockwise), keeping count of its turn.
-fn turn(piece: &mut Piece, angle: f64) {
+pub(super) fn turn(piece: &mut Piece, angle: f64) {
     let by = DVec2::from_angle(angle);
     transform(piece, |p| by.rotate(p));
     piece.turn += angle;
@@ -226,7 +297,7 @@ fn turn(piece: &mut Piece, angle: f64) {
 }
 
 /// Moves a piece by `by`, keeping count of its shift.
-fn shift(piece: &mut Piece, by: DVec2) {
+pub(super) fn shift(piece: &mut Piece, by: DVec2) {
     transform(piece, |p| p + by);
     piece.shift += by;
 }
@@ -242,6 +313,8 @@ fn transform(piece: &mut Piece, f: impl Fn(DVec2) -> DVec2) {
         notch.at = f(notch.at);
         notch.outward = (f(notch.outward) - origin).normalize_or_zero();
     }
+    piece.grain = (f(piece.grain) - origin).normalize_or_zero();
+    piece.grain_line = piece.grain_line.map(&f);
     for label in &mut piece.labels {
         label.at = f(label.at);
     }

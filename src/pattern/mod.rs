@@ -10,7 +10,9 @@
 pub mod dxf;
 pub mod edit;
 pub mod font;
+pub mod grain;
 pub mod layout;
+pub mod nest;
 pub mod pdf;
 pub mod smooth;
 pub mod svg;
@@ -21,6 +23,7 @@ use crate::segment::{PatchId, Seam, SeamId};
 use edit::OutlineEdit;
 use geo::{Buffer, InteriorPoint};
 use glam::DVec2;
+use grain::{GrainRule, GrainSetting};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeSet, HashMap};
 
@@ -42,6 +45,26 @@ pub struct PatternOptions {
     pub placements: Vec<Placement>,
     /// Outline points moved or smoothed by hand, applied after the automatic smoothing.
     pub outline_edits: Vec<OutlineEdit>,
+    /// How the fabric's grain lets the layout turn the pieces.
+    pub grain: GrainRule,
+    /// Pieces whose grain line was turned by hand from the default.
+    pub grains: Vec<GrainSetting>,
+    /// How long the nesting may search (seconds); 0 packs the bounding rectangles only.
+    pub nest_seconds: f64,
+    /// The nesting's seed: the same seed gives the same layout.
+    pub nest_seed: u64,
+    /// What the title block and the pieces say the pattern is.
+    pub title: Title,
+}
+
+/// What a pattern is for, as its title block and its pieces name it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Title {
+    /// The design's name (the model's, by default).
+    pub name: String,
+    /// The kind of cover ("wrapping" or "draping").
+    pub kind: String,
 }
 
 /// A piece the user placed: the centre of its cut line's bounding box on the sheet, and its
@@ -66,6 +89,14 @@ impl Default for PatternOptions {
             smoothing: 8,
             placements: Vec::new(),
             outline_edits: Vec::new(),
+            grain: GrainRule::Woven,
+            grains: Vec::new(),
+            nest_seconds: 2.0,
+            nest_seed: 1,
+            title: Title {
+                name: String::new(),
+                kind: String::new(),
+            },
         }
     }
 }
@@ -139,6 +170,10 @@ pub struct Piece {
     pub notches: Vec<Notch>,
     /// The piece's number and its seams' numbers.
     pub labels: Vec<Label>,
+    /// Its grain: the direction the fabric's lengthwise threads run on it (unit).
+    pub grain: DVec2,
+    /// The grain line drawn on it: an arrow inside the stitch line, along the grain.
+    pub grain_line: [DVec2; 2],
 }
 
 /// How the two sides of one seam compare on the pattern.
@@ -167,6 +202,8 @@ pub struct Pattern {
     pub utilisation: f64,
     /// Every seam's two sides.
     pub seams: Vec<SeamMatch>,
+    /// The title block's lines, under the calibration square.
+    pub title_block: Vec<String>,
 }
 
 /// Why a pattern could not be made.
@@ -199,14 +236,21 @@ pub enum PatternError {
 /// Side of the calibration square printed with every pattern (mm).
 pub const CALIBRATION_MM: f64 = 50.0;
 
-/// Height of the strip above the pieces that holds the calibration square (mm).
-const STRIP_MM: f64 = CALIBRATION_MM + 25.0;
+/// Letter height of the title block (mm), and its line spacing.
+const TITLE_MM: f64 = 5.0;
+const TITLE_LINE_MM: f64 = 8.0;
+
+/// Height of the strip above the pieces that holds the calibration square and, under it,
+/// the title block (mm).
+fn strip_mm(title_lines: usize) -> f64 {
+    CALIBRATION_MM + 25.0 + title_lines as f64 * TITLE_LINE_MM
+}
 
 impl Pattern {
     /// The size of the whole drawing: the sheet, and the strip above it with the calibration
     /// square (mm).
     pub fn drawing_size(&self) -> DVec2 {
-        self.sheet_mm + DVec2::new(0.0, STRIP_MM)
+        self.sheet_mm + DVec2::new(0.0, strip_mm(self.title_block.len()))
     }
 
     /// The calibration square's corners, counter-clockwise, in the strip above the pieces.
@@ -219,6 +263,21 @@ impl Pattern {
     pub fn calibration_label(&self) -> (DVec2, f64) {
         let [a, _, c, _] = self.calibration_square();
         (DVec2::new(c.x + 30.0, 0.5 * (a.y + c.y)), 6.0)
+    }
+
+    /// The title block: each line, where its centre goes and its letter height, under the
+    /// calibration square.
+    pub fn title_lettering(&self) -> Vec<(&str, DVec2, f64)> {
+        let [a, ..] = self.calibration_square();
+        self.title_block
+            .iter()
+            .enumerate()
+            .map(|(i, line)| {
+                let width = font::width(line, TITLE_MM);
+                let at = DVec2::new(a.x + 0.5 * width, a.y - (i as f64 + 1.0) * TITLE_LINE_MM);
+                (line.as_str(), at, TITLE_MM)
+            })
+            .collect()
     }
 }
 
@@ -235,6 +294,8 @@ pub enum Ink {
     Notch,
     /// Lettering drawn with the stroke font.
     Lettering,
+    /// A grain line with its arrowheads.
+    Grain,
 }
 
 /// One line of the drawing, in sheet millimetres (y up).
@@ -291,6 +352,9 @@ impl Pattern {
             for label in &piece.labels {
                 marks.extend(letters(&label.text, label.at, label.height));
             }
+            for line in grain_arrow(piece.grain_line) {
+                marks.push(mark(Ink::Grain, line, false, 0.4));
+            }
         }
         marks.push(mark(
             Ink::Cut,
@@ -300,8 +364,23 @@ impl Pattern {
         ));
         let (centre, height) = self.calibration_label();
         marks.extend(letters("50 MM", centre, height));
+        for (line, at, height) in self.title_lettering() {
+            marks.extend(letters(line, at, height));
+        }
         marks
     }
+}
+
+/// A grain line as drawn: the line, and an arrowhead at either end.
+pub fn grain_arrow([a, b]: [DVec2; 2]) -> [Vec<DVec2>; 3] {
+    let along = (b - a).normalize_or_zero();
+    let head = 0.08 * a.distance(b).min(80.0);
+    let side = along.perp() * (0.5 * head);
+    [
+        vec![a, b],
+        vec![a + along * head + side, a, a + along * head - side],
+        vec![b - along * head + side, b, b - along * head - side],
+    ]
 }
 
 impl Notch {
@@ -323,7 +402,29 @@ pub fn build(
     opening: &BTreeSet<[u32; 2]>,
     options: &PatternOptions,
 ) -> Result<Pattern, PatternError> {
-    make(cover, patterns, seams, opening, options, None)
+    make(
+        cover,
+        patterns,
+        seams,
+        opening,
+        options,
+        None,
+        &mut |_, _| true,
+    )
+}
+
+/// [`build`], telling `progress` how the nesting goes (the fraction of its time used and the
+/// best length so far, mm); the nesting stops early, keeping its best, when `progress`
+/// returns false.
+pub fn build_with_progress(
+    cover: &TriMesh,
+    patterns: &Patterns,
+    seams: &[Seam],
+    opening: &BTreeSet<[u32; 2]>,
+    options: &PatternOptions,
+    progress: &mut dyn FnMut(f64, f64) -> bool,
+) -> Result<Pattern, PatternError> {
+    make(cover, patterns, seams, opening, options, None, progress)
 }
 
 /// Makes a pattern with `make` on the sheet of `options`, and where a piece is wider than
@@ -352,7 +453,15 @@ pub fn build_in_place(
     options: &PatternOptions,
     like: &Pattern,
 ) -> Result<Pattern, PatternError> {
-    make(cover, patterns, seams, opening, options, Some(like))
+    make(
+        cover,
+        patterns,
+        seams,
+        opening,
+        options,
+        Some(like),
+        &mut |_, _| true,
+    )
 }
 
 fn make(
@@ -362,6 +471,7 @@ fn make(
     opening: &BTreeSet<[u32; 2]>,
     options: &PatternOptions,
     like: Option<&Pattern>,
+    progress: &mut dyn FnMut(f64, f64) -> bool,
 ) -> Result<Pattern, PatternError> {
     if !(options.seam_allowance_mm >= 0.0
         && options.sheet_width_mm > 0.0
@@ -397,10 +507,15 @@ fn make(
             .collect();
         let mut stitch: Vec<DVec2> = loop_.iter().map(|&v| uv[v as usize]).collect();
         let mut vertices: Vec<u32> = loop_.iter().map(|&v| global[v as usize]).collect();
+        let mut grain = grain::default_grain(mesh, uv);
         // The loop follows the faces' orientation: clockwise on the pattern means the
         // flattening mirrored the patch, and the piece would show its inside.
         if signed_area(&stitch) < 0.0 {
             stitch.iter_mut().for_each(|p| p.x = -p.x);
+            grain.x = -grain.x;
+        }
+        if let Some(set) = options.grains.iter().find(|g| g.patch == patch.id) {
+            grain = DVec2::from_angle(set.turn).rotate(grain);
         }
         // Start the loop where its kind changes, so no run wraps past the start.
         if let Some(start) =
@@ -420,6 +535,8 @@ fn make(
             runs: runs(&kinds),
             notches: Vec::new(),
             labels: Vec::new(),
+            grain,
+            grain_line: [DVec2::ZERO; 2],
         };
         pieces.push(piece);
     }
@@ -442,19 +559,83 @@ fn make(
     }
     let sheet_mm = match like {
         Some(like) => layout::keep(&mut pieces, like, options.gap_mm),
-        None => layout::lay_out(&mut pieces, &uprights, options)?,
+        None => layout::lay_out(&mut pieces, &uprights, options, progress)?,
     };
-    pieces.iter_mut().for_each(add_labels);
+    pieces
+        .iter_mut()
+        .for_each(|piece| add_labels(piece, &options.title));
     let cut_area: f64 = pieces.iter().map(|p| polygon_area(&p.cut)).sum();
     let utilisation = cut_area / (sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
     let matches = match_seams(&pieces, seams);
     mark_easing(&mut pieces, seams, &matches);
+    let title_block = title_block(&options.title, options, sheet_mm, pieces.len());
     Ok(Pattern {
         pieces,
         sheet_mm,
         utilisation,
         seams: matches,
+        title_block,
     })
+}
+
+/// The title block's lines: the design, its cover, the fabric it needs (width, and length
+/// rounded up to what a shop sells: 10 cm, or an eighth of a yard), the seam allowance and
+/// the count of pieces.
+fn title_block(
+    title: &Title,
+    options: &PatternOptions,
+    sheet: DVec2,
+    pieces: usize,
+) -> Vec<String> {
+    let name = printable(if title.name.is_empty() {
+        "cover"
+    } else {
+        &title.name
+    });
+    let kind = if title.kind.is_empty() {
+        "COVER".to_string()
+    } else {
+        format!("{} COVER", printable(&title.kind))
+    };
+    let (metres, eighths) = bought(sheet.y);
+    let yards = match (eighths / 8, eighths % 8) {
+        (0, e) => format!("{}/8", e),
+        (y, 0) => y.to_string(),
+        (y, e) => format!("{y} {e}/8"),
+    };
+    vec![
+        name,
+        kind,
+        format!("FABRIC {:.0} MM WIDE", sheet.x),
+        format!("LENGTH {metres:.1} M OR {yards} YD"),
+        format!("SEAM ALLOWANCE {} MM", options.seam_allowance_mm),
+        format!("{pieces} PIECES CUT 1 EACH"),
+    ]
+}
+
+/// The fabric to buy for a length of `mm`: metres rounded up to 10 cm, and eighths of a yard
+/// rounded up.
+pub fn bought(mm: f64) -> (f64, u64) {
+    let metres = (mm / 100.0 - 1e-9).ceil().max(1.0) / 10.0;
+    let eighths = (mm / 914.4 * 8.0 - 1e-9).ceil().max(1.0) as u64;
+    (metres, eighths)
+}
+
+/// `text` in the stroke font's capitals, characters it cannot draw as spaces.
+fn printable(text: &str) -> String {
+    text.chars()
+        .map(|c| c.to_ascii_uppercase())
+        .map(|c| {
+            if font::can_draw(&c.to_string()) {
+                c
+            } else {
+                ' '
+            }
+        })
+        .collect::<String>()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// Marks the longer side of every seam that needs easing: its number reads "N EASE".
@@ -630,20 +811,41 @@ fn point_at(points: &[DVec2], distance: f64) -> Option<(DVec2, DVec2)> {
 const PIECE_NUMBER_MM: f64 = 20.0;
 const SEAM_NUMBER_MM: f64 = 6.0;
 
-/// The piece number inside the piece, each seam's number (and "H" on hems) just inside the
-/// stitch line at the middle of its run.
-fn add_labels(piece: &mut Piece) {
+/// Letter height of the design's name and the cut count on a piece (mm).
+const PIECE_TEXT_MM: f64 = 5.0;
+
+/// The piece number inside the piece with the design's name and "CUT 1" under it, the grain
+/// line beside them, and each seam's number (and "H" on hems) just inside the stitch line at
+/// the middle of its run.
+fn add_labels(piece: &mut Piece, title: &Title) {
     let inside = to_geo(&piece.stitch)
         .interior_point()
         .map_or_else(|| centroid(&piece.stitch), |p| DVec2::new(p.x(), p.y()));
     // Smaller lettering on small or narrow pieces, so the numbers stay apart.
     let size = layout::extent(&piece.stitch).1;
-    piece.labels.push(Label {
-        text: (piece.patch.0 + 1).to_string(),
-        at: inside,
-        height: PIECE_NUMBER_MM.min(0.25 * size.min_element()),
-        seam: None,
-    });
+    let number = PIECE_NUMBER_MM.min(0.25 * size.min_element());
+    let text = PIECE_TEXT_MM.min(0.4 * number);
+    let name = printable(&title.name);
+    let lines: Vec<(String, f64)> = [
+        ((piece.patch.0 + 1).to_string(), number),
+        (name, text),
+        ("CUT 1".to_string(), text),
+    ]
+    .into_iter()
+    .filter(|(line, _)| !line.is_empty())
+    .collect();
+    let mut y = inside.y + 0.5 * number;
+    for (line, height) in lines {
+        y -= height;
+        piece.labels.push(Label {
+            text: line,
+            at: DVec2::new(inside.x, y + 0.5 * height),
+            height,
+            seam: None,
+        });
+        y -= 0.5 * height;
+    }
+    piece.grain_line = grain_line(piece, inside, number);
     for run in &piece.runs {
         let points: Vec<DVec2> = run_points(&piece.stitch, run).collect();
         let Some((at, along)) = point_at(&points, 0.5 * run.length_mm) else {
@@ -662,6 +864,34 @@ fn add_labels(piece: &mut Piece) {
             seam,
         });
     }
+}
+
+/// The grain line of a piece: along its grain, beside the lettering centred on `inside`
+/// (on the side with more room), through most of the piece there.
+fn grain_line(piece: &Piece, inside: DVec2, number: f64) -> [DVec2; 2] {
+    let along = piece.grain;
+    let across = along.perp();
+    let room = |side: DVec2| depth(&piece.stitch, inside, side);
+    let side = if room(across) >= room(-across) {
+        across
+    } else {
+        -across
+    };
+    // Clear of the lettering (its half width, about two numbers), but not past the middle of
+    // the room on that side.
+    let clear = (2.0 * number).min(0.5 * room(side));
+    let through = inside + side * clear;
+    let ahead = depth(&piece.stitch, through, along);
+    let behind = depth(&piece.stitch, through, -along);
+    if !(ahead.is_finite() && behind.is_finite()) {
+        return [inside, inside];
+    }
+    let reach = 0.8 * (ahead + behind);
+    let middle = through + along * (0.5 * (ahead - behind));
+    [
+        middle - along * (0.5 * reach),
+        middle + along * (0.5 * reach),
+    ]
 }
 
 /// How far a ray from `from` (on the outline) along `direction` runs inside the closed

@@ -87,7 +87,7 @@ fn artwork(pattern: &Pattern) -> String {
     let mut s = String::new();
     for mark in pattern.marks() {
         let (rgb, dash) = match mark.ink {
-            Ink::Cut | Ink::Notch | Ink::Lettering => ("0 0 0", ""),
+            Ink::Cut | Ink::Notch | Ink::Lettering | Ink::Grain => ("0 0 0", ""),
             Ink::Seam => ("0.4 0.4 0.4", "[3 1.5] 0"),
             Ink::Hem => ("0.12 0.37 0.75", "[6 1.5 1 1.5] 0"),
         };

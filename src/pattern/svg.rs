@@ -1,11 +1,12 @@
 //! The pattern as SVG at true scale: the document's width and height are given in
 //! millimetres and one user unit is one millimetre, so it prints at size. Each piece is a
 //! group with its cut line (solid), its stitch line (dashed along seams, dash-dotted along
-//! hems), its notches and its numbers drawn as paths. A 50 mm square above the pieces checks
-//! the print's scale.
+//! hems), its notches, its numbers and labels drawn as paths, and its grain line (class
+//! `grain`). A 50 mm square above the pieces checks the print's scale; the title block
+//! (class `title`) is under it.
 
 use super::font::strokes;
-use super::{EdgeKind, Pattern, lettering_width, run_points};
+use super::{EdgeKind, Pattern, grain_arrow, lettering_width, run_points};
 use glam::DVec2;
 use std::fmt::Write;
 
@@ -72,7 +73,10 @@ pub fn to_svg(pattern: &Pattern) -> String {
             let (class, seam) = match label.seam {
                 Some(id) => ("seam-number", format!(r#" data-seam="{}""#, id.0)),
                 None if label.text == "H" => ("hem-mark", String::new()),
-                None => ("piece-number", String::new()),
+                None if label.text == (piece.patch.0 + 1).to_string() => {
+                    ("piece-number", String::new())
+                }
+                None => ("piece-label", String::new()),
             };
             let _ = write!(
                 svg,
@@ -89,9 +93,36 @@ pub fn to_svg(pattern: &Pattern) -> String {
             }
             let _ = writeln!(svg, "</g>");
         }
+        let _ = write!(
+            svg,
+            r#"<g class="grain" fill="none" stroke="black" stroke-width="0.4">"#
+        );
+        for line in grain_arrow(piece.grain_line) {
+            let _ = write!(
+                svg,
+                r#"<path d="{}"/>"#,
+                path(line.into_iter().map(at), false)
+            );
+        }
+        let _ = writeln!(svg, "</g>");
         let _ = writeln!(svg, "</g>");
     }
     calibration(&mut svg, pattern, at);
+    for (line, centre, height) in pattern.title_lettering() {
+        let _ = write!(
+            svg,
+            r#"<g class="title" data-text="{line}" fill="none" stroke="black" stroke-width="{:.2}">"#,
+            lettering_width(height)
+        );
+        for stroke in strokes(line, centre, height) {
+            let _ = write!(
+                svg,
+                r#"<path d="{}"/>"#,
+                path(stroke.into_iter().map(at), false)
+            );
+        }
+        let _ = writeln!(svg, "</g>");
+    }
     let _ = writeln!(svg, "</svg>");
     svg
 }

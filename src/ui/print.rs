@@ -447,6 +447,7 @@ pub fn draw_printed(
     for mark in pattern.marks() {
         let colour = match mark.ink {
             Ink::Cut | Ink::Notch | Ink::Lettering => egui::Color32::from_gray(20),
+            Ink::Grain => egui::Color32::from_rgb(150, 60, 20),
             Ink::Seam => egui::Color32::from_gray(120),
             Ink::Hem => egui::Color32::from_rgb(30, 95, 190),
         };

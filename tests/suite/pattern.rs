@@ -7,9 +7,10 @@ use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cover::{self, CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, Patterns, flatten_patches};
 use coverwright::mesh::TriMesh;
+use coverwright::pattern::grain::GrainRule;
 use coverwright::pattern::svg::to_svg;
 use coverwright::pattern::{
-    self, CALIBRATION_MM, EdgeKind, Pattern, PatternError, PatternOptions, boundary_loop,
+    self, CALIBRATION_MM, EdgeKind, Pattern, PatternError, PatternOptions, Title, boundary_loop,
 };
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, Seam, SeamId};
@@ -26,6 +27,14 @@ const UNSMOOTHED: PatternOptions = PatternOptions {
     smoothing: 0,
     placements: Vec::new(),
     outline_edits: Vec::new(),
+    grain: GrainRule::Woven,
+    grains: Vec::new(),
+    nest_seconds: 2.0,
+    nest_seed: 1,
+    title: Title {
+        name: String::new(),
+        kind: String::new(),
+    },
 };
 
 struct Design {

@@ -1,0 +1,566 @@
+//! True-shape nesting: the pieces' cut lines packed along the fabric so they fit into each
+//! other's hollows, where [`super::layout`] packs their bounding rectangles.
+//!
+//! Collision queries go to jagua-rs's collision-detection engine (each cut line grown by
+//! half the gap, the sheet shrunk by it, so cut lines end at least a gap apart and a gap
+//! from the edges). On top of it, our optimiser: a constructive bottom-left placement (each
+//! piece in turn, in each turn the grain rule allows, where its top ends lowest: sampled
+//! across the sheet, dropped as low as it goes) over a few orders of placement (one swap or
+//! move from the best so far), then [`separate`]: the strip shortened step by step while the
+//! pieces can be moved apart again. Two such searches run from two seeds, one on another
+//! thread, and the shorter sheet wins. They are seeded and their work is counted in
+//! collision queries: each stops when it stops improving or has made its budget of queries
+//! (in proportion to `nest_seconds`), so the same pattern, options and seed give the same
+//! layout on any machine, unless the time limit (`nest_seconds`, enforced as well) cuts a
+//! search short, which [`Nested::timed_out`] tells.
+
+use super::{PatternOptions, Piece};
+use glam::DVec2;
+use jagua_rs::collision_detection::CDEConfig;
+use jagua_rs::collision_detection::hazards::filter::NoFilter;
+use jagua_rs::entities::{Container, Item, Layout, PItemKey};
+use jagua_rs::geometry::fail_fast::SPSurrogateConfig;
+use jagua_rs::geometry::geo_enums::RotationRange;
+use jagua_rs::geometry::geo_traits::TransformableFrom;
+use jagua_rs::geometry::primitives::{Point, Rect, SPolygon};
+use jagua_rs::geometry::shape_modification::{ShapeModifyConfig, ShapeModifyMode};
+use jagua_rs::geometry::{AllowedOrientations, DTransformation, OriginalShape, Transformation};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::cell::Cell;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// Positions sampled across the sheet for each piece, before the best is refined.
+const ACROSS: usize = 100;
+
+/// Orders tried in a row without a shorter sheet before the first layout is taken.
+const STALL_ORDERS: usize = 15;
+
+/// Collision queries a search makes in a second of its time limit: the budget that ends it,
+/// so that it ends at the same point whatever the machine's speed; set to about half of what
+/// this project's 2-core machine does in a second (a release build), so the time limit only
+/// binds on a machine half as fast or busy.
+const QUERIES_PER_SECOND: f64 = 200_000.0;
+
+/// What the second search's seed adds to the first's.
+const SECOND_SEED: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// The share of the time limit the first layout may take; separation gets the rest.
+const ORDERS_SHARE: f64 = 0.15;
+
+mod separate;
+
+/// How a nesting went.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Nested {
+    /// The sheet used: the given width and the length the pieces need (mm).
+    pub sheet_mm: DVec2,
+    /// Orders of placement tried.
+    pub rounds: usize,
+    /// Whether the time limit ended the search (else it stopped improving).
+    pub timed_out: bool,
+}
+
+/// One piece ready to nest: its cut line in each turn it may take, moved so its bounding
+/// box starts at the origin, as jagua-rs items.
+struct Candidate {
+    /// For each allowed turn: the turn (radians), the turned cut line's lower corner before
+    /// the move, its size, and the item.
+    turns: Vec<(f64, DVec2, DVec2, Arc<Item>)>,
+    /// Area of the cut line, for the first order.
+    area: f64,
+}
+
+/// The sheet as the search sees it: its width, a length long enough for anything, and the
+/// gap (mm).
+struct Limits {
+    width: f64,
+    reach: f64,
+    gap: f64,
+    /// Collision queries made so far: the search's measure of work.
+    queries: Cell<u64>,
+}
+
+impl Limits {
+    /// Counts one collision query.
+    fn query(&self) {
+        self.queries.set(self.queries.get() + 1);
+    }
+}
+
+/// How far inside its limits a piece is placed (mm): touching counts as colliding.
+const HAIR: f64 = 0.01;
+
+/// Where a piece went: the turn's index and the lower corner of its turned cut line.
+#[derive(Clone, Copy, Debug)]
+struct Spot {
+    turn: usize,
+    at: DVec2,
+}
+
+/// Nests the pieces not `pinned` around the pinned ones (which stay where they are), each
+/// turned by one of its `turns`; turns and moves the pieces, and returns the sheet and how the
+/// search went. `progress` hears the fraction of the time limit used and the best length so
+/// far after every order tried, and stops the search by returning false.
+pub fn nest(
+    pieces: &mut [Piece],
+    turns: &[Vec<f64>],
+    pinned: &[bool],
+    options: &PatternOptions,
+    progress: &mut dyn FnMut(f64, f64) -> bool,
+) -> Option<Nested> {
+    let started = Instant::now();
+    let limit = Duration::from_secs_f64(options.nest_seconds.max(0.0));
+    let gap = options.gap_mm;
+    let width = options.sheet_width_mm;
+    // Long enough for every piece stacked above the rest.
+    let reach: f64 = pieces
+        .iter()
+        .map(|p| super::layout::extent(&p.cut).1.max_element() + gap)
+        .sum::<f64>()
+        + pieces
+            .iter()
+            .filter_map(|p| p.cut.iter().map(|q| q.y).reduce(f64::max))
+            .fold(0.0, f64::max)
+        + 2.0 * gap;
+    let mut layout = Layout::new(sheet(width, reach, gap)?);
+    let limits = |queries| Limits {
+        width,
+        reach,
+        gap,
+        queries: Cell::new(queries),
+    };
+    let budget = (options.nest_seconds.max(0.0) * QUERIES_PER_SECOND) as u64;
+    for (i, piece) in pieces.iter().enumerate() {
+        if pinned[i] {
+            let (min, _) = super::layout::extent(&piece.cut);
+            let item = item(i, &piece.cut, min, gap)?;
+            layout.place_item(&item, translation(min));
+        }
+    }
+    let free: Vec<usize> = (0..pieces.len()).filter(|&i| !pinned[i]).collect();
+    let candidates: Vec<Candidate> = free
+        .iter()
+        .map(|&i| candidate(i, &pieces[i], &turns[i], gap))
+        .collect::<Option<_>>()?;
+    // Two searches from two seeds, one on another thread; the shorter sheet wins (the
+    // first on a tie), so the result does not depend on which ends first.
+    let stop = AtomicBool::new(false);
+    let run = |seed: u64, progress: &mut dyn FnMut(f64, f64) -> bool| {
+        let limits = limits(0);
+        let mut search = Search {
+            started,
+            limit,
+            budget,
+            limits: &limits,
+            rounds: 0,
+            timed_out: false,
+            stop: &stop,
+            progress,
+        };
+        let mut layout = layout.clone();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let first = by_orders(&mut layout, &candidates, &limits, &mut rng, &mut search)?;
+        let mut packing = Packing::new(layout, &candidates, &first);
+        separate::shrink(&mut packing, &candidates, &limits, &mut rng, &mut search);
+        Some((
+            packing.length(),
+            packing.spots(),
+            search.rounds,
+            search.timed_out,
+        ))
+    };
+    let (first, second) = std::thread::scope(|scope| {
+        let other = scope.spawn(|| {
+            run(options.nest_seed.wrapping_add(SECOND_SEED), &mut |_, _| {
+                true
+            })
+        });
+        let first = run(options.nest_seed, &mut |fraction, best| {
+            let go = progress(fraction, best);
+            if !go {
+                stop.store(true, Ordering::Relaxed);
+            }
+            go
+        });
+        (first, other.join().ok().flatten())
+    });
+    let (rounds, timed_out) = [&first, &second]
+        .into_iter()
+        .flatten()
+        .fold((0, false), |(r, t), run| (r + run.2, t || run.3));
+    let best = match (first, second) {
+        (Some(a), Some(b)) if b.0 < a.0 - 1e-9 => b.1,
+        (Some(a), _) => a.1,
+        (None, Some(b)) => b.1,
+        (None, None) => return None,
+    };
+    for (k, &i) in free.iter().enumerate() {
+        let spot = best[k];
+        let (turn, min, _, _) = &candidates[k].turns[spot.turn];
+        super::layout::turn(&mut pieces[i], *turn);
+        super::layout::shift(&mut pieces[i], spot.at - *min);
+    }
+    let top = pieces
+        .iter()
+        .flat_map(|p| p.cut.iter().map(|q| q.y))
+        .fold(0.0, f64::max);
+    Some(Nested {
+        sheet_mm: DVec2::new(width, top + gap),
+        rounds,
+        timed_out,
+    })
+}
+
+/// The search's clock and count, and whom it tells how it goes.
+struct Search<'a> {
+    started: Instant,
+    limit: Duration,
+    /// The collision queries the search may make.
+    budget: u64,
+    /// Its limits, which count its queries.
+    limits: &'a Limits,
+    rounds: usize,
+    timed_out: bool,
+    /// Set when the search was asked to stop.
+    stop: &'a AtomicBool,
+    progress: &'a mut dyn FnMut(f64, f64) -> bool,
+}
+
+impl Search<'_> {
+    /// The share of its budget of queries the search has used.
+    fn used(&self) -> f64 {
+        self.limits.queries.get() as f64 / self.budget.max(1) as f64
+    }
+
+    /// Counts a round; whether the search may go on (time left, and `progress` agrees),
+    /// telling `progress` the best length so far.
+    fn go_on(&mut self, best: f64) -> bool {
+        self.rounds += 1;
+        let time = self.started.elapsed().as_secs_f64() / self.limit.as_secs_f64().max(1e-9);
+        if time >= 1.0 {
+            self.timed_out = true;
+            return false;
+        }
+        let fraction = self.used();
+        if fraction >= 1.0 {
+            return false;
+        }
+        let fraction = fraction.max(time);
+        !self.stop.load(Ordering::Relaxed) && (self.progress)(fraction, best)
+    }
+}
+
+/// The first layout: the pieces placed one by one, largest first, then in orders that differ
+/// from the best so far by one swap or move, keeping an order that gives no longer a sheet,
+/// until [`STALL_ORDERS`] orders in a row give none shorter. Returns each candidate's spot.
+fn by_orders(
+    layout: &mut Layout,
+    candidates: &[Candidate],
+    limits: &Limits,
+    rng: &mut ChaCha8Rng,
+    search: &mut Search,
+) -> Option<Vec<Spot>> {
+    let base = layout.save();
+    let mut order: Vec<usize> = (0..candidates.len()).collect();
+    order.sort_by(|&a, &b| candidates[b].area.total_cmp(&candidates[a].area));
+    let mut best = construct(layout, candidates, &order, limits)?;
+    let mut best_order = order;
+    let mut stall = 0;
+    while stall < STALL_ORDERS
+        && candidates.len() > 1
+        && search.go_on(best.0)
+        && search.used() < ORDERS_SHARE
+    {
+        let mut order = best_order.clone();
+        let i = rng.random_range(0..order.len());
+        let mut j = rng.random_range(0..order.len() - 1);
+        if j >= i {
+            j += 1;
+        }
+        if rng.random_bool(0.5) {
+            order.swap(i, j);
+        } else {
+            let moved = order.remove(i);
+            order.insert(j, moved);
+        }
+        layout.restore(&base).ok()?;
+        let Some(tried) = construct(layout, candidates, &order, limits) else {
+            stall += 1;
+            continue;
+        };
+        stall = if tried.0 < best.0 - 1e-6 {
+            0
+        } else {
+            stall + 1
+        };
+        if tried.0 <= best.0 + 1e-9 {
+            best = tried;
+            best_order = order;
+        }
+    }
+    layout.restore(&base).ok()?;
+    Some(best.1)
+}
+
+/// A layout being improved: the engine's layout and where each candidate is in it.
+#[derive(Clone)]
+struct Packing {
+    layout: Layout,
+    /// Each candidate's key in the layout, spot, and top.
+    placed: Vec<(PItemKey, Spot, f64)>,
+}
+
+impl Packing {
+    /// The candidates placed at `spots` on `layout` (which holds the pinned pieces only).
+    fn new(mut layout: Layout, candidates: &[Candidate], spots: &[Spot]) -> Packing {
+        let placed = candidates
+            .iter()
+            .zip(spots)
+            .map(|(c, &spot)| {
+                let (_, _, size, item) = &c.turns[spot.turn];
+                (
+                    layout.place_item(item, translation(spot.at)),
+                    spot,
+                    spot.at.y + size.y,
+                )
+            })
+            .collect();
+        Packing { layout, placed }
+    }
+
+    /// The highest top of the candidates.
+    fn length(&self) -> f64 {
+        self.placed.iter().map(|p| p.2).fold(0.0, f64::max)
+    }
+
+    fn spots(&self) -> Vec<Spot> {
+        self.placed.iter().map(|p| p.1).collect()
+    }
+
+    /// Moves candidate `k` to `spot`.
+    fn move_to(&mut self, k: usize, spot: Spot, candidates: &[Candidate]) {
+        self.layout.remove_item(self.placed[k].0);
+        self.put(k, spot, candidates);
+    }
+
+    /// Places candidate `k` (out of the layout) at `spot`.
+    fn put(&mut self, k: usize, spot: Spot, candidates: &[Candidate]) {
+        let (_, _, size, item) = &candidates[k].turns[spot.turn];
+        let key = self.layout.place_item(item, translation(spot.at));
+        self.placed[k] = (key, spot, spot.at.y + size.y);
+    }
+}
+
+/// Places the candidates in `order`, each where its top ends lowest; returns the highest
+/// top and each candidate's spot (by candidate index).
+fn construct(
+    layout: &mut Layout,
+    candidates: &[Candidate],
+    order: &[usize],
+    limits: &Limits,
+) -> Option<(f64, Vec<Spot>)> {
+    let mut spots = vec![
+        Spot {
+            turn: 0,
+            at: DVec2::ZERO
+        };
+        candidates.len()
+    ];
+    let mut top = 0.0f64;
+    for &k in order {
+        let (end, spot) = best_spot(layout, &candidates[k], limits, None)?;
+        layout.place_item(&candidates[k].turns[spot.turn].3, translation(spot.at));
+        spots[k] = spot;
+        top = top.max(end);
+    }
+    Some((top, spots))
+}
+
+/// Where a candidate's top ends lowest, over its turns, if under `under`: the top and the
+/// spot.
+fn best_spot(
+    layout: &Layout,
+    candidate: &Candidate,
+    limits: &Limits,
+    under: Option<f64>,
+) -> Option<(f64, Spot)> {
+    let mut best: Option<(f64, Spot)> = None;
+    for (t, (_, _, size, item)) in candidate.turns.iter().enumerate() {
+        let bound = best.map(|b| b.0).or(under);
+        if let Some((at, end)) = lowest(layout, item, *size, limits, bound) {
+            if best.is_none_or(|b| end < b.0 - 1e-9) {
+                best = Some((end, Spot { turn: t, at }));
+            }
+        }
+    }
+    best
+}
+
+/// The lowest place for `item` (its turned cut line, `size`, at the origin): sampled at
+/// [`ACROSS`] positions across the sheet, each dropped as low as it goes without touching
+/// anything, then refined about the best. Returns the lower corner and the top there, if
+/// some place has its top under `under`.
+fn lowest(
+    layout: &Layout,
+    item: &Arc<Item>,
+    size: DVec2,
+    limits: &Limits,
+    under: Option<f64>,
+) -> Option<(DVec2, f64)> {
+    // The lower corner goes from a gap in from one edge to where the piece ends a gap in
+    // from the other (a hair inside, as touching the edge counts as a collision).
+    let (gap, width) = (limits.gap + HAIR, limits.width);
+    let room = width - gap - size.x;
+    if room < gap {
+        return None;
+    }
+    let step = (room - gap) / ACROSS as f64;
+    let shape = &mut item.shape_cd().as_ref().clone();
+    let mut best: Option<(DVec2, f64)> = None;
+    let mut bound = under.unwrap_or(limits.reach);
+    let mut try_at = |x: f64, best: &mut Option<(DVec2, f64)>, bound: &mut f64| {
+        if let Some(y) = drop(layout, item, shape, x, size, limits, gap, *bound - size.y) {
+            let end = y + size.y;
+            if best.is_none_or(|b| end < b.1 - 1e-9 || (end < b.1 + 1e-9 && x < b.0.x)) {
+                *best = Some((DVec2::new(x, y), end));
+                *bound = bound.min(end + 1e-9);
+            }
+        }
+    };
+    for k in 0..=ACROSS {
+        try_at(gap + step * k as f64, &mut best, &mut bound);
+    }
+    // Finer about the best sample.
+    if let Some((at, _)) = best {
+        for k in 1..8 {
+            let d = step * k as f64 / 8.0;
+            for x in [at.x - d, at.x + d] {
+                if (gap..=room).contains(&x) {
+                    try_at(x, &mut best, &mut bound);
+                }
+            }
+        }
+    }
+    best
+}
+
+/// How low the item goes at `x` (its lower corner's height), searching up from the sheet's
+/// start in steps of a fiftieth of its height (at most 5 mm) and then halving back down;
+/// `None` if it only fits with its corner at `above` or higher.
+fn drop(
+    layout: &Layout,
+    item: &Arc<Item>,
+    shape: &mut SPolygon,
+    x: f64,
+    size: DVec2,
+    limits: &Limits,
+    gap: f64,
+    above: f64,
+) -> Option<f64> {
+    let step = (size.y / 50.0).clamp(0.5, 5.0);
+    let collides = |shape: &mut SPolygon, y: f64| {
+        shape.transform_from(
+            item.shape_cd(),
+            &Transformation::from_translation((x as f32, y as f32)),
+        );
+        limits.query();
+        layout.cde().detect_poly_collision(shape, &NoFilter)
+    };
+    let mut y = gap;
+    while collides(shape, y) {
+        y += step;
+        if y >= above {
+            return None;
+        }
+    }
+    let (mut low, mut high) = ((y - step).max(gap), y);
+    if low < high && !collides(shape, low) {
+        return Some(low);
+    }
+    for _ in 0..6 {
+        let mid = 0.5 * (low + high);
+        if collides(shape, mid) {
+            low = mid;
+        } else {
+            high = mid;
+        }
+    }
+    Some(high)
+}
+
+/// The item of piece `index`'s cut line `cut` moved by `-min`, grown by half the gap.
+fn item(index: usize, cut: &[DVec2], min: DVec2, gap: f64) -> Option<Arc<Item>> {
+    let points: Vec<Point> = cut
+        .iter()
+        .map(|p| Point((p.x - min.x) as f32, (p.y - min.y) as f32))
+        .collect();
+    let shape = OriginalShape {
+        shape: SPolygon::new(points).ok()?,
+        pre_transform: DTransformation::empty(),
+        modify_mode: ShapeModifyMode::Inflate,
+        modify_config: ShapeModifyConfig {
+            simplify_tolerance: Some(0.001),
+            offset: (gap > 0.0).then_some((0.5 * gap) as f32),
+            narrow_concavity_cutoff: None,
+        },
+    };
+    let fixed = AllowedOrientations::new(RotationRange::None, Vec::new()).ok()?;
+    Item::new(index, index as u64, shape, fixed, None, surrogates())
+        .ok()
+        .map(Arc::new)
+}
+
+/// The piece in every turn of `turns`, as items.
+fn candidate(index: usize, piece: &Piece, turns: &[f64], gap: f64) -> Option<Candidate> {
+    let turns = turns
+        .iter()
+        .map(|&turn| {
+            let by = DVec2::from_angle(turn);
+            let cut: Vec<DVec2> = piece.cut.iter().map(|&p| by.rotate(p)).collect();
+            let (min, size) = super::layout::extent(&cut);
+            Some((turn, min, size, item(index, &cut, min, gap)?))
+        })
+        .collect::<Option<Vec<_>>>()?;
+    Some(Candidate {
+        turns,
+        area: super::polygon_area(&piece.cut),
+    })
+}
+
+/// The sheet `width` wide and `length` long as a container, shrunk by half the gap.
+fn sheet(width: f64, length: f64, gap: f64) -> Option<Container> {
+    let rect = Rect::try_new(0.0, 0.0, width as f32, length as f32).ok()?;
+    let shape = OriginalShape {
+        shape: SPolygon::try_from(rect).ok()?,
+        pre_transform: DTransformation::empty(),
+        modify_mode: ShapeModifyMode::Deflate,
+        modify_config: ShapeModifyConfig {
+            simplify_tolerance: None,
+            offset: (gap > 0.0).then_some((0.5 * gap) as f32),
+            narrow_concavity_cutoff: None,
+        },
+    };
+    Container::new(
+        shape,
+        Vec::new(),
+        CDEConfig {
+            item_surrogate_config: surrogates(),
+        },
+    )
+    .ok()
+}
+
+/// The fail-fast surrogates jagua-rs's examples use.
+fn surrogates() -> SPSurrogateConfig {
+    SPSurrogateConfig {
+        n_pole_limits: [(100, 0.0), (20, 0.75), (10, 0.90)],
+        ff_pole_area_ratio: 0.05,
+    }
+}
+
+fn translation(at: DVec2) -> DTransformation {
+    DTransformation::new(0.0, (at.x as f32, at.y as f32))
+}
