@@ -1,6 +1,7 @@
-//! The fabric each shared mesh's pattern needs, packed as bounding rectangles (the skyline)
-//! and nested as true shapes, at several fabric widths, both with the woven grain rule (half
-//! turns only) and the defaults otherwise: `cargo run --release --example nest_table --
+//! The fabric each model's pattern needs, packed as bounding rectangles (the skyline: with
+//! the pieces turned freely, as before grain lines, and with the woven grain rule's half
+//! turns) and nested as true shapes with the woven rule (the default), at several fabric
+//! widths, the other options the defaults: `cargo run --release --example nest_table --
 //! [--widths 1400,500,300] [--patches N] [--seconds S] [--seed N] [--svg DIR] FILES...` (each `FILE[:UNIT[:UP]]`;
 //! the demo camera without files). Prints a Markdown table.
 
@@ -9,6 +10,7 @@ mod common;
 
 use coverwright::cover::{self, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
+use coverwright::pattern::grain::GrainRule;
 use coverwright::pattern::{self, PatternOptions};
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use std::time::Instant;
@@ -33,9 +35,9 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(PatternOptions::default().nest_seconds);
     println!(
-        "| model | patches | width (mm) | skyline (mm) | nested (mm) | nested / skyline | nesting (ms) |"
+        "| model | patches | width (mm) | skyline, any turn (mm) | skyline, woven (mm) | nested, woven (mm) | nested / any-turn skyline | nesting (ms) |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|");
     for (name, points) in common::models(&args) {
         let geometry = match cover::build(&points, &CoverParams::default()) {
             Ok(g) => g,
@@ -61,6 +63,18 @@ fn main() {
             };
             let none = Default::default();
             let make = |o: &PatternOptions| pattern::build(cover, &patterns, &seams, &none, o);
+            // The skyline as it was before grain lines: pieces turned freely.
+            let mut free = PatternOptions {
+                grain: GrainRule::Free,
+                ..options.clone()
+            };
+            let any_turn = match pattern::on_a_wide_enough_sheet(&mut free, make) {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("{name} at {width} mm: {e}");
+                    continue;
+                }
+            };
             let skyline = match pattern::on_a_wide_enough_sheet(&mut options, make) {
                 Ok(p) => p,
                 Err(e) => {
@@ -78,12 +92,13 @@ fn main() {
                 std::fs::write(&file, pattern::svg::to_svg(&nested)).expect("svg");
             }
             println!(
-                "| {name} | {} | {:.0} | {:.0} | {:.0} | {:.2} | {ms:.0} |",
+                "| {name} | {} | {:.0} | {:.0} | {:.0} | {:.0} | {:.2} | {ms:.0} |",
                 patterns.patches.len(),
                 options.sheet_width_mm,
+                any_turn.sheet_mm.y,
                 skyline.sheet_mm.y,
                 nested.sheet_mm.y,
-                nested.sheet_mm.y / skyline.sheet_mm.y
+                nested.sheet_mm.y / any_turn.sheet_mm.y
             );
         }
     }

@@ -49,6 +49,18 @@ pub struct Design {
     pub pattern: PatternOptions,
 }
 
+impl Design {
+    /// What its pattern's title block and pieces call it: the name given, else the model
+    /// file's name (or the demo's); and the kind of cover.
+    pub fn title(&self) -> crate::pattern::Title {
+        let mut title = crate::pattern::Title::of(self.model.as_deref(), self.cover.kind);
+        if !self.pattern.title.name.is_empty() {
+            title.name.clone_from(&self.pattern.title.name);
+        }
+        title
+    }
+}
+
 /// The patches of the saved design: the labels of C0's faces, and the automatic run they came
 /// from, if any (C0 is rebuilt from the same parameters, face for face).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -19,6 +19,7 @@ pub(super) struct ExportOptions {
     pub(super) seam_allowance: Option<f64>,
     pub(super) sheet_width: Option<f64>,
     pub(super) smoothing: Option<usize>,
+    pub(super) layout: super::LayoutArgs,
     pub(super) paper: Paper,
 }
 
@@ -42,6 +43,8 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
     if let Some(passes) = asked.smoothing {
         options.smoothing = passes;
     }
+    asked.layout.apply(&mut options);
+    options.title = rebuilt.design.title();
     let opening = rebuilt.opening(&rebuilt.design.opening)?;
     let patterns = rebuilt.patterns()?;
     let pattern = pattern::build(
@@ -76,10 +79,11 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
     };
     let eased = pattern.seams.iter().filter(|s| s.easing).count();
     println!(
-        "{} pieces on a {:.0} mm wide sheet, {:.0} mm long ({:.0}% used), {} of {} seams to ease{pages} -> {}",
+        "{} pieces on a {:.0} mm wide sheet, {:.0} mm long (buy {}; {:.0}% used), {} of {} seams to ease{pages} -> {}",
         pattern.pieces.len(),
         pattern.sheet_mm.x,
         pattern.sheet_mm.y,
+        pattern::to_buy(pattern.sheet_mm.y),
         100.0 * pattern.utilisation,
         eased,
         pattern.seams.len(),

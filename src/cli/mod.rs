@@ -6,8 +6,9 @@ use coverwright::cloth::opening::OpenSeam;
 use coverwright::cover::{CoverKind, CoverParams};
 use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO};
 use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, units};
-use coverwright::pattern::PatternOptions;
+use coverwright::pattern::grain::GrainRule;
 use coverwright::pattern::pdf::Paper;
+use coverwright::pattern::{PatternOptions, Title};
 use coverwright::project::ModelReport;
 use coverwright::segment::auto::AutoOptions;
 use std::path::{Path, PathBuf};
@@ -125,6 +126,11 @@ enum Command {
         /// widened (with a warning) to the widest piece of a large object.
         #[arg(long)]
         sheet_width: Option<f64>,
+        #[command(flatten)]
+        layout: LayoutArgs,
+        /// The design's name on the pattern (default: the model file's name).
+        #[arg(long)]
+        name: Option<String>,
         /// Output folder (created if missing).
         #[arg(long)]
         out: PathBuf,
@@ -172,6 +178,8 @@ enum Command {
         /// Passes of outline smoothing (default: the design's).
         #[arg(long)]
         smoothing: Option<usize>,
+        #[command(flatten)]
+        layout: LayoutArgs,
         /// For PDF: the pages to tile the pattern onto, or `none` for one page.
         #[arg(long, value_enum, default_value_t = Paper::A4)]
         paper: Paper,
@@ -214,6 +222,38 @@ impl ExportFormat {
             "pdf" => Some(ExportFormat::Pdf),
             "dxf" => Some(ExportFormat::Dxf),
             _ => None,
+        }
+    }
+}
+
+/// How the pieces are laid out on the fabric (for `export`, the design's where not given).
+#[derive(clap::Args, Debug)]
+pub struct LayoutArgs {
+    /// The fabric's grain: `woven` (grain lines along the selvage, pieces either way up),
+    /// `nap` (the same, never turned: velvet, corduroy, one-way prints) or `free` (felt,
+    /// fleece: any turn). Default woven.
+    #[arg(long, value_enum)]
+    grain: Option<GrainRule>,
+    /// How long the true-shape nesting may search (seconds; 0 packs the pieces' bounding
+    /// rectangles only). Default 2.
+    #[arg(long)]
+    nest_seconds: Option<f64>,
+    /// The nesting's seed: the same seed gives the same layout. Default 1.
+    #[arg(long)]
+    nest_seed: Option<u64>,
+}
+
+impl LayoutArgs {
+    /// Sets what was given in `options`.
+    fn apply(&self, options: &mut PatternOptions) {
+        if let Some(grain) = self.grain {
+            options.grain = grain;
+        }
+        if let Some(seconds) = self.nest_seconds {
+            options.nest_seconds = seconds;
+        }
+        if let Some(seed) = self.nest_seed {
+            options.nest_seed = seed;
         }
     }
 }
@@ -288,6 +328,8 @@ pub fn run(args: Args) -> Result<()> {
             seam_allowance,
             smoothing,
             sheet_width,
+            layout,
+            name,
             out,
         }) => {
             let params = CoverParams {
@@ -309,17 +351,23 @@ pub fn run(args: Args) -> Result<()> {
                 (true, None) => Some(None),
                 (false, None) => None,
             };
+            let mut pattern = PatternOptions {
+                seam_allowance_mm: seam_allowance,
+                smoothing,
+                sheet_width_mm: sheet_width.unwrap_or(PatternOptions::default().sheet_width_mm),
+                title: Title::of(Some(&model), cover),
+                ..PatternOptions::default()
+            };
+            if let Some(name) = name {
+                pattern.title.name = name;
+            }
+            layout.apply(&mut pattern);
             let choices = Choices {
                 params,
                 auto,
                 symmetry,
                 flatten: flatten.options(),
-                pattern: PatternOptions {
-                    seam_allowance_mm: seam_allowance,
-                    smoothing,
-                    sheet_width_mm: sheet_width.unwrap_or(PatternOptions::default().sheet_width_mm),
-                    ..PatternOptions::default()
-                },
+                pattern,
                 sheet_fixed: sheet_width.is_some(),
             };
             design(&model, &load.options(), &choices, &out)
@@ -349,6 +397,7 @@ pub fn run(args: Args) -> Result<()> {
             seam_allowance,
             sheet_width,
             smoothing,
+            layout,
             paper,
             out,
         }) => {
@@ -357,6 +406,7 @@ pub fn run(args: Args) -> Result<()> {
                 seam_allowance,
                 sheet_width,
                 smoothing,
+                layout,
                 paper,
             };
             export(&dir, &options, &out)

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// How the layout may turn a piece against the fabric: what the fabric allows.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum GrainRule {
     /// A woven fabric: the grain line along the selvage, the piece either way up (turned
@@ -56,18 +56,6 @@ impl GrainRule {
             .into_iter()
             .min_by(|a, b| off(*a).abs().total_cmp(&off(*b).abs()))
             .map_or(turn, |t| turn + off(t))
-    }
-}
-
-impl std::str::FromStr for GrainRule {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        GrainRule::ALL
-            .iter()
-            .find(|(name, _)| *name == s)
-            .map(|(_, rule)| *rule)
-            .ok_or_else(|| format!("unknown grain '{s}': woven, nap or free"))
     }
 }
 

@@ -53,7 +53,8 @@ pub struct PatternOptions {
     pub nest_seconds: f64,
     /// The nesting's seed: the same seed gives the same layout.
     pub nest_seed: u64,
-    /// What the title block and the pieces say the pattern is.
+    /// What the title block and the pieces say the pattern is (empty: the design's
+    /// [`crate::project::Design::title`]).
     pub title: Title,
 }
 
@@ -65,6 +66,26 @@ pub struct Title {
     pub name: String,
     /// The kind of cover ("wrapping" or "draping").
     pub kind: String,
+}
+
+impl Title {
+    /// The title of a cover of `kind` for the model file `model` (its name without the
+    /// extension; the demo camera's when there is none).
+    pub fn of(model: Option<&std::path::Path>, kind: crate::cover::CoverKind) -> Title {
+        let name = model
+            .and_then(|m| m.file_stem())
+            .map_or("demo camera".to_string(), |s| {
+                s.to_string_lossy().replace(['_', '.'], " ")
+            });
+        let kind = match kind {
+            crate::cover::CoverKind::Wrapping => "wrapping",
+            crate::cover::CoverKind::Draping => "draping",
+        };
+        Title {
+            name,
+            kind: kind.to_string(),
+        }
+    }
 }
 
 /// A piece the user placed: the centre of its cut line's bounding box on the sheet, and its
@@ -597,28 +618,37 @@ fn title_block(
     } else {
         format!("{} COVER", printable(&title.kind))
     };
-    let (metres, eighths) = bought(sheet.y);
-    let yards = match (eighths / 8, eighths % 8) {
-        (0, e) => format!("{}/8", e),
-        (y, 0) => y.to_string(),
-        (y, e) => format!("{y} {e}/8"),
-    };
     vec![
         name,
         kind,
         format!("FABRIC {:.0} MM WIDE", sheet.x),
-        format!("LENGTH {metres:.1} M OR {yards} YD"),
+        format!("LENGTH {}", to_buy(sheet.y).to_uppercase()),
         format!("SEAM ALLOWANCE {} MM", options.seam_allowance_mm),
         format!("{pieces} PIECES CUT 1 EACH"),
     ]
 }
 
 /// The fabric to buy for a length of `mm`: metres rounded up to 10 cm, and eighths of a yard
-/// rounded up.
+/// rounded up, as a shop sells it.
 pub fn bought(mm: f64) -> (f64, u64) {
     let metres = (mm / 100.0 - 1e-9).ceil().max(1.0) / 10.0;
     let eighths = (mm / 914.4 * 8.0 - 1e-9).ceil().max(1.0) as u64;
     (metres, eighths)
+}
+
+/// [`bought`] as words: "0.4 m or 3/8 yd".
+pub fn to_buy(mm: f64) -> String {
+    let (metres, eighths) = bought(mm);
+    // The eighths in lowest terms: 2/8 is a quarter.
+    let (whole, part) = (eighths / 8, eighths % 8);
+    let shift = part.trailing_zeros().min(3);
+    let fraction = format!("{}/{}", part >> shift, 8 >> shift);
+    let yards = match (whole, part) {
+        (0, _) => fraction,
+        (y, 0) => y.to_string(),
+        (y, _) => format!("{y} {fraction}"),
+    };
+    format!("{metres:.1} m or {yards} yd")
 }
 
 /// `text` in the stroke font's capitals, characters it cannot draw as spaces.

@@ -19,6 +19,7 @@
 mod background;
 mod document;
 mod jobs;
+mod nesting;
 mod opening;
 mod panel;
 mod pattern;

@@ -1,15 +1,19 @@
 //! The pattern view's "as printed" mode: the laid-out pattern of [`crate::pattern`] (cut and
 //! stitch lines, hems, notches, numbers, the calibration square) on its sheet, its options
-//! (seam allowance, sheet width, smoothing), pieces moved and turned by hand (drag, R),
-//! outline points bent and smoothed by hand (drag a stitch point, S), and export to SVG or
-//! tiled PDF or DXF.
+//! (seam allowance, sheet width with the widths fabric is sold in, smoothing, the fabric's
+//! grain, how long to nest), the nesting's progress, pieces moved and turned by hand (drag,
+//! R, as the grain allows), grain lines turned by hand (drag an end), outline points bent and
+//! smoothed by hand (drag a stitch point, S), and export to SVG or tiled PDF or DXF.
 
 use super::Workspace;
+use super::nesting::Nesting;
 use super::opening::OpeningPanel;
 use crate::atomic::write_atomic;
 use crate::flatten::{FlatPatch, Patterns};
+use crate::pattern::Title;
 use crate::pattern::dxf::to_dxf;
 use crate::pattern::edit::{OutlineChange, add_edit};
+use crate::pattern::grain::{GrainRule, GrainSetting, snap};
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
 use crate::pattern::{
     Ink, Pattern, PatternOptions, Piece, Placement, build, build_in_place, on_a_wide_enough_sheet,
@@ -23,6 +27,7 @@ use bevy_egui::egui;
 use geo::Contains;
 use glam::DVec2;
 use std::collections::BTreeSet;
+use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::Arc;
 
 /// The printed pattern's options, the last pattern made and the export state.
@@ -50,8 +55,12 @@ pub struct PrintView {
     /// pointer (laid out anew when the drag ends).
     frozen: Option<Arc<Result<Pattern, String>>>,
     /// The pattern and what it was made from: (segmentation generation, pieces, opening,
-    /// options).
-    cache: Option<(Key, Arc<Result<Pattern, String>>)>,
+    /// options), and whether it has been nested yet.
+    cache: Option<(Key, Arc<Result<Pattern, String>>, bool)>,
+    /// The nesting under way, and the pattern it nests.
+    nesting: Option<(Key, Nesting)>,
+    /// The piece whose grain line is being turned.
+    steering: Option<PatchId>,
     /// What the last successful export was made from.
     exported: Option<Key>,
 }
@@ -73,6 +82,8 @@ impl PrintView {
             bending: false,
             frozen: None,
             cache: None,
+            nesting: None,
+            steering: None,
             exported: None,
         }
     }
@@ -87,6 +98,11 @@ impl PrintView {
         done: &[(&PatchPiece, &FlatPatch)],
         opening: &OpeningPanel,
     ) -> Option<Arc<Result<Pattern, String>>> {
+        // The pieces and the title block name the design after its model.
+        let title = Title::of(workspace.model_path.as_deref(), workspace.params.kind);
+        if self.options.title != title {
+            self.options.title = title;
+        }
         let mut key = self.key(workspace, done.len(), opening)?;
         key.4 = self.frozen.is_some();
         let (geometry, segmentation) = (
@@ -94,10 +110,29 @@ impl PrintView {
             workspace.segmentation.as_ref()?,
         );
         let cover = &geometry.target;
-        if let Some((k, made)) = &self.cache
+        if let Some((k, job)) = &mut self.nesting
+            && let Some(nested) = job.poll()
+        {
+            if let Some(cache) = &mut self.cache
+                && cache.0 == *k
+            {
+                // A pattern that cannot be nested keeps its skyline.
+                if nested.is_ok() {
+                    cache.1 = Arc::new(nested);
+                }
+                cache.2 = true;
+            }
+            self.nesting = None;
+        }
+        let nest_now = self.dragging.is_none() && self.steering.is_none() && !self.bending;
+        if let Some((k, made, nested)) = &self.cache
             && *k == key
         {
-            return Some(made.clone());
+            let made = made.clone();
+            if !*nested && nest_now && self.nesting.is_none() && made.is_ok() {
+                self.nesting = self.start_nesting(workspace, done, opening, &key);
+            }
+            return Some(made);
         }
         let patches = segmentation.patches(cover);
         if done.is_empty() || done.len() != patches.len() {
@@ -109,16 +144,61 @@ impl PrintView {
             flats: done.iter().map(|(_, f)| (*f).clone()).collect(),
         };
         let seams = &opening.seams;
-        let make = |options: &PatternOptions| match self.frozen.as_deref() {
-            Some(Ok(like)) => build_in_place(cover, &patterns, seams, &key.2, options, like),
-            _ => build(cover, &patterns, seams, &key.2, options),
+        // The quick skyline now; the nesting follows in the background.
+        let make = |options: &PatternOptions| {
+            let quick = PatternOptions {
+                nest_seconds: 0.0,
+                ..options.clone()
+            };
+            match self.frozen.as_deref() {
+                Some(Ok(like)) => build_in_place(cover, &patterns, seams, &key.2, &quick, like),
+                _ => build(cover, &patterns, seams, &key.2, &quick),
+            }
         };
         // As `design` does, a sheet narrower than the widest piece widens to it.
         let made = on_a_wide_enough_sheet(&mut self.options, make);
         key.3 = self.options.clone();
         let made = Arc::new(made.map_err(|e| e.to_string()));
-        self.cache = Some((key, made.clone()));
+        let nested = self.frozen.is_some() || self.options.nest_seconds <= 0.0;
+        self.cache = Some((key, made.clone(), nested));
+        self.nesting = None;
         Some(made)
+    }
+
+    /// Starts nesting the pattern made for `key` (the options as they are now).
+    fn start_nesting(
+        &self,
+        workspace: &Workspace,
+        done: &[(&PatchPiece, &FlatPatch)],
+        opening: &OpeningPanel,
+        key: &Key,
+    ) -> Option<(Key, Nesting)> {
+        let cover = &workspace.geometry.as_ref()?.target;
+        let patterns = Patterns {
+            patches: workspace.segmentation.as_ref()?.patches(cover),
+            meshes: done.iter().map(|(p, _)| p.mesh.clone()).collect(),
+            flats: done.iter().map(|(_, f)| (*f).clone()).collect(),
+        };
+        let job = Nesting::start(
+            cover.clone(),
+            patterns,
+            opening.seams.clone(),
+            key.2.clone(),
+            self.options.clone(),
+        );
+        Some((key.clone(), job))
+    }
+
+    /// The nesting under way: the share of it done and the best length so far (mm).
+    pub fn nesting(&self) -> Option<(f32, f64)> {
+        self.nesting.as_ref().map(|(_, job)| job.progress())
+    }
+
+    /// Ends the nesting under way with its best layout.
+    pub fn stop_nesting(&self) {
+        if let Some((_, job)) = &self.nesting {
+            job.stop();
+        }
     }
 
     /// What the pattern of `done` finished pieces would be made from now.
@@ -172,10 +252,16 @@ impl PrintView {
             let start = pressed
                 .or(response.interact_pointer_pos())
                 .map(|p| (input.at)(p));
+            self.steering = start.and_then(|p| grain_end_near(pattern, p, input.reach));
+            if self.steering.is_some() {
+                // The pieces stay where they are while the grain line turns.
+                self.frozen = self.cache.as_ref().map(|(_, made, _)| made.clone());
+                return true;
+            }
             self.point = start.and_then(|p| point_near(pattern, p, input.reach));
             self.bending = self.point.is_some();
             if self.bending {
-                self.frozen = self.cache.as_ref().map(|(_, made)| made.clone());
+                self.frozen = self.cache.as_ref().map(|(_, made, _)| made.clone());
             }
             self.dragging = if self.bending {
                 None
@@ -195,7 +281,16 @@ impl PrintView {
             }
             self.dragging = None;
             self.bending = false;
+            self.steering = None;
             self.frozen = None;
+        }
+        if let Some(patch) = self.steering {
+            if response.dragged()
+                && let Some(pointer) = response.interact_pointer_pos()
+            {
+                self.steer(pattern, patch, (input.at)(pointer));
+            }
+            return true;
         }
         if let Some((patch, vertex)) = self.point {
             let turn = pattern
@@ -236,9 +331,44 @@ impl PrintView {
             placements[i].centre += input.delta;
         }
         if input.rotate {
-            placements[i].angle += 15f64.to_radians();
+            // As the fabric's grain allows: a half turn for a woven, none for a nap.
+            placements[i].angle += match self.options.grain {
+                GrainRule::Free => 15f64.to_radians(),
+                GrainRule::Woven => PI,
+                GrainRule::Nap => 0.0,
+            };
         }
         response.dragged()
+    }
+
+    /// Turns the grain of piece `patch` toward `at` (sheet mm) from the middle of its grain
+    /// line, snapped to straight, bias or cross grain near them.
+    fn steer(&mut self, pattern: &Pattern, patch: PatchId, at: DVec2) {
+        let Some(piece) = pattern.pieces.iter().find(|p| p.patch == patch) else {
+            return;
+        };
+        let [a, b] = piece.grain_line;
+        let wanted = (at - 0.5 * (a + b)).normalize_or_zero();
+        if wanted == DVec2::ZERO {
+            return;
+        }
+        // A grain line has no head: turn it the shorter way to either end.
+        let mut by = piece.grain.angle_to(wanted);
+        if by > FRAC_PI_2 {
+            by -= PI;
+        } else if by < -FRAC_PI_2 {
+            by += PI;
+        }
+        let grains = &mut self.options.grains;
+        let now = grains
+            .iter()
+            .find(|g| g.patch == patch)
+            .map_or(0.0, |g| g.turn);
+        let turn = snap(now + by);
+        grains.retain(|g| g.patch != patch);
+        if turn != 0.0 {
+            grains.push(GrainSetting { patch, turn });
+        }
     }
 
     /// The stitch-line point under the pointer or being dragged, for drawing it.
@@ -271,7 +401,7 @@ impl PrintView {
         self.message = Some(match made {
             Ok((bytes, what)) => match write_atomic(&path, &bytes) {
                 Ok(()) => {
-                    self.exported = self.cache.as_ref().map(|(key, _)| {
+                    self.exported = self.cache.as_ref().map(|(key, _, _)| {
                         let (generation, done, edges, options, _) = key.clone();
                         (generation, done, edges, options, false)
                     });
@@ -315,6 +445,15 @@ fn pin(placements: &mut Vec<Placement>, piece: &Piece) -> usize {
     placements.len() - 1
 }
 
+/// The piece one of whose grain line's ends is within `reach` of `p`.
+fn grain_end_near(pattern: &Pattern, p: DVec2, reach: f64) -> Option<PatchId> {
+    pattern
+        .pieces
+        .iter()
+        .find(|piece| piece.grain_line.iter().any(|end| end.distance(p) < reach))
+        .map(|piece| piece.patch)
+}
+
 /// The piece whose cut line holds `p`.
 fn piece_at(pattern: &Pattern, p: DVec2) -> Option<&Piece> {
     pattern
@@ -350,6 +489,17 @@ pub fn point_position(pattern: &Pattern, (patch, vertex): (PatchId, u32)) -> Opt
     Some(piece.stitch[i])
 }
 
+/// The fabric widths a shop sells, for the width presets (cm).
+const FABRIC_WIDTHS_CM: [u16; 4] = [90, 110, 140, 150];
+
+/// A grain rule's name, as the chooser lists it.
+fn grain_name(rule: GrainRule) -> &'static str {
+    GrainRule::ALL
+        .iter()
+        .find(|(_, r)| *r == rule)
+        .map_or("woven", |(name, _)| name)
+}
+
 /// The options and export row above the printed pattern.
 pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&Pattern>) {
     let mut options = print.options.clone();
@@ -370,8 +520,53 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
         );
         ui.add(egui::Slider::new(&mut options.smoothing, 0..=30).text("smoothing"));
     });
+    ui.horizontal(|ui| {
+        ui.label("Fabric");
+        for cm in FABRIC_WIDTHS_CM {
+            let mm = f64::from(cm) * 10.0;
+            if ui
+                .selectable_label(options.sheet_width_mm == mm, format!("{cm} cm"))
+                .on_hover_text("A width fabric is sold in")
+                .clicked()
+            {
+                options.sheet_width_mm = mm;
+            }
+        }
+        egui::ComboBox::from_id_salt("grain")
+            .selected_text(format!("grain: {}", grain_name(options.grain)))
+            .show_ui(ui, |ui| {
+                for (name, rule) in GrainRule::ALL {
+                    ui.selectable_value(&mut options.grain, rule, name);
+                }
+            })
+            .response
+            .on_hover_text(
+                "woven: grain lines along the selvage, pieces either way up; nap: never turned \
+                 (velvet, corduroy, one-way prints); free: any turn (felt, fleece). Drag a grain \
+                 line's end to turn it (snaps to straight, bias, cross)",
+            );
+        ui.add(egui::Slider::new(&mut options.nest_seconds, 0.0..=20.0).text("nesting (s)"))
+            .on_hover_text("How long the true-shape nesting may search; 0 packs rectangles only");
+    });
     if options != print.options {
         print.options = options;
+    }
+    if let Some((done, best)) = print.nesting() {
+        ui.horizontal(|ui| {
+            let text = if best > 0.0 {
+                format!("nesting… best {best:.0} mm")
+            } else {
+                "nesting…".to_string()
+            };
+            ui.add(egui::ProgressBar::new(done).desired_width(160.0).text(text));
+            if ui
+                .button("Stop")
+                .on_hover_text("Keep the best layout so far")
+                .clicked()
+            {
+                print.stop_nesting();
+            }
+        });
     }
     ui.horizontal(|ui| {
         ui.label("Export to");
@@ -415,9 +610,10 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
     if let Some(pattern) = pattern {
         let eased = pattern.seams.iter().filter(|s| s.easing).count();
         ui.small(format!(
-            "{:.0} × {:.0} mm sheet, {:.0}% used · {eased} of {} seams to ease",
+            "{:.0} × {:.0} mm sheet (buy {}), {:.0}% used · {eased} of {} seams to ease",
             pattern.sheet_mm.x,
             pattern.sheet_mm.y,
+            crate::pattern::to_buy(pattern.sheet_mm.y),
             100.0 * pattern.utilisation,
             pattern.seams.len()
         ));
