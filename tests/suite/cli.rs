@@ -1069,3 +1069,64 @@ fn the_demo_openings_and_their_export_hold_through_the_cli() {
         }
     }
 }
+
+#[test]
+fn design_and_export_take_the_grain_the_nesting_and_the_name() {
+    let dir = temp_dir("layout-flags");
+    let design_dir = design_demo(
+        &dir.join("camera"),
+        &[
+            "--sheet-width",
+            "350",
+            "--grain",
+            "nap",
+            "--name",
+            "my camera",
+        ],
+    );
+    let title = |svg: &Path| -> Vec<String> {
+        let text = std::fs::read_to_string(svg).unwrap();
+        let doc = roxmltree::Document::parse(&text).expect("the SVG parses");
+        doc.descendants()
+            .filter(|n| n.attribute("class") == Some("title"))
+            .filter_map(|n| n.attribute("data-text").map(str::to_string))
+            .collect()
+    };
+    let written = title(&design_dir.join("pattern.svg"));
+    assert_eq!(written[0], "MY CAMERA", "{written:?}");
+    assert!(
+        written.contains(&"FABRIC 350 MM WIDE".to_string()),
+        "{written:?}"
+    );
+    // The design keeps its grain, name and nesting; export may change them.
+    let saved = read_json(&design_dir.join("design.json"));
+    assert_eq!(saved["pattern"]["grain"], "nap");
+    let out = dir.join("free.svg");
+    let run = coverwright(&[
+        "export",
+        design_dir.to_str().unwrap(),
+        "--grain",
+        "free",
+        "--nest-seconds",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(
+        String::from_utf8_lossy(&run.stdout).contains("buy "),
+        "export says the fabric to buy"
+    );
+    assert_eq!(title(&out)[0], "MY CAMERA");
+    fails_with(
+        &[
+            "export",
+            design_dir.to_str().unwrap(),
+            "--grain",
+            "wool",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "woven",
+    );
+}

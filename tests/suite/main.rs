@@ -7,6 +7,7 @@ mod cover;
 mod document;
 mod flatten;
 mod fuzz_inputs;
+mod layout;
 mod loading;
 mod openings;
 mod pattern;

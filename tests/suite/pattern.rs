@@ -19,7 +19,7 @@ use glam::{DVec2, Vec3};
 use std::collections::{BTreeSet, HashMap};
 
 /// The default options without outline smoothing.
-const UNSMOOTHED: PatternOptions = PatternOptions {
+pub const UNSMOOTHED: PatternOptions = PatternOptions {
     seam_allowance_mm: 10.0,
     sheet_width_mm: 1400.0,
     gap_mm: 5.0,
@@ -37,13 +37,13 @@ const UNSMOOTHED: PatternOptions = PatternOptions {
     },
 };
 
-struct Design {
-    cover: TriMesh,
-    patterns: Patterns,
-    seams: Vec<Seam>,
+pub struct Design {
+    pub cover: TriMesh,
+    pub patterns: Patterns,
+    pub seams: Vec<Seam>,
 }
 
-fn design(points: &[Vec3], kind: CoverKind) -> Design {
+pub fn design(points: &[Vec3], kind: CoverKind) -> Design {
     let params = CoverParams {
         kind,
         ..Default::default()
@@ -64,7 +64,7 @@ fn design(points: &[Vec3], kind: CoverKind) -> Design {
 }
 
 impl Design {
-    fn pattern(&self, opening: &BTreeSet<[u32; 2]>, options: &PatternOptions) -> Pattern {
+    pub fn pattern(&self, opening: &BTreeSet<[u32; 2]>, options: &PatternOptions) -> Pattern {
         pattern::build(&self.cover, &self.patterns, &self.seams, opening, options).unwrap()
     }
 }
@@ -471,7 +471,7 @@ pub fn page_sizes_mm(bytes: &[u8]) -> Vec<DVec2> {
 }
 
 /// No two cut outlines overlap.
-fn no_overlaps(name: &str, p: &Pattern) {
+pub fn no_overlaps(name: &str, p: &Pattern) {
     for (i, a) in p.pieces.iter().enumerate() {
         for b in &p.pieces[i + 1..] {
             let overlap = pattern::to_geo(&a.cut)

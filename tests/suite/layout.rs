@@ -1,0 +1,374 @@
+//! The pattern on the cutting table: true-shape nesting (no two cut lines closer than the gap,
+//! every piece on the sheet, shorter than the rectangles' skyline, the same layout for the
+//! same seed), grain lines along the selvage (nap pieces never turned, the grain the cover's
+//! up axis), and the labels and title block in the SVG, the PDF and the DXF.
+
+use crate::common::*;
+use crate::pattern::{Design, UNSMOOTHED, design, no_overlaps};
+use coverwright::cover::CoverKind;
+use coverwright::pattern::grain::GrainRule;
+use coverwright::pattern::{self, Pattern, PatternOptions, Title, boundary_loop};
+use geo::Distance;
+use glam::{DVec2, Vec3};
+use std::collections::BTreeSet;
+
+/// The demo camera's pattern on a fabric `width` mm wide, the other options a user's (no
+/// smoothing, so each stitch line is its flattened boundary moved rigidly).
+fn demo_on(width: f64, grain: GrainRule) -> (Design, Pattern, PatternOptions) {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let options = PatternOptions {
+        sheet_width_mm: width,
+        grain,
+        ..UNSMOOTHED
+    };
+    let p = d.pattern(&BTreeSet::new(), &options);
+    (d, p, options)
+}
+
+/// Every piece on the sheet a gap in from its edges, and every two cut lines at least a gap
+/// apart (measured with geo, not by the nesting).
+fn check_spacing(name: &str, p: &Pattern, options: &PatternOptions) {
+    no_overlaps(name, p);
+    let gap = options.gap_mm;
+    let slack = 0.01;
+    for piece in &p.pieces {
+        for q in &piece.cut {
+            assert!(
+                q.x >= gap - slack
+                    && q.x <= p.sheet_mm.x - gap + slack
+                    && q.y >= gap - slack
+                    && q.y <= p.sheet_mm.y - gap + slack,
+                "{name}: piece {} reaches {q} on a {} sheet",
+                piece.patch.0,
+                p.sheet_mm
+            );
+        }
+    }
+    for (i, a) in p.pieces.iter().enumerate() {
+        for b in &p.pieces[i + 1..] {
+            let apart = geo::Euclidean.distance(&pattern::to_geo(&a.cut), &pattern::to_geo(&b.cut));
+            assert!(
+                apart >= gap - slack,
+                "{name}: pieces {} and {} are {apart:.3} mm apart, under the {gap} mm gap",
+                a.patch.0,
+                b.patch.0
+            );
+        }
+    }
+}
+
+#[test]
+fn nested_pieces_keep_the_gap_stay_on_the_sheet_and_need_less_fabric_than_rectangles() {
+    // Curved pieces nest into each other's hollows; a box's are nearly rectangles already.
+    for (name, points, kind, width, gain) in [
+        (
+            "demo camera, 350 mm",
+            coverwright::mesh::demo::camera().positions,
+            CoverKind::Wrapping,
+            350.0,
+            0.9,
+        ),
+        (
+            "sphere, 300 mm",
+            sphere_points(60.0, 1500, 3),
+            CoverKind::Wrapping,
+            300.0,
+            1.0,
+        ),
+        (
+            "draping box, 300 mm",
+            box_points(Vec3::new(160.0, 90.0, 120.0), 2),
+            CoverKind::Draping,
+            300.0,
+            1.0,
+        ),
+    ] {
+        let d = design(&points, kind);
+        let options = PatternOptions {
+            sheet_width_mm: width,
+            ..UNSMOOTHED
+        };
+        let nested = d.pattern(&BTreeSet::new(), &options);
+        check_spacing(name, &nested, &options);
+        let skyline = d.pattern(
+            &BTreeSet::new(),
+            &PatternOptions {
+                nest_seconds: 0.0,
+                ..options.clone()
+            },
+        );
+        check_spacing(&format!("{name}, skyline"), &skyline, &options);
+        // The fabric each needs, from the cut lines: a gap past the farthest piece.
+        let length = |p: &Pattern| {
+            p.pieces
+                .iter()
+                .flat_map(|q| q.cut.iter().map(|c| c.y))
+                .fold(0.0, f64::max)
+                + options.gap_mm
+        };
+        assert!(
+            length(&nested) <= gain * length(&skyline),
+            "{name}: nested {:.0} mm against the rectangles' {:.0} mm",
+            length(&nested),
+            length(&skyline)
+        );
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_layout() {
+    let (d, first, options) = demo_on(350.0, GrainRule::Woven);
+    let again = d.pattern(&BTreeSet::new(), &options);
+    let placed =
+        |p: &Pattern| -> Vec<(f64, DVec2)> { p.pieces.iter().map(|q| (q.turn, q.shift)).collect() };
+    assert_eq!(placed(&first), placed(&again));
+    assert_eq!(first.sheet_mm, again.sheet_mm);
+}
+
+/// The cover's up axis carried onto the flattened patch, worked out here on its own: the
+/// area-weighted gradient of height (y) over the flattening, in the flattening's frame.
+fn uphill(mesh: &coverwright::mesh::TriMesh, uv: &[DVec2]) -> DVec2 {
+    let mut sum = DVec2::ZERO;
+    for &[a, b, c] in &mesh.faces {
+        let (p, q) = (
+            uv[b as usize] - uv[a as usize],
+            uv[c as usize] - uv[a as usize],
+        );
+        let height = |v: u32| mesh.positions[v as usize].y as f64;
+        let (dp, dq) = (height(b) - height(a), height(c) - height(a));
+        let det = p.perp_dot(q);
+        if det.abs() < 1e-12 {
+            continue;
+        }
+        // g . p = dp, g . q = dq.
+        let g = DVec2::new(dp * q.y - dq * p.y, dq * p.x - dp * q.x) / det;
+        sum += g * (0.5 * det.abs());
+    }
+    sum
+}
+
+/// How the layout moved a piece: the rotation taking its flattened boundary (mirrored first
+/// if the flattening mirrored it) to its stitch line (the same points, from some other
+/// start), fitted from the points at the start that fits best.
+fn placement(boundary: &[DVec2], stitch: &[DVec2]) -> (bool, f64) {
+    let mirrored = pattern::signed_area(boundary) < 0.0;
+    let from: Vec<DVec2> = boundary
+        .iter()
+        .map(|p| if mirrored { DVec2::new(-p.x, p.y) } else { *p })
+        .collect();
+    let centre = |ps: &[DVec2]| ps.iter().sum::<DVec2>() / ps.len() as f64;
+    let (a, b) = (centre(&from), centre(stitch));
+    let n = from.len();
+    let fit = |start: usize| {
+        let (mut dot, mut cross) = (0.0, 0.0);
+        for (i, q) in stitch.iter().enumerate() {
+            let (p, q) = (from[(start + i) % n] - a, *q - b);
+            dot += p.dot(q);
+            cross += p.perp_dot(q);
+        }
+        let turn: f64 = cross.atan2(dot);
+        let misfit: f64 = stitch
+            .iter()
+            .enumerate()
+            .map(|(i, q)| {
+                (DVec2::from_angle(turn).rotate(from[(start + i) % n] - a) - (*q - b)).length()
+            })
+            .sum();
+        (misfit, turn)
+    };
+    let best = (0..n).map(fit).min_by(|x, y| x.0.total_cmp(&y.0)).unwrap();
+    (mirrored, best.1)
+}
+
+#[test]
+fn grain_lines_run_along_the_selvage_and_nap_pieces_are_never_turned() {
+    for rule in [GrainRule::Woven, GrainRule::Nap] {
+        let (d, p, _) = demo_on(350.0, rule);
+        let svg = pattern::svg::to_svg(&p);
+        let doc = roxmltree::Document::parse(&svg).expect("the SVG parses");
+        let grains: Vec<roxmltree::Node> = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("grain"))
+            .collect();
+        assert_eq!(
+            grains.len(),
+            p.pieces.len(),
+            "{rule:?}: a grain line a piece"
+        );
+        for (piece, (group, (mesh, flat))) in p.pieces.iter().zip(
+            grains
+                .iter()
+                .zip(d.patterns.meshes.iter().zip(&d.patterns.flats)),
+        ) {
+            // The line as drawn: its first path, from end to end.
+            let line = group
+                .children()
+                .find(|c| c.has_tag_name("path"))
+                .and_then(|c| c.attribute("d"))
+                .unwrap();
+            let numbers: Vec<f64> = line
+                .split(|c: char| c == 'M' || c == 'L' || c.is_whitespace())
+                .filter_map(|t| t.parse().ok())
+                .collect();
+            let along = DVec2::new(numbers[2] - numbers[0], numbers[3] - numbers[1]);
+            let off = along.x.atan2(along.y.abs()).to_degrees().abs();
+            assert!(
+                off <= 0.5 && along.length() > 10.0,
+                "{rule:?}: piece {}: its grain line is {off:.2} degrees off the selvage",
+                piece.patch.0
+            );
+            // The grain is the cover's up axis, carried onto the piece: worked out from the
+            // flattening and the piece's own placement on the sheet.
+            let up = uphill(mesh, &flat.uv);
+            let boundary: Vec<DVec2> = boundary_loop(mesh)
+                .unwrap()
+                .iter()
+                .map(|&v| flat.uv[v as usize])
+                .collect();
+            let area = pattern::polygon_area(&boundary);
+            if up.length() < 0.5 * area {
+                continue; // a patch lying flat (the top, the bottom) carries another axis
+            }
+            let (mirrored, turn) = placement(&boundary, &piece.stitch);
+            let up = if mirrored {
+                DVec2::new(-up.x, up.y)
+            } else {
+                up
+            };
+            let on_sheet = DVec2::from_angle(turn).rotate(up.normalize());
+            match rule {
+                // Up the cover is up the fabric on every piece: none turned round.
+                GrainRule::Nap => assert!(
+                    on_sheet.y >= 10f64.to_radians().cos(),
+                    "nap: piece {}: the cover's up runs {on_sheet} on the sheet",
+                    piece.patch.0
+                ),
+                _ => assert!(
+                    on_sheet.y.abs() >= 10f64.to_radians().cos(),
+                    "woven: piece {}: the cover's up runs {on_sheet} on the sheet",
+                    piece.patch.0
+                ),
+            }
+        }
+    }
+}
+
+/// The fabric to buy for `mm`, worked out here: metres up to the next 10 cm, yards up to the
+/// next eighth, in lowest terms.
+fn to_buy(mm: f64) -> String {
+    let metres = (mm / 100.0).ceil() / 10.0;
+    let eighths = (mm / 914.4 * 8.0).ceil() as u32;
+    let (whole, mut part, mut of) = (eighths / 8, eighths % 8, 8);
+    while part > 0 && part % 2 == 0 {
+        part /= 2;
+        of /= 2;
+    }
+    let yards = match (whole, part) {
+        (0, _) => format!("{part}/{of}"),
+        (w, 0) => w.to_string(),
+        (w, _) => format!("{w} {part}/{of}"),
+    };
+    format!("LENGTH {metres:.1} M OR {yards} YD")
+}
+
+#[test]
+fn labels_and_the_title_block_are_in_the_svg_the_pdf_and_the_dxf() {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let options = PatternOptions {
+        sheet_width_mm: 350.0,
+        title: Title::of(
+            Some(std::path::Path::new("dir/tea_pot.stl")),
+            CoverKind::Wrapping,
+        ),
+        ..UNSMOOTHED
+    };
+    let p = d.pattern(&BTreeSet::new(), &options);
+    let lines = [
+        "TEA POT".to_string(),
+        "WRAPPING COVER".to_string(),
+        "FABRIC 350 MM WIDE".to_string(),
+        to_buy(p.sheet_mm.y),
+        "SEAM ALLOWANCE 10 MM".to_string(),
+        format!("{} PIECES CUT 1 EACH", p.pieces.len()),
+    ];
+    // SVG: every piece its number, the name and the cut count; the title block's lines.
+    let svg = pattern::svg::to_svg(&p);
+    let doc = roxmltree::Document::parse(&svg).expect("the SVG parses");
+    let texts = |class: &str| -> Vec<String> {
+        doc.descendants()
+            .filter(|n| n.attribute("class") == Some(class))
+            .filter_map(|n| n.attribute("data-text").map(str::to_string))
+            .collect()
+    };
+    assert_eq!(texts("title"), lines);
+    for piece in doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("piece"))
+    {
+        let on: Vec<&str> = piece
+            .descendants()
+            .filter_map(|n| n.attribute("data-text"))
+            .collect();
+        for label in ["TEA POT", "CUT 1"] {
+            assert!(on.contains(&label), "a piece without {label}: {on:?}");
+        }
+    }
+    assert_eq!(texts("piece-number").len(), p.pieces.len());
+    // The title block's first stroke, and each piece's grain line, as the PDF draws them.
+    let pdf =
+        String::from_utf8_lossy(&pattern::pdf::to_pdf(&p, pattern::pdf::Paper::A4)).into_owned();
+    let drawn = |a: DVec2, b: DVec2| format!("{:.3} {:.3} m {:.3} {:.3} l S", a.x, a.y, b.x, b.y);
+    for (line, at, height) in p.title_lettering() {
+        let first = &pattern::font::strokes(line, at, height)[0];
+        assert!(
+            pdf.contains(&format!("{:.3} {:.3} m", first[0].x, first[0].y)),
+            "the PDF has no '{line}'"
+        );
+    }
+    for piece in &p.pieces {
+        let [a, b] = piece.grain_line;
+        assert!(
+            pdf.contains(&drawn(a, b)),
+            "piece {}: no grain line in the PDF",
+            piece.patch.0
+        );
+    }
+    // On the first A4 page: the title block is at the drawing's top left, within one page's
+    // printable window.
+    let window = DVec2::new(210.0, 297.0) - DVec2::splat(2.0 * pattern::pdf::MARGIN_MM);
+    let top = p.drawing_size().y;
+    for (line, at, height) in p.title_lettering() {
+        let end = at + DVec2::new(0.5 * pattern::font::width(line, height), 0.0);
+        assert!(
+            end.x <= window.x && at.y >= top - window.y,
+            "'{line}' is off the first page"
+        );
+    }
+    // DXF: a grain line and its two heads a piece, on GRAIN.
+    let bytes = pattern::dxf::to_dxf(&p).unwrap();
+    let drawing = dxf::Drawing::load(&mut bytes.as_slice()).expect("the DXF reads back");
+    let on_grain = drawing
+        .entities()
+        .filter(|e| e.common.layer == "GRAIN")
+        .count();
+    assert_eq!(on_grain, 3 * p.pieces.len());
+    let on_text = drawing
+        .entities()
+        .filter(|e| e.common.layer == "TEXT")
+        .count();
+    let title_strokes: usize = p
+        .title_lettering()
+        .iter()
+        .map(|(line, at, height)| pattern::font::strokes(line, *at, *height).len())
+        .sum();
+    assert!(
+        on_text > title_strokes,
+        "the title block's lettering is on TEXT"
+    );
+}
