@@ -3,7 +3,8 @@
 //! it as SVG, as tiled A4 PDF and as DXF; and remaking it in place with an outline point of
 //! every piece moved by hand (what the window does every frame while a point is dragged).
 //! The baseline is flattening the same six patches, the step
-//! before it, so the figures read as its share of a design's time.
+//! before it, so the figures read as its share of a design's time. The nesting's group
+//! measures true-shape nesting against the rectangles' skyline of the same pieces.
 
 use coverwright::cover::{self, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
@@ -24,8 +25,10 @@ fn bench_pattern(c: &mut Criterion) {
     let seams = coverwright::segment::seams(cover, &segmentation);
     let flatten = FlattenOptions::default();
     let patterns = flatten_patches(cover, &segmentation, &flatten).expect("flatten");
+    // The rectangles' skyline: the nesting has a group of its own below.
     let options = PatternOptions {
         sheet_width_mm: 400.0,
+        nest_seconds: 0.0,
         ..PatternOptions::default()
     };
     let none = BTreeSet::new();
@@ -70,5 +73,42 @@ fn bench_pattern(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_pattern);
+/// True-shape nesting at the defaults (2 s time limit) on a 350 mm fabric: the demo's six
+/// pieces, and twenty pieces of the demo cut into twenty patches, against the rectangles'
+/// skyline of the same pieces (the baseline).
+fn bench_nesting(c: &mut Criterion) {
+    let camera = coverwright::mesh::demo::camera();
+    let geometry = cover::build(&camera.positions, &CoverParams::default()).expect("cover");
+    let cover = &geometry.target;
+    let none = BTreeSet::new();
+    let mut group = c.benchmark_group("pattern_nest");
+    group.sample_size(10);
+    for (name, patches) in [("demo_six_pieces", 6), ("twenty_pieces", 20)] {
+        let auto = AutoOptions {
+            patches,
+            ..AutoOptions::default()
+        };
+        let segmentation = auto_segment(cover, &auto).expect("segmentation");
+        let seams = coverwright::segment::seams(cover, &segmentation);
+        let patterns =
+            flatten_patches(cover, &segmentation, &FlattenOptions::default()).expect("flatten");
+        let nested = PatternOptions {
+            sheet_width_mm: 350.0,
+            ..PatternOptions::default()
+        };
+        let skyline = PatternOptions {
+            nest_seconds: 0.0,
+            ..nested.clone()
+        };
+        group.bench_function(format!("{name}_skyline_baseline"), |b| {
+            b.iter(|| build(cover, &patterns, &seams, &none, &skyline).expect("pattern"))
+        });
+        group.bench_function(format!("{name}_nested"), |b| {
+            b.iter(|| build(cover, &patterns, &seams, &none, &nested).expect("pattern"))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_pattern, bench_nesting);
 criterion_main!(benches);

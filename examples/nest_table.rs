@@ -1,7 +1,7 @@
 //! The fabric each model's pattern needs, packed as bounding rectangles (the skyline: with
 //! the pieces turned freely, as before grain lines, and with the woven grain rule's half
-//! turns) and nested as true shapes with the woven rule (the default), at several fabric
-//! widths, the other options the defaults: `cargo run --release --example nest_table --
+//! turns) and nested as true shapes with either rule, at several fabric widths, the other
+//! options the defaults: `cargo run --release --example nest_table --
 //! [--widths 1400,500,300] [--patches N] [--seconds S] [--seed N] [--svg DIR] FILES...` (each `FILE[:UNIT[:UP]]`;
 //! the demo camera without files). Prints a Markdown table.
 
@@ -35,9 +35,9 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(PatternOptions::default().nest_seconds);
     println!(
-        "| model | patches | width (mm) | skyline, any turn (mm) | skyline, woven (mm) | nested, woven (mm) | nested / any-turn skyline | nesting (ms) |"
+        "| model | patches | width (mm) | skyline, any turn (mm) | nested, any turn (mm) | skyline, woven (mm) | nested, woven (mm) | woven nested / any-turn skyline | nesting, woven (ms) |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (name, points) in common::models(&args) {
         let geometry = match cover::build(&points, &CoverParams::default()) {
             Ok(g) => g,
@@ -87,15 +87,19 @@ fn main() {
             let started = Instant::now();
             let nested = make(&options).expect("nested");
             let ms = started.elapsed().as_secs_f64() * 1000.0;
+            free.nest_seconds = seconds;
+            free.nest_seed = seed;
+            let nested_free = make(&free).expect("nested");
             if let Some(dir) = &svg_dir {
                 let file = std::path::Path::new(dir).join(format!("{name}-{width:.0}.svg"));
                 std::fs::write(&file, pattern::svg::to_svg(&nested)).expect("svg");
             }
             println!(
-                "| {name} | {} | {:.0} | {:.0} | {:.0} | {:.0} | {:.2} | {ms:.0} |",
+                "| {name} | {} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} | {:.2} | {ms:.0} |",
                 patterns.patches.len(),
                 options.sheet_width_mm,
                 any_turn.sheet_mm.y,
+                nested_free.sheet_mm.y,
                 skyline.sheet_mm.y,
                 nested.sheet_mm.y,
                 nested.sheet_mm.y / any_turn.sheet_mm.y

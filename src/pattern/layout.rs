@@ -89,7 +89,22 @@ pub fn lay_out(
     }
     let mut packed = pieces.to_vec();
     let mut sheet = skyline(&mut packed, &turns, &pinned, options);
-    if options.nest_seconds > 0.0 {
+    // No layout is shorter than the tallest piece in its lowest turn: where the skyline is
+    // that already (a wide sheet, every piece in one row), nesting cannot help.
+    let floor = pieces
+        .iter()
+        .zip(&turns)
+        .zip(&pinned)
+        .filter(|(_, pinned)| !**pinned)
+        .map(|((piece, turns), _)| {
+            turns
+                .iter()
+                .map(|&t| turned_size(piece, t).y)
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
+        + 2.0 * gap;
+    if options.nest_seconds > 0.0 && sheet.y > floor + 1e-6 {
         let mut nested = pieces.to_vec();
         if let Some(done) = super::nest::nest(&mut nested, &turns, &pinned, options, progress) {
             if done.sheet_mm.y <= sheet.y + 1e-9 {

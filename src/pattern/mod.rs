@@ -21,7 +21,7 @@ use crate::flatten::{Patterns, extract_patch};
 use crate::mesh::{TriMesh, sorted_edge};
 use crate::segment::{PatchId, Seam, SeamId};
 use edit::OutlineEdit;
-use geo::{Buffer, InteriorPoint};
+use geo::{Buffer, Contains, InteriorPoint};
 use glam::DVec2;
 use grain::{GrainRule, GrainSetting};
 use serde::{Deserialize, Serialize};
@@ -864,36 +864,82 @@ fn add_labels(piece: &mut Piece, title: &Title) {
     .into_iter()
     .filter(|(line, _)| !line.is_empty())
     .collect();
-    let mut y = inside.y + 0.5 * number;
-    for (line, height) in lines {
-        y -= height;
+    let seam_labels: Vec<Label> = piece
+        .runs
+        .iter()
+        .filter_map(|run| {
+            let points: Vec<DVec2> = run_points(&piece.stitch, run).collect();
+            let (at, along) = point_at(&points, 0.5 * run.length_mm)?;
+            let inward = DVec2::new(-along.y, along.x);
+            let (text, seam) = match run.kind {
+                EdgeKind::Seam(id) => ((id.0 + 1).to_string(), Some(id)),
+                EdgeKind::Hem => ("H".to_string(), None),
+            };
+            let height = SEAM_NUMBER_MM.min(0.3 * depth(&piece.stitch, at, inward));
+            Some(Label {
+                text,
+                at: at + inward * (height * 1.2),
+                height,
+                seam,
+            })
+        })
+        .collect();
+    // The name and the cut count under the number, or over it where they would run into a
+    // seam's number (with room for "EASE" after it) or out of the piece.
+    let (first, rest) = lines.split_first().expect("the number");
+    let block: f64 = rest.iter().map(|(_, h)| 1.5 * *h).sum();
+    let wide = rest
+        .iter()
+        .map(|(line, h)| font::width(line, *h))
+        .fold(0.0, f64::max);
+    let outline = to_geo(&piece.stitch);
+    let fits = |top: f64| {
+        let (low, high) = (
+            DVec2::new(inside.x - 0.5 * wide, top - block),
+            DVec2::new(inside.x + 0.5 * wide, top),
+        );
+        let corners = [
+            low,
+            DVec2::new(high.x, low.y),
+            high,
+            DVec2::new(low.x, high.y),
+        ];
+        corners
+            .iter()
+            .all(|c| outline.contains(&geo::point!(x: c.x, y: c.y)))
+            && seam_labels.iter().all(|l| {
+                let half = DVec2::new(
+                    0.5 * font::width(&format!("{} EASE", l.text), l.height),
+                    0.5 * l.height,
+                );
+                let (a, b) = (l.at - half, l.at + half);
+                b.x < low.x || a.x > high.x || b.y < low.y || a.y > high.y
+            })
+    };
+    let under = inside.y - 0.5 * number - 0.25 * text;
+    let over = inside.y + 0.5 * number + 0.25 * text + block;
+    let mut y = if !fits(under) && fits(over) {
+        over
+    } else {
+        under
+    };
+    piece.labels.push(Label {
+        text: first.0.clone(),
+        at: inside,
+        height: number,
+        seam: None,
+    });
+    for (line, height) in rest {
         piece.labels.push(Label {
-            text: line,
-            at: DVec2::new(inside.x, y + 0.5 * height),
-            height,
+            text: line.clone(),
+            at: DVec2::new(inside.x, y - 0.75 * height),
+            height: *height,
             seam: None,
         });
-        y -= 0.5 * height;
+        y -= 1.5 * height;
     }
     piece.grain_line = grain_line(piece, inside, number);
-    for run in &piece.runs {
-        let points: Vec<DVec2> = run_points(&piece.stitch, run).collect();
-        let Some((at, along)) = point_at(&points, 0.5 * run.length_mm) else {
-            continue;
-        };
-        let inward = DVec2::new(-along.y, along.x);
-        let (text, seam) = match run.kind {
-            EdgeKind::Seam(id) => ((id.0 + 1).to_string(), Some(id)),
-            EdgeKind::Hem => ("H".to_string(), None),
-        };
-        let height = SEAM_NUMBER_MM.min(0.3 * depth(&piece.stitch, at, inward));
-        piece.labels.push(Label {
-            text,
-            at: at + inward * (height * 1.2),
-            height,
-            seam,
-        });
-    }
+    piece.labels.extend(seam_labels);
 }
 
 /// The grain line of a piece: along its grain, beside the lettering centred on `inside`

@@ -448,7 +448,7 @@ fn lowest(
 }
 
 /// How low the item goes at `x` (its lower corner's height), searching up from the sheet's
-/// start in steps of a fiftieth of its height (at most 5 mm) and then halving back down;
+/// start in steps of a fiftieth of its height (at least 0.5 mm) and then halving back down;
 /// `None` if it only fits with its corner at `above` or higher.
 fn drop(
     layout: &Layout,
@@ -460,7 +460,7 @@ fn drop(
     gap: f64,
     above: f64,
 ) -> Option<f64> {
-    let step = (size.y / 50.0).clamp(0.5, 5.0);
+    let step = (size.y / 50.0).max(0.5);
     let collides = |shape: &mut SPolygon, y: f64| {
         shape.transform_from(
             item.shape_cd(),
