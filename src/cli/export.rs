@@ -78,8 +78,16 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
         }
     };
     let eased = pattern.seams.iter().filter(|s| s.easing).count();
+    let nested = match &pattern.nesting {
+        None => "",
+        Some(n) if n.sheet_mm.y > pattern.sheet_mm.y => {
+            ", the rectangles' layout shorter than the nest"
+        }
+        Some(n) if n.timed_out => ", nested (the time limit cut the search short)",
+        Some(_) => ", nested",
+    };
     println!(
-        "{} pieces on a {:.0} mm wide sheet, {:.0} mm long (buy {}; {:.0}% used), {} of {} seams to ease{pages} -> {}",
+        "{} pieces on a {:.0} mm wide sheet, {:.0} mm long (buy {}; {:.0}% used{nested}), {} of {} seams to ease{pages} -> {}",
         pattern.pieces.len(),
         pattern.sheet_mm.x,
         pattern.sheet_mm.y,

@@ -11,8 +11,8 @@ use geo::MinimumRotatedRect;
 use glam::DVec2;
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// Places `pieces` (turning and moving them) and returns the sheet used: the given width and
-/// the length needed. Each piece is turned as `options.grain` allows; pieces placed by hand
+/// Places `pieces` (turning and moving them) and returns the sheet used (the given width and
+/// the length needed) and, where the nesting ran, how it went. Each piece is turned as `options.grain` allows; pieces placed by hand
 /// stay where they were put. The bounding rectangles are packed first (the skyline); when
 /// `options.nest_seconds` is positive the cut lines are then nested ([`super::nest`]) and the
 /// shorter of the two layouts is kept. `progress` hears the nesting's progress (see
@@ -24,7 +24,7 @@ pub fn lay_out(
     uprights: &[f64],
     options: &PatternOptions,
     progress: &mut dyn FnMut(f64, f64) -> bool,
-) -> Result<DVec2, PatternError> {
+) -> Result<(DVec2, Option<super::nest::Nested>), PatternError> {
     let gap = options.gap_mm;
     let room = options.sheet_width_mm - 2.0 * gap;
     let rule = options.grain;
@@ -54,8 +54,14 @@ pub fn lay_out(
     // height), and the sheet every piece would fit.
     let mut too_wide: Option<(u32, f64, f64)> = None;
     let mut needed = 0.0f64;
+    // The turns the skyline tries (the first, and for a free fabric a quarter from it), so
+    // that every piece the check lets through has a place on the skyline.
+    let tried = if rule == GrainRule::Free { 2 } else { 1 };
     for (piece, turns) in pieces.iter().zip(&turns) {
-        let sizes: Vec<DVec2> = turns.iter().map(|&t| turned_size(piece, t)).collect();
+        let sizes: Vec<DVec2> = turns[..tried]
+            .iter()
+            .map(|&t| turned_size(piece, t))
+            .collect();
         let narrowest = sizes.iter().map(|s| s.x).fold(f64::INFINITY, f64::min);
         needed = needed.max(narrowest + 2.0 * gap);
         if narrowest > room && too_wide.is_none() {
@@ -104,17 +110,19 @@ pub fn lay_out(
         })
         .fold(0.0, f64::max)
         + 2.0 * gap;
+    let mut report = None;
     if options.nest_seconds > 0.0 && sheet.y > floor + 1e-6 {
         let mut nested = pieces.to_vec();
-        if let Some(done) = super::nest::nest(&mut nested, &turns, &pinned, options, progress) {
-            if done.sheet_mm.y <= sheet.y + 1e-9 {
-                packed = nested;
-                sheet = done.sheet_mm;
-            }
+        report = super::nest::nest(&mut nested, &turns, &pinned, options, progress);
+        if let Some(done) = &report
+            && done.sheet_mm.y <= sheet.y + 1e-9
+        {
+            packed = nested;
+            sheet = done.sheet_mm;
         }
     }
     pieces.clone_from_slice(&packed);
-    Ok(sheet)
+    Ok((sheet, report))
 }
 
 /// The skyline layout: the pieces not `pinned` largest first, each in the first of its
@@ -186,11 +194,15 @@ fn skyline(
     DVec2::new(options.sheet_width_mm, top + gap)
 }
 
+/// A piece's cut line turned by `angle` about the origin.
+pub(super) fn turned_cut(piece: &Piece, angle: f64) -> Vec<DVec2> {
+    let by = DVec2::from_angle(angle);
+    piece.cut.iter().map(|&p| by.rotate(p)).collect()
+}
+
 /// The size of a piece's cut line's bounding box once turned by `angle`.
 fn turned_size(piece: &Piece, angle: f64) -> DVec2 {
-    let by = DVec2::from_angle(angle);
-    let cut: Vec<DVec2> = piece.cut.iter().map(|&p| by.rotate(p)).collect();
-    extent(&cut).1
+    extent(&turned_cut(piece, angle)).1
 }
 
 /// Places `pieces` as the same pieces are placed in `like` (same turn and shift), for a

@@ -156,7 +156,7 @@ pub struct Notch {
     pub seam: SeamId,
 }
 
-/// A number drawn on a piece.
+/// A number or a line of text drawn on a piece.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Label {
     /// The text (digits and capitals, see [`font`]).
@@ -167,6 +167,24 @@ pub struct Label {
     pub height: f64,
     /// The seam it names, if it names one.
     pub seam: Option<SeamId>,
+    /// What it says.
+    #[serde(default)]
+    pub kind: LabelKind,
+}
+
+/// What a label on a piece says.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LabelKind {
+    /// The piece's number.
+    #[default]
+    PieceNumber,
+    /// The design's name or the cut count.
+    PieceText,
+    /// A seam's number.
+    SeamNumber,
+    /// "H" on a hem.
+    Hem,
 }
 
 /// One pattern piece, in sheet coordinates (mm, y up).
@@ -225,6 +243,9 @@ pub struct Pattern {
     pub seams: Vec<SeamMatch>,
     /// The title block's lines, under the calibration square.
     pub title_block: Vec<String>,
+    /// How the nesting went, where it ran (its sheet is the pattern's if it was shorter
+    /// than the rectangles' skyline).
+    pub nesting: Option<nest::Nested>,
 }
 
 /// Why a pattern could not be made.
@@ -257,8 +278,9 @@ pub enum PatternError {
 /// Side of the calibration square printed with every pattern (mm).
 pub const CALIBRATION_MM: f64 = 50.0;
 
-/// Letter height of the title block (mm), and its line spacing.
+/// Letter height of the title block (mm).
 const TITLE_MM: f64 = 5.0;
+/// Spacing of the title block's lines (mm).
 const TITLE_LINE_MM: f64 = 8.0;
 
 /// Height of the strip above the pieces that holds the calibration square and, under it,
@@ -411,6 +433,9 @@ impl Notch {
     }
 }
 
+/// The longest time limit the nesting takes (an hour).
+pub const MAX_NEST_SECONDS: f64 = 3600.0;
+
 /// Mismatch past which a seam is marked for easing.
 pub const EASING_MISMATCH: f64 = 0.01;
 
@@ -507,6 +532,12 @@ fn make(
             options.notch_spacing_mm
         )));
     }
+    if !(options.nest_seconds >= 0.0 && options.nest_seconds <= MAX_NEST_SECONDS) {
+        return Err(PatternError::Options(format!(
+            "the nesting's time limit must be 0 to {MAX_NEST_SECONDS} seconds, not {}",
+            options.nest_seconds
+        )));
+    }
     let seam_of: HashMap<[u32; 2], &Seam> = seams
         .iter()
         .flat_map(|s| s.edges.iter().map(move |&[a, b]| (sorted_edge(a, b), s)))
@@ -578,8 +609,8 @@ fn make(
     for piece in &mut pieces {
         add_notches(piece, &lengths_3d, options);
     }
-    let sheet_mm = match like {
-        Some(like) => layout::keep(&mut pieces, like, options.gap_mm),
+    let (sheet_mm, nesting) = match like {
+        Some(like) => (layout::keep(&mut pieces, like, options.gap_mm), None),
         None => layout::lay_out(&mut pieces, &uprights, options, progress)?,
     };
     pieces
@@ -596,6 +627,7 @@ fn make(
         utilisation,
         seams: matches,
         title_block,
+        nesting,
     })
 }
 
@@ -871,9 +903,9 @@ fn add_labels(piece: &mut Piece, title: &Title) {
             let points: Vec<DVec2> = run_points(&piece.stitch, run).collect();
             let (at, along) = point_at(&points, 0.5 * run.length_mm)?;
             let inward = DVec2::new(-along.y, along.x);
-            let (text, seam) = match run.kind {
-                EdgeKind::Seam(id) => ((id.0 + 1).to_string(), Some(id)),
-                EdgeKind::Hem => ("H".to_string(), None),
+            let (text, seam, kind) = match run.kind {
+                EdgeKind::Seam(id) => ((id.0 + 1).to_string(), Some(id), LabelKind::SeamNumber),
+                EdgeKind::Hem => ("H".to_string(), None, LabelKind::Hem),
             };
             let height = SEAM_NUMBER_MM.min(0.3 * depth(&piece.stitch, at, inward));
             Some(Label {
@@ -881,6 +913,7 @@ fn add_labels(piece: &mut Piece, title: &Title) {
                 at: at + inward * (height * 1.2),
                 height,
                 seam,
+                kind,
             })
         })
         .collect();
@@ -928,6 +961,7 @@ fn add_labels(piece: &mut Piece, title: &Title) {
         at: inside,
         height: number,
         seam: None,
+        kind: LabelKind::PieceNumber,
     });
     for (line, height) in rest {
         piece.labels.push(Label {
@@ -935,6 +969,7 @@ fn add_labels(piece: &mut Piece, title: &Title) {
             at: DVec2::new(inside.x, y - 0.75 * height),
             height: *height,
             seam: None,
+            kind: LabelKind::PieceText,
         });
         y -= 1.5 * height;
     }

@@ -6,7 +6,7 @@
 //! (class `title`) is under it.
 
 use super::font::strokes;
-use super::{EdgeKind, Pattern, grain_arrow, lettering_width, run_points};
+use super::{EdgeKind, LabelKind, Pattern, grain_arrow, lettering_width, run_points};
 use glam::DVec2;
 use std::fmt::Write;
 
@@ -70,14 +70,15 @@ pub fn to_svg(pattern: &Pattern) -> String {
             );
         }
         for label in &piece.labels {
-            let (class, seam) = match label.seam {
-                Some(id) => ("seam-number", format!(r#" data-seam="{}""#, id.0)),
-                None if label.text == "H" => ("hem-mark", String::new()),
-                None if label.text == (piece.patch.0 + 1).to_string() => {
-                    ("piece-number", String::new())
-                }
-                None => ("piece-label", String::new()),
+            let class = match label.kind {
+                LabelKind::SeamNumber => "seam-number",
+                LabelKind::Hem => "hem-mark",
+                LabelKind::PieceNumber => "piece-number",
+                LabelKind::PieceText => "piece-label",
             };
+            let seam = label
+                .seam
+                .map_or(String::new(), |id| format!(r#" data-seam="{}""#, id.0));
             let _ = write!(
                 svg,
                 r#"<g class="{class}" data-text="{}"{seam} fill="none" stroke="black" stroke-width="{:.2}">"#,

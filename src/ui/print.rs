@@ -61,6 +61,8 @@ pub struct PrintView {
     nesting: Option<(Key, Nesting)>,
     /// The piece whose grain line is being turned.
     steering: Option<PatchId>,
+    /// The title the model gives (the options keep a name given instead).
+    derived: Title,
     /// What the last successful export was made from.
     exported: Option<Key>,
 }
@@ -84,6 +86,7 @@ impl PrintView {
             cache: None,
             nesting: None,
             steering: None,
+            derived: Title::default(),
             exported: None,
         }
     }
@@ -98,10 +101,16 @@ impl PrintView {
         done: &[(&PatchPiece, &FlatPatch)],
         opening: &OpeningPanel,
     ) -> Option<Arc<Result<Pattern, String>>> {
-        // The pieces and the title block name the design after its model.
-        let title = Title::of(workspace.model_path.as_deref(), workspace.params.kind);
-        if self.options.title != title {
-            self.options.title = title;
+        // The pieces and the title block name the design after its model, unless the design
+        // was named (`design --name`).
+        let derived = Title::of(workspace.model_path.as_deref(), workspace.params.kind);
+        if derived != self.derived {
+            let title = &mut self.options.title;
+            if title.name.is_empty() || title.name == self.derived.name {
+                title.name.clone_from(&derived.name);
+            }
+            title.kind.clone_from(&derived.kind);
+            self.derived = derived;
         }
         let mut key = self.key(workspace, done.len(), opening)?;
         key.4 = self.frozen.is_some();
@@ -554,7 +563,8 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
     if let Some((done, best)) = print.nesting() {
         ui.horizontal(|ui| {
             let text = if best > 0.0 {
-                format!("nesting… best {best:.0} mm")
+                // The pieces' top, and the gap past them.
+                format!("nesting… best {:.0} mm", best + print.options.gap_mm)
             } else {
                 "nesting…".to_string()
             };

@@ -1118,6 +1118,44 @@ fn design_and_export_take_the_grain_the_nesting_and_the_name() {
         "export says the fabric to buy"
     );
     assert_eq!(title(&out)[0], "MY CAMERA");
+    // Nested (the default) against the rectangles only, on the design's 350 mm fabric.
+    let length = |svg: &Path| -> f64 {
+        let text = std::fs::read_to_string(svg).unwrap();
+        let doc = roxmltree::Document::parse(&text).expect("the SVG parses");
+        let sheet = doc
+            .descendants()
+            .find(|n| n.attribute("class") == Some("sheet"))
+            .unwrap();
+        sheet.attribute("height").unwrap().parse().unwrap()
+    };
+    let nested = dir.join("nested.svg");
+    let run = coverwright(&[
+        "export",
+        design_dir.to_str().unwrap(),
+        "--nest-seed",
+        "7",
+        "--out",
+        nested.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(String::from_utf8_lossy(&run.stdout).contains("nested"));
+    assert!(
+        length(&nested) < length(&out) - 10.0,
+        "nested {} mm against the rectangles' {} mm",
+        length(&nested),
+        length(&out)
+    );
+    fails_with(
+        &[
+            "export",
+            design_dir.to_str().unwrap(),
+            "--nest-seconds",
+            "inf",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "time limit",
+    );
     fails_with(
         &[
             "export",

@@ -29,7 +29,9 @@ pub const UNSMOOTHED: PatternOptions = PatternOptions {
     outline_edits: Vec::new(),
     grain: GrainRule::Woven,
     grains: Vec::new(),
-    nest_seconds: 2.0,
+    // The nesting stops at its budget of work; a time limit far off keeps slow debug
+    // builds under a loaded test run from cutting it short (and the layout from changing).
+    nest_seconds: 60.0,
     nest_seed: 1,
     title: Title {
         name: String::new(),

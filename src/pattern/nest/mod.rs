@@ -9,10 +9,9 @@
 //! move from the best so far), then [`separate`]: the strip shortened step by step while the
 //! pieces can be moved apart again. Two such searches run from two seeds, one on another
 //! thread, and the shorter sheet wins. They are seeded and their work is counted in
-//! collision queries: each stops when it stops improving or has made its budget of queries
-//! (in proportion to `nest_seconds`), so the same pattern, options and seed give the same
-//! layout on any machine, unless the time limit (`nest_seconds`, enforced as well) cuts a
-//! search short, which [`Nested::timed_out`] tells.
+//! collision queries: each stops when it stops improving or has made its budget of queries,
+//! so the same pattern, options and seed give the same layout on any machine, unless the
+//! time limit (`nest_seconds`) cuts a search short first, which [`Nested::timed_out`] tells.
 
 use super::{PatternOptions, Piece};
 use glam::DVec2;
@@ -38,11 +37,11 @@ const ACROSS: usize = 100;
 /// Orders tried in a row without a shorter sheet before the first layout is taken.
 const STALL_ORDERS: usize = 15;
 
-/// Collision queries a search makes in a second of its time limit: the budget that ends it,
-/// so that it ends at the same point whatever the machine's speed; set to about half of what
-/// this project's 2-core machine does in a second (a release build), so the time limit only
-/// binds on a machine half as fast or busy.
-const QUERIES_PER_SECOND: f64 = 200_000.0;
+/// Collision queries each search may make: its budget of work, which ends it at the same
+/// point whatever the machine's speed (about 0.9 s for the demo's six pieces on this
+/// project's 2-core machine, a release build), so the time limit binds only on a machine or a
+/// moment at least twice as slow.
+const QUERIES: u64 = 400_000;
 
 /// What the second search's seed adds to the first's.
 const SECOND_SEED: u64 = 0x9E37_79B9_7F4A_7C15;
@@ -53,11 +52,11 @@ const ORDERS_SHARE: f64 = 0.15;
 mod separate;
 
 /// How a nesting went.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Nested {
     /// The sheet used: the given width and the length the pieces need (mm).
     pub sheet_mm: DVec2,
-    /// Orders of placement tried.
+    /// Rounds of the two searches (orders of placement tried, and rounds of separation).
     pub rounds: usize,
     /// Whether the time limit ended the search (else it stopped improving).
     pub timed_out: bool,
@@ -102,8 +101,9 @@ struct Spot {
 
 /// Nests the pieces not `pinned` around the pinned ones (which stay where they are), each
 /// turned by one of its `turns`; turns and moves the pieces, and returns the sheet and how the
-/// search went. `progress` hears the fraction of the time limit used and the best length so
-/// far after every order tried, and stops the search by returning false.
+/// search went (`None` where the engine refuses a piece's outline or the time limit is not a
+/// duration). `progress` hears the share of the search used and the best length so far (the
+/// pieces' top, mm) at every round, and stops the search by returning false.
 pub fn nest(
     pieces: &mut [Piece],
     turns: &[Vec<f64>],
@@ -112,7 +112,7 @@ pub fn nest(
     progress: &mut dyn FnMut(f64, f64) -> bool,
 ) -> Option<Nested> {
     let started = Instant::now();
-    let limit = Duration::from_secs_f64(options.nest_seconds.max(0.0));
+    let limit = Duration::try_from_secs_f64(options.nest_seconds.max(0.0)).ok()?;
     let gap = options.gap_mm;
     let width = options.sheet_width_mm;
     // Long enough for every piece stacked above the rest.
@@ -132,7 +132,7 @@ pub fn nest(
         gap,
         queries: Cell::new(queries),
     };
-    let budget = (options.nest_seconds.max(0.0) * QUERIES_PER_SECOND) as u64;
+    let budget = QUERIES;
     for (i, piece) in pieces.iter().enumerate() {
         if pinned[i] {
             let (min, _) = super::layout::extent(&piece.cut);
@@ -222,7 +222,9 @@ struct Search<'a> {
     budget: u64,
     /// Its limits, which count its queries.
     limits: &'a Limits,
+    /// Rounds so far.
     rounds: usize,
+    /// Whether the time limit ended it.
     timed_out: bool,
     /// Set when the search was asked to stop.
     stop: &'a AtomicBool,
@@ -336,6 +338,7 @@ impl Packing {
         self.placed.iter().map(|p| p.2).fold(0.0, f64::max)
     }
 
+    /// Each candidate's spot.
     fn spots(&self) -> Vec<Spot> {
         self.placed.iter().map(|p| p.1).collect()
     }
@@ -470,16 +473,17 @@ fn drop(
         layout.cde().detect_poly_collision(shape, &NoFilter)
     };
     let mut y = gap;
+    if !collides(shape, y) {
+        return Some(y);
+    }
     while collides(shape, y) {
         y += step;
         if y >= above {
             return None;
         }
     }
-    let (mut low, mut high) = ((y - step).max(gap), y);
-    if low < high && !collides(shape, low) {
-        return Some(low);
-    }
+    // The last step collided and this one does not: the lowest place is between.
+    let (mut low, mut high) = (y - step, y);
     for _ in 0..6 {
         let mid = 0.5 * (low + high);
         if collides(shape, mid) {
@@ -518,8 +522,7 @@ fn candidate(index: usize, piece: &Piece, turns: &[f64], gap: f64) -> Option<Can
     let turns = turns
         .iter()
         .map(|&turn| {
-            let by = DVec2::from_angle(turn);
-            let cut: Vec<DVec2> = piece.cut.iter().map(|&p| by.rotate(p)).collect();
+            let cut = super::layout::turned_cut(piece, turn);
             let (min, size) = super::layout::extent(&cut);
             Some((turn, min, size, item(index, &cut, min, gap)?))
         })
@@ -561,6 +564,7 @@ fn surrogates() -> SPSurrogateConfig {
     }
 }
 
+/// The move of a piece's lower corner to `at`, as jagua-rs takes it.
 fn translation(at: DVec2) -> DTransformation {
     DTransformation::new(0.0, (at.x as f32, at.y as f32))
 }
