@@ -393,10 +393,10 @@ fn best_spot(
     let mut best: Option<(f64, Spot)> = None;
     for (t, (_, _, size, item)) in candidate.turns.iter().enumerate() {
         let bound = best.map(|b| b.0).or(under);
-        if let Some((at, end)) = lowest(layout, item, *size, limits, bound) {
-            if best.is_none_or(|b| end < b.0 - 1e-9) {
-                best = Some((end, Spot { turn: t, at }));
-            }
+        if let Some((at, end)) = lowest(layout, item, *size, limits, bound)
+            && best.is_none_or(|b| end < b.0 - 1e-9)
+        {
+            best = Some((end, Spot { turn: t, at }));
         }
     }
     best
@@ -425,7 +425,15 @@ fn lowest(
     let mut best: Option<(DVec2, f64)> = None;
     let mut bound = under.unwrap_or(limits.reach);
     let mut try_at = |x: f64, best: &mut Option<(DVec2, f64)>, bound: &mut f64| {
-        if let Some(y) = drop(layout, item, shape, x, size, limits, gap, *bound - size.y) {
+        if let Some(y) = drop(
+            layout,
+            item,
+            shape,
+            DVec2::new(x, gap),
+            size,
+            limits,
+            *bound - size.y,
+        ) {
             let end = y + size.y;
             if best.is_none_or(|b| end < b.1 - 1e-9 || (end < b.1 + 1e-9 && x < b.0.x)) {
                 *best = Some((DVec2::new(x, y), end));
@@ -450,19 +458,19 @@ fn lowest(
     best
 }
 
-/// How low the item goes at `x` (its lower corner's height), searching up from the sheet's
-/// start in steps of a fiftieth of its height (at least 0.5 mm) and then halving back down;
+/// How low the item goes at `from.x` (its lower corner's height), searching up from
+/// `from.y` (a gap in from the sheet's start) in steps of a fiftieth of its height (at least 0.5 mm) and then halving back down;
 /// `None` if it only fits with its corner at `above` or higher.
 fn drop(
     layout: &Layout,
     item: &Arc<Item>,
     shape: &mut SPolygon,
-    x: f64,
+    from: DVec2,
     size: DVec2,
     limits: &Limits,
-    gap: f64,
     above: f64,
 ) -> Option<f64> {
+    let (x, gap) = (from.x, from.y);
     let step = (size.y / 50.0).max(0.5);
     let collides = |shape: &mut SPolygon, y: f64| {
         shape.transform_from(
