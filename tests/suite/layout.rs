@@ -372,3 +372,101 @@ fn labels_and_the_title_block_are_in_the_svg_the_pdf_and_the_dxf() {
         "the title block's lettering is on TEXT"
     );
 }
+
+/// The README's table of the fabric each pattern needs, as `examples/nest_table` printed it.
+fn readme_fabric_rows() -> Vec<Vec<String>> {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+        .expect("README.md");
+    readme
+        .lines()
+        .skip_while(|l| !l.starts_with("| model | patches | width (mm) | skyline, any turn"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| {
+            l.trim_matches('|')
+                .split('|')
+                .map(|c| c.trim().to_string())
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn the_readmes_fabric_table_is_what_the_layouts_need() {
+    use coverwright::cover::{self, CoverParams};
+    use coverwright::flatten::{FlattenOptions, flatten_patches};
+    use coverwright::segment::auto::{AutoOptions, auto_segment};
+    let rows = readme_fabric_rows();
+    assert!(rows.len() >= 20, "the table has {} rows", rows.len());
+    let shared = shared_meshes();
+    let mut models: Vec<(String, Vec<Vec3>)> = vec![(
+        "demo camera".into(),
+        coverwright::mesh::demo::camera().positions,
+    )];
+    if let Some(dir) = &shared {
+        for (file, opts) in shared_mesh_list() {
+            let model = coverwright::mesh::io::load(&dir.join(file), &opts).unwrap();
+            models.push((file.to_string(), model.points));
+        }
+    }
+    for (name, points) in models {
+        let geometry = cover::build(&points, &CoverParams::default()).unwrap();
+        let c0 = &geometry.target;
+        let segmentation = auto_segment(c0, &AutoOptions::default()).unwrap();
+        let seams = coverwright::segment::seams(c0, &segmentation);
+        let patterns = flatten_patches(c0, &segmentation, &FlattenOptions::default()).unwrap();
+        let none = BTreeSet::new();
+        let mut checked = 0;
+        for row in rows.iter().filter(|r| r[0] == name) {
+            let width: f64 = row[2].parse().unwrap();
+            // Rows of a sheet widened to the widest piece are left out: the example asked for
+            // a narrower one, and the rules may widen it differently.
+            if ![1400.0, 500.0, 300.0].contains(&width) {
+                continue;
+            }
+            assert_eq!(
+                row[1],
+                patterns.patches.len().to_string(),
+                "{name}: patches"
+            );
+            // The time limit far off, so a loaded test run cannot cut the search short.
+            let length = |grain, nest_seconds| {
+                let options = PatternOptions {
+                    sheet_width_mm: width,
+                    grain,
+                    nest_seconds,
+                    ..PatternOptions::default()
+                };
+                let p = pattern::build(c0, &patterns, &seams, &none, &options).unwrap();
+                format!("{:.0}", p.sheet_mm.y)
+            };
+            let got: [String; 4] = [
+                length(GrainRule::Free, 0.0),
+                length(GrainRule::Free, 60.0),
+                length(GrainRule::Woven, 0.0),
+                length(GrainRule::Woven, 60.0),
+            ];
+            // The skylines to the millimetre; the nests within 5%: a search is repeatable
+            // for a given build, but a debug build's rounding takes it elsewhere than the
+            // release build that printed the table.
+            let mm = |s: &str| s.parse::<f64>().unwrap();
+            for (k, (got, want)) in got.iter().zip(&row[3..7]).enumerate() {
+                let close = if k % 2 == 0 {
+                    got == want
+                } else {
+                    (mm(got) - mm(want)).abs() <= 0.05 * mm(want)
+                };
+                assert!(
+                    close,
+                    "{name} at {width} mm: {got:?} against the README's {:?}",
+                    &row[3..7]
+                );
+            }
+            checked += 1;
+        }
+        assert!(
+            checked > 0 || name == "cesium_milk_truck.glb" || name == "lantern.stl",
+            "{name}: no row checked"
+        );
+    }
+}
