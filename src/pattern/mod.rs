@@ -309,16 +309,28 @@ impl Pattern {
     }
 
     /// The title block: each line, where its centre goes and its letter height, under the
-    /// calibration square.
+    /// calibration square; the lettering shrinks to fit a sheet too narrow for its longest
+    /// line.
     pub fn title_lettering(&self) -> Vec<(&str, DVec2, f64)> {
         let [a, ..] = self.calibration_square();
+        let room = self.sheet_mm.x - 2.0 * a.x;
+        let widest = self
+            .title_block
+            .iter()
+            .map(|line| font::width(line, TITLE_MM))
+            .fold(0.0, f64::max);
+        let height = if widest > room && widest > 0.0 {
+            TITLE_MM * room / widest
+        } else {
+            TITLE_MM
+        };
         self.title_block
             .iter()
             .enumerate()
             .map(|(i, line)| {
-                let width = font::width(line, TITLE_MM);
+                let width = font::width(line, height);
                 let at = DVec2::new(a.x + 0.5 * width, a.y - (i as f64 + 1.0) * TITLE_LINE_MM);
-                (line.as_str(), at, TITLE_MM)
+                (line.as_str(), at, height)
             })
             .collect()
     }

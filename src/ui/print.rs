@@ -318,9 +318,11 @@ impl PrintView {
                 add_edit(edits, patch, vertex, OutlineChange::Smooth(SMOOTH_PASSES));
             }
         }
+        // A nap fabric's pieces never turn: R does nothing there.
+        let turns = self.options.grain != GrainRule::Nap;
         let target = if response.dragged() {
             self.dragging
-        } else if input.rotate {
+        } else if input.rotate && turns {
             response
                 .hover_pos()
                 .and_then(|p| piece_at(pattern, (input.at)(p)))

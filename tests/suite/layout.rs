@@ -470,3 +470,36 @@ fn the_readmes_fabric_table_is_what_the_layouts_need() {
         );
     }
 }
+
+#[test]
+fn a_long_name_shrinks_the_title_block_to_the_sheet() {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let name =
+        "a cover for the camera my grandmother left me in the attic of the old house by the sea";
+    let options = PatternOptions {
+        sheet_width_mm: 300.0,
+        title: Title {
+            name: name.into(),
+            kind: "wrapping".into(),
+        },
+        ..UNSMOOTHED
+    };
+    let p = d.pattern(&BTreeSet::new(), &options);
+    let lettering = p.title_lettering();
+    assert_eq!(lettering[0].0, name.to_uppercase());
+    for (line, at, height) in lettering {
+        // Every stroke of every line on the sheet, inside its 10 mm margin.
+        for stroke in pattern::font::strokes(line, at, height) {
+            for q in stroke {
+                assert!(
+                    q.x >= 10.0 - 1e-9 && q.x <= p.sheet_mm.x - 10.0 + 1e-9,
+                    "'{line}' reaches {q} on a {} mm sheet",
+                    p.sheet_mm.x
+                );
+            }
+        }
+    }
+}
