@@ -503,3 +503,19 @@ fn a_long_name_shrinks_the_title_block_to_the_sheet() {
         }
     }
 }
+
+#[test]
+fn without_a_gap_nested_pieces_touch_at_most() {
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let options = PatternOptions {
+        sheet_width_mm: 350.0,
+        gap_mm: 0.0,
+        ..UNSMOOTHED
+    };
+    let p = d.pattern(&BTreeSet::new(), &options);
+    assert!(p.nesting.is_some(), "the nesting ran");
+    check_spacing("no gap", &p, &options);
+}
