@@ -1118,7 +1118,18 @@ fn design_and_export_take_the_grain_the_nesting_and_the_name() {
         "export says the fabric to buy"
     );
     assert_eq!(title(&out)[0], "MY CAMERA");
-    // Nested (the default) against the rectangles only, on the design's 350 mm fabric.
+    // Nested (the default) against the rectangles only, on the design's 350 mm fabric and
+    // with its grain (nap).
+    let rectangles = dir.join("rectangles.svg");
+    let run = coverwright(&[
+        "export",
+        design_dir.to_str().unwrap(),
+        "--nest-seconds",
+        "0",
+        "--out",
+        rectangles.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
     let length = |svg: &Path| -> f64 {
         let text = std::fs::read_to_string(svg).unwrap();
         let doc = roxmltree::Document::parse(&text).expect("the SVG parses");
@@ -1140,10 +1151,10 @@ fn design_and_export_take_the_grain_the_nesting_and_the_name() {
     assert!(run.status.success(), "{}", stderr(&run));
     assert!(String::from_utf8_lossy(&run.stdout).contains("nested"));
     assert!(
-        length(&nested) < length(&out) - 10.0,
+        length(&nested) < length(&rectangles) - 10.0,
         "nested {} mm against the rectangles' {} mm",
         length(&nested),
-        length(&out)
+        length(&rectangles)
     );
     fails_with(
         &[

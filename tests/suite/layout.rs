@@ -516,6 +516,18 @@ fn without_a_gap_nested_pieces_touch_at_most() {
         ..UNSMOOTHED
     };
     let p = d.pattern(&BTreeSet::new(), &options);
-    assert!(p.nesting.is_some(), "the nesting ran");
+    let skyline = d.pattern(
+        &BTreeSet::new(),
+        &PatternOptions {
+            nest_seconds: 0.0,
+            ..options.clone()
+        },
+    );
+    assert!(
+        p.sheet_mm.y < skyline.sheet_mm.y - 1.0,
+        "the nest was kept: {} against {} mm",
+        p.sheet_mm.y,
+        skyline.sheet_mm.y
+    );
     check_spacing("no gap", &p, &options);
 }

@@ -46,7 +46,7 @@ const QUERIES: u64 = 400_000;
 /// What the second search's seed adds to the first's.
 const SECOND_SEED: u64 = 0x9E37_79B9_7F4A_7C15;
 
-/// The share of the time limit the first layout may take; separation gets the rest.
+/// The share of the budget of queries the first layout may take; separation gets the rest.
 const ORDERS_SHARE: f64 = 0.15;
 
 mod separate;
@@ -58,7 +58,8 @@ pub struct Nested {
     pub sheet_mm: DVec2,
     /// Rounds of the two searches (orders of placement tried, and rounds of separation).
     pub rounds: usize,
-    /// Whether the time limit ended the search (else it stopped improving).
+    /// Whether the time limit ended the winning search (else it stopped improving or made
+    /// its budget).
     pub timed_out: bool,
 }
 
@@ -187,14 +188,16 @@ pub fn nest(
         });
         (first, other.join().ok().flatten())
     });
-    let (rounds, timed_out) = [&first, &second]
+    let rounds = [&first, &second]
         .into_iter()
         .flatten()
-        .fold((0, false), |(r, t), run| (r + run.2, t || run.3));
-    let best = match (first, second) {
-        (Some(a), Some(b)) if b.0 < a.0 - 1e-9 => b.1,
-        (Some(a), _) => a.1,
-        (None, Some(b)) => b.1,
+        .map(|run| run.2)
+        .sum();
+    // The winner's layout, and whether the time limit cut the winner short.
+    let (best, timed_out) = match (first, second) {
+        (Some(a), Some(b)) if b.0 < a.0 - 1e-9 => (b.1, b.3),
+        (Some(a), _) => (a.1, a.3),
+        (None, Some(b)) => (b.1, b.3),
         (None, None) => return None,
     };
     for (k, &i) in free.iter().enumerate() {
@@ -484,10 +487,13 @@ fn drop(
     if !collides(shape, y) {
         return Some(y);
     }
-    while collides(shape, y) {
+    loop {
         y += step;
         if y >= above {
             return None;
+        }
+        if !collides(shape, y) {
+            break;
         }
     }
     // The last step collided and this one does not: the lowest place is between.
