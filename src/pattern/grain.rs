@@ -33,6 +33,14 @@ impl GrainRule {
         ("free", GrainRule::Free),
     ];
 
+    /// The rule's name, as the chooser and `--grain` spell it.
+    pub fn name(self) -> &'static str {
+        GrainRule::ALL
+            .iter()
+            .find(|(_, rule)| *rule == self)
+            .map_or("woven", |(name, _)| name)
+    }
+
     /// The turns (radians, counter-clockwise) that put a piece whose grain runs along
     /// `grain` (unit, in the piece's frame) on the sheet as the rule allows, the turn that
     /// sets the grain along the selvage first.

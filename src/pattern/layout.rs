@@ -57,11 +57,14 @@ pub fn lay_out(
     // The turns the skyline tries (the first, and for a free fabric a quarter from it), so
     // that every piece the check lets through has a place on the skyline.
     let tried = if rule == GrainRule::Free { 2 } else { 1 };
-    for (piece, turns) in pieces.iter().zip(&turns) {
-        let sizes: Vec<DVec2> = turns[..tried]
-            .iter()
-            .map(|&t| turned_size(piece, t))
-            .collect();
+    // Each piece's bounding box in each of its turns, before any is placed.
+    let sizes: Vec<Vec<DVec2>> = pieces
+        .iter()
+        .zip(&turns)
+        .map(|(piece, turns)| turns.iter().map(|&t| turned_size(piece, t)).collect())
+        .collect();
+    for (piece, sizes) in pieces.iter().zip(&sizes) {
+        let sizes = &sizes[..tried];
         let narrowest = sizes.iter().map(|s| s.x).fold(f64::INFINITY, f64::min);
         needed = needed.max(narrowest + 2.0 * gap);
         if narrowest > room && too_wide.is_none() {
@@ -97,17 +100,11 @@ pub fn lay_out(
     let mut sheet = skyline(&mut packed, &turns, &pinned, options);
     // No layout is shorter than the tallest piece in its lowest turn: where the skyline is
     // that already (a wide sheet, every piece in one row), nesting cannot help.
-    let floor = pieces
+    let floor = sizes
         .iter()
-        .zip(&turns)
         .zip(&pinned)
         .filter(|(_, pinned)| !**pinned)
-        .map(|((piece, turns), _)| {
-            turns
-                .iter()
-                .map(|&t| turned_size(piece, t).y)
-                .fold(f64::INFINITY, f64::min)
-        })
+        .map(|(sizes, _)| sizes.iter().map(|s| s.y).fold(f64::INFINITY, f64::min))
         .fold(0.0, f64::max)
         + 2.0 * gap;
     let mut report = None;

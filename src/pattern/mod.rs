@@ -460,15 +460,7 @@ pub fn build(
     opening: &BTreeSet<[u32; 2]>,
     options: &PatternOptions,
 ) -> Result<Pattern, PatternError> {
-    make(
-        cover,
-        patterns,
-        seams,
-        opening,
-        options,
-        None,
-        &mut |_, _| true,
-    )
+    build_with_progress(cover, patterns, seams, opening, options, &mut |_, _| true)
 }
 
 /// [`build`], telling `progress` how the nesting goes (the fraction of its time used and the

@@ -503,14 +503,6 @@ pub fn point_position(pattern: &Pattern, (patch, vertex): (PatchId, u32)) -> Opt
 /// The fabric widths a shop sells, for the width presets (cm).
 const FABRIC_WIDTHS_CM: [u16; 4] = [90, 110, 140, 150];
 
-/// A grain rule's name, as the chooser lists it.
-fn grain_name(rule: GrainRule) -> &'static str {
-    GrainRule::ALL
-        .iter()
-        .find(|(_, r)| *r == rule)
-        .map_or("woven", |(name, _)| name)
-}
-
 /// The options and export row above the printed pattern.
 pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&Pattern>) {
     let mut options = print.options.clone();
@@ -544,7 +536,7 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
             }
         }
         egui::ComboBox::from_id_salt("grain")
-            .selected_text(format!("grain: {}", grain_name(options.grain)))
+            .selected_text(format!("grain: {}", options.grain.name()))
             .show_ui(ui, |ui| {
                 for (name, rule) in GrainRule::ALL {
                     ui.selectable_value(&mut options.grain, rule, name);
