@@ -3,7 +3,8 @@
 use super::export::write_svg;
 use anyhow::{Context, Result, bail};
 use coverwright::cover::{self, CoverKind, CoverParams};
-use coverwright::flatten::{FlattenOptions, flatten_patches};
+use coverwright::flatten::split::split_curved;
+use coverwright::flatten::{FlattenOptions, Patterns, flatten_patches};
 use coverwright::mesh::TriMesh;
 use coverwright::mesh::io::{self, LoadOptions, units, write_obj, write_pattern_obj};
 use coverwright::pattern::{self, PatternOptions};
@@ -27,6 +28,8 @@ pub(super) struct Choices {
     /// the plane normal to that axis.
     pub(super) symmetry: Option<Option<usize>>,
     pub(super) flatten: FlattenOptions,
+    /// Cut the patches too curved to flatten well (`--split-curved`).
+    pub(super) split_curved: bool,
     /// How the pattern is drawn and laid out.
     pub(super) pattern: PatternOptions,
     /// The sheet width was asked for: a piece wider than it is an error, not a wider sheet.
@@ -77,16 +80,28 @@ pub(super) fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &P
             )
         })?),
     };
-    let segmentation = match &mirror {
+    let mut segmentation = match &mirror {
         Some(mirror) => symmetrize(&geometry.target, &segmentation, mirror),
         None => segmentation,
     };
+    if choices.split_curved {
+        let split = split_curved(&geometry.target, &segmentation, flatten_options)
+            .with_context(|| format!("{}", path.display()))?;
+        for cut in &split.cuts {
+            println!(
+                "split patch {} (an edge stretched {:.2}x): piece {} cut off, at most {:.2}x now",
+                cut.patch.0, cut.before, cut.piece.0, cut.after
+            );
+        }
+        segmentation = split.segmentation;
+    }
     geometry.timings.segment = started.elapsed().as_secs_f64() * 1000.0;
     let seams = segment::seams(&geometry.target, &segmentation);
     let started = Instant::now();
     let patterns = flatten_patches(&geometry.target, &segmentation, flatten_options)
         .with_context(|| format!("{}", path.display()))?;
     geometry.timings.flatten = started.elapsed().as_secs_f64() * 1000.0;
+    warn_too_curved(path, &patterns, choices.split_curved);
     let mut pattern_options = choices.pattern.clone();
     let asked = pattern_options.sheet_width_mm;
     let make = |options: &PatternOptions| {
@@ -184,4 +199,26 @@ pub(super) fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &P
         bail!("no cover was produced");
     }
     Ok(())
+}
+
+/// Warns, naming them, about the patches too curved to flatten well.
+fn warn_too_curved(path: &Path, patterns: &Patterns, split: bool) {
+    let curved: Vec<String> = patterns
+        .each()
+        .filter(|(_, _, flat)| flat.report.too_curved())
+        .map(|(patch, _, flat)| format!("{} ({:.2}x)", patch.id.0, flat.report.max_ratio))
+        .collect();
+    if let Some(first) = patterns.flats.first().filter(|_| !curved.is_empty()) {
+        eprintln!(
+            "warning: {}: patch(es) {} too curved to flatten well: an edge stretches past {:.2}x its length, so the cloth there bunches into big wrinkles ({})",
+            path.display(),
+            curved.join(", "),
+            first.report.stretch_limit,
+            if split {
+                "no cut through them helped"
+            } else {
+                "cut them in two with --split-curved, or draw a seam through them"
+            }
+        );
+    }
 }

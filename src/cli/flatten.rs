@@ -55,5 +55,13 @@ pub(super) fn flatten_one(
         r.ms,
         out.display()
     );
+    if r.too_curved() {
+        eprintln!(
+            "warning: {}: too curved to flatten well: an edge stretches {:.2}x its length (limit {:.2}x), so the cloth bunches into big wrinkles; cut the patch in two",
+            path.display(),
+            r.max_ratio,
+            r.stretch_limit
+        );
+    }
     Ok(())
 }

@@ -4,7 +4,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 use coverwright::cloth::opening::OpenSeam;
 use coverwright::cover::{CoverKind, CoverParams};
-use coverwright::flatten::{FlattenOptions, Method, PAPER_MIN_RATIO};
+use coverwright::flatten::{DEFAULT_STRETCH_LIMIT, FlattenOptions, Method, PAPER_MIN_RATIO};
 use coverwright::mesh::io::{self, LoadOptions, Unit, UpAxis, units};
 use coverwright::pattern::grain::GrainRule;
 use coverwright::pattern::pdf::Paper;
@@ -116,6 +116,10 @@ enum Command {
         mirror: Option<Axis>,
         #[command(flatten)]
         flatten: FlattenArgs,
+        /// Cut each patch too curved to flatten well (some edge stretched past the stretch
+        /// limit) in two through its most curved region, and again while it helps.
+        #[arg(long)]
+        split_curved: bool,
         /// The pattern's seam allowance: the cut line this far outside the stitch line (mm).
         #[arg(long, default_value_t = 10.0)]
         seam_allowance: f64,
@@ -267,6 +271,10 @@ pub struct FlattenArgs {
     /// Shrink-free (the paper's method) or LSCM scaled to the area (the baseline).
     #[arg(long, value_enum, default_value_t = Method::ShrinkFree)]
     method: Method,
+    /// A patch whose pattern stretches some edge past this many times its 3D length is
+    /// reported as too curved to flatten well (above 1).
+    #[arg(long, default_value_t = DEFAULT_STRETCH_LIMIT)]
+    stretch_limit: f64,
 }
 
 impl FlattenArgs {
@@ -274,6 +282,7 @@ impl FlattenArgs {
         FlattenOptions {
             method: self.method,
             min_ratio: self.min_ratio,
+            stretch_limit: self.stretch_limit,
             ..Default::default()
         }
     }
@@ -325,6 +334,7 @@ pub fn run(args: Args) -> Result<()> {
             symmetric,
             mirror,
             flatten,
+            split_curved,
             seam_allowance,
             smoothing,
             sheet_width,
@@ -367,6 +377,7 @@ pub fn run(args: Args) -> Result<()> {
                 auto,
                 symmetry,
                 flatten: flatten.options(),
+                split_curved,
                 pattern,
                 sheet_fixed: sheet_width.is_some(),
             };

@@ -17,6 +17,11 @@ use glam::DVec2;
 /// system indefinite.
 const MIN_COT: f64 = 0.01;
 
+/// A weighted edge's cotangent weight is kept at least this large: the edge opposite an
+/// obtuse corner has a cotangent near zero, so without it no weight could lengthen that edge
+/// (on large patches the refinement stalled on such edges a hair under the floor).
+const WEIGHTED_MIN_COT: f64 = 0.3;
+
 /// The fixed part of an ARAP problem on one patch.
 pub struct Arap<'a> {
     disk: &'a Disk,
@@ -55,11 +60,22 @@ impl<'a> Arap<'a> {
         })
     }
 
+    /// The energy's coefficient of edge k of face t with edge weight `weight`: the cotangent
+    /// weight times the edge weight, the cotangent at least [`WEIGHTED_MIN_COT`] on a weighted
+    /// edge.
+    fn coefficient(&self, t: usize, k: usize, weight: f64) -> f64 {
+        if weight > 1.0 {
+            self.cot[t][k].max(WEIGHTED_MIN_COT) * weight
+        } else {
+            self.cot[t][k] * weight
+        }
+    }
+
     /// Factors the global step's matrix for these edge weights (reused while they hold).
     pub fn factor(&self, weights: &[f64]) -> Result<Factor, FlattenError> {
         let mut values = Vec::with_capacity(self.disk.faces.len() * 9);
         for_each_stamp(self.disk, &self.free, |_, t, k, sign| {
-            values.push(sign * self.cot[t][k] * weights[self.disk.face_edges[t][k] as usize])
+            values.push(sign * self.coefficient(t, k, weights[self.disk.face_edges[t][k] as usize]))
         });
         self.system.factor(&values)
     }
@@ -79,7 +95,7 @@ impl<'a> Arap<'a> {
             for k in 0..3 {
                 let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
                 let e = self.disk.face_edges[t][k] as usize;
-                let a = self.cot[t][k] * weights[e];
+                let a = self.coefficient(t, k, weights[e]);
                 let x = self.disk.local[t][(k + 1) % 3] - self.disk.local[t][(k + 2) % 3];
                 let d = a * rotations[t].rotate(targets[e] * x);
                 // Row i: a (u_i - u_j) = d; a pinned neighbour's term moves to the right.
@@ -113,7 +129,7 @@ impl<'a> Arap<'a> {
                 let e = self.disk.face_edges[t][k] as usize;
                 let x = self.disk.local[t][(k + 1) % 3] - self.disk.local[t][(k + 2) % 3];
                 let r = (uv[i] - uv[j]) - rotations[t].rotate(targets[e] * x);
-                energy += self.cot[t][k] * weights[e] * r.length_squared();
+                energy += self.coefficient(t, k, weights[e]) * r.length_squared();
             }
         }
         energy
@@ -132,7 +148,7 @@ impl<'a> Arap<'a> {
                 for k in 0..3 {
                     let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
                     let e = self.disk.face_edges[t][k] as usize;
-                    let a = self.cot[t][k] * weights[e] * targets[e];
+                    let a = self.coefficient(t, k, weights[e]) * targets[e];
                     let u = uv[i] - uv[j];
                     let x = self.disk.local[t][(k + 1) % 3] - self.disk.local[t][(k + 2) % 3];
                     cos += a * u.dot(x);

@@ -47,6 +47,31 @@ pub struct FlattenReport {
     pub history: Vec<usize>,
     /// The uniform scale the shrink-free method applied at the end to meet the floor (1: none).
     pub final_scale: f64,
+    /// The stretch limit judged against ([`FlattenOptions::stretch_limit`]).
+    #[serde(default)]
+    pub stretch_limit: f64,
+    /// Whether the pattern lies flat with little stretch, or some edge passes the limit.
+    #[serde(default)]
+    pub flattenability: Flattenability,
+}
+
+/// Whether a patch flattens well: its pattern stretches no edge past the stretch limit. A
+/// too curved patch still meets the floor, but the cloth over it bunches into big wrinkles.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Flattenability {
+    /// Every edge within the limit.
+    #[default]
+    Good,
+    /// Some edge stretched past the limit: cut the patch in two (`--split-curved`, Split).
+    TooCurved,
+}
+
+impl FlattenReport {
+    /// Whether the pattern stretches some edge past the limit.
+    pub fn too_curved(&self) -> bool {
+        self.flattenability == Flattenability::TooCurved
+    }
 }
 
 /// Measures the pattern `uv` of `disk`.
@@ -99,6 +124,12 @@ pub fn measure(
         overlaps: boundary_crossings(&disk.boundary, uv),
         history,
         final_scale,
+        stretch_limit: options.stretch_limit,
+        flattenability: if ratios[ratios.len() - 1] > options.stretch_limit {
+            Flattenability::TooCurved
+        } else {
+            Flattenability::Good
+        },
     }
 }
 

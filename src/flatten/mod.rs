@@ -2,15 +2,19 @@
 //!
 //! [`flatten`] takes one patch as its own small mesh and returns 2D coordinates per vertex,
 //! in millimetres, with the measurements of [`metrics`]. Two methods:
-//! - [`Method::ShrinkFree`], the paper's: a free-scale conformal start ([`lscm`]), as-rigid-as-
-//!   possible iterations ([`arap`]), then the shrink-free refinement ([`shrink_free`]) that
+//! - [`Method::ShrinkFree`], the paper's: a projected or conformal start ([`lscm`]), as-rigid-
+//!   as-possible iterations ([`arap`]), then the shrink-free refinement ([`shrink_free`]) that
 //!   re-weights shortened edges until no 2D edge is shorter than `min_ratio` x its 3D edge;
 //! - [`Method::Lscm`], the baseline: least-squares conformal maps scaled to the patch's area.
+//!
+//! Each report says whether the patch flattens well ([`Flattenability`]: no edge stretched past
+//! the stretch limit); [`split`] cuts the patches that do not.
 
 pub mod arap;
 pub mod lscm;
 pub mod metrics;
 pub mod shrink_free;
+pub mod split;
 mod sparse;
 
 use crate::mesh::union_find::UnionFind;
@@ -21,10 +25,14 @@ use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::time::Instant;
 
-pub use metrics::FlattenReport;
+pub use metrics::{FlattenReport, Flattenability};
 
 /// The paper's floor: a 2D edge may be at most 6% shorter than its 3D edge.
 pub const PAPER_MIN_RATIO: f64 = 0.94;
+
+/// A pattern that stretches some edge past this many times its 3D length is "too curved": the
+/// cloth there bunches into big wrinkles, and the patch is better cut in two.
+pub const DEFAULT_STRETCH_LIMIT: f64 = 1.5;
 
 /// How a patch is flattened.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -47,6 +55,9 @@ pub struct FlattenOptions {
     pub min_ratio: f64,
     /// Cap on the refinement iterations (each one a re-weighting and a solve).
     pub max_iterations: usize,
+    /// A patch whose pattern stretches some edge past this multiple of its 3D length is judged
+    /// too curved ([`Flattenability::TooCurved`]); above 1.
+    pub stretch_limit: f64,
 }
 
 impl Default for FlattenOptions {
@@ -55,6 +66,7 @@ impl Default for FlattenOptions {
             method: Method::ShrinkFree,
             min_ratio: PAPER_MIN_RATIO,
             max_iterations: 100,
+            stretch_limit: DEFAULT_STRETCH_LIMIT,
         }
     }
 }
@@ -125,6 +137,12 @@ pub fn flatten(mesh: &TriMesh, options: &FlattenOptions) -> Result<FlatPatch, Fl
         return Err(FlattenError::Options(format!(
             "min ratio {} is outside 0.5 to 1",
             options.min_ratio
+        )));
+    }
+    if !(options.stretch_limit > 1.0 && options.stretch_limit.is_finite()) {
+        return Err(FlattenError::Options(format!(
+            "stretch limit {} is not a number above 1",
+            options.stretch_limit
         )));
     }
     let started = Instant::now();

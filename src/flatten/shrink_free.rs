@@ -1,6 +1,10 @@
 //! The paper's shrink-free flattening (section 4.1), and how we go past its floor.
 //!
-//! 1. A free-scale start: the conformal map with the patch's centre edge pinned at its 3D length.
+//! 1. A start with the patch's centre edge pinned at its 3D length: the patch projected onto its
+//!    mean plane where every triangle faces that plane (hull patches, cut by planar proxies,
+//!    nearly always do), else the free-scale conformal map. ARAP converges to the same pattern
+//!    from either, and the projection costs no solve (the conformal map's system is twice the
+//!    size of ARAP's: it was half the time of a whole flattening).
 //! 2. ARAP iterations with every edge weight 1, until the energy settles.
 //! 3. Refinement: each iteration weighs every edge by its 2D/3D length ratio ([`edge_weight`]:
 //!    1 when elongated, [`FULL_WEIGHT`] when shortened past [`FULL_WEIGHT_BELOW`], smooth in
@@ -13,6 +17,14 @@
 //! make room for it. Once the shortest edge is within [`FINISH_SLACK`] of the floor (or at the
 //! iteration cap), the pattern is scaled up uniformly just enough to meet the floor, so the
 //! floor holds on every patch.
+//!
+//! Two more rules keep the cloth the floor costs small. A lengthened target comes back down
+//! (never under 1) once its edge is clearly past the floor: an edge held long by a target it
+//! no longer needs stretches its neighbours, and on hull patches at a floor of 1.0 this alone
+//! takes the mean pattern area from 2.3% over the surface to 1.5%. And an edge stretched past
+//! [`STRETCH_WEIGHT_ABOVE`] is weighted up too ([`stretch_weight`]), so the stretch the floor
+//! forces spreads over more edges instead of piling onto the few left at weight 1 (the most
+//! stretched edge of those patches goes from 1.27 to 1.22 x its 3D length).
 
 use super::arap::Arap;
 use super::{Disk, FlattenError, FlattenOptions, centre_edge, place_at_origin};
@@ -34,6 +46,19 @@ const FINISH_SLACK: f64 = 0.002;
 const MAX_TARGET: f64 = 1.1;
 /// Lengthened targets aim this much past the floor, so one solve usually clears it.
 const TARGET_MARGIN: f64 = 0.002;
+/// The refinement gives up (and leaves the rest to the uniform scale) when the shortest edge
+/// has not grown by [`STALL_GAIN`] in this many iterations: its edges are held short by the
+/// patch's shape (a patch too curved to flatten well), and more solves only cost time.
+const STALL_ITERATIONS: usize = 20;
+/// See [`STALL_ITERATIONS`].
+const STALL_GAIN: f64 = 1e-4;
+/// A lengthened target comes back down once its edge is this much past the floor (twice the
+/// margin, so an edge that just cleared the floor keeps the target that made it).
+const RELEASE_ABOVE: f64 = 2.0 * TARGET_MARGIN;
+/// Edges stretched past this ratio are weighted up by [`stretch_weight`].
+pub const STRETCH_WEIGHT_ABOVE: f64 = 1.2;
+/// How fast [`stretch_weight`] grows past [`STRETCH_WEIGHT_ABOVE`], per unit of ratio.
+const STRETCH_WEIGHT_SLOPE: f64 = 1000.0;
 
 /// A shrink-free pattern and its history.
 pub struct ShrinkFree {
@@ -53,11 +78,21 @@ pub fn edge_weight(ratio: f64) -> f64 {
     FULL_WEIGHT.powf(t * t * (3.0 - 2.0 * t))
 }
 
+/// The weight of an edge stretched to `ratio`: 1 up to [`STRETCH_WEIGHT_ABOVE`], then growing
+/// linearly, so the most stretched edges resist and pass the stretch on to their neighbours.
+pub fn stretch_weight(ratio: f64) -> f64 {
+    1.0 + STRETCH_WEIGHT_SLOPE * (ratio - STRETCH_WEIGHT_ABOVE).max(0.0)
+}
+
 /// Flattens `disk` shrink-free to `options.min_ratio`.
 pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, FlattenError> {
     let pins = centre_edge(disk);
     let pin_length = disk.positions[pins[0] as usize].distance(disk.positions[pins[1] as usize]);
-    let mut uv = super::lscm::solve(disk, pins, [DVec2::ZERO, DVec2::new(pin_length, 0.0)])?;
+    let at = [DVec2::ZERO, DVec2::new(pin_length, 0.0)];
+    let mut uv = match projected_start(disk, pins, at) {
+        Some(uv) => uv,
+        None => super::lscm::solve(disk, pins, at)?,
+    };
     let arap = Arap::new(disk, pins)?;
     let mut weights = vec![1.0; disk.edges.len()];
     let mut targets = vec![1.0; disk.edges.len()];
@@ -76,6 +111,8 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
 
     let floor = options.min_ratio;
     let mut history = Vec::new();
+    let mut best = f64::NEG_INFINITY;
+    let mut stalled = 0;
     for iteration in 0..=options.max_iterations {
         let ratios = edge_ratios(disk, &uv);
         let shortened = ratios.iter().filter(|&&r| r < floor).count();
@@ -83,15 +120,23 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         // Also true when nothing is shortened.
         let worst = ratios.iter().copied().fold(f64::INFINITY, f64::min);
         let close_enough = worst >= floor * (1.0 - FINISH_SLACK);
-        if close_enough || iteration == options.max_iterations {
+        if worst > best + STALL_GAIN {
+            (best, stalled) = (worst, 0);
+        } else {
+            stalled += 1;
+        }
+        if close_enough || stalled >= STALL_ITERATIONS || iteration == options.max_iterations {
             break;
         }
         let mut reweighted = false;
         for (e, &r) in ratios.iter().enumerate() {
+            let aimed = targets[e] * (floor + TARGET_MARGIN) / r;
             if r < floor {
-                targets[e] = (targets[e] * (floor + TARGET_MARGIN) / r).min(MAX_TARGET);
+                targets[e] = aimed.min(MAX_TARGET);
+            } else if r > floor + RELEASE_ABOVE {
+                targets[e] = aimed.clamp(1.0, targets[e]);
             }
-            let weight = edge_weight(r);
+            let weight = edge_weight(r).max(stretch_weight(r));
             if weight > weights[e] {
                 weights[e] = weight;
                 reweighted = true;
@@ -120,6 +165,36 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         final_scale,
     })
 }
+
+/// The patch projected onto its mean plane, moved, turned and scaled so that the pins lie at
+/// `at`; `None` when some triangle is seen too edge-on from that plane (the patch bends round).
+fn projected_start(disk: &Disk, pins: [u32; 2], at: [DVec2; 2]) -> Option<Vec<DVec2>> {
+    let normals: Vec<glam::DVec3> = disk
+        .faces
+        .iter()
+        .map(|f| {
+            let [a, b, c] = f.map(|v| disk.positions[v as usize]);
+            (b - a).cross(c - a)
+        })
+        .collect();
+    let n = normals.iter().copied().sum::<glam::DVec3>().try_normalize()?;
+    if normals.iter().any(|m| m.dot(n) <= MIN_FACING * m.length()) {
+        return None;
+    }
+    let x = n.any_orthonormal_vector();
+    let y = n.cross(x);
+    let flat: Vec<DVec2> = disk.positions.iter().map(|p| DVec2::new(p.dot(x), p.dot(y))).collect();
+    let (p0, p1) = (flat[pins[0] as usize], flat[pins[1] as usize]);
+    // The similarity taking p0 -> at[0], p1 -> at[1], as complex numbers: z -> s (z - p0) + at0.
+    let from = p1 - p0;
+    let to = at[1] - at[0];
+    let s = DVec2::new(to.dot(from), from.perp_dot(to)) / from.length_squared();
+    Some(flat.iter().map(|&p| at[0] + s.rotate(p - p0)).collect())
+}
+
+/// Triangles facing the mean plane less than this (cosine of the angle between normals) make
+/// the projected start unsafe.
+const MIN_FACING: f64 = 0.3;
 
 /// 2D length / 3D length per edge.
 pub fn edge_ratios(disk: &Disk, uv: &[DVec2]) -> Vec<f64> {

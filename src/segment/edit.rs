@@ -48,7 +48,18 @@ pub fn draw_seam(
             cut.insert(edge);
         }
     }
-    let split = split_by_cut(mesh, segmentation, &cut);
+    cut_along(mesh, segmentation, &cut)
+}
+
+/// Cuts along the mesh edges `cut` (each `[low, high]`): every patch they cut into pieces is
+/// split, the largest piece keeping the patch's id; refused when no patch is cut in two or a
+/// piece would not be a disk.
+pub fn cut_along(
+    mesh: &TriMesh,
+    segmentation: &Segmentation,
+    cut: &HashSet<[u32; 2]>,
+) -> Result<Segmentation, EditError> {
+    let split = split_by_cut(mesh, segmentation, cut);
     if split.patches(mesh).len() == segmentation.patches(mesh).len() {
         return Err(EditError::NoSplit);
     }

@@ -84,3 +84,26 @@ pub fn random_cloud(count: usize, gaussian: bool, seed: u64) -> Vec<Vec3> {
         })
         .collect()
 }
+
+/// Points on a cone standing on y = 0, its tip at `height`: a pointed shape, whose hull
+/// patches around the tip are strongly curved.
+pub fn cone_points(radius: f32, height: f32, segments: usize) -> Vec<Vec3> {
+    let mut points = vec![Vec3::new(0.0, height, 0.0)];
+    for s in 0..segments {
+        let t = std::f32::consts::TAU * s as f32 / segments as f32;
+        points.push(Vec3::new(radius * t.cos(), 0.0, radius * t.sin()));
+    }
+    points
+}
+
+/// The four corners of a regular tetrahedron with edges `edge` long: the most pointed convex
+/// shape, each corner a solid angle of a twentieth of the sphere.
+pub fn tetrahedron_points(edge: f32) -> Vec<Vec3> {
+    let s = edge / (2.0 * std::f32::consts::SQRT_2);
+    vec![
+        Vec3::new(s, s, s),
+        Vec3::new(s, -s, -s),
+        Vec3::new(-s, s, -s),
+        Vec3::new(-s, -s, s),
+    ]
+}
