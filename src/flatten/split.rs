@@ -50,7 +50,9 @@ pub struct SplitCurved {
 
 /// Cuts every too curved patch of `segmentation` on `cover` (judged with `options`, as
 /// [`flatten`] judges it) in two, and the pieces again, while a cut lowers the most stretched
-/// edge; every piece stays a disk. Fails, naming them, when patches cannot be flattened at all.
+/// edge; every piece stays a disk. A patch whose pattern would fold over itself counts as
+/// the most curved of all. Fails, naming them, when patches cannot be flattened for another
+/// reason (not a disk, degenerate).
 pub fn split_curved(
     cover: &TriMesh,
     segmentation: &Segmentation,
@@ -113,7 +115,8 @@ pub fn split_curved(
     })
 }
 
-/// The most stretched edge of patch `id`'s pattern.
+/// The most stretched edge of patch `id`'s pattern; infinite when the pattern would fold over
+/// itself (the most curved patches of all), so that it is cut too.
 fn worst_stretch(
     cover: &TriMesh,
     segmentation: &Segmentation,
@@ -126,7 +129,11 @@ fn worst_stretch(
         .find(|p| p.id == id)
         .ok_or(FlattenError::Empty)?;
     let (mesh, _) = extract_patch(cover, &patch);
-    Ok(flatten(&mesh, options)?.report.max_ratio)
+    match flatten(&mesh, options) {
+        Ok(flat) => Ok(flat.report.max_ratio),
+        Err(FlattenError::Unsewable { .. }) => Ok(f64::INFINITY),
+        Err(why) => Err(why),
+    }
 }
 
 /// Cuts patch `id` through its most curved region; returns the new segmentation, the new

@@ -5,13 +5,15 @@
 
 use crate::common::*;
 use coverwright::cover::CoverKind;
+use coverwright::flatten::split::split_curved;
 use coverwright::flatten::{
-    FlattenError, FlattenOptions, Method, PAPER_MIN_RATIO, extract_patch, flatten,
+    DEFAULT_STRETCH_LIMIT, FlattenError, FlattenOptions, Method, PAPER_MIN_RATIO, extract_patch,
+    flatten,
 };
 use coverwright::mesh::io::load;
 use coverwright::mesh::{TriMesh, sorted_edge};
 use coverwright::segment::auto::{AutoOptions, auto_segment};
-use coverwright::segment::{Patch, PatchId};
+use coverwright::segment::{Patch, PatchId, Segmentation, validate};
 use glam::{DVec2, Vec3};
 use rand::Rng;
 use std::collections::{HashMap, HashSet};
@@ -20,6 +22,8 @@ use std::collections::{HashMap, HashSet};
 pub struct Measured {
     /// Smallest 2D/3D edge length ratio.
     pub min_ratio: f64,
+    /// Largest 2D/3D edge length ratio: how far the pattern stretches the cloth.
+    pub max_ratio: f64,
     /// Triangles turned over or with no area.
     pub flipped: usize,
     /// Pairs of outline edges that cross.
@@ -33,12 +37,13 @@ pub struct Measured {
 /// Measures the pattern `uv` of the patch `mesh` from the coordinates alone.
 pub fn measure(mesh: &TriMesh, uv: &[DVec2]) -> Measured {
     assert_eq!(uv.len(), mesh.positions.len());
-    let mut min_ratio = f64::INFINITY;
+    let (mut min_ratio, mut max_ratio) = (f64::INFINITY, 0.0f64);
     for [a, b] in mesh.edges() {
         let l3 =
             (mesh.positions[a as usize].as_dvec3()).distance(mesh.positions[b as usize].as_dvec3());
         let l2 = uv[a as usize].distance(uv[b as usize]);
         min_ratio = min_ratio.min(l2 / l3);
+        max_ratio = max_ratio.max(l2 / l3);
     }
     let flipped = mesh
         .faces
@@ -57,6 +62,7 @@ pub fn measure(mesh: &TriMesh, uv: &[DVec2]) -> Measured {
     }
     Measured {
         min_ratio,
+        max_ratio,
         flipped,
         crossings: boundary_crossings(mesh, uv),
         area_2d,
@@ -118,14 +124,66 @@ const GENERATED_COSTS: [Cost; 2] = [
 /// The uniform scale that finishes a pattern stays this small: the refinement does the work.
 const MAX_FINAL_SCALE: f64 = 1.01;
 
+/// What many patterns cost together: their area over their patches' area (pooled, and the
+/// mean of the patches' ratios) and the most stretched edge, all measured from the patterns.
+#[derive(Default)]
+struct Pool {
+    area_2d: f64,
+    area_3d: f64,
+    ratio_sum: f64,
+    patches: usize,
+    worst_stretch: f64,
+}
+
+impl Pool {
+    fn add(&mut self, m: &Measured) {
+        self.area_2d += m.area_2d;
+        self.area_3d += m.area_3d;
+        self.ratio_sum += m.area_2d / m.area_3d;
+        self.patches += 1;
+        self.worst_stretch = self.worst_stretch.max(m.max_ratio);
+    }
+
+    /// Asserts the targets for hull patches: at a floor of 1.0 the patterns are at most 2%
+    /// larger than the surface (pooled and as a mean) and no edge stretches past 1.3x; at the
+    /// paper's 0.94 at most 0.3% larger, and no edge stretched past `stretch_at_paper_floor`.
+    fn check(&self, what: &str, floor: f64, stretch_at_paper_floor: f64) {
+        let most = if floor >= 1.0 { 1.02 } else { 1.003 };
+        let (pooled, mean) = (
+            self.area_2d / self.area_3d,
+            self.ratio_sum / self.patches as f64,
+        );
+        eprintln!(
+            "{what}, floor {floor}: {} patches, area {pooled:.4} pooled, {mean:.4} mean, most stretched edge {:.3}",
+            self.patches, self.worst_stretch
+        );
+        assert!(
+            pooled <= most && mean <= most,
+            "{what}, floor {floor}: the patterns are {pooled:.4} (pooled) and {mean:.4} (mean) x the surface (at most {most})"
+        );
+        let stretch = if floor >= 1.0 {
+            1.3
+        } else {
+            stretch_at_paper_floor
+        };
+        assert!(
+            self.worst_stretch <= stretch,
+            "{what}, floor {floor}: an edge stretches {:.3} x (at most {stretch})",
+            self.worst_stretch
+        );
+    }
+}
+
 /// Flattens every automatic patch of `mesh` with `options` and checks the floor, flips,
-/// crossings and what the floor cost (`cost`); returns how many patches were checked.
+/// crossings and what the floor cost (`cost`); adds every pattern to `pool`; returns how many
+/// patches were checked.
 fn check_all_patches(
     name: &str,
     mesh: &TriMesh,
     auto: &AutoOptions,
     options: &FlattenOptions,
     cost: Cost,
+    pool: &mut Pool,
 ) -> usize {
     let segmentation = auto_segment(mesh, auto).unwrap();
     let patches = segmentation.patches(mesh);
@@ -160,6 +218,7 @@ fn check_all_patches(
         );
         pooled[0] += m.area_2d;
         pooled[1] += m.area_3d;
+        pool.add(&m);
     }
     let area = pooled[0] / pooled[1];
     assert!(
@@ -179,46 +238,67 @@ fn floors() -> [FlattenOptions; 2] {
     })
 }
 
-#[test]
-fn generated_covers_flatten_shrink_free() {
-    let shapes = [
+/// Generated shapes and the demo camera: what the flattening's constants are chosen on.
+fn generated_shapes() -> Vec<(&'static str, Vec<Vec3>)> {
+    vec![
         ("box", box_points(Vec3::new(120.0, 60.0, 80.0), 1)),
         ("cylinder", cylinder_points(40.0, 100.0, 48)),
         ("sphere", sphere_points(50.0, 1500, 2)),
         ("cloud", random_cloud(3000, true, 4)),
-    ];
-    for (name, points) in shapes {
+        ("cone", cone_points(40.0, 120.0, 48)),
+        ("tetrahedron", tetrahedron_points(120.0)),
+        ("demo camera", coverwright::mesh::demo::camera().positions),
+    ]
+}
+
+#[test]
+fn generated_covers_flatten_shrink_free() {
+    let mut pools = [Pool::default(), Pool::default()];
+    for (name, points) in generated_shapes() {
         for (kind, patches) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
             let mesh = cover_of(&points, kind);
-            for (options, cost) in floors().into_iter().zip(GENERATED_COSTS) {
+            for ((options, cost), pool) in floors().into_iter().zip(GENERATED_COSTS).zip(&mut pools) {
                 let auto = AutoOptions {
                     patches,
                     ..Default::default()
                 };
-                check_all_patches(&format!("{name} {kind:?}"), &mesh, &auto, &options, cost);
+                let label = format!("{name} {kind:?}");
+                check_all_patches(&label, &mesh, &auto, &options, cost, pool);
             }
         }
+    }
+    for (pool, options) in pools.iter().zip(floors()) {
+        pool.check("generated shapes", options.min_ratio, 1.3);
     }
 }
 
 #[test]
 fn shared_mesh_patches_flatten_shrink_free() {
     let Some(dir) = shared_meshes() else { return };
+    let mut pools = [Pool::default(), Pool::default()];
     for (file, opts) in shared_mesh_list() {
         let model = load(&dir.join(file), &opts).unwrap();
         for (kind, patches) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
             let mesh = cover_of(&model.points, kind);
             for seed in [0, 1, 2] {
-                for (options, cost) in floors().into_iter().zip(SHARED_COSTS) {
+                for ((options, cost), pool) in
+                    floors().into_iter().zip(SHARED_COSTS).zip(&mut pools)
+                {
                     let auto = AutoOptions {
                         patches,
                         seed,
                         ..Default::default()
                     };
-                    check_all_patches(&format!("{file} {kind:?}"), &mesh, &auto, &options, cost);
+                    let label = format!("{file} {kind:?}");
+                    check_all_patches(&label, &mesh, &auto, &options, cost, pool);
                 }
             }
         }
+    }
+    for (pool, options) in pools.iter().zip(floors()) {
+        // At 0.94 the most stretched edge is a teapot patch's, 1.358x (1.345x before the
+        // refinement's weighted edges kept a cotangent of at least 0.3).
+        pool.check("the shared meshes", options.min_ratio, 1.36);
     }
 }
 
@@ -539,4 +619,106 @@ fn piece_of(mesh: &TriMesh, faces: Vec<u32>) -> TriMesh {
         area_mm2: 0.0,
     };
     extract_patch(mesh, &patch).0
+}
+
+/// Flattens every patch of `segmentation` with the CLI's defaults and checks, from the
+/// patterns, that the report's verdict is what the most stretched edge says; returns the most
+/// stretched edge of each patch (infinite for a pattern refused as folding over itself, where
+/// `folds_allowed`).
+fn stretches_judged(
+    name: &str,
+    mesh: &TriMesh,
+    segmentation: &Segmentation,
+    folds_allowed: bool,
+) -> Vec<f64> {
+    let options = FlattenOptions::default();
+    segmentation
+        .patches(mesh)
+        .iter()
+        .map(|patch| {
+            let (piece, _) = extract_patch(mesh, patch);
+            let flat = match flatten(&piece, &options) {
+                Ok(flat) => flat,
+                Err(FlattenError::Unsewable { .. }) if folds_allowed => return f64::INFINITY,
+                Err(e) => panic!("{name} patch {:?}: {e}", patch.id),
+            };
+            let m = measure(&piece, &flat.uv);
+            let label = format!("{name} patch {:?}", patch.id);
+            assert!(m.min_ratio >= options.min_ratio, "{label}: {}", m.min_ratio);
+            assert_eq!((m.flipped, m.crossings), (0, 0), "{label}: flips, crossings");
+            assert_eq!(
+                flat.report.too_curved(),
+                m.max_ratio > DEFAULT_STRETCH_LIMIT,
+                "{label}: judged {:?} with an edge stretched {:.3}x",
+                flat.report.flattenability,
+                m.max_ratio
+            );
+            m.max_ratio
+        })
+        .collect()
+}
+
+#[test]
+fn too_curved_patches_are_cut_until_they_flatten_well() {
+    // Too few patches for the shape: each is a cap that cannot lie flat without stretching.
+    let cases = [
+        ("sphere", sphere_points(50.0, 1500, 2), CoverKind::Draping, 1),
+        ("sphere", sphere_points(50.0, 1500, 2), CoverKind::Wrapping, 2),
+        ("cone", cone_points(40.0, 120.0, 48), CoverKind::Draping, 1),
+        ("box", box_points(Vec3::new(120.0, 60.0, 80.0), 1), CoverKind::Draping, 1),
+        ("demo camera", coverwright::mesh::demo::camera().positions, CoverKind::Draping, 2),
+    ];
+    let mut curved_before = 0;
+    for (name, points, kind, patches) in cases {
+        let name = format!("{name} {kind:?} in {patches}");
+        let mesh = cover_of(&points, kind);
+        let auto = AutoOptions {
+            patches,
+            ..Default::default()
+        };
+        let segmentation = auto_segment(&mesh, &auto).unwrap();
+        let before = stretches_judged(&name, &mesh, &segmentation, true);
+        curved_before += before.iter().filter(|&&s| s > DEFAULT_STRETCH_LIMIT).count();
+        let split = split_curved(&mesh, &segmentation, &FlattenOptions::default()).unwrap();
+        validate(&mesh, &split.segmentation)
+            .unwrap_or_else(|e| panic!("{name}: a piece is not a disk: {e}"));
+        let after = stretches_judged(&name, &mesh, &split.segmentation, false);
+        let worst = after.iter().copied().fold(0.0, f64::max);
+        eprintln!(
+            "{name}: most stretched edge {:.3} in {} patches, {worst:.3} in {} after {} cuts",
+            before.iter().copied().fold(0.0, f64::max),
+            before.len(),
+            after.len(),
+            split.cuts.len()
+        );
+        assert!(
+            worst <= DEFAULT_STRETCH_LIMIT,
+            "{name}: after cutting, an edge still stretches {worst:.3}x"
+        );
+        assert!(split.still_curved.is_empty(), "{name}: {:?}", split.still_curved);
+    }
+    assert!(curved_before >= 4, "the cases should start too curved ({curved_before})");
+}
+
+#[test]
+fn shared_mesh_patches_need_no_cut_or_get_one() {
+    let Some(dir) = shared_meshes() else { return };
+    for (file, opts) in shared_mesh_list() {
+        let model = load(&dir.join(file), &opts).unwrap();
+        for (kind, patches) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
+            let mesh = cover_of(&model.points, kind);
+            let auto = AutoOptions {
+                patches,
+                ..Default::default()
+            };
+            let segmentation = auto_segment(&mesh, &auto).unwrap();
+            let split = split_curved(&mesh, &segmentation, &FlattenOptions::default()).unwrap();
+            validate(&mesh, &split.segmentation).unwrap();
+            let name = format!("{file} {kind:?}");
+            let worst = stretches_judged(&name, &mesh, &split.segmentation, false)
+                .into_iter()
+                .fold(0.0, f64::max);
+            assert!(worst <= DEFAULT_STRETCH_LIMIT, "{name}: {worst:.3}x");
+        }
+    }
 }
