@@ -14,8 +14,8 @@ pub mod arap;
 pub mod lscm;
 pub mod metrics;
 pub mod shrink_free;
-pub mod split;
 mod sparse;
+pub mod split;
 
 use crate::mesh::union_find::UnionFind;
 use crate::mesh::{TriMesh, sorted_edge};

@@ -177,13 +177,21 @@ fn projected_start(disk: &Disk, pins: [u32; 2], at: [DVec2; 2]) -> Option<Vec<DV
             (b - a).cross(c - a)
         })
         .collect();
-    let n = normals.iter().copied().sum::<glam::DVec3>().try_normalize()?;
+    let n = normals
+        .iter()
+        .copied()
+        .sum::<glam::DVec3>()
+        .try_normalize()?;
     if normals.iter().any(|m| m.dot(n) <= MIN_FACING * m.length()) {
         return None;
     }
     let x = n.any_orthonormal_vector();
     let y = n.cross(x);
-    let flat: Vec<DVec2> = disk.positions.iter().map(|p| DVec2::new(p.dot(x), p.dot(y))).collect();
+    let flat: Vec<DVec2> = disk
+        .positions
+        .iter()
+        .map(|p| DVec2::new(p.dot(x), p.dot(y)))
+        .collect();
     let (p0, p1) = (flat[pins[0] as usize], flat[pins[1] as usize]);
     // The similarity taking p0 -> at[0], p1 -> at[1], as complex numbers: z -> s (z - p0) + at0.
     let from = p1 - p0;

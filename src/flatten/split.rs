@@ -173,7 +173,9 @@ pub fn curved_seam(disk: &Disk) -> Option<Vec<[u32; 2]>> {
         neighbours[b as usize].push((a, length));
     }
     let mut border = vec![false; n];
-    disk.boundary.iter().for_each(|&v| border[v as usize] = true);
+    disk.boundary
+        .iter()
+        .for_each(|&v| border[v as usize] = true);
     let centre = most_curved(disk, &neighbours, &border)?;
     let first = ways_out(centre, &neighbours, &border, &[]);
     let (start, _) = disk
@@ -224,7 +226,10 @@ fn most_curved(disk: &Disk, neighbours: &[Vec<(u32, f64)>], border: &[bool]) -> 
     for _ in 0..depth(neighbours, border).div_ceil(2) {
         curvature = (0..n)
             .map(|v| {
-                let around: f64 = neighbours[v].iter().map(|&(w, _)| curvature[w as usize]).sum();
+                let around: f64 = neighbours[v]
+                    .iter()
+                    .map(|&(w, _)| curvature[w as usize])
+                    .sum();
                 (curvature[v] + around) / (1 + neighbours[v].len()) as f64
             })
             .collect();

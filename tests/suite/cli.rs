@@ -1179,3 +1179,101 @@ fn design_and_export_take_the_grain_the_nesting_and_the_name() {
         "woven",
     );
 }
+
+/// The most stretched edge of each patch `design` wrote into `dir`, by patch id, measured from
+/// the written patch and pattern meshes.
+fn written_stretches(dir: &Path) -> Vec<(u64, f64)> {
+    let report = read_json(&dir.join("report.json"));
+    report["patches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|patch| {
+            let id = patch["id"].as_u64().unwrap();
+            let load =
+                |name: String| coverwright::mesh::io::load_obj_exact(&dir.join(name)).unwrap();
+            let piece = load(format!("patches/patch-{id}.obj"));
+            let flat = load(format!("patches/patch-{id}.flat.obj"));
+            let stretch = piece
+                .edges()
+                .into_iter()
+                .map(|[a, b]| {
+                    let length = |m: &coverwright::mesh::TriMesh| {
+                        m.positions[a as usize].distance(m.positions[b as usize]) as f64
+                    };
+                    length(&flat) / length(&piece)
+                })
+                .fold(0.0, f64::max);
+            let judged = patch["flatten"]["flattenability"]
+                .as_str()
+                .unwrap()
+                .to_string();
+            assert_eq!(
+                judged == "too-curved",
+                stretch > 1.5,
+                "patch {id}: judged {judged} with an edge stretched {stretch:.3}x"
+            );
+            (id, stretch)
+        })
+        .collect()
+}
+
+#[test]
+fn design_names_the_patches_too_curved_and_split_curved_cuts_them() {
+    let dir = temp_dir("split-curved");
+    // The demo camera draped in two patches: each a cap over three sides of the camera.
+    let plain = design(
+        &demo_model(),
+        &["--cover", "draping", "--patches", "2"],
+        &dir.join("plain"),
+    );
+    assert!(plain.status.success(), "{}", stderr(&plain));
+    let curved: Vec<u64> = written_stretches(&dir.join("plain"))
+        .into_iter()
+        .filter(|&(_, s)| s > 1.5)
+        .map(|(id, _)| id)
+        .collect();
+    assert!(
+        !curved.is_empty(),
+        "the two-patch drape should be too curved"
+    );
+    let warning = stderr(&plain);
+    assert!(
+        warning.contains("too curved") && warning.contains("--split-curved"),
+        "{warning}"
+    );
+    for id in &curved {
+        assert!(
+            warning.contains(&format!("{id} (")),
+            "patch {id} not named: {warning}"
+        );
+    }
+    let split = design(
+        &demo_model(),
+        &["--cover", "draping", "--patches", "2", "--split-curved"],
+        &dir.join("split"),
+    );
+    assert!(split.status.success(), "{}", stderr(&split));
+    assert!(!stderr(&split).contains("too curved"), "{}", stderr(&split));
+    let after = written_stretches(&dir.join("split"));
+    assert!(after.len() > 2, "no patch was cut: {after:?}");
+    assert!(after.iter().all(|&(_, s)| s <= 1.5), "{after:?}");
+    // The saved design is the cut one: export and uncover read it.
+    let saved = read_json(&dir.join("split/design.json"));
+    let labels = saved["segmentation"]["labels"].as_array().unwrap();
+    let mut ids: Vec<u64> = labels.iter().map(|l| l.as_u64().unwrap()).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    assert_eq!(ids.len(), after.len());
+    fails_with(
+        &[
+            "design",
+            demo_model().to_str().unwrap(),
+            "--stretch-limit",
+            "1",
+            "--out",
+            dir.join("x").to_str().unwrap(),
+        ],
+        "stretch limit 1 is not a number above 1",
+    );
+}

@@ -257,7 +257,8 @@ fn generated_covers_flatten_shrink_free() {
     for (name, points) in generated_shapes() {
         for (kind, patches) in [(CoverKind::Wrapping, 6), (CoverKind::Draping, 5)] {
             let mesh = cover_of(&points, kind);
-            for ((options, cost), pool) in floors().into_iter().zip(GENERATED_COSTS).zip(&mut pools) {
+            for ((options, cost), pool) in floors().into_iter().zip(GENERATED_COSTS).zip(&mut pools)
+            {
                 let auto = AutoOptions {
                     patches,
                     ..Default::default()
@@ -645,7 +646,11 @@ fn stretches_judged(
             let m = measure(&piece, &flat.uv);
             let label = format!("{name} patch {:?}", patch.id);
             assert!(m.min_ratio >= options.min_ratio, "{label}: {}", m.min_ratio);
-            assert_eq!((m.flipped, m.crossings), (0, 0), "{label}: flips, crossings");
+            assert_eq!(
+                (m.flipped, m.crossings),
+                (0, 0),
+                "{label}: flips, crossings"
+            );
             assert_eq!(
                 flat.report.too_curved(),
                 m.max_ratio > DEFAULT_STRETCH_LIMIT,
@@ -662,11 +667,31 @@ fn stretches_judged(
 fn too_curved_patches_are_cut_until_they_flatten_well() {
     // Too few patches for the shape: each is a cap that cannot lie flat without stretching.
     let cases = [
-        ("sphere", sphere_points(50.0, 1500, 2), CoverKind::Draping, 1),
-        ("sphere", sphere_points(50.0, 1500, 2), CoverKind::Wrapping, 2),
+        (
+            "sphere",
+            sphere_points(50.0, 1500, 2),
+            CoverKind::Draping,
+            1,
+        ),
+        (
+            "sphere",
+            sphere_points(50.0, 1500, 2),
+            CoverKind::Wrapping,
+            2,
+        ),
         ("cone", cone_points(40.0, 120.0, 48), CoverKind::Draping, 1),
-        ("box", box_points(Vec3::new(120.0, 60.0, 80.0), 1), CoverKind::Draping, 1),
-        ("demo camera", coverwright::mesh::demo::camera().positions, CoverKind::Draping, 2),
+        (
+            "box",
+            box_points(Vec3::new(120.0, 60.0, 80.0), 1),
+            CoverKind::Draping,
+            1,
+        ),
+        (
+            "demo camera",
+            coverwright::mesh::demo::camera().positions,
+            CoverKind::Draping,
+            2,
+        ),
     ];
     let mut curved_before = 0;
     for (name, points, kind, patches) in cases {
@@ -678,7 +703,10 @@ fn too_curved_patches_are_cut_until_they_flatten_well() {
         };
         let segmentation = auto_segment(&mesh, &auto).unwrap();
         let before = stretches_judged(&name, &mesh, &segmentation, true);
-        curved_before += before.iter().filter(|&&s| s > DEFAULT_STRETCH_LIMIT).count();
+        curved_before += before
+            .iter()
+            .filter(|&&s| s > DEFAULT_STRETCH_LIMIT)
+            .count();
         let split = split_curved(&mesh, &segmentation, &FlattenOptions::default()).unwrap();
         validate(&mesh, &split.segmentation)
             .unwrap_or_else(|e| panic!("{name}: a piece is not a disk: {e}"));
@@ -695,9 +723,16 @@ fn too_curved_patches_are_cut_until_they_flatten_well() {
             worst <= DEFAULT_STRETCH_LIMIT,
             "{name}: after cutting, an edge still stretches {worst:.3}x"
         );
-        assert!(split.still_curved.is_empty(), "{name}: {:?}", split.still_curved);
+        assert!(
+            split.still_curved.is_empty(),
+            "{name}: {:?}",
+            split.still_curved
+        );
     }
-    assert!(curved_before >= 4, "the cases should start too curved ({curved_before})");
+    assert!(
+        curved_before >= 4,
+        "the cases should start too curved ({curved_before})"
+    );
 }
 
 #[test]
