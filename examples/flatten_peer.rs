@@ -18,6 +18,7 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let dir = PathBuf::from(args.next().expect("usage: flatten_peer DIR [RUNS]"));
     let runs: usize = args.next().map_or(20, |r| r.parse().expect("RUNS"));
+    assert!(runs > 0, "RUNS must be at least 1");
     std::fs::create_dir_all(&dir).expect("DIR");
     for (name, patch) in bench_patches::bench_patches() {
         let path = dir.join(format!("patch_{name}.obj"));

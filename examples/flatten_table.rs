@@ -3,7 +3,7 @@
 //! patch and method. Each argument is `FILE` or `FILE:UNIT` or `FILE:UNIT:UP`. Options:
 //! `--min-ratio R` (default 0.94), `--vertices N` (default 1000), `--summary` (one row per
 //! model and method instead of one per patch), `--generated` (also the generated box,
-//! cylinder, sphere and cloud the tests flatten), `--pooled` (shrink-free only: one line with
+//! cylinder, sphere, cloud, cone and tetrahedron the tests flatten), `--pooled` (shrink-free only: one line with
 //! the area of every pattern over the area of every patch, and the most stretched edge).
 
 use coverwright::cover::{self, CoverKind, CoverParams};
@@ -80,7 +80,10 @@ fn main() {
 fn generated_shapes() -> Vec<(String, Vec<glam::Vec3>)> {
     use glam::Vec3;
     vec![
-        ("box".into(), shapes::box_points(Vec3::new(120.0, 60.0, 80.0), 1)),
+        (
+            "box".into(),
+            shapes::box_points(Vec3::new(120.0, 60.0, 80.0), 1),
+        ),
         ("cylinder".into(), shapes::cylinder_points(40.0, 100.0, 48)),
         ("sphere".into(), shapes::sphere_points(50.0, 1500, 2)),
         ("cloud".into(), shapes::random_cloud(3000, true, 4)),

@@ -2,8 +2,8 @@
 
 `python3 benches/peers/libigl_arap.py DIR` reads every `DIR/*.obj` (patches written by
 `cargo run --release --example flatten_peer -- DIR`) and times, per patch, what libigl's
-tutorial 503 does: the boundary mapped to a circle, a harmonic start, then ARAP
-(arap_precomputation and arap_solve, libigl's default 10 iterations). Prints one line per
+tutorial 503 does: the boundary mapped to a circle, a harmonic start, then ARAP with dynamic
+regularisation and 100 iterations (arap_precomputation and arap_solve). Prints one line per
 patch: file, vertices, the median milliseconds of the whole, and of the ARAP part alone.
 Needs `pip install libigl` (its Python bindings wrap the C++ library). Not run by CI.
 """
@@ -18,7 +18,7 @@ import numpy as np
 
 
 def arap(v, f):
-    """libigl's ARAP parameterisation; returns (uv, seconds of the ARAP part)."""
+    """libigl's ARAP parameterisation as in its tutorial; returns (uv, seconds of the ARAP part)."""
     bnd = igl.boundary_loop(f)
     bnd_uv = igl.map_vertices_to_circle(v, bnd)
     start = igl.harmonic(v, f, bnd, bnd_uv, 1)

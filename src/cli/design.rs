@@ -88,12 +88,21 @@ pub(super) fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &P
         let split = split_curved(&geometry.target, &segmentation, flatten_options)
             .with_context(|| format!("{}", path.display()))?;
         for cut in &split.cuts {
+            let before = if cut.before.is_finite() {
+                format!("an edge stretched {:.2}x", cut.before)
+            } else {
+                "its pattern folded over itself".to_string()
+            };
             println!(
-                "split patch {} (an edge stretched {:.2}x): piece {} cut off, at most {:.2}x now",
-                cut.patch.0, cut.before, cut.piece.0, cut.after
+                "split patch {} ({before}): piece {} cut off, at most {:.2}x now",
+                cut.patch.0, cut.piece.0, cut.after
             );
         }
-        segmentation = split.segmentation;
+        // A cut on one side is made on the other side too: the mirror copies the first side.
+        segmentation = match &mirror {
+            Some(mirror) => symmetrize(&geometry.target, &split.segmentation, mirror),
+            None => split.segmentation,
+        };
     }
     geometry.timings.segment = started.elapsed().as_secs_f64() * 1000.0;
     let seams = segment::seams(&geometry.target, &segmentation);
@@ -215,7 +224,7 @@ fn warn_too_curved(path: &Path, patterns: &Patterns, split: bool) {
             curved.join(", "),
             first.report.stretch_limit,
             if split {
-                "no cut through them helped"
+                "no cut through them helped, or they took the most cuts a patch may"
             } else {
                 "cut them in two with --split-curved, or draw a seam through them"
             }

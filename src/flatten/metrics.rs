@@ -48,11 +48,16 @@ pub struct FlattenReport {
     /// The uniform scale the shrink-free method applied at the end to meet the floor (1: none).
     pub final_scale: f64,
     /// The stretch limit judged against ([`FlattenOptions::stretch_limit`]).
-    #[serde(default)]
+    #[serde(default = "default_stretch_limit")]
     pub stretch_limit: f64,
     /// Whether the pattern lies flat with little stretch, or some edge passes the limit.
     #[serde(default)]
     pub flattenability: Flattenability,
+}
+
+/// What a report written before the stretch limit existed was judged against.
+fn default_stretch_limit() -> f64 {
+    super::DEFAULT_STRETCH_LIMIT
 }
 
 /// Whether a patch flattens well: its pattern stretches no edge past the stretch limit. A

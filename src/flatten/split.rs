@@ -17,9 +17,9 @@ use crate::segment::{PatchId, Segmentation};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap, HashSet, VecDeque};
 
-/// At most this many cuts are made into one patch of the segmentation given (into it and the
-/// pieces cut from it).
-pub const MAX_SPLITS_PER_PATCH: usize = 3;
+/// At most this many cuts are made into one patch of the segmentation given, counting the cuts
+/// into the pieces cut from it.
+pub const MAX_SPLITS_PER_PATCH: usize = 4;
 
 /// A seam splits off at least this share of a patch's border, so neither piece is a sliver.
 const MIN_BORDER_SHARE: f64 = 0.25;
@@ -60,10 +60,12 @@ pub fn split_curved(
 ) -> Result<SplitCurved, PatchFlattenError> {
     let mut segmentation = segmentation.clone();
     let patches = segmentation.patches(cover);
+    // Per patch given, the cuts it and its pieces may still take; per piece, its patch given.
     let mut splits_left: HashMap<PatchId, usize> = patches
         .iter()
         .map(|p| (p.id, MAX_SPLITS_PER_PATCH))
         .collect();
+    let mut root: HashMap<PatchId, PatchId> = patches.iter().map(|p| (p.id, p.id)).collect();
     // The most stretched edge of each patch whose pattern is known and still holds.
     let mut stretch: HashMap<PatchId, f64> = HashMap::new();
     let mut queue: VecDeque<PatchId> = patches.iter().map(|p| p.id).collect();
@@ -82,16 +84,16 @@ pub fn split_curved(
         if before <= options.stretch_limit {
             continue;
         }
-        let cut = (splits_left[&id] > 0)
+        let given = root[&id];
+        let cut = (splits_left[&given] > 0)
             .then(|| try_cut(cover, &segmentation, id, before, options))
             .flatten();
         let Some((next, piece, pieces_stretch)) = cut else {
             still_curved.push(id);
             continue;
         };
-        let left = splits_left[&id] - 1;
-        splits_left.insert(id, left);
-        splits_left.insert(piece, left);
+        *splits_left.entry(given).or_default() -= 1;
+        root.insert(piece, given);
         stretch.insert(id, pieces_stretch[0]);
         stretch.insert(piece, pieces_stretch[1]);
         cuts.push(Cut {
@@ -165,7 +167,7 @@ fn try_cut(
 /// The seam (edges in the disk's own vertex ids) from the border through the disk's most
 /// curved vertex back to the border; `None` when the disk has no inner vertex or no second
 /// way out.
-pub fn curved_seam(disk: &Disk) -> Option<Vec<[u32; 2]>> {
+fn curved_seam(disk: &Disk) -> Option<Vec<[u32; 2]>> {
     let n = disk.positions.len();
     let mut neighbours: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
     for (&[a, b], &length) in disk.edges.iter().zip(&disk.lengths) {

@@ -1,8 +1,10 @@
-//! Background work: loading a model, building its cover, and the native file dialog, each a
-//! task on `AsyncComputeTaskPool`, polled once a frame so the window never waits for them.
+//! Background work: loading a model, building its cover, segmenting it, cutting its too curved
+//! patches, and the native file dialog, each a task on `AsyncComputeTaskPool`, polled once a
+//! frame so the window never waits for them.
 
 use super::Workspace;
 use crate::cover::{self, CoverGeometry, CoverParams};
+use crate::flatten::split::{SplitCurved, split_curved};
 use crate::mesh::io::{self, LoadOptions, Model};
 use crate::project::CoverReport;
 use crate::segment::Segmentation;
@@ -24,12 +26,22 @@ pub struct Jobs {
     dialog: Option<Task<Option<PathBuf>>>,
     /// Segmenting: for which options and which cover.
     segment: Option<(AutoOptions, u64, Job<Segmentation>)>,
+    /// Cutting the too curved patches: of which segmentation (its generation).
+    split: Option<(u64, Job<SplitCurved>)>,
 }
 
 impl Jobs {
-    /// True while a model is loading, a cover is being built or segmented.
+    /// True while a model is loading, a cover is being built, segmented or cut.
     pub fn busy(&self) -> bool {
-        self.open.is_some() || self.build.is_some() || self.segment.is_some()
+        self.open.is_some()
+            || self.build.is_some()
+            || self.segment.is_some()
+            || self.split.is_some()
+    }
+
+    /// True while the too curved patches are being cut.
+    pub fn splitting(&self) -> bool {
+        self.split.is_some()
     }
 
     /// True while a model is loading.
@@ -96,6 +108,25 @@ pub fn start_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
             }),
         ));
         workspace.segmentation_stale = false;
+    }
+    if !jobs.busy()
+        && std::mem::take(&mut workspace.pending_split)
+        && let (Some(geometry), Some(segmentation)) = (&workspace.geometry, &workspace.segmentation)
+    {
+        let (mesh, segmentation) = (geometry.target.clone(), segmentation.clone());
+        let (options, mirror) = (workspace.flatten, workspace.mirror);
+        jobs.split = Some((
+            workspace.segmentation_generation,
+            pool.spawn(async move {
+                let mut split =
+                    split_curved(&mesh, &segmentation, &options).map_err(|e| e.to_string())?;
+                // A cut on one side is made on the other side too.
+                if let Some(mirror) = mirror {
+                    split.segmentation = symmetrize(&mesh, &split.segmentation, &mirror);
+                }
+                Ok(split)
+            }),
+        ));
     }
     if jobs.busy() || !workspace.cover_stale || workspace.points.is_empty() {
         return;
@@ -189,6 +220,36 @@ pub fn poll_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
             Ok(segmentation) => workspace.segmentation = Some(segmentation),
             Err(message) => workspace.error = Some(message),
         }
+        workspace.segmentation_generation += 1;
+    }
+    if let Some((generation, task)) = &mut jobs.split
+        && let Some(result) = block_on(poll_once(task))
+    {
+        // Patches edited while it ran: the cut no longer fits them.
+        let current = *generation == workspace.segmentation_generation;
+        jobs.split = None;
+        match result {
+            Ok(split) if current => apply_split(&mut workspace, split),
+            Ok(_) => {
+                workspace.error = Some("the patches changed while cutting: Split again".into())
+            }
+            Err(message) => workspace.error = Some(message),
+        }
+    }
+}
+
+/// Puts the cut patches in place (one undo step, as any edit of the patches), saying which
+/// patches no cut could help.
+fn apply_split(workspace: &mut Workspace, split: SplitCurved) {
+    if !split.still_curved.is_empty() {
+        let ids: Vec<String> = split.still_curved.iter().map(|p| p.0.to_string()).collect();
+        workspace.error = Some(format!(
+            "no cut helped patch(es) {}, or they took the most cuts a patch may: draw a seam through them by hand",
+            ids.join(", ")
+        ));
+    }
+    if !split.cuts.is_empty() {
+        workspace.segmentation = Some(split.segmentation);
         workspace.segmentation_generation += 1;
     }
 }

@@ -217,6 +217,9 @@ pub struct Workspace {
     pub cover_generation: u64,
     /// A path to open, set by the panel and picked up by the job system.
     pub pending_open: Option<PathBuf>,
+    /// Cut the patches too curved to flatten well: set by the panel's Split, picked up by the
+    /// job system.
+    pub pending_split: bool,
     /// The path field's text.
     pub path_text: String,
     /// True when the cover no longer matches `params`.

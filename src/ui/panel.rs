@@ -101,7 +101,13 @@ pub fn side_panel(
                 });
                 let pattern_state = state(Step::Pattern);
                 section(ui, Step::Pattern, pattern_state, None, false, |ui| {
-                    pattern_section(ui, &mut workspace, &mut d.pattern_view, &status(&d.pieces))
+                    pattern_section(
+                        ui,
+                        &mut workspace,
+                        &mut d.pattern_view,
+                        &status(&d.pieces),
+                        jobs.splitting(),
+                    )
                 });
                 egui::CollapsingHeader::new(egui::RichText::new("Sewn cover").strong())
                     .default_open(false)
@@ -430,6 +436,7 @@ fn pattern_section(
     workspace: &mut Workspace,
     view: &mut PatternView,
     status: &FlattenStatus,
+    splitting: bool,
 ) {
     let mut options = workspace.flatten;
     ui.horizontal(|ui| {
@@ -441,6 +448,8 @@ fn pattern_section(
     if options.method == Method::ShrinkFree {
         ui.add(egui::Slider::new(&mut options.min_ratio, 0.9..=1.0).text("floor (2D / 3D edge)"));
     }
+    ui.add(egui::Slider::new(&mut options.stretch_limit, 1.1..=3.0).text("stretch limit"))
+        .on_hover_text("A patch whose pattern stretches an edge past this is too curved");
     if options != workspace.flatten {
         workspace.flatten = options;
     }
@@ -461,11 +470,12 @@ fn pattern_section(
             .id_salt("flatten_stats")
             .show(ui, |ui| {
                 egui::Grid::new("flatten_grid")
-                    .num_columns(4)
+                    .num_columns(5)
                     .striped(true)
                     .show(ui, |ui| {
                         ui.small("patch");
                         ui.small("min ratio");
+                        ui.small("max ratio");
                         ui.small("area 2D/3D");
                         ui.small("iterations");
                         ui.end_row();
@@ -473,6 +483,12 @@ fn pattern_section(
                             let r = &flat.report;
                             ui.label(piece.patch.0.to_string());
                             ui.label(format!("{:.3}", r.min_ratio));
+                            let stretch = format!("{:.2}", r.max_ratio);
+                            if r.too_curved() {
+                                ui.colored_label(super::pattern::CURVED, stretch);
+                            } else {
+                                ui.label(stretch);
+                            }
                             ui.label(format!("{:.3}", r.area_ratio));
                             ui.label(format!("{} ({:.0} ms)", r.iterations, r.ms));
                             ui.end_row();
@@ -480,12 +496,51 @@ fn pattern_section(
                     });
             });
     }
+    too_curved(ui, workspace, status, splitting);
     for (piece, reason) in &status.failed {
         ui.colored_label(
             egui::Color32::from_rgb(255, 110, 100),
             format!("patch {}: {reason}", piece.patch.0),
         );
     }
+}
+
+/// Names the patches too curved to flatten well, says why, and offers to cut them.
+fn too_curved(
+    ui: &mut egui::Ui,
+    workspace: &mut Workspace,
+    status: &FlattenStatus,
+    splitting: bool,
+) {
+    let curved: Vec<String> = status
+        .done
+        .iter()
+        .filter(|(_, flat)| flat.report.too_curved())
+        .map(|(piece, flat)| format!("{} ({:.2}×)", piece.patch.0, flat.report.max_ratio))
+        .collect();
+    if curved.is_empty() {
+        return;
+    }
+    ui.colored_label(
+        super::pattern::CURVED,
+        format!(
+            "too curved to flatten well: patch {}. Its pattern stretches an edge past {:.2}× its length, so the cloth bunches into big wrinkles there.",
+            curved.join(", "),
+            workspace.flatten.stretch_limit
+        ),
+    );
+    ui.horizontal(|ui| {
+        let split = ui
+            .add_enabled(!splitting, egui::Button::new("Split"))
+            .on_hover_text("Cut each in two through its most curved region, while it helps");
+        if split.clicked() {
+            workspace.pending_split = true;
+        }
+        if splitting {
+            ui.spinner();
+            ui.label("cutting…");
+        }
+    });
 }
 
 fn preview_section(

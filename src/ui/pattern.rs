@@ -428,9 +428,15 @@ fn canvas(
             .iter()
             .map(|p| to_screen(*p + placed.offset))
             .collect();
+        let curved = placed.flat.report.too_curved();
         let [r, g, b, _] = patch_colour(placed.piece.patch.0).to_srgba().to_u8_array();
         let mut fill = egui::Mesh::default();
-        let colour = egui::Color32::from_rgba_unmultiplied(r, g, b, 70);
+        let colour = if curved {
+            let [r, g, b, _] = CURVED.to_array();
+            egui::Color32::from_rgba_unmultiplied(r, g, b, 110)
+        } else {
+            egui::Color32::from_rgba_unmultiplied(r, g, b, 70)
+        };
         for p in &uv {
             fill.colored_vertex(*p, colour);
         }
@@ -450,10 +456,15 @@ fn canvas(
             painter.line_segment([uv[a], uv[b]], egui::Stroke::new(width, colour));
         }
         let centroid = uv.iter().fold(egui::Vec2::ZERO, |s, p| s + p.to_vec2()) / uv.len() as f32;
+        let label = if curved {
+            format!("{}\ntoo curved", placed.piece.patch.0)
+        } else {
+            placed.piece.patch.0.to_string()
+        };
         painter.text(
             centroid.to_pos2(),
             egui::Align2::CENTER_CENTER,
-            placed.piece.patch.0.to_string(),
+            label,
             egui::FontId::proportional(22.0),
             egui::Color32::WHITE,
         );
@@ -473,6 +484,9 @@ fn placeholder(painter: &egui::Painter, rect: egui::Rect, text: &str) {
         egui::Color32::GRAY,
     );
 }
+
+/// The colour of a too curved patch, in the pattern view and the panel.
+pub const CURVED: egui::Color32 = egui::Color32::from_rgb(255, 110, 100);
 
 /// White at a ratio of 1, turning red as an edge shortens (fully at 0.95) and blue as it
 /// stretches (fully at 1.05).
