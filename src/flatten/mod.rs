@@ -346,6 +346,37 @@ impl Disk {
     }
 }
 
+impl Disk {
+    /// Each vertex's neighbours along edges.
+    pub fn neighbours(&self) -> Vec<Vec<u32>> {
+        let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); self.positions.len()];
+        for &[a, b] in &self.edges {
+            neighbours[a as usize].push(b);
+            neighbours[b as usize].push(a);
+        }
+        neighbours
+    }
+
+    /// Each vertex's distance from the boundary in edges (0 on it).
+    pub fn depths(&self, neighbours: &[Vec<u32>]) -> Vec<usize> {
+        let mut depth = vec![usize::MAX; self.positions.len()];
+        let mut queue = std::collections::VecDeque::new();
+        for &v in &self.boundary {
+            depth[v as usize] = 0;
+            queue.push_back(v);
+        }
+        while let Some(v) = queue.pop_front() {
+            for &w in &neighbours[v as usize] {
+                if depth[w as usize] == usize::MAX {
+                    depth[w as usize] = depth[v as usize] + 1;
+                    queue.push_back(w);
+                }
+            }
+        }
+        depth
+    }
+}
+
 /// Connected pieces among the used vertices, joined by edges.
 fn components(mesh: &TriMesh, edges: &[[u32; 2]], used: &[bool]) -> usize {
     let mut sets = UnionFind::new(mesh.positions.len());
@@ -412,25 +443,8 @@ fn flat_triangles(positions: &[DVec3], faces: &[[u32; 3]]) -> Vec<[DVec2; 3]> {
 /// patch (farthest from the boundary, in edges) and its deepest neighbour.
 pub fn centre_edge(disk: &Disk) -> [u32; 2] {
     let n = disk.positions.len();
-    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for &[a, b] in &disk.edges {
-        neighbours[a as usize].push(b);
-        neighbours[b as usize].push(a);
-    }
-    let mut depth = vec![usize::MAX; n];
-    let mut queue = std::collections::VecDeque::new();
-    for &v in &disk.boundary {
-        depth[v as usize] = 0;
-        queue.push_back(v);
-    }
-    while let Some(v) = queue.pop_front() {
-        for &w in &neighbours[v as usize] {
-            if depth[w as usize] == usize::MAX {
-                depth[w as usize] = depth[v as usize] + 1;
-                queue.push_back(w);
-            }
-        }
-    }
+    let neighbours = disk.neighbours();
+    let depth = disk.depths(&neighbours);
     // Deepest first, lowest index among equals.
     let deeper = |a: &u32, b: &u32| depth[*a as usize].cmp(&depth[*b as usize]).then(b.cmp(a));
     let centre = (0..n as u32).max_by(deeper).unwrap_or(0);

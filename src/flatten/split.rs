@@ -225,7 +225,12 @@ fn most_curved(disk: &Disk, neighbours: &[Vec<(u32, f64)>], border: &[bool]) -> 
         .collect();
     // Smoothing over about half the disk's depth spreads a point's curvature over the region
     // it bends, so the seam goes through the region's middle rather than one spiky vertex.
-    for _ in 0..depth(neighbours, border).div_ceil(2) {
+    let deepest = disk
+        .depths(&disk.neighbours())
+        .into_iter()
+        .max()
+        .unwrap_or(0);
+    for _ in 0..deepest.div_ceil(2) {
         curvature = (0..n)
             .map(|v| {
                 let around: f64 = neighbours[v]
@@ -243,27 +248,6 @@ fn most_curved(disk: &Disk, neighbours: &[Vec<(u32, f64)>], border: &[bool]) -> 
                 .total_cmp(&curvature[b as usize])
                 .then(b.cmp(&a))
         })
-}
-
-/// The largest number of edges from the border to a vertex.
-fn depth(neighbours: &[Vec<(u32, f64)>], border: &[bool]) -> usize {
-    let mut depth = vec![usize::MAX; neighbours.len()];
-    let mut queue: VecDeque<u32> = (0..neighbours.len() as u32)
-        .filter(|&v| border[v as usize])
-        .collect();
-    queue.iter().for_each(|&v| depth[v as usize] = 0);
-    let mut deepest = 0;
-    while let Some(v) = queue.pop_front() {
-        let d = depth[v as usize];
-        deepest = deepest.max(d);
-        for &(w, _) in &neighbours[v as usize] {
-            if depth[w as usize] == usize::MAX {
-                depth[w as usize] = d + 1;
-                queue.push_back(w);
-            }
-        }
-    }
-    deepest
 }
 
 /// Shortest paths from one vertex through inner vertices (border vertices end a path, and

@@ -99,8 +99,8 @@ struct Cost {
     cover_area: f64,
 }
 
-/// The costs of the paper's floor (0.94) and of 1.0 on the shared meshes, as the README gives
-/// them (1.000 to 1.011, and up to 1.065, of the cover's area).
+/// The most the paper's floor (0.94) and 1.0 may cost on the shared meshes, per patch and per
+/// cover (the pooled figures the README gives are asserted by [`Pool::check`]).
 const SHARED_COSTS: [Cost; 2] = [
     Cost {
         patch_area: 1.05,
@@ -748,8 +748,10 @@ fn shared_mesh_patches_need_no_cut_or_get_one() {
             };
             let segmentation = auto_segment(&mesh, &auto).unwrap();
             let split = split_curved(&mesh, &segmentation, &FlattenOptions::default()).unwrap();
-            validate(&mesh, &split.segmentation).unwrap();
             let name = format!("{file} {kind:?}");
+            // As the README says: at 1000 vertices none of them needs a cut.
+            assert!(split.cuts.is_empty(), "{name}: cut {:?}", split.cuts);
+            validate(&mesh, &split.segmentation).unwrap();
             let worst = stretches_judged(&name, &mesh, &split.segmentation, false)
                 .into_iter()
                 .fold(0.0, f64::max);
