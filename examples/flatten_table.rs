@@ -38,17 +38,7 @@ fn main() {
     );
     for (name, points) in models {
         for kind in [CoverKind::Wrapping, CoverKind::Draping] {
-            let params = CoverParams {
-                kind,
-                vertices,
-                ..Default::default()
-            };
-            let geometry = cover::build(&points, &params).expect("cover");
-            let auto = AutoOptions {
-                patches: if kind == CoverKind::Wrapping { 6 } else { 5 },
-                ..Default::default()
-            };
-            let segmentation = auto_segment(&geometry.target, &auto).expect("segmentation");
+            let (geometry, segmentation) = cut_cover(&points, kind, vertices);
             for method in [Method::ShrinkFree, Method::Lscm] {
                 let options = FlattenOptions {
                     method,
@@ -74,6 +64,27 @@ fn main() {
             }
         }
     }
+}
+
+/// The cover of `points` with `vertices` vertices and its automatic patches (6 wrapping, 5
+/// draping, seed 0).
+fn cut_cover(
+    points: &[glam::Vec3],
+    kind: CoverKind,
+    vertices: usize,
+) -> (cover::CoverGeometry, coverwright::segment::Segmentation) {
+    let params = CoverParams {
+        kind,
+        vertices,
+        ..Default::default()
+    };
+    let geometry = cover::build(points, &params).expect("cover");
+    let auto = AutoOptions {
+        patches: if kind == CoverKind::Wrapping { 6 } else { 5 },
+        ..Default::default()
+    };
+    let segmentation = auto_segment(&geometry.target, &auto).expect("segmentation");
+    (geometry, segmentation)
 }
 
 /// The shapes `tests/suite/flatten.rs` flattens.
@@ -104,18 +115,8 @@ fn print_pooled(models: &[(String, Vec<glam::Vec3>)], vertices: usize, min_ratio
     let mut patch_ratios = 0.0;
     for (name, points) in models {
         for kind in [CoverKind::Wrapping, CoverKind::Draping] {
-            let params = CoverParams {
-                kind,
-                vertices,
-                ..Default::default()
-            };
-            let geometry = cover::build(points, &params).expect("cover");
-            let auto = AutoOptions {
-                patches: if kind == CoverKind::Wrapping { 6 } else { 5 },
-                ..Default::default()
-            };
+            let (geometry, segmentation) = cut_cover(points, kind, vertices);
             let mesh = &geometry.target;
-            let segmentation = auto_segment(mesh, &auto).expect("segmentation");
             let (mut cover_area, mut cover_worst) = ([0.0f64; 2], 0.0f64);
             for patch in segmentation.patches(mesh) {
                 let (piece, _) = extract_patch(mesh, &patch);
