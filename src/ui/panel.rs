@@ -9,7 +9,7 @@ use super::preview::PreviewSync;
 use super::print::PrintView;
 use super::recorder::Recorder;
 use super::scene::PanelWidth;
-use super::steps::{StepFacts, detail, own_conditions, section};
+use super::steps::{StepFacts, detail, own_conditions, section, section_opened};
 use super::tools::Tool;
 use super::{ViewOptions, Workspace};
 use crate::cloth::relax::{FABRICS, RelaxParams};
@@ -100,15 +100,28 @@ pub fn side_panel(
                     patches_section(ui, &mut workspace, &mut d.tool, &d.summary)
                 });
                 let pattern_state = state(Step::Pattern);
-                section(ui, Step::Pattern, pattern_state, None, false, |ui| {
-                    pattern_section(
-                        ui,
-                        &mut workspace,
-                        &mut d.pattern_view,
-                        &status(&d.pieces),
-                        jobs.splitting(),
-                    )
-                });
+                let curved = status(&d.pieces).too_curved();
+                let reveal = curved > d.pattern_view.curved_seen;
+                d.pattern_view.curved_seen = curved;
+                let curved_word = (curved > 0)
+                    .then(|| format!("{} · {curved} too curved", pattern_state.label()));
+                section_opened(
+                    ui,
+                    Step::Pattern,
+                    pattern_state,
+                    curved_word.as_deref(),
+                    false,
+                    reveal,
+                    |ui| {
+                        pattern_section(
+                            ui,
+                            &mut workspace,
+                            &mut d.pattern_view,
+                            &status(&d.pieces),
+                            jobs.splitting(),
+                        )
+                    },
+                );
                 egui::CollapsingHeader::new(egui::RichText::new("Sewn cover").strong())
                     .default_open(false)
                     .show(ui, |ui| {

@@ -32,6 +32,9 @@ pub struct PatternView {
     pan: egui::Vec2,
     /// Fit the layout into the canvas on the next frame.
     fit: bool,
+    /// How many patches were too curved when the panel last looked: the Pattern section opens
+    /// when that number changes to more, so the user sees the notice and Split.
+    pub curved_seen: usize,
 }
 
 impl PatternView {
@@ -42,6 +45,7 @@ impl PatternView {
             zoom: 1.0,
             pan: egui::Vec2::ZERO,
             fit: true,
+            curved_seen: 0,
         }
     }
 }
@@ -105,6 +109,14 @@ pub struct FlattenStatus<'a> {
 }
 
 impl FlattenStatus<'_> {
+    /// How many finished patterns are too curved.
+    pub fn too_curved(&self) -> usize {
+        self.done
+            .iter()
+            .filter(|(_, f)| f.report.too_curved())
+            .count()
+    }
+
     /// The smallest 2D/3D edge ratio over the finished patterns (infinite when there are none).
     pub fn shortest_ratio(&self) -> f64 {
         self.done

@@ -123,6 +123,19 @@ pub fn section(
     open: bool,
     add: impl FnOnce(&mut egui::Ui),
 ) {
+    section_opened(ui, step, state, word, open, false, add);
+}
+
+/// [`section`], opened this frame whatever the user left it at when `reveal`.
+pub fn section_opened(
+    ui: &mut egui::Ui,
+    step: Step,
+    state: State,
+    word: Option<&str>,
+    open: bool,
+    reveal: bool,
+    add: impl FnOnce(&mut egui::Ui),
+) {
     let mut header = egui::text::LayoutJob::default();
     let style = ui.style();
     let strong = egui::TextFormat {
@@ -139,5 +152,6 @@ pub fn section(
     egui::CollapsingHeader::new(header)
         .id_salt(step.name())
         .default_open(open)
+        .open(reveal.then_some(true))
         .show(ui, add);
 }
