@@ -253,3 +253,75 @@ fn apply_split(workspace: &mut Workspace, split: SplitCurved) {
         workspace.segmentation_generation += 1;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flatten::{FlattenOptions, extract_patch, flatten};
+
+    /// Split in the window: the panel's intent is taken by the job system, cut in the
+    /// background, and put in place as a new segmentation whose patches all flatten well.
+    #[test]
+    fn split_cuts_the_too_curved_patches_in_the_background() {
+        let camera = crate::mesh::demo::camera();
+        let params = CoverParams {
+            kind: cover::CoverKind::Draping,
+            ..Default::default()
+        };
+        let geometry = cover::build(&camera.positions, &params).unwrap();
+        let auto = AutoOptions {
+            patches: 2,
+            ..Default::default()
+        };
+        let segmentation = auto_segment(&geometry.target, &auto).unwrap();
+        let mesh = geometry.target.clone();
+        let mut app = App::new();
+        app.add_plugins(MinimalPlugins)
+            .init_resource::<Jobs>()
+            .insert_resource(Workspace {
+                geometry: Some(geometry),
+                segmentation: Some(segmentation.clone()),
+                auto,
+                flatten: FlattenOptions::default(),
+                pending_split: true,
+                ..Default::default()
+            })
+            .add_systems(Update, (start_jobs, poll_jobs).chain());
+        for _ in 0..2000 {
+            app.update();
+            if app.world().resource::<Workspace>().segmentation_generation > 0 {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        let workspace = app.world().resource::<Workspace>();
+        assert!(!workspace.pending_split, "the intent was taken");
+        assert_eq!(workspace.segmentation_generation, 1, "one new segmentation");
+        let cut = workspace.segmentation.as_ref().unwrap();
+        let before = segmentation.patches(&mesh).len();
+        let patches = cut.patches(&mesh);
+        assert!(
+            patches.len() > before,
+            "{} patches, {before} before",
+            patches.len()
+        );
+        for patch in &patches {
+            let (piece, _) = extract_patch(&mesh, patch);
+            let flat = flatten(&piece, &FlattenOptions::default()).unwrap();
+            let stretch = piece
+                .edges()
+                .iter()
+                .map(|&[a, b]| {
+                    let (a, b) = (a as usize, b as usize);
+                    flat.uv[a].distance(flat.uv[b])
+                        / f64::from(piece.positions[a].distance(piece.positions[b]))
+                })
+                .fold(0.0, f64::max);
+            assert!(
+                stretch <= 1.5,
+                "patch {:?} stretches {stretch:.3}x",
+                patch.id
+            );
+        }
+    }
+}
