@@ -3,7 +3,7 @@
 //! [`poll_flattening`] stores the result ([`Flattened`] or [`FlattenFailed`]) on the entity and
 //! writes a [`FlattenFinished`] message. Nothing waits for a task: the frame goes on.
 
-use crate::flatten::{FlatPatch, FlattenOptions, extract_patch, flatten};
+use crate::flatten::{FlatPatch, FlattenError, FlattenOptions, extract_patch, flatten};
 use crate::mesh::TriMesh;
 use crate::segment::{PatchId, Segmentation};
 use bevy::app::{App, Plugin, Update};
@@ -55,7 +55,7 @@ pub struct FlattenRequest(pub FlattenOptions);
 
 /// The flattening in flight.
 #[derive(Component)]
-pub struct FlattenTask(Task<Result<FlatPatch, String>>);
+pub struct FlattenTask(Task<Result<FlatPatch, FlattenError>>);
 
 /// Query filter: patch entities whose flattening is asked for or running.
 pub type StillFlattening = Or<(With<FlattenTask>, With<FlattenRequest>)>;
@@ -66,7 +66,12 @@ pub struct Flattened(pub FlatPatch);
 
 /// Why the patch could not be flattened.
 #[derive(Component, Clone, Debug)]
-pub struct FlattenFailed(pub String);
+pub struct FlattenFailed {
+    /// The reason, as the panel shows it.
+    pub reason: String,
+    /// The pattern would fold over itself: the patch is too curved, and cutting it helps.
+    pub folded: bool,
+}
 
 /// A patch's flattening finished, one way or the other.
 #[derive(Message, Clone, Debug)]
@@ -115,7 +120,7 @@ pub fn start_flattening(
     let pool = AsyncComputeTaskPool::get();
     for (entity, piece, request) in &requests {
         let (mesh, options) = (piece.mesh.clone(), request.0);
-        let task = pool.spawn(async move { flatten(&mesh, &options).map_err(|e| e.to_string()) });
+        let task = pool.spawn(async move { flatten(&mesh, &options) });
         commands
             .entity(entity)
             .remove::<FlattenRequest>()
@@ -142,11 +147,14 @@ pub fn poll_flattening(
                     .insert(Flattened(flat));
                 None
             }
-            Err(message) => {
-                entity_commands
-                    .remove::<Flattened>()
-                    .insert(FlattenFailed(message.clone()));
-                Some(message)
+            Err(why) => {
+                let reason = why.to_string();
+                let folded = matches!(why, FlattenError::Unsewable { .. });
+                entity_commands.remove::<Flattened>().insert(FlattenFailed {
+                    reason: reason.clone(),
+                    folded,
+                });
+                Some(reason)
             }
         };
         finished.write(FlattenFinished {

@@ -525,11 +525,17 @@ fn too_curved(
     status: &FlattenStatus,
     splitting: bool,
 ) {
-    let curved: Vec<String> = status
+    let stretched = status
         .done
         .iter()
-        .filter(|(_, flat)| flat.report.too_curved())
+        .filter(|(_, flat)| flat.report.too_curved());
+    let folded = status
+        .folded
+        .iter()
+        .map(|piece| format!("{} (folds)", piece.patch.0));
+    let curved: Vec<String> = stretched
         .map(|(piece, flat)| format!("{} ({:.2}×)", piece.patch.0, flat.report.max_ratio))
+        .chain(folded)
         .collect();
     if curved.is_empty() {
         return;

@@ -106,15 +106,16 @@ pub struct FlattenStatus<'a> {
     pub running: usize,
     /// Patches that failed, with the reason.
     pub failed: Vec<(&'a PatchPiece, &'a str)>,
+    /// Those of them whose pattern would fold over itself (too curved: cutting helps).
+    pub folded: Vec<&'a PatchPiece>,
 }
 
 impl FlattenStatus<'_> {
-    /// How many finished patterns are too curved.
+    /// How many patches are too curved: finished patterns past the stretch limit, and
+    /// patterns refused as folding over themselves.
     pub fn too_curved(&self) -> usize {
-        self.done
-            .iter()
-            .filter(|(_, f)| f.report.too_curved())
-            .count()
+        let stretched = self.done.iter().filter(|(_, f)| f.report.too_curved());
+        stretched.count() + self.folded.len()
     }
 
     /// The smallest 2D/3D edge ratio over the finished patterns (infinite when there are none).
@@ -145,6 +146,7 @@ pub fn status<'a>(pieces: &'a PieceQuery) -> FlattenStatus<'a> {
         done: Vec::new(),
         running: 0,
         failed: Vec::new(),
+        folded: Vec::new(),
     };
     for (piece, flat, failed, task, request) in pieces {
         if task || request {
@@ -152,7 +154,10 @@ pub fn status<'a>(pieces: &'a PieceQuery) -> FlattenStatus<'a> {
         } else if let Some(flat) = flat {
             status.done.push((piece, &flat.0));
         } else if let Some(failed) = failed {
-            status.failed.push((piece, &failed.0));
+            status.failed.push((piece, &failed.reason));
+            if failed.folded {
+                status.folded.push(piece);
+            }
         }
     }
     status.done.sort_by_key(|(p, _)| p.patch);

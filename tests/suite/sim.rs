@@ -123,8 +123,45 @@ fn a_patch_that_is_not_a_disk_gets_its_reason() {
         assert!(message.error.as_deref().unwrap().contains(reason));
         let e = app.world().entity(entity);
         assert!(e.get::<Flattened>().is_none());
-        assert!(e.get::<FlattenFailed>().unwrap().0.contains(reason));
+        let failed = e.get::<FlattenFailed>().unwrap();
+        assert!(failed.reason.contains(reason));
+        assert!(
+            !failed.folded,
+            "{reason} is not a pattern folding over itself"
+        );
     }
+}
+
+#[test]
+fn a_pattern_that_would_fold_is_refused_as_folded_so_the_window_offers_split() {
+    // A cone draped in one patch: its shrink-free pattern would turn triangles over.
+    let cover = cover_of(&cone_points(40.0, 120.0, 48), CoverKind::Draping);
+    let auto = AutoOptions {
+        patches: 1,
+        ..Default::default()
+    };
+    let segmentation = auto_segment(&cover, &auto).unwrap();
+    let mut app = app();
+    let entities = {
+        let world = app.world_mut();
+        let mut commands = world.commands();
+        let entities = spawn_patches(
+            &mut commands,
+            &cover,
+            &segmentation,
+            FlattenOptions::default(),
+        );
+        world.flush();
+        entities
+    };
+    run_until(&mut app, entities.len());
+    let failed = app
+        .world()
+        .entity(entities[0])
+        .get::<FlattenFailed>()
+        .expect("refused");
+    assert!(failed.folded, "{}", failed.reason);
+    assert!(failed.reason.contains("turned over"), "{}", failed.reason);
 }
 
 /// An app whose every update runs exactly one `FixedUpdate` tick.
