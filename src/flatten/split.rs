@@ -125,11 +125,7 @@ fn worst_stretch(
     id: PatchId,
     options: &FlattenOptions,
 ) -> Result<f64, FlattenError> {
-    let patch = segmentation
-        .patches(cover)
-        .into_iter()
-        .find(|p| p.id == id)
-        .ok_or(FlattenError::Empty)?;
+    let patch = segmentation.patch(cover, id).ok_or(FlattenError::Empty)?;
     let (mesh, _) = extract_patch(cover, &patch);
     match flatten(&mesh, options) {
         Ok(flat) => Ok(flat.report.max_ratio),
@@ -148,10 +144,7 @@ fn try_cut(
     before: f64,
     options: &FlattenOptions,
 ) -> Option<(Segmentation, PatchId, [f64; 2])> {
-    let patch = segmentation
-        .patches(cover)
-        .into_iter()
-        .find(|p| p.id == id)?;
+    let patch = segmentation.patch(cover, id)?;
     let (mesh, global) = extract_patch(cover, &patch);
     let seam: HashSet<[u32; 2]> = curved_seam(&Disk::new(&mesh).ok()?)?
         .into_iter()

@@ -120,23 +120,35 @@ impl Segmentation {
         }
         faces
             .into_iter()
-            .map(|(id, faces)| {
-                let mut vertices: Vec<u32> =
-                    faces.iter().flat_map(|&f| mesh.faces[f as usize]).collect();
-                vertices.sort_unstable();
-                vertices.dedup();
-                let area_mm2 = faces
-                    .iter()
-                    .map(|&f| triangle_area(mesh.triangle(f as usize)))
-                    .sum();
-                Patch {
-                    id,
-                    faces,
-                    vertices: vertices.len(),
-                    area_mm2,
-                }
-            })
+            .map(|(id, faces)| Patch::new(mesh, id, faces))
             .collect()
+    }
+
+    /// The patch `id` alone (one pass over the labels, not every patch), if it has faces.
+    pub fn patch(&self, mesh: &TriMesh, id: PatchId) -> Option<Patch> {
+        let faces: Vec<u32> = (0..self.labels.len() as u32)
+            .filter(|&f| self.labels[f as usize] == id)
+            .collect();
+        (!faces.is_empty()).then(|| Patch::new(mesh, id, faces))
+    }
+}
+
+impl Patch {
+    /// The patch `id` made of `faces` (ascending) of `mesh`, with its counts and area.
+    fn new(mesh: &TriMesh, id: PatchId, faces: Vec<u32>) -> Patch {
+        let mut vertices: Vec<u32> = faces.iter().flat_map(|&f| mesh.faces[f as usize]).collect();
+        vertices.sort_unstable();
+        vertices.dedup();
+        let area_mm2 = faces
+            .iter()
+            .map(|&f| triangle_area(mesh.triangle(f as usize)))
+            .sum();
+        Patch {
+            id,
+            faces,
+            vertices: vertices.len(),
+            area_mm2,
+        }
     }
 }
 
