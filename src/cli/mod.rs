@@ -273,8 +273,16 @@ pub struct FlattenArgs {
     method: Method,
     /// A patch whose pattern stretches some edge past this many times its 3D length is
     /// reported as too curved to flatten well (above 1).
-    #[arg(long, default_value_t = DEFAULT_STRETCH_LIMIT)]
+    #[arg(long, default_value_t = DEFAULT_STRETCH_LIMIT, value_parser = stretch_limit)]
     stretch_limit: f64,
+}
+
+/// A stretch limit as `--stretch-limit` takes it: a number above 1, said once, not per patch.
+fn stretch_limit(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(limit) if limit > 1.0 && limit.is_finite() => Ok(limit),
+        _ => Err(format!("stretch limit {text} is not a number above 1")),
+    }
 }
 
 impl FlattenArgs {
