@@ -12,6 +12,7 @@ use crate::cover::{CoverGeometry, CoverKind, CoverParams, StageTimings, metrics}
 use crate::flatten::{FlattenOptions, FlattenReport};
 use crate::mesh::io::{Format, LoadOptions, Model, Unit};
 use crate::mesh::parry_bridge::Surface;
+use crate::pattern::printed::FloorCheck;
 use crate::pattern::{Pattern, PatternOptions, SeamMatch};
 use crate::segment::auto::AutoOptions;
 use crate::segment::symmetry::Mirror;
@@ -241,6 +242,10 @@ pub struct UncoverReport {
     /// See `hole_mm`.
     #[serde(default)]
     pub girth_mm: f32,
+    /// The pieces the test sewed (as they will be cut, smoothing and hand edits included)
+    /// against the shrink-free floor: every edge and run that falls below it.
+    #[serde(default)]
+    pub floor_check: FloorCheck,
 }
 
 impl UncoverReport {
@@ -261,11 +266,19 @@ impl UncoverReport {
             largest_strain: 0.0,
             hole_mm: 0.0,
             girth_mm: 0.0,
+            floor_check: FloorCheck::default(),
         }
     }
 
-    /// The report of a finished test that accepted strains up to `strain_limit`.
-    pub fn new(test: &Uncover, opening: &[OpenSeam], strain_limit: f32, ms: f64) -> Self {
+    /// The report of a finished test that accepted strains up to `strain_limit`, on pieces
+    /// whose floor check is `floor_check`.
+    pub fn new(
+        test: &Uncover,
+        opening: &[OpenSeam],
+        strain_limit: f32,
+        ms: f64,
+        floor_check: FloorCheck,
+    ) -> Self {
         let verdict = test.verdict;
         UncoverReport {
             verdict: verdict.map_or("unfinished", |v| v.name()).to_string(),
@@ -285,6 +298,7 @@ impl UncoverReport {
             largest_strain: test.strain_history.iter().copied().fold(0.0, f32::max),
             hole_mm: test.hole_mm,
             girth_mm: test.girth_mm,
+            floor_check,
         }
     }
 }

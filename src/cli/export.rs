@@ -55,6 +55,8 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
         &options,
     )
     .with_context(|| format!("{}", rebuilt.design_path.display()))?;
+    let printed = rebuilt.printed(&patterns, &opening, &options)?;
+    super::rebuilt::warn_below_floor(&printed.check);
     let pages = match format {
         ExportFormat::Dxf => {
             let bytes = pattern::dxf::to_dxf(&pattern)

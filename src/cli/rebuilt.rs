@@ -83,6 +83,26 @@ impl Rebuilt {
             .map_err(|e| anyhow::anyhow!("{}: --open: {e}", self.design_path.display()))
     }
 
+    /// The patterns as the design's pattern options print them with `opening` as hems
+    /// (smoothing and hand edits included), checked against its floor: what the uncovering
+    /// test sews and what `export` writes.
+    pub(super) fn printed(
+        &self,
+        patterns: &coverwright::flatten::Patterns,
+        opening: &Opening,
+        options: &coverwright::pattern::PatternOptions,
+    ) -> Result<coverwright::pattern::printed::Printed> {
+        coverwright::pattern::printed::printed(
+            &self.geometry.target,
+            patterns,
+            &self.seams,
+            &opening.edges,
+            options,
+            self.design.flatten.min_ratio,
+        )
+        .with_context(|| format!("{}", self.design_path.display()))
+    }
+
     /// Every patch flattened with the design's options.
     pub(super) fn patterns(&self) -> Result<coverwright::flatten::Patterns> {
         flatten_patches(
@@ -91,5 +111,15 @@ impl Rebuilt {
             &self.design.flatten,
         )
         .with_context(|| format!("{}", self.design_path.display()))
+    }
+}
+
+/// Warns, one line per piece, where smoothing or a hand edit took the printed pattern below
+/// the floor (the test sews those pieces as they are).
+pub(super) fn warn_below_floor(check: &coverwright::pattern::printed::FloorCheck) {
+    for line in check.lines() {
+        eprintln!(
+            "warning: the printed {line}: smoothing or a hand edit made it shorter than the cover allows"
+        );
     }
 }

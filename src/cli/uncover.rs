@@ -59,8 +59,10 @@ pub(super) fn uncover(
         return write_json(report_path, &report)
             .with_context(|| format!("{}: cannot write", report_path.display()));
     }
-    let patterns = rebuilt.patterns()?;
-    let cloth = Cloth::from_patterns(&geometry.target, &patterns)
+    // The cloth is sewn from the pieces as they will be cut, the opening as hems.
+    let printed = rebuilt.printed(&rebuilt.patterns()?, &opening, &design.pattern)?;
+    super::rebuilt::warn_below_floor(&printed.check);
+    let cloth = Cloth::from_patterns(&geometry.target, &printed.patterns)
         .with_context(|| format!("{}", design_path.display()))?;
     let started = Instant::now();
     let test = match video {
@@ -80,7 +82,7 @@ pub(super) fn uncover(
     };
     let ms = started.elapsed().as_secs_f64() * 1000.0;
     let limit = design.uncover.strain_limit(&design.relax);
-    let report = UncoverReport::new(&test, open, limit, ms);
+    let report = UncoverReport::new(&test, open, limit, ms, printed.check);
     write_json(report_path, &report)
         .with_context(|| format!("{}: cannot write", report_path.display()))?;
     design.save(design_path)?;

@@ -14,6 +14,7 @@ pub mod grain;
 pub mod layout;
 pub mod nest;
 pub mod pdf;
+pub mod printed;
 pub mod smooth;
 pub mod svg;
 
@@ -542,6 +543,61 @@ fn make(
             options.nest_seconds
         )));
     }
+    let (mut pieces, uprights) = traced(cover, patterns, seams, opening, options)?;
+    for piece in &mut pieces {
+        piece.cut = cut_line(&piece.stitch, options.seam_allowance_mm);
+    }
+    let lengths_3d: HashMap<SeamId, f64> =
+        seams.iter().map(|s| (s.id, s.length_mm as f64)).collect();
+    for piece in &mut pieces {
+        add_notches(piece, &lengths_3d, options);
+    }
+    let (sheet_mm, nesting) = match like {
+        Some(like) => (layout::keep(&mut pieces, like, options.gap_mm), None),
+        None => layout::lay_out(&mut pieces, &uprights, options, progress)?,
+    };
+    pieces
+        .iter_mut()
+        .for_each(|piece| add_labels(piece, &options.title));
+    let cut_area: f64 = pieces.iter().map(|p| polygon_area(&p.cut)).sum();
+    let utilisation = cut_area / (sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
+    let matches = match_seams(&pieces, seams);
+    mark_easing(&mut pieces, seams, &matches);
+    let title_block = title_block(&options.title, options, sheet_mm, pieces.len());
+    Ok(Pattern {
+        pieces,
+        sheet_mm,
+        utilisation,
+        seams: matches,
+        title_block,
+        nesting,
+    })
+}
+
+/// The pieces' stitch lines as they will be cut, in each piece's own frame (the flattened
+/// patch's, mirrored where the flattening mirrored the patch; not laid out): traced from the
+/// patterns, smoothed, edited by hand, their runs measured. No cut lines, notches or labels.
+/// What the cloth of the uncovering test is sewn from ([`printed::as_printed`]), so that the
+/// test judges the pieces that will be cut.
+pub fn outlines(
+    cover: &TriMesh,
+    patterns: &Patterns,
+    seams: &[Seam],
+    opening: &BTreeSet<[u32; 2]>,
+    options: &PatternOptions,
+) -> Result<Vec<Piece>, PatternError> {
+    traced(cover, patterns, seams, opening, options).map(|(pieces, _)| pieces)
+}
+
+/// [`outlines`], and each piece's upright angle (measured before the hand edits, so an edit
+/// does not turn the piece in the layout).
+fn traced(
+    cover: &TriMesh,
+    patterns: &Patterns,
+    seams: &[Seam],
+    opening: &BTreeSet<[u32; 2]>,
+    options: &PatternOptions,
+) -> Result<(Vec<Piece>, Vec<f64>), PatternError> {
     let seam_of: HashMap<[u32; 2], &Seam> = seams
         .iter()
         .flat_map(|s| s.edges.iter().map(move |&[a, b]| (sorted_edge(a, b), s)))
@@ -606,33 +662,8 @@ fn make(
         for run in &mut piece.runs {
             run.length_mm = run_length(&piece.stitch, run);
         }
-        piece.cut = cut_line(&piece.stitch, options.seam_allowance_mm);
     }
-    let lengths_3d: HashMap<SeamId, f64> =
-        seams.iter().map(|s| (s.id, s.length_mm as f64)).collect();
-    for piece in &mut pieces {
-        add_notches(piece, &lengths_3d, options);
-    }
-    let (sheet_mm, nesting) = match like {
-        Some(like) => (layout::keep(&mut pieces, like, options.gap_mm), None),
-        None => layout::lay_out(&mut pieces, &uprights, options, progress)?,
-    };
-    pieces
-        .iter_mut()
-        .for_each(|piece| add_labels(piece, &options.title));
-    let cut_area: f64 = pieces.iter().map(|p| polygon_area(&p.cut)).sum();
-    let utilisation = cut_area / (sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
-    let matches = match_seams(&pieces, seams);
-    mark_easing(&mut pieces, seams, &matches);
-    let title_block = title_block(&options.title, options, sheet_mm, pieces.len());
-    Ok(Pattern {
-        pieces,
-        sheet_mm,
-        utilisation,
-        seams: matches,
-        title_block,
-        nesting,
-    })
+    Ok((pieces, uprights))
 }
 
 /// The title block's lines: the design, its cover, the fabric it needs (width, and length

@@ -46,16 +46,24 @@ fn smooth_run(piece: &mut Piece, index: usize, passes: usize) {
     }
 }
 
-/// `passes` Laplacian passes over the inner points of a polyline, its ends held.
-pub fn smooth_points(points: &mut [DVec2], passes: usize) {
+/// `passes` Laplacian passes over the inner points of a polyline, its ends held: on the
+/// pattern (2D) and, for the reference the printed pattern is checked against, on the cover
+/// (3D).
+pub fn smooth_points<T>(points: &mut [T], passes: usize)
+where
+    T: Copy
+        + std::ops::Add<Output = T>
+        + std::ops::Sub<Output = T>
+        + std::ops::Mul<f64, Output = T>,
+{
     if points.len() < 3 {
         return;
     }
     for _ in 0..passes {
         let before = points.to_vec();
         for k in 1..points.len() - 1 {
-            let middle = 0.5 * (before[k - 1] + before[k + 1]);
-            points[k] = before[k] + LAMBDA * (middle - before[k]);
+            let middle = (before[k - 1] + before[k + 1]) * 0.5;
+            points[k] = before[k] + (middle - before[k]) * LAMBDA;
         }
     }
 }

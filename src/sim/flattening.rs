@@ -181,3 +181,38 @@ pub fn sew_pieces<'a>(
     }
     crate::cloth::Cloth::sewn(cover, &sewn).ok()
 }
+
+/// The sewn cloth of `cover` from the pieces as they will be cut: the flattened patch entities'
+/// patterns (of the patches `patches`), carried onto the outlines the pattern `options` print
+/// with `opening` as hems (smoothing and hand edits included), so the uncovering test judges
+/// what gets cut; and those pieces against the floor `floor`. `None` until every patch has
+/// its pattern; an error when the outlines cannot be made or the pieces do not fit the cover.
+pub fn sew_printed<'a>(
+    cover: &TriMesh,
+    patches: &[crate::segment::Patch],
+    pieces: impl IntoIterator<Item = (&'a PatchPiece, Option<&'a Flattened>)>,
+    seams: &[crate::segment::Seam],
+    opening: &std::collections::BTreeSet<[u32; 2]>,
+    options: &crate::pattern::PatternOptions,
+    floor: f64,
+) -> Option<Result<(crate::cloth::Cloth, crate::pattern::printed::FloorCheck), String>> {
+    let mut patterns = crate::flatten::Patterns {
+        patches: Vec::new(),
+        meshes: Vec::new(),
+        flats: Vec::new(),
+    };
+    for (piece, flat) in pieces {
+        let patch = patches.iter().find(|p| p.id == piece.patch)?;
+        patterns.patches.push(patch.clone());
+        patterns.meshes.push(piece.mesh.clone());
+        patterns.flats.push(flat?.0.clone());
+    }
+    let made = crate::pattern::printed::printed(cover, &patterns, seams, opening, options, floor)
+        .map_err(|e| e.to_string())
+        .and_then(|printed| {
+            crate::cloth::Cloth::from_patterns(cover, &printed.patterns)
+                .map(|cloth| (cloth, printed.check))
+                .map_err(|e| e.to_string())
+        });
+    Some(made)
+}

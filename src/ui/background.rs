@@ -8,12 +8,16 @@
 use super::Workspace;
 use super::opening::OpeningPanel;
 use super::preview::PreviewSync;
+use super::print::PrintView;
 use crate::cloth::opening::OpenSeam;
 use crate::cloth::relax::RelaxParams;
 use crate::cloth::uncover::{UncoverParams, Verdict, test_cover};
 use crate::cover::CoverKind;
+use crate::pattern::PatternOptions;
+use crate::pattern::edit::OutlineEdit;
+use crate::pattern::printed::FloorCheck;
 use crate::sim::cloth::RelaxSettings;
-use crate::sim::flattening::{Flattened, PatchPiece, StillFlattening, sew_pieces};
+use crate::sim::flattening::{Flattened, PatchPiece, StillFlattening, sew_printed};
 use crate::sim::uncover::{PREVIEW_TICKS, UncoverSettings};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
@@ -40,13 +44,19 @@ pub struct TestInputs {
     params: UncoverParams,
     /// The relaxation's parameters.
     relaxation: RelaxParams,
+    /// The pattern's smoothing passes and hand edits: the cloth is sewn from the pieces as
+    /// they will be cut.
+    outlines: (usize, Vec<OutlineEdit>),
+    /// The floor the printed pieces are checked against.
+    floor: f64,
 }
 
 /// What a finished background test found.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Finding {
-    /// Its verdict and the iterations it took.
-    Verdict(Verdict, usize),
+    /// Its verdict and the iterations it took, and the printed pieces it sewed against the
+    /// floor.
+    Verdict(Verdict, usize, FloorCheck),
     /// Why it could not run.
     Failed(String),
 }
@@ -152,6 +162,7 @@ pub fn run_background_test(
     sync: Res<PreviewSync>,
     relax: Res<RelaxSettings>,
     uncover: Res<UncoverSettings>,
+    print: Res<PrintView>,
     pieces: Pieces,
     mut background: ResMut<BackgroundTest>,
 ) {
@@ -176,6 +187,8 @@ pub fn run_background_test(
         open: panel.open.clone(),
         params: uncover.0,
         relaxation: relax.0,
+        outlines: (print.options.smoothing, print.options.outline_edits.clone()),
+        floor: workspace.flatten.min_ratio,
     });
     let now = time.elapsed_secs_f64();
     background.observe(inputs, now);
@@ -185,19 +198,39 @@ pub fn run_background_test(
     let Some(geometry) = &workspace.geometry else {
         return;
     };
-    let opening = panel.opening(&geometry.target.positions);
-    let cloth = sew_pieces(&geometry.target, pieces.pieces.iter());
-    let (opening, cloth) = match (opening, cloth) {
-        (Ok(opening), Some(cloth)) => (opening, cloth),
-        (Err(e), _) => {
+    let opening = match panel.opening(&geometry.target.positions) {
+        Ok(opening) => opening,
+        Err(e) => {
             background.latest = Some((inputs, Finding::Failed(e)));
             return;
         }
-        (_, None) => {
-            let why = "the patterns cannot be sewn into one cover".to_string();
+    };
+    let patches = match &workspace.segmentation {
+        Some(segmentation) => segmentation.patches(&geometry.target),
+        None => return,
+    };
+    let options = PatternOptions {
+        smoothing: inputs.outlines.0,
+        outline_edits: inputs.outlines.1.clone(),
+        ..PatternOptions::default()
+    };
+    let sewn = sew_printed(
+        &geometry.target,
+        &patches,
+        pieces.pieces.iter(),
+        &panel.seams,
+        &opening.edges,
+        &options,
+        inputs.floor,
+    );
+    let (cloth, check) = match sewn {
+        Some(Ok(sewn)) => sewn,
+        Some(Err(why)) => {
+            let why = format!("the patterns cannot be sewn into one cover: {why}");
             background.latest = Some((inputs, Finding::Failed(why)));
             return;
         }
+        None => return,
     };
     let guide = geometry.guide.mesh.clone();
     let (stop, iteration) = (
@@ -222,7 +255,7 @@ pub fn run_background_test(
         );
         match tested {
             Ok((test, _)) => match test.verdict {
-                Some(verdict) => Finding::Verdict(verdict, test.iterations()),
+                Some(verdict) => Finding::Verdict(verdict, test.iterations(), check),
                 None => Finding::Failed("stopped".into()),
             },
             Err(e) => Finding::Failed(format!("the uncovering test cannot run: {e}")),
@@ -257,10 +290,10 @@ pub fn background_line(ui: &mut egui::Ui, background: &mut BackgroundTest) {
                 ui.spinner();
                 ui.label(format!("testing: iteration {iteration}"));
             }
-            BackgroundStatus::Found(Finding::Verdict(Verdict::Success, n)) => {
+            BackgroundStatus::Found(Finding::Verdict(Verdict::Success, n, _)) => {
                 ui.colored_label(green, format!("comes out ({n} iterations)"));
             }
-            BackgroundStatus::Found(Finding::Verdict(Verdict::Stuck(reason), n)) => {
+            BackgroundStatus::Found(Finding::Verdict(Verdict::Stuck(reason), n, _)) => {
                 ui.colored_label(red, format!("stuck after {n} iterations: {reason}"));
             }
             BackgroundStatus::Found(Finding::Failed(why)) => {
@@ -268,4 +301,17 @@ pub fn background_line(ui: &mut egui::Ui, background: &mut BackgroundTest) {
             }
         }
     });
+    // The test sews the pieces as printed; say where they fall below the floor.
+    if let BackgroundStatus::Found(Finding::Verdict(_, _, check)) = background.status() {
+        for line in check.lines() {
+            ui.colored_label(
+                egui::Color32::from_rgb(255, 190, 90),
+                format!("printed {line}"),
+            )
+            .on_hover_text(
+                "The test sews the pieces as printed: smoothing or a hand edit made these \
+                     shorter than the cover allows",
+            );
+        }
+    }
 }

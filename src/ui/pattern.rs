@@ -10,7 +10,9 @@
 
 use super::Workspace;
 use super::opening::OpeningPanel;
-use super::print::{PointerInput, PrintView, draw_edits, draw_printed, print_header};
+use super::print::{
+    PointerInput, PrintView, draw_edits, draw_printed, draw_short_edges, print_header,
+};
 use super::scene::patch_colour;
 use crate::flatten::{FlatPatch, FlattenOptions};
 use crate::sim::flattening::{
@@ -218,6 +220,7 @@ pub fn pattern_window(
                         let (painter, _, screen, _) =
                             navigate_with(ui, &mut view, size, pattern.drawing_size(), true, grab);
                         draw_printed(&painter, pattern, screen.zoom, |p| screen.apply(p));
+                        draw_short_edges(&painter, pattern, &print, |p| screen.apply(p));
                         draw_edits(&painter, pattern, &print, |p| screen.apply(p));
                     }
                     Some(Err(error)) => {

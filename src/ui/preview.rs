@@ -3,9 +3,14 @@
 //! view shows it in place of C0. The panel tunes the relaxation live.
 
 use super::Workspace;
+use super::opening::OpeningPanel;
+use super::print::PrintView;
 use super::scene::{CoverSurface, CoverWireframe, SeamLines, lines, patch_mesh};
+use crate::pattern::PatternOptions;
 use crate::sim::cloth::{ClothStats, CoverMesh, HullCollider};
-use crate::sim::flattening::{FlattenFinished, Flattened, PatchPiece, StillFlattening, sew_pieces};
+use crate::sim::flattening::{
+    FlattenFinished, Flattened, PatchPiece, StillFlattening, sew_printed,
+};
 use crate::sim::uncover::Uncovering;
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
@@ -15,8 +20,9 @@ use bevy::prelude::*;
 pub struct PreviewSync {
     /// Bumped whenever a flattening finishes.
     patterns: u64,
-    /// The (segmentation generation, patterns) the current cloth was sewn from.
-    sewn: Option<(u64, u64)>,
+    /// What the current cloth was sewn from: the segmentation generation, the patterns', and
+    /// the pattern's smoothing and hand edits (the preview sews the pieces as printed).
+    sewn: Option<(u64, u64, Outlines)>,
     /// Set by the panel's reset button: sew anew from C0.
     pub restart: bool,
     /// Cloths sewn so far.
@@ -35,6 +41,9 @@ impl PreviewSync {
     }
 }
 
+/// The pattern's smoothing passes and hand edits: what the printed outlines depend on.
+type Outlines = (usize, Vec<crate::pattern::edit::OutlineEdit>);
+
 /// The patch entities, as the preview reads them.
 #[derive(SystemParam)]
 pub struct Patterns<'w, 's> {
@@ -52,6 +61,8 @@ pub fn sync_preview(
     mut commands: Commands,
     workspace: Res<Workspace>,
     mut sync: ResMut<PreviewSync>,
+    print: Res<PrintView>,
+    opening: Res<OpeningPanel>,
     mut patterns: Patterns,
     existing: PreviewEntities,
     mut stats: ResMut<ClothStats>,
@@ -64,8 +75,9 @@ pub fn sync_preview(
     if finished.read().count() > 0 {
         sync.patterns += 1;
     }
-    let wanted = (workspace.segmentation_generation, sync.patterns);
-    let current = workspace.preview && sync.sewn == Some(wanted) && !sync.restart;
+    let outlines = (print.options.smoothing, print.options.outline_edits.clone());
+    let wanted = (workspace.segmentation_generation, sync.patterns, outlines);
+    let current = workspace.preview && sync.sewn.as_ref() == Some(&wanted) && !sync.restart;
     if current {
         return;
     }
@@ -77,14 +89,29 @@ pub fn sync_preview(
     if !workspace.preview || !ready {
         return;
     }
-    let Some(geometry) = workspace
-        .geometry
-        .as_ref()
-        .filter(|_| workspace.segmentation.is_some())
+    let (Some(geometry), Some(segmentation)) = (&workspace.geometry, &workspace.segmentation)
     else {
         return;
     };
-    let Some(cloth) = sew_pieces(&geometry.target, pieces.iter()) else {
+    if !opening.follows(workspace.segmentation_generation) {
+        return; // the seams of these patches are not known yet
+    }
+    // The pieces as printed, before any opening is cut (the test hems it).
+    let options = PatternOptions {
+        smoothing: wanted.2.0,
+        outline_edits: wanted.2.1.clone(),
+        ..PatternOptions::default()
+    };
+    let sewn = sew_printed(
+        &geometry.target,
+        &segmentation.patches(&geometry.target),
+        pieces.iter(),
+        &opening.seams,
+        &Default::default(),
+        &options,
+        workspace.flatten.min_ratio,
+    );
+    let Some(Ok((cloth, _))) = sewn else {
         return;
     };
     let Ok(collider) = HullCollider::new(&geometry.guide.mesh) else {

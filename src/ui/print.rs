@@ -15,6 +15,7 @@ use crate::pattern::dxf::to_dxf;
 use crate::pattern::edit::{OutlineChange, add_edit};
 use crate::pattern::grain::{GrainRule, GrainSetting, snap};
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
+use crate::pattern::printed::{FloorCheck, printed};
 use crate::pattern::{
     Ink, Pattern, PatternOptions, Piece, Placement, build, build_in_place, on_a_wide_enough_sheet,
     to_geo,
@@ -65,6 +66,8 @@ pub struct PrintView {
     derived: Title,
     /// What the last successful export was made from.
     exported: Option<Key>,
+    /// The pieces as they will be cut against the floor, for the cached pattern.
+    floor_check: Option<FloorCheck>,
 }
 
 /// What a pattern is made from (the last: whether it keeps a frozen layout).
@@ -88,6 +91,7 @@ impl PrintView {
             steering: None,
             derived: Title::default(),
             exported: None,
+            floor_check: None,
         }
     }
 }
@@ -168,6 +172,10 @@ impl PrintView {
         let made = on_a_wide_enough_sheet(&mut self.options, make);
         key.3 = self.options.clone();
         let made = Arc::new(made.map_err(|e| e.to_string()));
+        let floor = workspace.flatten.min_ratio;
+        self.floor_check = printed(cover, &patterns, seams, &key.2, &self.options, floor)
+            .ok()
+            .map(|p| p.check);
         let nested = self.frozen.is_some() || self.options.nest_seconds <= 0.0;
         self.cache = Some((key, made.clone(), nested));
         self.nesting = None;
@@ -622,8 +630,46 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
             pattern.seams.len()
         ));
     }
+    if let Some(check) = &print.floor_check {
+        for line in check.lines() {
+            ui.colored_label(SHORT, format!("{line}: shorter than the cover allows"))
+                .on_hover_text(
+                    "Smoothing or a hand edit took these below the floor (drawn in red on the \
+                     stitch line); the uncovering test sews the pieces as they are",
+                );
+        }
+    }
     if let Some(message) = &print.message {
         ui.small(message);
+    }
+}
+
+/// The colour of what falls below the floor on the printed pattern.
+const SHORT: egui::Color32 = egui::Color32::from_rgb(220, 40, 40);
+
+/// Draws over the stitch lines, in red, every printed edge that falls below the floor.
+pub fn draw_short_edges(
+    painter: &egui::Painter,
+    pattern: &Pattern,
+    print: &PrintView,
+    to_screen: impl Fn(DVec2) -> egui::Pos2,
+) {
+    let Some(check) = &print.floor_check else {
+        return;
+    };
+    for short in &check.short_edges {
+        let Some(piece) = pattern.pieces.iter().find(|p| p.patch == short.patch) else {
+            continue;
+        };
+        let n = piece.vertices.len();
+        let along = (0..n).find(|&i| {
+            crate::mesh::sorted_edge(piece.vertices[i], piece.vertices[(i + 1) % n])
+                == short.vertices
+        });
+        if let Some(i) = along {
+            let ends = [piece.stitch[i], piece.stitch[(i + 1) % n]].map(&to_screen);
+            painter.line_segment(ends, egui::Stroke::new(3.0, SHORT));
+        }
     }
 }
 

@@ -83,7 +83,7 @@ pub fn own_conditions(f: &StepFacts) -> [Own; 7] {
         _ if draping => Own::Skipped,
         BackgroundStatus::Idle => Own::Absent,
         BackgroundStatus::Waiting | BackgroundStatus::Testing(_) => Own::Running,
-        BackgroundStatus::Found(Finding::Verdict(Verdict::Success, _)) => Own::Done,
+        BackgroundStatus::Found(Finding::Verdict(Verdict::Success, ..)) => Own::Done,
         BackgroundStatus::Found(_) => Own::Failed,
     };
     let export = f.print.export_condition(w, f.flat.done.len(), f.opening);

@@ -2,6 +2,7 @@
 //! never a panic), `info`, and `design` with the files it writes.
 
 use crate::common::temp_dir;
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -568,8 +569,8 @@ fn uncover_tells_a_large_opening_from_a_slit() {
         coverwright(&args)
     };
     let large = dir.join("large.json");
-    let out = run(&around, &large);
-    assert!(out.status.success(), "{}", stderr(&out));
+    let out_large = run(&around, &large);
+    assert!(out_large.status.success(), "{}", stderr(&out_large));
     let large = read_json(&large);
     assert_eq!(large["verdict"], "success", "{large}");
     let slit = dir.join("slit.json");
@@ -596,6 +597,41 @@ fn uncover_tells_a_large_opening_from_a_slit() {
     let saved = coverwright::project::Design::open(&design_dir.join("design.json")).unwrap();
     assert_eq!(saved.opening.len(), 1);
     assert_eq!(saved.opening[0].fraction, 0.1);
+    // The test sews the pieces as printed: where the default smoothing takes them below the
+    // floor, the report lists the edges and the CLI warns, naming each such piece; with no
+    // smoothing the flattened pieces meet the floor and nothing is said.
+    let short: BTreeSet<u64> = ["short_edges", "short_runs"]
+        .iter()
+        .flat_map(|k| large["floor_check"][k].as_array().unwrap().clone())
+        .map(|e| e["patch"].as_u64().unwrap())
+        .collect();
+    assert_eq!(large["floor_check"]["floor"], 0.94, "{large}");
+    assert!(
+        !short.is_empty(),
+        "the default smoothing leaves no edge short: {large}"
+    );
+    let warned: BTreeSet<u64> = stderr(&out_large)
+        .lines()
+        .filter_map(|l| l.split_once("(patch ").and_then(|(_, r)| r.split_once(')')))
+        .map(|(p, _)| p.parse().unwrap())
+        .collect();
+    assert_eq!(short, warned, "{}", stderr(&out_large));
+    let design_path = design_dir.join("design.json");
+    let mut unsmoothed = coverwright::project::Design::open(&design_path).unwrap();
+    unsmoothed.pattern.smoothing = 0;
+    unsmoothed.save(&design_path).unwrap();
+    let plain = dir.join("plain.json");
+    let out = run(&around, &plain);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!stderr(&out).contains("printed piece"), "{}", stderr(&out));
+    let plain = read_json(&plain);
+    for key in ["short_edges", "short_runs"] {
+        assert_eq!(
+            plain["floor_check"][key].as_array().unwrap().len(),
+            0,
+            "{plain}"
+        );
+    }
     // Bad openings and folders: one line naming the problem, exit 2.
     for (args, expected) in [
         (vec!["uncover", design, "--open", "99"], "no seam 99"),

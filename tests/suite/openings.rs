@@ -8,8 +8,10 @@ use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cloth::relax::{Contact, Hull, RelaxParams, relax_outside};
 use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, test_cover};
 use coverwright::cover::{self, CoverGeometry, CoverParams};
-use coverwright::flatten::{FlattenOptions, flatten_patches};
+use coverwright::flatten::{FlattenOptions, Patterns, flatten_patches};
 use coverwright::mesh::{TriMesh, sorted_edge};
+use coverwright::pattern::PatternOptions;
+use coverwright::pattern::printed::printed;
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, PatchId, Seam};
 use coverwright::sim::uncover::PREVIEW_TICKS;
@@ -24,8 +26,10 @@ pub struct Sewn {
     pub geometry: CoverGeometry,
     /// The seams between the automatic patches.
     pub seams: Vec<Seam>,
-    /// The cloth sewn from the flattened patches.
+    /// The cloth sewn from the flattened patches (before smoothing: see [`Sewn::cloth_for`]).
     pub cloth: Cloth,
+    /// The flattened patches.
+    pub patterns: Patterns,
     /// The patches by the mean height of their faces, highest first.
     pub by_height: Vec<PatchId>,
 }
@@ -51,6 +55,7 @@ pub fn sewn(points: &[Vec3]) -> Sewn {
         seams: segment::seams(&geometry.target, &segmentation),
         geometry,
         cloth,
+        patterns,
         by_height,
     }
 }
@@ -104,6 +109,24 @@ impl Sewn {
         }]
     }
 
+    /// The cloth users' tests sew for `opening`: the pieces as the pattern's defaults print
+    /// them (smoothed), the opening as hems.
+    pub fn cloth_for(&self, opening: &Opening) -> Cloth {
+        let target = &self.geometry.target;
+        let options = PatternOptions::default();
+        let floor = FlattenOptions::default().min_ratio;
+        let printed = printed(
+            target,
+            &self.patterns,
+            &self.seams,
+            &opening.edges,
+            &options,
+            floor,
+        )
+        .expect("the printed pattern");
+        Cloth::from_patterns(target, &printed.patterns).expect("sewn")
+    }
+
     /// The opening made of `open`.
     pub fn opening(&self, open: &[OpenSeam]) -> Opening {
         Opening::from_seams(&self.geometry.target.positions, &self.seams, open).expect("opening")
@@ -120,7 +143,7 @@ impl Sewn {
         let guide = &self.geometry.guide.mesh;
         let relaxation = RelaxParams::default();
         let run = test_cover(
-            self.cloth.clone(),
+            self.cloth_for(opening),
             guide,
             opening,
             PREVIEW_TICKS,
@@ -141,7 +164,7 @@ impl Sewn {
         let (params, relaxation) = (UncoverParams::default(), RelaxParams::default());
         let guide = &self.geometry.guide.mesh;
         let hull = Hull::new(guide).expect("G");
-        let (mut cloth, mut contact) = (self.cloth.clone(), Contact::default());
+        let (mut cloth, mut contact) = (self.cloth_for(opening), Contact::default());
         for _ in 0..PREVIEW_TICKS {
             relax_outside(&mut cloth, &relaxation, &hull, &mut contact);
         }

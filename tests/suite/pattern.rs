@@ -905,3 +905,157 @@ fn a_seam_split_by_a_partial_opening_still_bends_on_both_sides() {
         );
     }
 }
+
+/// The border edges of `cloth` (one face) as `[low, high]` cover vertices, with their rest
+/// lengths.
+fn border_rests(cloth: &coverwright::cloth::Cloth) -> HashMap<[u32; 2], f32> {
+    cloth
+        .edges
+        .iter()
+        .filter(|e| e.opposite[1] == u32::MAX || e.seam)
+        .map(|e| (e.vertices, e.rest))
+        .collect()
+}
+
+#[test]
+fn the_test_sews_the_pieces_as_printed_and_says_where_they_fall_below_the_floor() {
+    use coverwright::cloth::Cloth;
+    use coverwright::pattern::edit::{OutlineChange, OutlineEdit};
+    use coverwright::pattern::printed::printed;
+    let d = design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    );
+    let floor = FlattenOptions::default().min_ratio;
+    let none = BTreeSet::new();
+    // As users get it: the pattern's defaults (8 passes of smoothing).
+    let defaults = PatternOptions::default();
+    let made = printed(&d.cover, &d.patterns, &d.seams, &none, &defaults, floor).unwrap();
+    let cloth = Cloth::from_patterns(&d.cover, &made.patterns).unwrap();
+    // Every seam and hem edge of the sewn cloth rests at the printed stitch line's length
+    // (a seam at the shorter of its two sides), recomputed from the pieces `export` draws.
+    let pieces = pattern::outlines(&d.cover, &d.patterns, &d.seams, &none, &defaults).unwrap();
+    let mut printed_lengths: HashMap<[u32; 2], f64> = HashMap::new();
+    for piece in &pieces {
+        let n = piece.stitch.len();
+        for i in 0..n {
+            let key =
+                coverwright::mesh::sorted_edge(piece.vertices[i], piece.vertices[(i + 1) % n]);
+            let length = piece.stitch[i].distance(piece.stitch[(i + 1) % n]);
+            let shortest = printed_lengths.entry(key).or_insert(f64::INFINITY);
+            *shortest = shortest.min(length);
+        }
+    }
+    let rests = border_rests(&cloth);
+    assert_eq!(
+        rests.len(),
+        printed_lengths.len(),
+        "every stitch segment is a cloth edge"
+    );
+    for (edge, rest) in &rests {
+        let printed = printed_lengths[edge];
+        assert!(
+            (*rest as f64 - printed).abs() < 1e-3 * printed.max(1.0),
+            "edge {edge:?} rests at {rest} mm; its printed stitch line is {printed} mm"
+        );
+    }
+    // The flattened pieces themselves (no smoothing, no edits) meet the floor everywhere.
+    let plain = printed(&d.cover, &d.patterns, &d.seams, &none, &UNSMOOTHED, floor).unwrap();
+    assert!(plain.check.holds(), "unsmoothed: {:?}", plain.check.lines());
+    // Smoothing straightens zigzag seams without taking any run below the floor (the cover
+    // is smoothed alike for the comparison).
+    assert!(made.check.short_runs.is_empty(), "{:?}", made.check.lines());
+    // A stitch-line point of piece 0 pulled 12 mm into the piece (unsmoothed): the check names
+    // the piece, and each named edge is short, recomputed from the printed pattern and the
+    // cover.
+    let piece = &pieces[0];
+    let run = *piece
+        .runs
+        .iter()
+        .max_by(|a, b| a.length_mm.total_cmp(&b.length_mm))
+        .unwrap();
+    let n = piece.stitch.len();
+    let at = (run.from + (run.to - run.from) / 2) % n;
+    let ends = [run.from % n, run.to % n];
+    let chord = (piece.stitch[ends[1]] - piece.stitch[ends[0]]).normalize();
+    let inward = DVec2::new(-chord.y, chord.x);
+    let pulled = PatternOptions {
+        outline_edits: vec![OutlineEdit {
+            patch: piece.patch,
+            vertex: piece.vertices[at],
+            change: OutlineChange::Move(inward * 12.0),
+        }],
+        ..UNSMOOTHED
+    };
+    let edited = printed(&d.cover, &d.patterns, &d.seams, &none, &pulled, floor).unwrap();
+    let check = &edited.check;
+    assert!(
+        !check.short_edges.is_empty(),
+        "the pulled-in outline is not named"
+    );
+    assert!(check.short_edges.iter().any(|e| e.patch == piece.patch));
+    let named = format!("piece {} (patch {}):", piece.patch.0 + 1, piece.patch.0);
+    assert!(
+        check.lines().iter().any(|l| l.starts_with(&named)),
+        "{:?}",
+        check.lines()
+    );
+    for short in &check.short_edges {
+        let index = d
+            .patterns
+            .patches
+            .iter()
+            .position(|p| p.id == short.patch)
+            .unwrap();
+        let (_, global) = coverwright::flatten::extract_patch(&d.cover, &d.patterns.patches[index]);
+        let local = |g: u32| global.iter().position(|&v| v == g).unwrap();
+        let [a, b] = short.vertices.map(local);
+        let uv = &edited.patterns.flats[index].uv;
+        let [pa, pb] = short.vertices.map(|v| d.cover.positions[v as usize]);
+        let ratio = uv[a].distance(uv[b]) / pa.distance(pb) as f64;
+        assert!(
+            ratio < floor,
+            "edge {:?} is named short at {ratio}",
+            short.vertices
+        );
+    }
+    // A piece cut 10% too small all round: every run of it is named, at 0.9 of what it was.
+    let mut shrunk =
+        pattern::outlines(&d.cover, &d.patterns, &d.seams, &none, &UNSMOOTHED).unwrap();
+    let centre = shrunk[1].stitch.iter().sum::<DVec2>() / shrunk[1].stitch.len() as f64;
+    shrunk[1]
+        .stitch
+        .iter_mut()
+        .for_each(|p| *p = centre + (*p - centre) * 0.9);
+    let moved = pattern::printed::as_printed(&d.cover, &d.patterns, &shrunk).unwrap();
+    let check = pattern::printed::check_floor(&d.cover, &moved, &shrunk, floor, 0).unwrap();
+    let piece = &shrunk[1];
+    for run in &piece.runs {
+        let n = piece.vertices.len();
+        let on_cover: f64 = (run.from..run.to)
+            .map(|i| {
+                let [a, b] = [piece.vertices[i % n], piece.vertices[(i + 1) % n]];
+                d.cover.positions[a as usize].distance(d.cover.positions[b as usize]) as f64
+            })
+            .sum();
+        let printed: f64 = (run.from..run.to)
+            .map(|i| piece.stitch[i % n].distance(piece.stitch[(i + 1) % n]))
+            .sum();
+        let named = check
+            .short_runs
+            .iter()
+            .find(|r| r.patch == piece.patch && r.kind == run.kind)
+            .unwrap_or_else(|| panic!("run {:?} of the shrunk piece is not named", run.kind));
+        assert!(
+            (named.ratio - printed / on_cover).abs() < 1e-5,
+            "{} against {}",
+            named.ratio,
+            printed / on_cover
+        );
+        assert!(printed / on_cover < floor);
+    }
+    assert!(
+        check.short_runs.iter().all(|r| r.patch == piece.patch),
+        "only the shrunk piece"
+    );
+}

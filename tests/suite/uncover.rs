@@ -20,10 +20,11 @@ impl Sewn {
     /// The test as the window runs it (the headless ECS), to its verdict after `preview`
     /// relaxation ticks.
     fn test(&self, open: &[OpenSeam], preview: usize) -> (Uncover, Cloth) {
+        let opening = self.opening(open);
         run_headless(
-            self.cloth.clone(),
+            self.cloth_for(&opening),
             &self.geometry.guide.mesh,
-            self.opening(open),
+            opening,
             preview,
             UncoverParams::default(),
             RelaxParams::default(),
@@ -33,10 +34,11 @@ impl Sewn {
 
     /// The plain function, run to its verdict after `preview` relaxation ticks.
     fn plain(&self, open: &[OpenSeam], preview: usize) -> (Uncover, Cloth) {
+        let opening = self.opening(open);
         test_cover(
-            self.cloth.clone(),
+            self.cloth_for(&opening),
             &self.geometry.guide.mesh,
-            &self.opening(open),
+            &opening,
             preview,
             &UncoverParams::default(),
             &RelaxParams::default(),
