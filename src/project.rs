@@ -243,9 +243,10 @@ pub struct UncoverReport {
     #[serde(default)]
     pub girth_mm: f32,
     /// The pieces the test sewed (as they will be cut, smoothing and hand edits included)
-    /// against the shrink-free floor: every edge and run that falls below it.
+    /// against the shrink-free floor: every edge and run that falls below it (none where no
+    /// test ran).
     #[serde(default)]
-    pub floor_check: FloorCheck,
+    pub floor_check: Option<FloorCheck>,
 }
 
 impl UncoverReport {
@@ -266,7 +267,7 @@ impl UncoverReport {
             largest_strain: 0.0,
             hole_mm: 0.0,
             girth_mm: 0.0,
-            floor_check: FloorCheck::default(),
+            floor_check: None,
         }
     }
 
@@ -298,7 +299,7 @@ impl UncoverReport {
             largest_strain: test.strain_history.iter().copied().fold(0.0, f32::max),
             hole_mm: test.hole_mm,
             girth_mm: test.girth_mm,
-            floor_check,
+            floor_check: Some(floor_check),
         }
     }
 }

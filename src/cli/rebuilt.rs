@@ -85,7 +85,7 @@ impl Rebuilt {
 
     /// The patterns as the design's pattern options print them with `opening` as hems
     /// (smoothing and hand edits included), checked against its floor: what the uncovering
-    /// test sews and what `export` writes.
+    /// test sews, and what `uncover` and `export` check.
     pub(super) fn printed(
         &self,
         patterns: &coverwright::flatten::Patterns,
@@ -119,7 +119,8 @@ impl Rebuilt {
 pub(super) fn warn_below_floor(check: &coverwright::pattern::printed::FloorCheck) {
     for line in check.lines() {
         eprintln!(
-            "warning: the printed {line}: smoothing or a hand edit made it shorter than the cover allows"
+            "warning: the printed {line}: {}",
+            coverwright::pattern::printed::TOO_SHORT
         );
     }
 }

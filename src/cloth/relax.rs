@@ -1,7 +1,9 @@
 //! Relaxation, after Igarashi and Hughes 2002 as the paper uses it: a few position-based
 //! passes per tick that pull stretched edges back (softly, then hard past `max_stretch`), let
-//! edges shorten freely (the cloth wrinkles instead), keep each triangle close to its rest shape,
-//! and flatten folds between neighbouring triangles except along seams. [`Hull::push_out`]
+//! edges shorten freely by up to `max_shrink` (the cloth wrinkles instead) and push back past it
+//! (the paper's relaxation resists excessive shrinkage as it does elongation: bunched cloth
+//! would otherwise collapse to triangles of no area), keep each triangle close to its rest
+//! shape, and flatten folds between neighbouring triangles except along seams. [`Hull::push_out`]
 //! then pushes every vertex that entered the hull back onto its surface ([`relax_outside`]
 //! does so after every pass).
 
@@ -22,6 +24,10 @@ pub struct RelaxParams {
     pub stiffness: f32,
     /// The most an edge may stretch (0.05: 5% past its rest length); enforced hard.
     pub max_stretch: f32,
+    /// How far an edge may shorten freely (0.7: to 30% of its rest length, as cloth bunches
+    /// into wrinkles finer than the mesh); past it the edge pushes back softly, and a
+    /// triangle's rest shape shrinks no further than that.
+    pub max_shrink: f32,
     /// Pull of each triangle toward its rest shape, 0 to 1.
     pub shape: f32,
     /// Pull of neighbouring triangles toward a flat fold, 0 to 1 (none along seams).
@@ -34,6 +40,7 @@ impl RelaxParams {
         iterations: 4,
         stiffness: 0.5,
         max_stretch: 0.05,
+        max_shrink: MAX_SHRINK,
         shape: 0.2,
         bending: 0.1,
     };
@@ -42,6 +49,7 @@ impl RelaxParams {
         iterations: 4,
         stiffness: 0.3,
         max_stretch: 0.15,
+        max_shrink: MAX_SHRINK,
         shape: 0.1,
         bending: 0.05,
     };
@@ -50,9 +58,26 @@ impl RelaxParams {
         iterations: 6,
         stiffness: 0.7,
         max_stretch: 0.01,
+        max_shrink: MAX_SHRINK,
         shape: 0.3,
         bending: 0.3,
     };
+}
+
+/// How far every preset lets an edge shorten before it resists: to under 30% of its length
+/// the cloth of a mesh this coarse is no longer wrinkling but collapsing. Chosen on the
+/// generated shapes of `examples/uncover_calibration`: resisting from 70% or 50% of the
+/// length on made the slits there flip later (1.10, 1.11, 1.19 and 1.00, 1.11, 1.19 times the
+/// critical length, against 1.00, 1.04, 1.08 from 30% or with shrinking free).
+const MAX_SHRINK: f32 = 0.7;
+
+impl RelaxParams {
+    /// The share of its rest length an edge shortens to freely: `1 - max_shrink`, kept in
+    /// 0 to 1 (a negative or non-finite `max_shrink` from a hand-edited design would push
+    /// every edge past its rest length, against the stretch limit).
+    pub fn least_length(&self) -> f32 {
+        (1.0 - self.max_shrink).max(0.0).min(1.0)
+    }
 }
 
 /// The fabrics the designer offers as presets, from stretchy to stiff.
@@ -79,7 +104,8 @@ pub fn relax(cloth: &mut Cloth, params: &RelaxParams) {
         delta.iter_mut().for_each(|d| *d = Vec3::ZERO);
         count.iter_mut().for_each(|c| *c = 0.0);
         pull_stretched_edges(cloth, params.stiffness, &mut delta, &mut count);
-        pull_toward_rest_shapes(cloth, params.shape, &mut delta, &mut count);
+        push_shrunk_edges(cloth, params, &mut delta, &mut count);
+        pull_toward_rest_shapes(cloth, params, &mut delta, &mut count);
         flatten_folds(cloth, params.bending, &mut delta, &mut count);
         for ((p, d), c) in cloth.positions.iter_mut().zip(&delta).zip(&count) {
             if *c > 0.0 {
@@ -142,28 +168,55 @@ fn pull_stretched_edges(cloth: &Cloth, stiffness: f32, delta: &mut [Vec3], count
     }
 }
 
-/// Each triangle's rest shape, fitted rigidly onto it (and shrunk to its size when it is
-/// smaller: compression is free), pulls its corners by `weight`.
-fn pull_toward_rest_shapes(cloth: &Cloth, weight: f32, delta: &mut [Vec3], count: &mut [f32]) {
-    if weight <= 0.0 {
+/// Soft: each edge shorter than `1 - max_shrink` times its rest length gives back
+/// `stiffness` of the shortfall (an edge of no length has no direction to grow in: the rest
+/// shapes open it).
+fn push_shrunk_edges(cloth: &Cloth, params: &RelaxParams, delta: &mut [Vec3], count: &mut [f32]) {
+    for e in &cloth.edges {
+        let [a, b] = e.vertices.map(|v| v as usize);
+        let d = cloth.positions[b] - cloth.positions[a];
+        let length = d.length();
+        let least = e.rest * params.least_length();
+        if length < least && length > f32::MIN_POSITIVE {
+            let push = d * (0.5 * params.stiffness * (length - least) / length);
+            delta[a] += push;
+            delta[b] -= push;
+            count[a] += 1.0;
+            count[b] += 1.0;
+        }
+    }
+}
+
+/// Each triangle's rest shape, fitted rigidly onto it (and shrunk toward its size when it is
+/// smaller, but to no less than `1 - max_shrink` of the rest shape's), pulls its corners by
+/// the shape weight.
+fn pull_toward_rest_shapes(
+    cloth: &Cloth,
+    params: &RelaxParams,
+    delta: &mut [Vec3],
+    count: &mut [f32],
+) {
+    if params.shape <= 0.0 {
         return;
     }
+    let least = params.least_length();
     for (face, rest) in cloth.faces.iter().zip(&cloth.rest) {
         let p = face.map(|v| cloth.positions[v as usize]);
-        let Some(targets) = fit_rest_shape(p, rest) else {
+        let Some(targets) = fit_rest_shape(p, rest, least) else {
             continue;
         };
         for k in 0..3 {
             let v = face[k] as usize;
-            delta[v] += weight * (targets[k] - p[k]);
+            delta[v] += params.shape * (targets[k] - p[k]);
             count[v] += 1.0;
         }
     }
 }
 
 /// Where the rest triangle's corners land when it is laid rigidly onto `p` (centroids matched,
-/// best in-plane rotation), scaled down to `p`'s area if `p` is smaller.
-pub fn fit_rest_shape(p: [Vec3; 3], rest: &[Vec2; 3]) -> Option<[Vec3; 3]> {
+/// best in-plane rotation), scaled down to `p`'s area if `p` is smaller, but to no less than
+/// `least` of its size.
+pub fn fit_rest_shape(p: [Vec3; 3], rest: &[Vec2; 3], least: f32) -> Option<[Vec3; 3]> {
     let centre = (p[0] + p[1] + p[2]) / 3.0;
     let normal = (p[1] - p[0]).cross(p[2] - p[0]);
     let twice_area = normal.length();
@@ -176,7 +229,7 @@ pub fn fit_rest_shape(p: [Vec3; 3], rest: &[Vec2; 3]) -> Option<[Vec3; 3]> {
     let rest_centre = (rest[0] + rest[1] + rest[2]) / 3.0;
     let rest_area = 0.5 * (rest[1] - rest[0]).perp_dot(rest[2] - rest[0]).abs();
     let scale = if rest_area > area && rest_area > 0.0 {
-        (area / rest_area).sqrt()
+        (area / rest_area).sqrt().max(least)
     } else {
         1.0
     };

@@ -14,7 +14,7 @@ pub mod arap;
 pub mod lscm;
 pub mod metrics;
 pub mod shrink_free;
-pub mod sparse;
+pub(crate) mod sparse;
 pub mod split;
 
 use crate::mesh::union_find::UnionFind;

@@ -17,11 +17,14 @@ use super::{EdgeKind, Piece, run_length, signed_area};
 use crate::flatten::sparse::SpdSystem;
 use crate::flatten::{FlattenError, Patterns};
 use crate::mesh::sorted_edge;
-use crate::segment::PatchId;
+use crate::segment::{Patch, PatchId};
 use faer::Mat;
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeSet, HashMap};
+
+/// What a warning says of a piece [`FloorCheck::lines`] names.
+pub const TOO_SHORT: &str = "smoothing or a hand edit made it shorter than the cover allows";
 
 /// The patterns as they will be cut, and what that did to the floor.
 #[derive(Clone, Debug)]
@@ -66,7 +69,8 @@ pub fn printed(
 /// `patterns` with every patch's 2D points moved onto its piece's printed outline (`pieces`,
 /// from [`super::outlines`], in patch order): each border point to its stitch-line point, each
 /// inner point by the harmonic blend of the border's moves (so the triangles inside bend with
-/// the outline instead of crossing it). A patch without a piece keeps its pattern.
+/// the outline; for the small moves of smoothing none turns over, which the tests check). A
+/// patch without a piece keeps its pattern.
 pub fn as_printed(
     cover: &crate::mesh::TriMesh,
     patterns: &Patterns,
@@ -77,13 +81,8 @@ pub fn as_printed(
         let Some(piece) = pieces.iter().find(|p| p.patch == patch.id) else {
             continue;
         };
-        let (_, global) = crate::flatten::extract_patch(cover, patch);
-        let local: HashMap<u32, u32> = global
-            .iter()
-            .enumerate()
-            .map(|(l, &g)| (g, l as u32))
-            .collect();
-        let border: Vec<u32> = piece.vertices.iter().map(|g| local[g]).collect();
+        let (_, local) = numbering(cover, patch);
+        let border = on_patch(&local, piece, piece.vertices.iter().copied())?;
         // The piece is the flattened patch mirrored where its border ran clockwise.
         let traced: Vec<DVec2> = border.iter().map(|&v| flat.uv[v as usize]).collect();
         let mirror = if signed_area(&traced) < 0.0 {
@@ -108,6 +107,35 @@ pub fn as_printed(
             .collect();
     }
     Ok(printed)
+}
+
+/// A patch's vertex numbering: per patch-mesh vertex its cover vertex, and back.
+fn numbering(cover: &crate::mesh::TriMesh, patch: &Patch) -> (Vec<u32>, HashMap<u32, u32>) {
+    let (_, global) = crate::flatten::extract_patch(cover, patch);
+    let local = global
+        .iter()
+        .enumerate()
+        .map(|(l, &g)| (g, l as u32))
+        .collect();
+    (global, local)
+}
+
+/// The patch-mesh vertices of the cover vertices `vertices` of `piece`'s outline; an error
+/// when the outline names a vertex its patch does not have (outlines of other patterns).
+fn on_patch(
+    local: &HashMap<u32, u32>,
+    piece: &Piece,
+    vertices: impl Iterator<Item = u32>,
+) -> Result<Vec<u32>, FlattenError> {
+    vertices
+        .map(|g| local.get(&g).copied())
+        .collect::<Option<_>>()
+        .ok_or_else(|| {
+            FlattenError::Options(format!(
+                "the outline of piece {} does not follow its patch's border",
+                piece.patch.0 + 1
+            ))
+        })
 }
 
 /// Per point of a mesh of `vertices` points and `faces`, its move: its own for the points of
@@ -219,7 +247,7 @@ impl FloorCheck {
 
     /// One line per piece that falls short: how many edges, the shortest, and its runs below
     /// the floor, e.g. `piece 3 (patch 2): 5 edges below 0.94 (shortest 0.910), seam 3 at
-    /// 0.930` (seams by their id, as `--open` names them).
+    /// 0.930` (seams by their id, as `--open` names them, and by the number printed).
     pub fn lines(&self) -> Vec<String> {
         let patches: BTreeSet<u32> = self
             .short_edges
@@ -247,7 +275,9 @@ impl FloorCheck {
                 }
                 for run in self.short_runs.iter().filter(|r| r.patch.0 == patch) {
                     let what = match run.kind {
-                        EdgeKind::Seam(id) => format!("seam {}", id.0),
+                        EdgeKind::Seam(id) => {
+                            format!("seam {} (numbered {} on it)", id.0, id.0 + 1)
+                        }
                         EdgeKind::Hem => "a hem".to_string(),
                     };
                     parts.push(format!("{what} at {}", rounded_down(run.ratio)));
@@ -280,26 +310,31 @@ pub fn check_floor(
         floor,
         ..FloorCheck::default()
     };
+    let surface = crate::mesh::parry_bridge::Surface::new(cover)
+        .map_err(|e| FlattenError::Options(format!("the cover cannot be measured: {e}")))?;
     for (patch, mesh, flat) in printed.each() {
         let Some(piece) = pieces.iter().find(|p| p.patch == patch.id) else {
             continue;
         };
-        let (_, global) = crate::flatten::extract_patch(cover, patch);
-        let local: HashMap<u32, u32> = global
-            .iter()
-            .enumerate()
-            .map(|(l, &g)| (g, l as u32))
-            .collect();
+        let (global, local) = numbering(cover, patch);
         let at = |v: u32| mesh.positions[v as usize].as_dvec3();
         // The cover's runs smoothed as the pattern's were.
         let n = piece.vertices.len();
         let mut moves = Vec::with_capacity(n);
         for run in &piece.runs {
-            let ids: Vec<u32> = (run.from..=run.to)
-                .map(|i| local[&piece.vertices[i % n]])
-                .collect();
+            let ids = on_patch(
+                &local,
+                piece,
+                (run.from..=run.to).map(|i| piece.vertices[i % n]),
+            )?;
             let mut points: Vec<DVec3> = ids.iter().map(|&v| at(v)).collect();
             smooth_points(&mut points, smoothing);
+            // Back onto the cover: smoothing a run that curves in 3D cuts its bends, which
+            // would make the reference too short and let real shortfalls pass.
+            let inner = points.len().saturating_sub(1);
+            for p in points.iter_mut().take(inner).skip(1) {
+                *p = surface.closest_point(p.as_vec3()).0.as_dvec3();
+            }
             let on_cover: f64 = points.windows(2).map(|w| w[0].distance(w[1])).sum();
             let ratio = run_length(&piece.stitch, run) / on_cover.max(f64::MIN_POSITIVE);
             if below(ratio) {

@@ -165,28 +165,12 @@ pub fn poll_flattening(
     }
 }
 
-/// The sewn cloth of `cover` from its flattened patch entities, once every patch has its
-/// pattern (`None` before, or when a piece does not fit the cover).
-pub fn sew_pieces<'a>(
-    cover: &TriMesh,
-    pieces: impl IntoIterator<Item = (&'a PatchPiece, Option<&'a Flattened>)>,
-) -> Option<crate::cloth::Cloth> {
-    let mut sewn = Vec::new();
-    for (piece, flat) in pieces {
-        sewn.push(crate::cloth::SewnPiece {
-            faces: &piece.faces,
-            local_faces: &piece.mesh.faces,
-            uv: &flat?.0.uv,
-        });
-    }
-    crate::cloth::Cloth::sewn(cover, &sewn).ok()
-}
-
 /// The sewn cloth of `cover` from the pieces as they will be cut: the flattened patch entities'
 /// patterns (of the patches `patches`), carried onto the outlines the pattern `options` print
 /// with `opening` as hems (smoothing and hand edits included), so the uncovering test judges
-/// what gets cut; and those pieces against the floor `floor`. `None` until every patch has
-/// its pattern; an error when the outlines cannot be made or the pieces do not fit the cover.
+/// what gets cut; and those pieces against the floor `floor`. `None` until every patch entity
+/// has its pattern and is one of `patches` (after a new segmentation, until the entities
+/// follow); an error when the outlines cannot be made or the pieces do not fit the cover.
 pub fn sew_printed<'a>(
     cover: &TriMesh,
     patches: &[crate::segment::Patch],

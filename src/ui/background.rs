@@ -8,14 +8,12 @@
 use super::Workspace;
 use super::opening::OpeningPanel;
 use super::preview::PreviewSync;
-use super::print::PrintView;
+use super::print::{Outlines, PrintView, printing};
 use crate::cloth::opening::OpenSeam;
 use crate::cloth::relax::RelaxParams;
 use crate::cloth::uncover::{UncoverParams, Verdict, test_cover};
 use crate::cover::CoverKind;
-use crate::pattern::PatternOptions;
-use crate::pattern::edit::OutlineEdit;
-use crate::pattern::printed::FloorCheck;
+use crate::pattern::printed::{FloorCheck, TOO_SHORT};
 use crate::sim::cloth::RelaxSettings;
 use crate::sim::flattening::{Flattened, PatchPiece, StillFlattening, sew_printed};
 use crate::sim::uncover::{PREVIEW_TICKS, UncoverSettings};
@@ -46,7 +44,7 @@ pub struct TestInputs {
     relaxation: RelaxParams,
     /// The pattern's smoothing passes and hand edits: the cloth is sewn from the pieces as
     /// they will be cut.
-    outlines: (usize, Vec<OutlineEdit>),
+    outlines: Outlines,
     /// The floor the printed pieces are checked against.
     floor: f64,
 }
@@ -187,7 +185,7 @@ pub fn run_background_test(
         open: panel.open.clone(),
         params: uncover.0,
         relaxation: relax.0,
-        outlines: (print.options.smoothing, print.options.outline_edits.clone()),
+        outlines: print.outlines(),
         floor: workspace.flatten.min_ratio,
     });
     let now = time.elapsed_secs_f64();
@@ -209,11 +207,7 @@ pub fn run_background_test(
         Some(segmentation) => segmentation.patches(&geometry.target),
         None => return,
     };
-    let options = PatternOptions {
-        smoothing: inputs.outlines.0,
-        outline_edits: inputs.outlines.1.clone(),
-        ..PatternOptions::default()
-    };
+    let options = printing(&inputs.outlines);
     let sewn = sew_printed(
         &geometry.target,
         &patches,
@@ -308,10 +302,7 @@ pub fn background_line(ui: &mut egui::Ui, background: &mut BackgroundTest) {
                 egui::Color32::from_rgb(255, 190, 90),
                 format!("printed {line}"),
             )
-            .on_hover_text(
-                "The test sews the pieces as printed: smoothing or a hand edit made these \
-                     shorter than the cover allows",
-            );
+            .on_hover_text(format!("The test sews the pieces as printed: {TOO_SHORT}"));
         }
     }
 }

@@ -582,6 +582,8 @@ fn preview_section(
             ui.add(egui::Slider::new(&mut params.iterations, 0..=20).text("passes per tick"));
             ui.add(egui::Slider::new(&mut params.stiffness, 0.0..=1.0).text("stiffness"));
             ui.add(egui::Slider::new(&mut params.max_stretch, 0.0..=0.3).text("max stretch"));
+            ui.add(egui::Slider::new(&mut params.max_shrink, 0.0..=0.9).text("max shrink"))
+                .on_hover_text("How far an edge shortens freely before the cloth pushes back");
             ui.add(egui::Slider::new(&mut params.shape, 0.0..=1.0).text("shape"));
             ui.add(egui::Slider::new(&mut params.bending, 0.0..=1.0).text("bending"));
             if params != relax.0 {

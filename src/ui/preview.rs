@@ -4,9 +4,8 @@
 
 use super::Workspace;
 use super::opening::OpeningPanel;
-use super::print::PrintView;
+use super::print::{Outlines, PrintView, printing};
 use super::scene::{CoverSurface, CoverWireframe, SeamLines, lines, patch_mesh};
-use crate::pattern::PatternOptions;
 use crate::sim::cloth::{ClothStats, CoverMesh, HullCollider};
 use crate::sim::flattening::{
     FlattenFinished, Flattened, PatchPiece, StillFlattening, sew_printed,
@@ -41,9 +40,6 @@ impl PreviewSync {
     }
 }
 
-/// The pattern's smoothing passes and hand edits: what the printed outlines depend on.
-type Outlines = (usize, Vec<crate::pattern::edit::OutlineEdit>);
-
 /// The patch entities, as the preview reads them.
 #[derive(SystemParam)]
 pub struct Patterns<'w, 's> {
@@ -75,9 +71,14 @@ pub fn sync_preview(
     if finished.read().count() > 0 {
         sync.patterns += 1;
     }
-    let outlines = (print.options.smoothing, print.options.outline_edits.clone());
-    let wanted = (workspace.segmentation_generation, sync.patterns, outlines);
-    let current = workspace.preview && sync.sewn.as_ref() == Some(&wanted) && !sync.restart;
+    let wanted = (
+        workspace.segmentation_generation,
+        sync.patterns,
+        print.outlines(),
+    );
+    // While an outline is dragged, the cloth sewn before the drag stays (sewn anew after).
+    let same = sync.sewn.as_ref() == Some(&wanted) || (sync.sewn.is_some() && print.editing());
+    let current = workspace.preview && same && !sync.restart;
     if current {
         return;
     }
@@ -97,11 +98,7 @@ pub fn sync_preview(
         return; // the seams of these patches are not known yet
     }
     // The pieces as printed, before any opening is cut (the test hems it).
-    let options = PatternOptions {
-        smoothing: wanted.2.0,
-        outline_edits: wanted.2.1.clone(),
-        ..PatternOptions::default()
-    };
+    let options = printing(&wanted.2);
     let sewn = sew_printed(
         &geometry.target,
         &segmentation.patches(&geometry.target),

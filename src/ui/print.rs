@@ -15,7 +15,7 @@ use crate::pattern::dxf::to_dxf;
 use crate::pattern::edit::{OutlineChange, add_edit};
 use crate::pattern::grain::{GrainRule, GrainSetting, snap};
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
-use crate::pattern::printed::{FloorCheck, printed};
+use crate::pattern::printed::{FloorCheck, TOO_SHORT, printed};
 use crate::pattern::{
     Ink, Pattern, PatternOptions, Piece, Placement, build, build_in_place, on_a_wide_enough_sheet,
     to_geo,
@@ -68,6 +68,19 @@ pub struct PrintView {
     exported: Option<Key>,
     /// The pieces as they will be cut against the floor, for the cached pattern.
     floor_check: Option<FloorCheck>,
+}
+
+/// The pattern's smoothing passes and hand edits: what the printed outlines depend on.
+pub type Outlines = (usize, Vec<crate::pattern::edit::OutlineEdit>);
+
+/// The pattern options that print `outlines` (the rest, layout and labels, do not move a
+/// stitch line).
+pub fn printing(outlines: &Outlines) -> PatternOptions {
+    PatternOptions {
+        smoothing: outlines.0,
+        outline_edits: outlines.1.clone(),
+        ..PatternOptions::default()
+    }
 }
 
 /// What a pattern is made from (the last: whether it keeps a frozen layout).
@@ -209,6 +222,18 @@ impl PrintView {
     /// The nesting under way: the share of it done and the best length so far (mm).
     pub fn nesting(&self) -> Option<(f32, f64)> {
         self.nesting.as_ref().map(|(_, job)| job.progress())
+    }
+
+    /// What the printed outlines depend on: the smoothing passes and the hand edits (the
+    /// preview and the background test sew the pieces as printed).
+    pub fn outlines(&self) -> Outlines {
+        (self.options.smoothing, self.options.outline_edits.clone())
+    }
+
+    /// Whether an outline point or a piece is being dragged: the pattern then changes every
+    /// frame, and the cloth is sewn anew only once the drag ends.
+    pub fn editing(&self) -> bool {
+        self.bending || self.dragging.is_some()
     }
 
     /// Ends the nesting under way with its best layout.
@@ -632,10 +657,10 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
     }
     if let Some(check) = &print.floor_check {
         for line in check.lines() {
-            ui.colored_label(SHORT, format!("{line}: shorter than the cover allows"))
+            ui.colored_label(SHORT, format!("{line}: {TOO_SHORT}"))
                 .on_hover_text(
-                    "Smoothing or a hand edit took these below the floor (drawn in red on the \
-                     stitch line); the uncovering test sews the pieces as they are",
+                    "Below the floor: the stitch-line edges are drawn red (edges inside a \
+                     piece are counted only); the uncovering test sews the pieces as they are",
                 );
         }
     }

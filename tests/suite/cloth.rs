@@ -270,3 +270,63 @@ fn every_fabric_preset_keeps_the_cloth_within_its_stretch() {
     }
     assert!(limits.is_sorted_by(|a, b| a > b), "from stretchy to stiff");
 }
+
+/// The shortest edge's length over its rest length, and the smallest face's area over its
+/// rest triangle's, recomputed from the positions.
+fn most_shrunk(cloth: &Cloth) -> (f32, f32) {
+    let edge = cloth.edge_strains().fold(f32::INFINITY, f32::min) + 1.0;
+    let area = cloth
+        .faces
+        .iter()
+        .zip(&cloth.rest)
+        .map(|(f, r)| {
+            let [a, b, c] = f.map(|v| cloth.positions[v as usize]);
+            let now = 0.5 * (b - a).cross(c - a).length();
+            now / (0.5 * (r[1] - r[0]).perp_dot(r[2] - r[0]).abs())
+        })
+        .fold(f32::INFINITY, f32::min);
+    (edge, area)
+}
+
+#[test]
+fn bunched_cloth_pushes_back_instead_of_collapsing() {
+    // The paper's relaxation resists excessive shrinkage: cloth crushed to a tenth of its
+    // size (faces at under 1% of their area, a bunch no real cloth could be squeezed into)
+    // pushes back with the default fabric, where nothing else moves it. A closed cover
+    // crushed whole cannot simply grow back (its pushes along the surface mostly cancel), but
+    // its faces open up; with shrinking free, as before, they stay crushed.
+    let s = sewing(&sphere_points(50.0, 1500, 4), CoverKind::Wrapping);
+    let crushed = || {
+        let mut cloth = s.cloth().unwrap();
+        let centre = cloth.positions.iter().sum::<Vec3>() / cloth.positions.len() as f32;
+        cloth
+            .positions
+            .iter_mut()
+            .for_each(|p| *p = centre + (*p - centre) * 0.1);
+        cloth
+    };
+    let relaxed = |params: &RelaxParams| {
+        let mut cloth = crushed();
+        for _ in 0..300 {
+            relax(&mut cloth, params);
+        }
+        most_shrunk(&cloth)
+    };
+    let (edge, area) = most_shrunk(&crushed());
+    assert!(edge < 0.1 && area < 0.01, "crushed: {edge}, {area}");
+    let (edge, area) = relaxed(&RelaxParams::default());
+    assert!(
+        edge >= 0.15,
+        "the shortest edge is {edge} of its rest length"
+    );
+    assert!(area >= 0.03, "a face is down to {area} of its rest area");
+    let free = RelaxParams {
+        max_shrink: 1.0,
+        ..RelaxParams::default()
+    };
+    let (_, area) = relaxed(&free);
+    assert!(
+        area < 0.015,
+        "with shrinking free a face stays at {area} of its area"
+    );
+}

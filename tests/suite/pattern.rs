@@ -959,6 +959,33 @@ fn the_test_sews_the_pieces_as_printed_and_says_where_they_fall_below_the_floor(
             "edge {edge:?} rests at {rest} mm; its printed stitch line is {printed} mm"
         );
     }
+    // Carried onto the printed outlines, no triangle turns over: each keeps the orientation
+    // it had in the flattened pattern (a mirrored outline would turn them all).
+    let twice_area = |uv: &[DVec2], f: &[u32; 3]| {
+        let [a, b, c] = f.map(|v| uv[v as usize]);
+        (b - a).perp_dot(c - a)
+    };
+    for ((_, mesh, flat), printed) in d.patterns.each().zip(&made.patterns.flats) {
+        for f in &mesh.faces {
+            let (before, after) = (twice_area(&flat.uv, f), twice_area(&printed.uv, f));
+            assert!(before * after > 0.0, "a printed triangle turned over");
+        }
+    }
+    // The same where a flattening came out mirrored (the pattern prints it turned over, so
+    // that the piece shows its outside).
+    let mut mirrored = d.patterns.clone();
+    mirrored.flats[0].uv.iter_mut().for_each(|p| p.x = -p.x);
+    let again = printed(&d.cover, &mirrored, &d.seams, &none, &defaults, floor).unwrap();
+    for f in &mirrored.meshes[0].faces {
+        let (before, after) = (
+            twice_area(&mirrored.flats[0].uv, f),
+            twice_area(&again.patterns.flats[0].uv, f),
+        );
+        assert!(
+            before * after > 0.0,
+            "a mirrored piece's triangle turned over"
+        );
+    }
     // The flattened pieces themselves (no smoothing, no edits) meet the floor everywhere.
     let plain = printed(&d.cover, &d.patterns, &d.seams, &none, &UNSMOOTHED, floor).unwrap();
     assert!(plain.check.holds(), "unsmoothed: {:?}", plain.check.lines());

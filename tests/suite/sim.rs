@@ -13,8 +13,8 @@ use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::sim::SimPlugin;
 use coverwright::sim::cloth::{ClothStats, CoverMesh, HullCollider, RelaxSettings};
 use coverwright::sim::flattening::{
-    FlattenFailed, FlattenFinished, FlattenRequest, FlattenTask, Flattened, PatchPiece, sew_pieces,
-    spawn_patches,
+    FlattenFailed, FlattenFinished, FlattenRequest, FlattenTask, Flattened, PatchPiece,
+    sew_printed, spawn_patches,
 };
 
 /// The messages seen so far.
@@ -190,8 +190,18 @@ fn the_sewn_cover_relaxes_tick_by_tick_with_settings_changed_live() {
     let patches = segmentation.patches(&geometry.target).len();
     run_until(&mut app, patches);
     let mut query = app.world_mut().query::<(&PatchPiece, Option<&Flattened>)>();
-    let cloth =
-        sew_pieces(&geometry.target, query.iter(app.world())).expect("every piece flattened");
+    // Sewn as the window's preview sews it: the pieces as printed, before any opening.
+    let (cloth, _) = sew_printed(
+        &geometry.target,
+        &segmentation.patches(&geometry.target),
+        query.iter(app.world()),
+        &coverwright::segment::seams(&geometry.target, &segmentation),
+        &Default::default(),
+        &coverwright::pattern::PatternOptions::default(),
+        FlattenOptions::default().min_ratio,
+    )
+    .expect("every piece flattened")
+    .expect("sewn");
     let start = cloth.positions.clone();
     let entity = app.world_mut().spawn(CoverMesh::new(cloth)).id();
     app.world_mut()
