@@ -73,7 +73,8 @@ fn bench_tick(c: &mut Criterion) {
     });
     group.bench_function("uncover_tick", |b| {
         let mut moving = cloth.clone();
-        let mut test = Uncover::new(&mut moving, &large, &guide).expect("test");
+        let limit = uncover_params.strain_limit(&params);
+        let mut test = Uncover::new(&mut moving, &large, &guide, limit).expect("test");
         let mut witness = Contact::default();
         // Each tick advances a little further; keep the test from ending mid-measurement.
         let endless = UncoverParams {
@@ -89,7 +90,8 @@ fn bench_tick(c: &mut Criterion) {
     group.sample_size(10);
     let whole = |opening: &Opening| {
         let mut moving = cloth.clone();
-        let mut test = Uncover::new(&mut moving, opening, &guide).expect("test");
+        let limit = uncover_params.strain_limit(&params);
+        let mut test = Uncover::new(&mut moving, opening, &guide, limit).expect("test");
         test.run(
             &mut moving,
             &hull,

@@ -254,16 +254,22 @@ pub struct Uncover {
     moved: Vec<Vec3>,
     /// Ticks in a row the cloth has been stretched too far; the opening waits meanwhile.
     settling: usize,
+    /// Whether the opening has moved yet (a cloth already stretched too far when cut, as a
+    /// pattern smoothed too small can be, waits first).
+    advanced: bool,
     step_mm: f32,
 }
 
 impl Uncover {
     /// Cuts `cloth` open along `opening` (in place: it becomes the cut cloth the test moves)
-    /// and sets the test up against G (`guide`).
+    /// and sets the test up against G (`guide`). A cloth already stretched past `limit` (the
+    /// test's, [`UncoverParams::strain_limit`]) waits for the cloth to give before the opening
+    /// first moves, as it does after every move.
     pub fn new(
         cloth: &mut Cloth,
         opening: &Opening,
         guide: &TriMesh,
+        limit: f32,
     ) -> Result<Uncover, UncoverError> {
         let origin = cut(cloth, opening);
         let face_origin = keep_largest_piece(cloth);
@@ -340,9 +346,11 @@ impl Uncover {
             distance,
             size_mm,
             settling: 0,
+            advanced: false,
             step_mm: mean_edge,
         };
-        finite(cloth, cloth.max_strain(), 0)?;
+        let strain = finite(cloth, cloth.max_strain(), 0)?;
+        test.settling = usize::from(strain > limit);
         let covered = test.covered(cloth)?;
         test.covered_history.push(covered.len());
         Ok(test)
@@ -426,6 +434,7 @@ impl Uncover {
                 edges[v as usize] += 1;
             }
         }
+        self.advanced = true;
         let distance = params.step * self.step_mm;
         for &v in &self.opening_vertices {
             let p = cloth.positions[v as usize];
@@ -506,6 +515,9 @@ impl Uncover {
             return Ok(self.verdict);
         }
         self.settling = 0;
+        if !self.advanced {
+            return Ok(None); // the cloth has given: the opening moves on the next tick
+        }
         self.strain_history.push(strain);
         let covered = self.covered(cloth)?;
         self.covered_history.push(covered.len());
@@ -752,7 +764,7 @@ pub fn test_cover(
     for _ in 0..preview_ticks {
         relax_outside(&mut cloth, relaxation, &hull, &mut contact);
     }
-    let mut test = Uncover::new(&mut cloth, opening, guide)?;
+    let mut test = Uncover::new(&mut cloth, opening, guide, params.strain_limit(relaxation))?;
     contact.follow_cut(&test.origin);
     while keep_going(&test)
         && test

@@ -107,6 +107,8 @@ impl Plugin for UncoverPlugin {
 pub fn start_uncovering(
     mut commands: Commands,
     stats: Res<ClothStats>,
+    settings: Res<UncoverSettings>,
+    relax: Res<RelaxSettings>,
     hull: Option<Single<&HullCollider>>,
     mut covers: Query<(Entity, &OpenCover, &mut CoverMesh), Without<Uncovering>>,
     mut failed: MessageWriter<UncoverFailed>,
@@ -116,7 +118,8 @@ pub fn start_uncovering(
         if stats.ticks < open.after_ticks {
             continue;
         }
-        match Uncover::new(&mut cover.cloth, &open.opening, &hull.guide) {
+        let limit = settings.0.strain_limit(&relax.0);
+        match Uncover::new(&mut cover.cloth, &open.opening, &hull.guide, limit) {
             Ok(test) => {
                 cover.contact.follow_cut(&test.origin);
                 commands.entity(entity).insert(Uncovering(test));

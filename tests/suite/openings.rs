@@ -168,7 +168,8 @@ impl Sewn {
         for _ in 0..PREVIEW_TICKS {
             relax_outside(&mut cloth, &relaxation, &hull, &mut contact);
         }
-        let mut test = Uncover::new(&mut cloth, opening, guide).expect("the test starts");
+        let limit = params.strain_limit(&relaxation);
+        let mut test = Uncover::new(&mut cloth, opening, guide, limit).expect("the test starts");
         contact.follow_cut(&test.origin);
         let mut record = Vec::new();
         while test.verdict.is_none() {

@@ -539,7 +539,13 @@ fn no_cloth_vertex_crosses_a_thin_object_during_a_test() {
     for (what, open) in [("a slit", s.slit()), ("the top patch", s.around_top())] {
         let mut cloth = cloth.clone();
         let mut contact = contact.clone();
-        let mut test = Uncover::new(&mut cloth, &s.opening(&open), g).unwrap();
+        let mut test = Uncover::new(
+            &mut cloth,
+            &s.opening(&open),
+            g,
+            UncoverParams::default().strain_limit(&RelaxParams::default()),
+        )
+        .unwrap();
         contact.follow_cut(&test.origin);
         let mut before = cloth.positions.clone();
         // Every tick, recomputed from the positions: no vertex inside G, and no vertex's way
@@ -617,7 +623,8 @@ fn a_cloth_gone_non_finite_fails_the_test_instead_of_passing_it() {
         let hull = Hull::new(&s.geometry.guide.mesh).unwrap();
         let (mut cloth, mut contact) = (s.cloth.clone(), Contact::default());
         let opening = s.opening(&s.slit());
-        let mut test = Uncover::new(&mut cloth, &opening, &s.geometry.guide.mesh).unwrap();
+        let limit = params.strain_limit(&relax);
+        let mut test = Uncover::new(&mut cloth, &opening, &s.geometry.guide.mesh, limit).unwrap();
         for _ in 0..3 {
             test.step(&mut cloth, &hull, &mut contact, &params, &relax)
                 .unwrap();
@@ -715,7 +722,13 @@ fn a_cloth_just_cut_still_pushes_its_vertices_back_their_own_way() {
     let sewn_vertices = cloth.positions.len();
     // A slit 100 mm long across the middle of the top face.
     let slit = crate::openings::slit(&s.geometry.target, Vec3::ZERO, Vec3::Y, Vec3::X, 100.0);
-    let test = Uncover::new(&mut cloth, &slit, g).unwrap();
+    let test = Uncover::new(
+        &mut cloth,
+        &slit,
+        g,
+        UncoverParams::default().strain_limit(&RelaxParams::default()),
+    )
+    .unwrap();
     contact.follow_cut(&test.origin);
     // Every copy the cut made on the top or bottom face, moved through the slab to 2 mm past
     // its middle (as a first drag after the cut could), must come back on its own side.
@@ -774,7 +787,8 @@ fn a_patch_whose_seams_are_all_open_falls_away() {
         "opening every seam of the top patch frees it"
     );
     let mut cloth = s.cloth.clone();
-    let test = Uncover::new(&mut cloth, &opening, &s.geometry.guide.mesh).unwrap();
+    let limit = UncoverParams::default().strain_limit(&RelaxParams::default());
+    let test = Uncover::new(&mut cloth, &opening, &s.geometry.guide.mesh, limit).unwrap();
     let loose_faces = s.cloth.piece.iter().filter(|p| loose.contains(p)).count();
     assert_eq!(cloth.faces.len(), s.cloth.faces.len() - loose_faces);
     assert!(cloth.piece.iter().all(|p| !loose.contains(p)));
