@@ -65,6 +65,33 @@ pub fn design(points: &[Vec3], kind: CoverKind) -> Design {
     }
 }
 
+/// `piece`'s longest run of a kind `wanted` takes, its middle stitch point, its two ends,
+/// and the unit chord between them.
+fn middle_of_longest(
+    piece: &pattern::Piece,
+    wanted: impl Fn(EdgeKind) -> bool,
+) -> (pattern::Run, usize, [usize; 2], DVec2) {
+    let run = *piece
+        .runs
+        .iter()
+        .filter(|r| wanted(r.kind))
+        .max_by(|a, b| a.length_mm.total_cmp(&b.length_mm))
+        .unwrap();
+    let n = piece.stitch.len();
+    let at = (run.from + (run.to - run.from) / 2) % n;
+    let ends = [run.from % n, run.to % n];
+    let chord = (piece.stitch[ends[1]] - piece.stitch[ends[0]]).normalize();
+    (run, at, ends, chord)
+}
+
+/// The demo camera's wrapping cover, as `design` makes it.
+pub fn demo_design() -> Design {
+    design(
+        &coverwright::mesh::demo::camera().positions,
+        CoverKind::Wrapping,
+    )
+}
+
 impl Design {
     pub fn pattern(&self, opening: &BTreeSet<[u32; 2]>, options: &PatternOptions) -> Pattern {
         pattern::build(&self.cover, &self.patterns, &self.seams, opening, options).unwrap()
@@ -275,10 +302,7 @@ fn pieces_keep_their_size_do_not_overlap_and_number_their_seams() {
 
 #[test]
 fn the_opening_is_hemmed_and_a_narrow_sheet_lengthens_the_layout() {
-    let d = design(
-        &coverwright::mesh::demo::camera().positions,
-        CoverKind::Wrapping,
-    );
+    let d = demo_design();
     let open = [OpenSeam {
         seam: SeamId(0),
         fraction: 1.0,
@@ -340,10 +364,7 @@ fn path_length(d: &str) -> f64 {
 
 #[test]
 fn the_svg_is_true_scale_and_names_each_seam_on_two_pieces() {
-    let d = design(
-        &coverwright::mesh::demo::camera().positions,
-        CoverKind::Wrapping,
-    );
+    let d = demo_design();
     let p = d.pattern(&BTreeSet::new(), &PatternOptions::default());
     let text = to_svg(&p);
     let doc = roxmltree::Document::parse(&text).expect("the SVG parses");
@@ -417,10 +438,7 @@ fn the_svg_is_true_scale_and_names_each_seam_on_two_pieces() {
 #[test]
 fn the_pdf_tiles_onto_pages_at_true_scale() {
     use coverwright::pattern::pdf::{MARGIN_MM, OVERLAP_MM, Paper, tiles, to_pdf};
-    let d = design(
-        &coverwright::mesh::demo::camera().positions,
-        CoverKind::Wrapping,
-    );
+    let d = demo_design();
     let options = PatternOptions {
         sheet_width_mm: 500.0,
         ..PatternOptions::default()
@@ -499,10 +517,7 @@ fn turning(points: &[DVec2]) -> f64 {
 
 #[test]
 fn smoothing_straightens_outlines_and_keeps_seams_matched() {
-    let d = design(
-        &coverwright::mesh::demo::camera().positions,
-        CoverKind::Wrapping,
-    );
+    let d = demo_design();
     let raw = d.pattern(&BTreeSet::new(), &UNSMOOTHED);
     let smooth = d.pattern(
         &BTreeSet::new(),
@@ -546,10 +561,7 @@ fn smoothing_straightens_outlines_and_keeps_seams_matched() {
 
 #[test]
 fn pieces_placed_by_hand_stay_and_the_rest_fit_around_them() {
-    let d = design(
-        &coverwright::mesh::demo::camera().positions,
-        CoverKind::Wrapping,
-    );
+    let d = demo_design();
     let placement = pattern::Placement {
         patch: d.patterns.patches[2].id,
         centre: DVec2::new(300.0, 120.0),
@@ -617,10 +629,7 @@ fn local(piece: &pattern::Piece) -> Vec<DVec2> {
 
 #[test]
 fn outline_points_moved_or_smoothed_by_hand_keep_every_seam_matched() {
-    let d = design(
-        &coverwright::mesh::demo::camera().positions,
-        CoverKind::Wrapping,
-    );
+    let d = demo_design();
     let smoothed = PatternOptions {
         smoothing: 8,
         ..UNSMOOTHED
@@ -628,16 +637,8 @@ fn outline_points_moved_or_smoothed_by_hand_keep_every_seam_matched() {
     let before = d.pattern(&BTreeSet::new(), &smoothed);
     // The middle point of the longest seam run of piece 0, pulled 15 mm out of the piece.
     let piece = &before.pieces[0];
-    let run = *piece
-        .runs
-        .iter()
-        .filter(|r| matches!(r.kind, EdgeKind::Seam(_)))
-        .max_by(|a, b| a.length_mm.total_cmp(&b.length_mm))
-        .unwrap();
+    let (run, at, ends, chord) = middle_of_longest(piece, |kind| matches!(kind, EdgeKind::Seam(_)));
     let n = piece.stitch.len();
-    let at = (run.from + (run.to - run.from) / 2) % n;
-    let ends = [run.from % n, run.to % n];
-    let chord = (piece.stitch[ends[1]] - piece.stitch[ends[0]]).normalize();
     let out = DVec2::from_angle(-piece.turn).rotate(DVec2::new(chord.y, -chord.x));
     let by = out * 15.0;
     let edit = |change| pattern::edit::OutlineEdit {
@@ -747,10 +748,7 @@ fn outline_points_moved_or_smoothed_by_hand_keep_every_seam_matched() {
 
 #[test]
 fn the_dxf_reads_back_in_millimetres_a_cut_outline_per_piece() {
-    let d = design(
-        &coverwright::mesh::demo::camera().positions,
-        CoverKind::Wrapping,
-    );
+    let d = demo_design();
     let p = d.pattern(&BTreeSet::new(), &PatternOptions::default());
     let bytes = pattern::dxf::to_dxf(&p).unwrap();
     let drawing = dxf::Drawing::load(&mut bytes.as_slice()).expect("the DXF reads back");
@@ -808,10 +806,7 @@ fn the_dxf_reads_back_in_millimetres_a_cut_outline_per_piece() {
 
 #[test]
 fn a_seam_split_by_a_partial_opening_still_bends_on_both_sides() {
-    let d = design(
-        &coverwright::mesh::demo::camera().positions,
-        CoverKind::Wrapping,
-    );
+    let d = demo_design();
     // The longest seam, its middle 30% open: on each of its pieces, two seam runs and a hem.
     let seam = d
         .seams
@@ -922,10 +917,7 @@ fn the_test_sews_the_pieces_as_printed_and_says_where_they_fall_below_the_floor(
     use coverwright::cloth::Cloth;
     use coverwright::pattern::edit::{OutlineChange, OutlineEdit};
     use coverwright::pattern::printed::printed;
-    let d = design(
-        &coverwright::mesh::demo::camera().positions,
-        CoverKind::Wrapping,
-    );
+    let d = demo_design();
     let floor = FlattenOptions::default().min_ratio;
     let none = BTreeSet::new();
     // As users get it: the pattern's defaults (8 passes of smoothing).
@@ -996,15 +988,7 @@ fn the_test_sews_the_pieces_as_printed_and_says_where_they_fall_below_the_floor(
     // the piece, and each named edge is short, recomputed from the printed pattern and the
     // cover.
     let piece = &pieces[0];
-    let run = *piece
-        .runs
-        .iter()
-        .max_by(|a, b| a.length_mm.total_cmp(&b.length_mm))
-        .unwrap();
-    let n = piece.stitch.len();
-    let at = (run.from + (run.to - run.from) / 2) % n;
-    let ends = [run.from % n, run.to % n];
-    let chord = (piece.stitch[ends[1]] - piece.stitch[ends[0]]).normalize();
+    let (_, at, _, chord) = middle_of_longest(piece, |_| true);
     let inward = DVec2::new(-chord.y, chord.x);
     let pulled = PatternOptions {
         outline_edits: vec![OutlineEdit {
