@@ -66,9 +66,14 @@ pub struct PrintView {
     derived: Title,
     /// What the last successful export was made from.
     exported: Option<Key>,
-    /// The pieces as they will be cut against the floor, for the cached pattern.
-    floor_check: Option<FloorCheck>,
+    /// The pieces as they will be cut against the floor, and what they were made from
+    /// (moving or turning a piece does not change them).
+    floor_check: Option<(FloorKey, FloorCheck)>,
 }
+
+/// What the floor check is made from: the segmentation generation, the finished pieces, the
+/// opening, the outlines and the floor.
+type FloorKey = (u64, usize, BTreeSet<[u32; 2]>, Outlines, u64);
 
 /// The pattern's smoothing passes and hand edits: what the printed outlines depend on.
 pub type Outlines = (usize, Vec<crate::pattern::edit::OutlineEdit>);
@@ -185,10 +190,25 @@ impl PrintView {
         let made = on_a_wide_enough_sheet(&mut self.options, make);
         key.3 = self.options.clone();
         let made = Arc::new(made.map_err(|e| e.to_string()));
+        // Checked again only when the outlines could have moved, and not while an outline
+        // point is dragged (every frame remakes the pattern then): once the drag ends.
         let floor = workspace.flatten.min_ratio;
-        self.floor_check = printed(cover, &patterns, seams, &key.2, &self.options, floor)
-            .ok()
-            .map(|p| p.check);
+        let floor_key = (
+            key.0,
+            key.1,
+            key.2.clone(),
+            self.outlines(),
+            floor.to_bits(),
+        );
+        let stale = self
+            .floor_check
+            .as_ref()
+            .is_none_or(|(k, _)| *k != floor_key);
+        if stale && !self.bending {
+            self.floor_check = printed(cover, &patterns, seams, &key.2, &self.options, floor)
+                .ok()
+                .map(|p| (floor_key, p.check));
+        }
         let nested = self.frozen.is_some() || self.options.nest_seconds <= 0.0;
         self.cache = Some((key, made.clone(), nested));
         self.nesting = None;
@@ -655,7 +675,7 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
             pattern.seams.len()
         ));
     }
-    if let Some(check) = &print.floor_check {
+    if let Some((_, check)) = &print.floor_check {
         for line in check.lines() {
             ui.colored_label(SHORT, format!("{line}: {TOO_SHORT}"))
                 .on_hover_text(
@@ -679,7 +699,7 @@ pub fn draw_short_edges(
     print: &PrintView,
     to_screen: impl Fn(DVec2) -> egui::Pos2,
 ) {
-    let Some(check) = &print.floor_check else {
+    let Some((_, check)) = &print.floor_check else {
         return;
     };
     for short in &check.short_edges {
