@@ -111,8 +111,8 @@ fn main() {
     }
 
     println!("\n## Random zippers of whole seams\n");
-    println!("| shape | seams | 2L / girth | verdict | largest strain |");
-    println!("|---|---|---:|---|---:|");
+    println!("| shape | seams | 2L / girth | verdict | judged strain | largest strain |");
+    println!("|---|---|---:|---|---:|---:|");
     let swept: Vec<(&str, Vec<Vec3>)> = vec![
         ("sphere r 50", shapes::sphere_points(50.0, 1500, 4)),
         (
@@ -160,13 +160,14 @@ fn main() {
                 small += 1;
                 small_out += out as usize;
             }
-            let worst = test.strain_history.iter().fold(0.0f32, |a, &b| a.max(b));
+            let most = |history: &[f32]| 100.0 * history.iter().fold(0.0f32, |a, &b| a.max(b));
             let ids: Vec<String> = path.iter().map(|o| o.seam.0.to_string()).collect();
             println!(
-                "| {name} | {} | {loop_ratio:.2} | {} | {:+.1}% |",
+                "| {name} | {} | {loop_ratio:.2} | {} | {:+.1}% | {:+.1}% |",
                 ids.join(" "),
                 verdict_text(&test),
-                100.0 * worst
+                most(&test.strain_history),
+                most(&test.largest_history)
             );
         }
     }

@@ -15,7 +15,7 @@ mod openings;
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     println!(
-        "| model | opening | length (mm) | verdict | iterations | ticks | covered before → after | largest strain | ms |"
+        "| model | opening | length (mm) | verdict | iterations | ticks | covered before → after | judged strain | ms |"
     );
     println!("|---|---|---:|---|---:|---:|---|---:|---:|");
     for (name, points) in common::models(&args) {

@@ -228,9 +228,14 @@ pub struct UncoverReport {
     /// The opening as chosen.
     pub opening: Vec<OpenSeam>,
     /// The largest strain the test accepted (the fabric's maximum stretch and the test's
-    /// tolerance), and the largest it judged after any iteration.
+    /// tolerance), the largest it judged after any iteration (the test's `strain_quantile`
+    /// of the edges' strains), and the largest of any edge after any iteration (not while
+    /// the cloth was left to give).
     #[serde(default)]
     pub strain_limit: f32,
+    /// See `strain_limit`.
+    #[serde(default)]
+    pub judged_strain: f32,
     /// See `strain_limit`.
     #[serde(default)]
     pub largest_strain: f32,
@@ -264,6 +269,7 @@ impl UncoverReport {
             opening_length_mm,
             opening: opening.to_vec(),
             strain_limit: 0.0,
+            judged_strain: 0.0,
             largest_strain: 0.0,
             hole_mm: 0.0,
             girth_mm: 0.0,
@@ -296,7 +302,8 @@ impl UncoverReport {
             opening_length_mm: test.opening_length_mm,
             opening: opening.to_vec(),
             strain_limit,
-            largest_strain: test.strain_history.iter().copied().fold(0.0, f32::max),
+            judged_strain: test.strain_history.iter().copied().fold(0.0, f32::max),
+            largest_strain: test.largest_history.iter().copied().fold(0.0, f32::max),
             hole_mm: test.hole_mm,
             girth_mm: test.girth_mm,
             floor_check: Some(floor_check),

@@ -113,7 +113,9 @@ pub fn relax(cloth: &mut Cloth, params: &RelaxParams) {
             }
         }
         for _ in 0..LIMIT_SWEEPS {
-            limit_stretch(cloth, params.max_stretch);
+            if !limit_stretch(cloth, params.max_stretch) {
+                break; // every edge within the limit: the sweeps left would change nothing
+            }
         }
     }
 }
@@ -286,8 +288,9 @@ fn flatten_folds(cloth: &Cloth, weight: f32, delta: &mut [Vec3], count: &mut [f3
 }
 
 /// Hard: no edge longer than `1 + max_stretch` times its rest length (one Gauss-Seidel sweep;
-/// [`relax`] runs [`LIMIT_SWEEPS`]).
-fn limit_stretch(cloth: &mut Cloth, max_stretch: f32) {
+/// [`relax`] runs [`LIMIT_SWEEPS`]). Returns whether it moved anything.
+fn limit_stretch(cloth: &mut Cloth, max_stretch: f32) -> bool {
+    let mut moved = false;
     for e in &cloth.edges {
         let [a, b] = e.vertices.map(|v| v as usize);
         let d = cloth.positions[b] - cloth.positions[a];
@@ -297,8 +300,10 @@ fn limit_stretch(cloth: &mut Cloth, max_stretch: f32) {
             let fix = d * (0.5 * (length - limit) / length);
             cloth.positions[a] += fix;
             cloth.positions[b] -= fix;
+            moved = true;
         }
     }
+    moved
 }
 
 /// G as the cloth's obstacle: closest points, and per face a corner and the outward normal.

@@ -19,7 +19,8 @@
 //! least as long as G's smallest girth (else no loop could pass it). Stuck: the covered
 //! count has not dropped for
 //! `stuck_window` iterations, or the iteration cap is reached, or the cloth stays stretched
-//! past the fabric's limit (and the test's tolerance): when an iteration leaves it so, the
+//! past the fabric's limit (and the test's tolerance; judged on all but the last percent of
+//! its edges, see [`UncoverParams::strain_quantile`]): when an iteration leaves it so, the
 //! opening waits
 //! (up to `settle_ticks` ticks of relaxation alone, as a person pulls slowly where the cloth is
 //! tight) and, if the cloth still cannot give, a real cloth would not either: the verdict errs
@@ -54,8 +55,13 @@ pub struct UncoverParams {
     /// plausible, as a share of that stretch (0.2: a woven cotton's 5% may read 6%, a
     /// canvas's 1% 1.2%): the relaxation holds the stretch limit against G only so closely.
     pub stretch_tolerance: f32,
-    /// Which quantile of the edge strains judges plausibility (1: the largest); a lower one
-    /// lets a few edges at the ends of the opening, where the strain gathers, stretch more.
+    /// Which quantile of the edge strains judges plausibility (1: the largest). The test
+    /// itself moves the opening's rim along G by a set step, and the relaxation takes back
+    /// the stretch that puts into the rim and the ends of the cut only over several ticks: a
+    /// few edges there (the last percent, at the default 0.99) stay past the limit while the
+    /// cloth as a whole is not; judged by the one largest, 7 of the calibration's 25 plainly
+    /// large zippers were called stuck. [`Uncover::largest_history`] keeps the largest too.
+    /// (The cloth just cut is judged by its largest strain: see [`Uncover::new`].)
     pub strain_quantile: f32,
     /// Ticks of relaxation alone the opening waits for a cloth stretched too far to give,
     /// before the test calls it stuck.
@@ -78,10 +84,10 @@ impl UncoverParams {
         stuck_window: 10,
         max_iterations: 600,
         stretch_tolerance: 0.2,
-        strain_quantile: 1.0,
+        strain_quantile: 0.99,
         settle_ticks: 30,
         side_tolerance: 0.09,
-        drag_radius: 0.3,
+        drag_radius: 0.4,
     };
     /// Larger steps and less waiting: a verdict sooner, for trying openings out.
     pub const QUICK: UncoverParams = UncoverParams {
@@ -225,6 +231,9 @@ pub struct Uncover {
     pub covered_history: Vec<usize>,
     /// The judged strain (see [`UncoverParams::strain_quantile`]) after each iteration.
     pub strain_history: Vec<f32>,
+    /// The largest strain of any edge after each iteration (the judged one leaves out the
+    /// most stretched few).
+    pub largest_history: Vec<f32>,
     /// The verdict, once reached.
     pub verdict: Option<Verdict>,
     /// Ticks run so far (iterations and the ticks spent waiting for the cloth to give).
@@ -262,9 +271,10 @@ pub struct Uncover {
 
 impl Uncover {
     /// Cuts `cloth` open along `opening` (in place: it becomes the cut cloth the test moves)
-    /// and sets the test up against G (`guide`). A cloth already stretched past `limit` (the
-    /// test's, [`UncoverParams::strain_limit`]) waits for the cloth to give before the opening
-    /// first moves, as it does after every move.
+    /// and sets the test up against G (`guide`). A cloth with any edge already stretched past
+    /// `limit` (the test's, [`UncoverParams::strain_limit`]) waits for the cloth to give
+    /// before the opening first moves, as it does after every move (a tick at least: from
+    /// then on the cloth is judged as [`UncoverParams::strain_quantile`] says).
     pub fn new(
         cloth: &mut Cloth,
         opening: &Opening,
@@ -337,6 +347,7 @@ impl Uncover {
             girth_mm,
             covered_history: Vec::new(),
             strain_history: Vec::new(),
+            largest_history: Vec::new(),
             verdict: None,
             ticks: 0,
             guide_normals,
@@ -519,6 +530,7 @@ impl Uncover {
             return Ok(None); // the cloth has given: the opening moves on the next tick
         }
         self.strain_history.push(strain);
+        self.largest_history.push(cloth.max_strain());
         let covered = self.covered(cloth)?;
         self.covered_history.push(covered.len());
         self.verdict = self.judge(&covered, params);

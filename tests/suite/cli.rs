@@ -588,6 +588,12 @@ fn uncover_tells_a_large_opening_from_a_slit() {
         }
         let history = r["covered_history"].as_array().unwrap();
         assert_eq!(history.len() as u64, r["iterations"].as_u64().unwrap() + 1);
+        // The report gives the limit (woven cotton's 5% and a fifth of it), the largest
+        // judged strain and the largest of any edge, which the judged one leaves out.
+        let number = |key: &str| r[key].as_f64().unwrap_or_else(|| panic!("{key} in {r}"));
+        assert!((number("strain_limit") - 0.06).abs() < 1e-6, "{r}");
+        assert!(number("largest_strain") >= number("judged_strain"), "{r}");
+        assert!(number("judged_strain") > 0.0, "{r}");
     }
     assert!(
         large["opening_length_mm"].as_f64() > slit["opening_length_mm"].as_f64(),

@@ -155,9 +155,8 @@ impl Sewn {
     }
 
     /// The same test, watched: run step by step as [`Uncover::step`] runs it, and before each
-    /// step the cloth's largest strain, recomputed from its positions and the rest triangles
-    /// of its faces (an edge on a seam takes the shorter of its two pieces' lengths, as it
-    /// would stretch first), and whether the step's advance moved the opening, seen from the
+    /// step the cloth's strain as the test's defaults judge it, recomputed from its positions
+    /// and the rest triangles of its faces ([`judged_strain`]), and whether the step's advance moved the opening, seen from the
     /// positions. Returns the test, the cut cloth and that record, one entry per tick; the
     /// verdict is checked to be the plain test's.
     pub fn watched_as_users_get_it(&self, opening: &Opening) -> (Uncover, Cloth, Vec<Watched>) {
@@ -173,7 +172,8 @@ impl Sewn {
         contact.follow_cut(&test.origin);
         let mut record = Vec::new();
         while test.verdict.is_none() {
-            let (before, strain) = (cloth.positions.clone(), largest_strain(&cloth));
+            let before = cloth.positions.clone();
+            let strain = judged_strain(&cloth, params.strain_quantile);
             test.advance_opening(&mut cloth, &hull, &params);
             let advanced = cloth.positions != before;
             record.push(Watched { strain, advanced });
@@ -214,26 +214,32 @@ pub fn table_cells(opening: &Opening, test: &Uncover) -> [String; 6] {
     ]
 }
 
-/// One tick of a watched test: the largest strain before it, and whether it moved the opening.
+/// One tick of a watched test: the judged strain before it, and whether it moved the opening.
 pub struct Watched {
-    /// The cloth's largest strain before the tick.
+    /// The cloth's strain before the tick, judged as the test judges it (the quantile of the
+    /// edges' strains its parameters name), recomputed from the positions.
     pub strain: f32,
     /// Whether the tick's advance moved any vertex.
     pub advanced: bool,
 }
 
-/// The largest strain of any face's edge in `cloth`: its length over its length in the
-/// face's rest triangle, less one.
-pub fn largest_strain(cloth: &Cloth) -> f32 {
-    let mut largest = f32::NEG_INFINITY;
+/// The `q` quantile (the `round(q (n - 1))`-th smallest) of the strains of `cloth`'s `n`
+/// edges: each edge's length over its length in its faces' rest triangles, less one (an edge
+/// on a seam takes the larger strain of its two faces: the shorter piece stretches first).
+pub fn judged_strain(cloth: &Cloth, q: f32) -> f32 {
+    let mut strains: std::collections::HashMap<[u32; 2], f32> = Default::default();
     for (face, rest) in cloth.faces.iter().zip(&cloth.rest) {
         for k in 0..3 {
-            let (a, b) = (face[k] as usize, face[(k + 1) % 3] as usize);
-            let length = cloth.positions[a].distance(cloth.positions[b]);
-            largest = largest.max(length / rest[k].distance(rest[(k + 1) % 3]) - 1.0);
+            let (a, b) = (face[k], face[(k + 1) % 3]);
+            let [pa, pb] = [a, b].map(|v| cloth.positions[v as usize]);
+            let strain = pa.distance(pb) / rest[k].distance(rest[(k + 1) % 3]) - 1.0;
+            let slot = strains.entry(sorted_edge(a, b)).or_insert(f32::NEG_INFINITY);
+            *slot = slot.max(strain);
         }
     }
-    largest
+    let mut strains: Vec<f32> = strains.into_values().collect();
+    strains.sort_by(f32::total_cmp);
+    strains[((strains.len() - 1) as f32 * q).round() as usize]
 }
 
 /// A slit about `length_mm` long, centred where `axis` (a unit direction from `centre`) leaves

@@ -52,8 +52,8 @@ impl Sewn {
 /// (2% of G's vertices between iterations: rays along the opening's rim graze the cloth's
 /// edge and flip with the slightest move), and, when it succeeded, a cloth that never
 /// stretched past the limit: no tick moved the opening (seen from the positions, `watch`,
-/// from [`Sewn::watched_as_users_get_it`]) while the largest strain recomputed from the cloth
-/// was past it.
+/// from [`Sewn::watched_as_users_get_it`]) while the strain recomputed from the cloth, judged
+/// as the test's defaults judge it (all but the last percent of the edges), was past it.
 fn check_sound(name: &str, test: &Uncover, cloth: &Cloth, watch: &[Watched]) {
     let noise = test.ray_count() / 50;
     assert!(
@@ -159,7 +159,7 @@ fn an_opening_too_small_to_pass_is_stuck() {
 
 /// Every row of the README's uncovering table, as users get the test: the opening has the
 /// length the row gives, the verdict, the iterations and ticks, the covered counts and the
-/// largest strain (all but the time). The demo camera's rows always; the shared meshes' where
+/// judged strain (all but the time). The demo camera's rows always; the shared meshes' where
 /// this checkout has them.
 #[test]
 fn every_row_of_the_readme_uncovering_table_holds() {
@@ -706,6 +706,53 @@ fn sphere_box_and_cylinder_come_out_of_a_slit_only_past_the_critical_length() {
                 );
             }
         }
+    }
+}
+
+#[test]
+fn zippers_of_whole_seams_well_past_the_girth_come_out() {
+    // Three zippers of the calibration's random sweep (seed 1) whose loop is at least 1.25
+    // times the smallest girth, each a path of four seams: with the stretch judged by the one
+    // most stretched edge and the drag reaching 0.3 of the cover, the sweep called all three
+    // stuck (and this test is red so).
+    use coverwright::cover::girth::smallest_girth;
+    let path = |seams: &[u32]| -> Vec<OpenSeam> {
+        let id = |&seam: &u32| OpenSeam {
+            seam: coverwright::segment::SeamId(seam),
+            fraction: 1.0,
+        };
+        seams.iter().map(id).collect()
+    };
+    for (name, points, seams) in [
+        ("box", box_points(Vec3::new(120.0, 60.0, 80.0), 3), [4, 0, 7, 3]),
+        ("tall cylinder", cylinder_points(40.0, 100.0, 48), [7, 8, 5, 9]),
+        ("flat cylinder", cylinder_points(60.0, 40.0, 64), [3, 1, 6, 2]),
+    ] {
+        let s = sewn(&points);
+        let girth = smallest_girth(&s.geometry.guide.mesh.positions).unwrap();
+        let open = path(&seams);
+        let opening = s.opening(&open);
+        let loop_mm: f32 = opening
+            .edges
+            .iter()
+            .map(|&[a, b]| {
+                let p = &s.geometry.target.positions;
+                2.0 * p[a as usize].distance(p[b as usize])
+            })
+            .sum();
+        assert!(
+            loop_mm >= 1.25 * girth.perimeter_mm,
+            "{name}: seams {seams:?} open a loop of only {:.2} girths",
+            loop_mm / girth.perimeter_mm
+        );
+        let test = sound_verdict(name, &s, &open);
+        assert_eq!(
+            test.verdict,
+            Some(Verdict::Success),
+            "{name}: seams {seams:?}, a loop of {:.2} girths: covered {:?}",
+            loop_mm / girth.perimeter_mm,
+            test.covered_history
+        );
     }
 }
 
