@@ -17,11 +17,13 @@ mod design;
 mod export;
 mod flatten;
 mod rebuilt;
+mod suggest;
 mod uncover;
 
 use design::{Choices, design};
 use export::{ExportOptions, export};
 use flatten::flatten_one;
+use suggest::{Ask, KindArg, parse_side, suggest};
 use uncover::{Video, parse_size, uncover};
 
 /// Design sewable fabric covers for 3D objects. Without a subcommand, opens the designer window.
@@ -164,6 +166,37 @@ enum Command {
         /// The video's frames per second.
         #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=120))]
         fps: u32,
+    },
+    /// Suggest where the zipper should go: the shortest openings of whole seams that let
+    /// the object out (each judged by the uncovering test), with the zipper to buy.
+    Suggest {
+        /// The folder `design` wrote.
+        dir: PathBuf,
+        /// One continuous zipper, a flap (all round a patch but one seam), or either.
+        #[arg(long, value_enum, default_value_t = KindArg::Zipper)]
+        kind: KindArg,
+        /// Only openings on this side of the object: bottom, top, front (+z), back, left
+        /// (-x), right, or a direction X,Y,Z in model axes (+y up).
+        #[arg(long, value_parser = parse_side, allow_hyphen_values = true)]
+        prefer: Option<glam::Vec3>,
+        /// A seam the opening must not use (its number in report.json); repeat for more.
+        #[arg(long, value_name = "SEAM")]
+        avoid: Vec<u32>,
+        /// The longest opening wanted (mm).
+        #[arg(long, value_name = "MM")]
+        max_length: Option<f32>,
+        /// How many passing openings to find.
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=20))]
+        count: u32,
+        /// The most openings to test.
+        #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u32).range(1..))]
+        budget: u32,
+        /// Where to write the suggestions as JSON (default DIR/suggestions.json).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Record the best suggestion as the design's opening (as `uncover` records one).
+        #[arg(long)]
+        apply: bool,
     },
     /// Export the pattern of the design `design` wrote, laid out at true scale, with the
     /// saved opening's edges as hems.
@@ -409,6 +442,36 @@ pub fn run(args: Args) -> Result<()> {
             let report = report.unwrap_or_else(|| dir.join("uncover.json"));
             let video = record.map(|out| Video { out, size, fps });
             uncover(&dir, &open, max_iterations, &report, video.as_ref())
+        }
+        Some(Command::Suggest {
+            dir,
+            kind,
+            prefer,
+            avoid,
+            max_length,
+            count,
+            budget,
+            report,
+            apply,
+        }) => {
+            let report = report.unwrap_or_else(|| dir.join("suggestions.json"));
+            let wishes = coverwright::cloth::advisor::Wishes {
+                kind: kind.into(),
+                prefer,
+                avoid: avoid
+                    .into_iter()
+                    .map(coverwright::segment::SeamId)
+                    .collect(),
+                max_length_mm: max_length,
+            };
+            let ask = Ask {
+                wishes,
+                count: count as usize,
+                budget: budget as usize,
+                report: &report,
+                apply,
+            };
+            suggest(&dir, &ask)
         }
         Some(Command::Export {
             dir,

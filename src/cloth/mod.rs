@@ -6,8 +6,10 @@
 //! - [`relax`] pulls stretched edges back (hard past a maximum stretch, compression allowed),
 //!   keeps triangles near their rest shape, flattens folds except at seams, and pushes
 //!   vertices that entered G back out;
-//! - [`pull`] draws a grabbed point of the cloth toward the pointer (pulling by hand).
+//! - [`pull`] draws a grabbed point of the cloth toward the pointer (pulling by hand);
+//! - [`advisor`] finds the shortest openings that let the object out, by the uncovering test.
 
+pub mod advisor;
 pub mod opening;
 pub mod pull;
 pub mod relax;

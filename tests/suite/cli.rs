@@ -1319,3 +1319,62 @@ fn design_names_the_patches_too_curved_and_split_curved_cuts_them() {
         "stretch limit 1 is not a number above 1",
     );
 }
+
+#[test]
+fn suggest_finds_a_zipper_that_uncover_confirms_and_the_same_one_twice() {
+    let dir = temp_dir("suggest");
+    let design_dir = design_demo(&dir.join("camera"), &["--vertices", "600"]);
+    let d = design_dir.to_str().unwrap();
+    let ask = |report: &Path, more: &[&str]| {
+        let mut args = vec![
+            "suggest",
+            d,
+            "--count",
+            "1",
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        args.extend(more);
+        let run = coverwright(&args);
+        assert!(run.status.success(), "{}", stderr(&run));
+        read_json(report)
+    };
+    let first = ask(&dir.join("first.json"), &[]);
+    let again = ask(&dir.join("again.json"), &["--apply"]);
+    assert_eq!(
+        first["suggestions"], again["suggestions"],
+        "the same design, the same advice"
+    );
+    let best = &first["suggestions"][0];
+    let seams: Vec<String> = best["candidate"]["seams"]
+        .as_array()
+        .expect("a suggestion")
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let length = best["candidate"]["length_mm"].as_f64().unwrap();
+    assert!(
+        best["zipper_cm"].as_f64().unwrap() * 10.0 >= length,
+        "{best}"
+    );
+    assert!(
+        length >= first["bound"]["least_mm"].as_f64().unwrap(),
+        "{first}"
+    );
+    // Applied: the design's opening is the suggestion's seams.
+    let saved = coverwright::project::Design::open(&design_dir.join("design.json")).unwrap();
+    let applied: Vec<String> = saved.opening.iter().map(|o| o.seam.0.to_string()).collect();
+    assert_eq!(applied, seams);
+    // And the uncovering test, run again from the CLI, lets the object out.
+    let mut args = vec!["uncover", d];
+    for seam in &seams {
+        args.extend(["--open", seam.as_str()]);
+    }
+    let run = coverwright(&args);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(
+        read_json(&design_dir.join("uncover.json"))["verdict"],
+        "success"
+    );
+    fails_with(&["suggest", d, "--avoid", "99"], "no such seam");
+}

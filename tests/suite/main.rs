@@ -1,5 +1,6 @@
 //! Coverwright's integration tests, one binary (each test binary links the whole crate).
 
+mod advisor;
 mod cli;
 mod cloth;
 mod common;

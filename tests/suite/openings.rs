@@ -233,7 +233,9 @@ pub fn judged_strain(cloth: &Cloth, q: f32) -> f32 {
             let (a, b) = (face[k], face[(k + 1) % 3]);
             let [pa, pb] = [a, b].map(|v| cloth.positions[v as usize]);
             let strain = pa.distance(pb) / rest[k].distance(rest[(k + 1) % 3]) - 1.0;
-            let slot = strains.entry(sorted_edge(a, b)).or_insert(f32::NEG_INFINITY);
+            let slot = strains
+                .entry(sorted_edge(a, b))
+                .or_insert(f32::NEG_INFINITY);
             *slot = slot.max(strain);
         }
     }

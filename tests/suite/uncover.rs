@@ -724,9 +724,21 @@ fn zippers_of_whole_seams_well_past_the_girth_come_out() {
         seams.iter().map(id).collect()
     };
     for (name, points, seams) in [
-        ("box", box_points(Vec3::new(120.0, 60.0, 80.0), 3), [4, 0, 7, 3]),
-        ("tall cylinder", cylinder_points(40.0, 100.0, 48), [7, 8, 5, 9]),
-        ("flat cylinder", cylinder_points(60.0, 40.0, 64), [3, 1, 6, 2]),
+        (
+            "box",
+            box_points(Vec3::new(120.0, 60.0, 80.0), 3),
+            [4, 0, 7, 3],
+        ),
+        (
+            "tall cylinder",
+            cylinder_points(40.0, 100.0, 48),
+            [7, 8, 5, 9],
+        ),
+        (
+            "flat cylinder",
+            cylinder_points(60.0, 40.0, 64),
+            [3, 1, 6, 2],
+        ),
     ] {
         let s = sewn(&points);
         let girth = smallest_girth(&s.geometry.guide.mesh.positions).unwrap();

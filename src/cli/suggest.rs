@@ -1,0 +1,183 @@
+//! `coverwright suggest`: where the zipper should go, and how long, on a saved design.
+
+use super::rebuilt::Rebuilt;
+use anyhow::{Context, Result};
+use coverwright::cloth::Cloth;
+use coverwright::cloth::advisor::{self, Kind, Wishes};
+use coverwright::cloth::opening::OpenSeam;
+use coverwright::cloth::uncover::test_cover;
+use coverwright::cover::CoverKind;
+use coverwright::mesh::Aabb;
+use coverwright::project::write_json;
+use coverwright::sim::uncover::PREVIEW_TICKS;
+use glam::Vec3;
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+/// Reads a side of the object in model axes (+y up): `bottom`, `top`, `front` (+z), `back`,
+/// `left` (-x), `right`, or a direction `X,Y,Z`.
+pub(super) fn parse_side(text: &str) -> Result<Vec3, String> {
+    let named = match text.trim() {
+        "bottom" => Some(Vec3::NEG_Y),
+        "top" => Some(Vec3::Y),
+        "front" => Some(Vec3::Z),
+        "back" => Some(Vec3::NEG_Z),
+        "left" => Some(Vec3::NEG_X),
+        "right" => Some(Vec3::X),
+        _ => None,
+    };
+    if let Some(side) = named {
+        return Ok(side);
+    }
+    let parts: Vec<f32> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("{text}: a side is bottom, top, front, back, left, right or X,Y,Z"))?;
+    match parts[..] {
+        [x, y, z] => Vec3::new(x, y, z)
+            .try_normalize()
+            .ok_or_else(|| format!("{text}: the direction has no length")),
+        _ => Err(format!("{text}: a direction has three numbers, X,Y,Z")),
+    }
+}
+
+/// What `suggest` is asked.
+pub(super) struct Ask<'a> {
+    pub(super) wishes: Wishes,
+    /// How many passing openings to find.
+    pub(super) count: usize,
+    /// The most openings to test.
+    pub(super) budget: usize,
+    pub(super) report: &'a Path,
+    /// Record the best as the design's opening.
+    pub(super) apply: bool,
+}
+
+/// Suggests openings for the design in `dir`, prints them as a table, writes them to the
+/// report and, if asked, records the best as the design's opening.
+pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
+    let rebuilt = Rebuilt::open(dir)?;
+    if rebuilt.design.cover.kind == CoverKind::Draping {
+        println!("a draping cover comes off through its open bottom: it needs no opening");
+        return Ok(());
+    }
+    for seam in &ask.wishes.avoid {
+        if !rebuilt.seams.iter().any(|s| s.id == *seam) {
+            anyhow::bail!(
+                "{}: --avoid {}: there is no such seam (the cover has {})",
+                rebuilt.design_path.display(),
+                seam.0,
+                rebuilt.seams.len()
+            );
+        }
+    }
+    let (design, geometry) = (&rebuilt.design, &rebuilt.geometry);
+    let guide = &geometry.guide.mesh;
+    let box_ = Aabb::of(&guide.positions).context("the hull has no points")?;
+    let bound = advisor::lower_bound(&guide.positions, design.relax.max_stretch)
+        .context("the hull is too small to measure")?;
+    let candidates = advisor::candidates(
+        &rebuilt.seams,
+        &geometry.target.positions,
+        &ask.wishes,
+        &bound,
+        0.5 * (box_.min + box_.max),
+        box_.diagonal(),
+    );
+    let patterns = rebuilt.patterns()?;
+    let test = |open: &[OpenSeam]| -> Result<_> {
+        let opening = rebuilt.opening(open)?;
+        let printed = rebuilt.printed(&patterns, &opening, &design.pattern)?;
+        let cloth = Cloth::from_patterns(&geometry.target, &printed.patterns)?;
+        let run = test_cover(
+            cloth,
+            guide,
+            &opening,
+            PREVIEW_TICKS,
+            &design.uncover,
+            &design.relax,
+            |_| true,
+        );
+        Ok(run
+            .map_err(|e| anyhow::anyhow!("{}: {e}", rebuilt.design_path.display()))?
+            .0)
+    };
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let never = AtomicBool::new(false);
+    let advice = advisor::suggest(
+        bound,
+        &candidates,
+        ask.count,
+        ask.budget,
+        workers,
+        test,
+        &never,
+    )?;
+    println!(
+        "smallest girth {:.0} mm: no opening shorter than {:.0} mm can pass the object",
+        bound.girth_mm, bound.least_mm
+    );
+    println!("| rank | seams | kind | length (mm) | zipper to buy | verdict | iterations |");
+    println!("|---:|---|---|---:|---:|---|---:|");
+    for (rank, s) in advice.suggestions.iter().enumerate() {
+        let seams: Vec<String> = s
+            .candidate
+            .seams
+            .iter()
+            .map(|id| id.0.to_string())
+            .collect();
+        println!(
+            "| {} | {} | {:?} | {:.0} | {} cm | {} | {} |",
+            rank + 1,
+            seams.join(" "),
+            s.candidate.kind,
+            s.candidate.length_mm,
+            s.zipper_cm,
+            s.verdict.name(),
+            s.iterations
+        );
+    }
+    println!(
+        "{} of {} openings tested -> {}",
+        advice.tested,
+        advice.candidates,
+        ask.report.display()
+    );
+    write_json(ask.report, &advice)
+        .with_context(|| format!("{}: cannot write", ask.report.display()))?;
+    match advice.suggestions.first() {
+        Some(best) if ask.apply => {
+            let mut design = design.clone();
+            design.opening = best.candidate.open();
+            design.save(&rebuilt.design_path)?;
+            println!("the best is the design's opening now");
+        }
+        None => println!(
+            "no opening the wishes allow let the object out: allow longer ones or other seams"
+        ),
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The kind of opening, as the command line names it.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub(super) enum KindArg {
+    /// One continuous zipper along the seams.
+    Zipper,
+    /// A flap: all round a patch but one seam.
+    Flap,
+    /// Either.
+    Any,
+}
+
+impl From<KindArg> for Kind {
+    fn from(kind: KindArg) -> Kind {
+        match kind {
+            KindArg::Zipper => Kind::Zipper,
+            KindArg::Flap => Kind::Flap,
+            KindArg::Any => Kind::Any,
+        }
+    }
+}

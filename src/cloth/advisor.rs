@@ -1,0 +1,369 @@
+//! Where should the zipper go? The opening advisor: the shortest openings of whole seams that
+//! let the object out, within the user's wishes, each judged by the uncovering test.
+//!
+//! - [`lower_bound`]: no opening passes the object if the loop it opens (twice its length,
+//!   stretched by the fabric's limit) is shorter than G's smallest girth; that is the least
+//!   zipper any design of this object could have;
+//! - [`candidates`]: the openings the wishes allow, shortest first, pruned by that bound: one
+//!   continuous zipper (a simple path of whole seams along the seam graph) or a flap (every
+//!   seam of a patch but one, the hinge);
+//! - [`suggest`]: runs the uncovering test on them in that order, on threads, until enough
+//!   pass (or it is told to stop), and keeps the passing ones, shortest first.
+
+use super::opening::OpenSeam;
+use super::uncover::{Uncover, Verdict};
+use crate::cover::girth::smallest_girth;
+use crate::segment::{PatchId, Seam, SeamId};
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// What kind of opening to look for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kind {
+    /// One continuous zipper: a simple path of whole seams (the default).
+    Zipper,
+    /// A flap: every seam around one patch but one, which stays sewn as the hinge.
+    Flap,
+    /// Either.
+    Any,
+}
+
+/// The user's wishes for the opening.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Wishes {
+    /// The kind of opening.
+    pub kind: Kind,
+    /// The side of the object the opening should be on (a unit direction in model axes,
+    /// from G's centre): only openings whose mean position lies that way are suggested.
+    pub prefer: Option<Vec3>,
+    /// Seams the opening must not use.
+    pub avoid: Vec<SeamId>,
+    /// The longest opening wanted (mm).
+    pub max_length_mm: Option<f32>,
+}
+
+impl Default for Wishes {
+    fn default() -> Self {
+        Wishes {
+            kind: Kind::Zipper,
+            prefer: None,
+            avoid: Vec::new(),
+            max_length_mm: None,
+        }
+    }
+}
+
+/// The geometric floor under every opening of an object.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LowerBound {
+    /// G's smallest girth (the least perimeter of its projections, mm): the shortest loop
+    /// the object passes through.
+    pub girth_mm: f32,
+    /// The shortest opening that could pass it: half the girth (a cut of length L opens a
+    /// loop of 2 L), less what the fabric's stretch gives.
+    pub least_mm: f32,
+    /// Half the girth: the critical length with no stretch.
+    pub critical_mm: f32,
+}
+
+/// The bound for G's vertices `guide` in a fabric that stretches by `max_stretch` (0.05:
+/// 5%); `None` for fewer than three points.
+pub fn lower_bound(guide: &[Vec3], max_stretch: f32) -> Option<LowerBound> {
+    let girth_mm = smallest_girth(guide)?.perimeter_mm;
+    Some(LowerBound {
+        girth_mm,
+        least_mm: 0.5 * girth_mm / (1.0 + max_stretch.max(0.0)),
+        critical_mm: 0.5 * girth_mm,
+    })
+}
+
+/// One opening worth testing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Candidate {
+    /// Its seams, whole, ascending by id.
+    pub seams: Vec<SeamId>,
+    /// A zipper or a flap.
+    pub kind: Kind,
+    /// Its length (mm).
+    pub length_mm: f32,
+    /// How far its mean position lies toward the preferred side, from G's centre, as a share
+    /// of G's size (0 with no preference).
+    pub side: f32,
+}
+
+impl Candidate {
+    /// The opening as the uncovering test takes it.
+    pub fn open(&self) -> Vec<OpenSeam> {
+        self.seams
+            .iter()
+            .map(|&seam| OpenSeam {
+                seam,
+                fraction: 1.0,
+            })
+            .collect()
+    }
+}
+
+/// The most seams one zipper runs along.
+pub const MOST_SEAMS: usize = 4;
+
+/// The openings of `seams` (on the cover's vertices `positions`) that the wishes allow and
+/// the bound does not rule out, shortest first (then the most on the preferred side, then by
+/// seam ids: the order is fully determined). `centre` and `size` are G's bounding box centre
+/// and diagonal, for the preferred side.
+pub fn candidates(
+    seams: &[Seam],
+    positions: &[Vec3],
+    wishes: &Wishes,
+    bound: &LowerBound,
+    centre: Vec3,
+    size: f32,
+) -> Vec<Candidate> {
+    let usable: Vec<&Seam> = seams
+        .iter()
+        .filter(|s| !s.edges.is_empty() && !wishes.avoid.contains(&s.id))
+        .collect();
+    let mut sets: Vec<(Vec<SeamId>, Kind)> = Vec::new();
+    if matches!(wishes.kind, Kind::Zipper | Kind::Any) {
+        sets.extend(paths(&usable).into_iter().map(|p| (p, Kind::Zipper)));
+    }
+    if matches!(wishes.kind, Kind::Flap | Kind::Any) {
+        sets.extend(flaps(seams, &usable).into_iter().map(|f| (f, Kind::Flap)));
+    }
+    let mut found: Vec<Candidate> = Vec::new();
+    for (mut ids, kind) in sets {
+        ids.sort_unstable();
+        if found.iter().any(|c| c.seams == ids) {
+            continue;
+        }
+        let chosen: Vec<&Seam> = ids
+            .iter()
+            .filter_map(|id| seams.iter().find(|s| s.id == *id))
+            .collect();
+        let length_mm: f32 = chosen.iter().map(|s| s.length_mm).sum();
+        let fits = wishes.max_length_mm.is_none_or(|most| length_mm <= most);
+        if !fits || length_mm < bound.least_mm {
+            continue;
+        }
+        let side = match wishes.prefer {
+            None => 0.0,
+            Some(toward) => (mean_point(&chosen, positions) - centre).dot(toward) / size.max(1e-6),
+        };
+        if wishes.prefer.is_some() && side <= 0.0 {
+            continue;
+        }
+        found.push(Candidate {
+            seams: ids,
+            kind,
+            length_mm,
+            side,
+        });
+    }
+    found.sort_by(|a, b| {
+        a.length_mm
+            .total_cmp(&b.length_mm)
+            .then(b.side.total_cmp(&a.side))
+            .then(a.seams.cmp(&b.seams))
+    });
+    found
+}
+
+/// The mean of the midpoints of the seams' edges, weighted by their lengths.
+fn mean_point(seams: &[&Seam], positions: &[Vec3]) -> Vec3 {
+    let (mut sum, mut weight) = (Vec3::ZERO, 0.0);
+    for &[a, b] in seams.iter().flat_map(|s| &s.edges) {
+        let (pa, pb) = (positions[a as usize], positions[b as usize]);
+        let l = pa.distance(pb);
+        sum += 0.5 * (pa + pb) * l;
+        weight += l;
+    }
+    sum / weight.max(f32::MIN_POSITIVE)
+}
+
+/// The two end vertices of an open seam (`None` for a closed ring).
+fn ends(seam: &Seam) -> Option<[u32; 2]> {
+    let (first, last) = (seam.edges.first()?[0], seam.edges.last()?[1]);
+    (first != last).then_some([first, last])
+}
+
+/// Every simple path of up to [`MOST_SEAMS`] seams along the seam graph (seams meet at their
+/// end vertices), each once.
+fn paths(seams: &[&Seam]) -> Vec<Vec<SeamId>> {
+    let open: Vec<(SeamId, [u32; 2])> = seams
+        .iter()
+        .filter_map(|s| Some((s.id, ends(s)?)))
+        .collect();
+    let mut found = Vec::new();
+    // Grown from one end: each path is found from both of its ends, and kept once.
+    fn grow(
+        open: &[(SeamId, [u32; 2])],
+        path: &mut Vec<SeamId>,
+        visited: &mut Vec<u32>,
+        found: &mut Vec<Vec<SeamId>>,
+    ) {
+        let mut sorted = path.clone();
+        sorted.sort_unstable();
+        if !found.contains(&sorted) {
+            found.push(sorted);
+        }
+        if path.len() == MOST_SEAMS {
+            return;
+        }
+        let tip = *visited.last().expect("a path has an end");
+        for &(id, [a, b]) in open {
+            let far = if a == tip {
+                b
+            } else if b == tip {
+                a
+            } else {
+                continue;
+            };
+            if path.contains(&id) || visited.contains(&far) {
+                continue;
+            }
+            path.push(id);
+            visited.push(far);
+            grow(open, path, visited, found);
+            path.pop();
+            visited.pop();
+        }
+    }
+    for &(id, [a, b]) in &open {
+        grow(&open, &mut vec![id], &mut vec![a, b], &mut found);
+    }
+    found
+}
+
+/// For each patch with two seams or more, every choice of one of them as the hinge: the
+/// others open (those among `usable` only; a flap needing an avoided seam is not offered).
+fn flaps(seams: &[Seam], usable: &[&Seam]) -> Vec<Vec<SeamId>> {
+    let mut patches: Vec<PatchId> = seams.iter().flat_map(|s| s.patches).collect();
+    patches.sort_unstable();
+    patches.dedup();
+    let mut found = Vec::new();
+    for patch in patches {
+        let around: Vec<&Seam> = seams
+            .iter()
+            .filter(|s| s.patches.contains(&patch))
+            .collect();
+        if around.len() < 2 {
+            continue;
+        }
+        for hinge in &around {
+            let open: Vec<SeamId> = around
+                .iter()
+                .filter(|s| s.id != hinge.id)
+                .map(|s| s.id)
+                .collect();
+            if open.iter().all(|id| usable.iter().any(|s| s.id == *id)) {
+                found.push(open);
+            }
+        }
+    }
+    found
+}
+
+/// A tested opening that lets the object out.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Suggestion {
+    /// The opening.
+    pub candidate: Candidate,
+    /// The zipper to buy: the opening's length rounded up to a length shops sell (cm).
+    pub zipper_cm: u32,
+    /// The test's verdict (a success).
+    pub verdict: Verdict,
+    /// Iterations the test took.
+    pub iterations: usize,
+}
+
+/// The advisor's answer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Advice {
+    /// The geometric floor.
+    pub bound: LowerBound,
+    /// Passing openings, shortest first.
+    pub suggestions: Vec<Suggestion>,
+    /// How many openings the wishes and the bound allowed.
+    pub candidates: usize,
+    /// How many of them were tested before enough passed.
+    pub tested: usize,
+    /// Whether the search was told to stop before it finished.
+    pub cancelled: bool,
+}
+
+/// Zipper lengths shops sell (cm); longer ones come in 10 cm steps.
+pub const ZIPPER_LENGTHS_CM: [u32; 22] = [
+    10, 12, 15, 18, 20, 23, 25, 30, 35, 40, 45, 50, 55, 60, 65, 70, 75, 80, 90, 100, 120, 150,
+];
+
+/// The shortest zipper a shop sells that is at least `length_mm` long (cm).
+pub fn zipper_to_buy_cm(length_mm: f32) -> u32 {
+    let cm = (length_mm / 10.0).max(0.0);
+    ZIPPER_LENGTHS_CM
+        .iter()
+        .copied()
+        .find(|&z| z as f32 >= cm)
+        .unwrap_or_else(|| 10 * (cm / 10.0).ceil() as u32)
+}
+
+/// Tests `candidates` in order (`workers` at a time, on threads) with `test` (the uncovering
+/// test of an opening, run as users get it) until `count` pass, at most `budget` of them are
+/// tested, or `cancel` is set; returns the advice. The suggestions do not depend on `workers`:
+/// they are the first `count` passing candidates in order.
+pub fn suggest<E: Send>(
+    bound: LowerBound,
+    candidates: &[Candidate],
+    count: usize,
+    budget: usize,
+    workers: usize,
+    test: impl Fn(&[OpenSeam]) -> Result<Uncover, E> + Sync,
+    cancel: &AtomicBool,
+) -> Result<Advice, E> {
+    let workers = workers.max(1);
+    let (mut suggestions, mut tested, mut cancelled) = (Vec::new(), 0, false);
+    let tried = &candidates[..candidates.len().min(budget)];
+    'batches: for batch in tried.chunks(workers) {
+        if cancel.load(Ordering::Relaxed) {
+            cancelled = true;
+            break;
+        }
+        let results: Vec<Result<Uncover, E>> = std::thread::scope(|scope| {
+            let running: Vec<_> = batch
+                .iter()
+                .map(|c| scope.spawn(|| test(&c.open())))
+                .collect();
+            running
+                .into_iter()
+                .map(|r| r.join().expect("a test thread panicked"))
+                .collect()
+        });
+        for (candidate, result) in batch.iter().zip(results) {
+            let run = result?;
+            tested += 1;
+            if cancel.load(Ordering::Relaxed) && run.verdict.is_none() {
+                cancelled = true;
+                break 'batches;
+            }
+            if run.verdict == Some(Verdict::Success) {
+                suggestions.push(Suggestion {
+                    candidate: candidate.clone(),
+                    zipper_cm: zipper_to_buy_cm(candidate.length_mm),
+                    verdict: Verdict::Success,
+                    iterations: run.iterations(),
+                });
+                if suggestions.len() == count {
+                    break 'batches;
+                }
+            }
+        }
+    }
+    Ok(Advice {
+        bound,
+        suggestions,
+        candidates: candidates.len(),
+        tested,
+        cancelled,
+    })
+}
