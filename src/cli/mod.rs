@@ -23,7 +23,7 @@ mod uncover;
 use design::{Choices, design};
 use export::{ExportOptions, export};
 use flatten::flatten_one;
-use suggest::{Ask, KindArg, parse_side, suggest};
+use suggest::{Ask, KindArg, parse_length, parse_side, suggest};
 use uncover::{Video, parse_size, uncover};
 
 /// Design sewable fabric covers for 3D objects. Without a subcommand, opens the designer window.
@@ -183,7 +183,7 @@ enum Command {
         #[arg(long, value_name = "SEAM")]
         avoid: Vec<u32>,
         /// The longest opening wanted (mm).
-        #[arg(long, value_name = "MM")]
+        #[arg(long, value_name = "MM", value_parser = parse_length, allow_hyphen_values = true)]
         max_length: Option<f32>,
         /// How many passing openings to find.
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=20))]

@@ -12,7 +12,17 @@ use coverwright::project::write_json;
 use coverwright::sim::uncover::PREVIEW_TICKS;
 use glam::Vec3;
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Reads a longest opening in millimetres: a positive number.
+pub(super) fn parse_length(text: &str) -> Result<f32, String> {
+    match text.trim().parse::<f32>() {
+        Ok(mm) if mm.is_finite() && mm > 0.0 => Ok(mm),
+        _ => Err(format!(
+            "{text}: a length is a positive number of millimetres"
+        )),
+    }
+}
 
 /// Reads a side of the object in model axes (+y up): `bottom`, `top`, `front` (+z), `back`,
 /// `left` (-x), `right`, or a direction `X,Y,Z`.
@@ -44,11 +54,13 @@ pub(super) fn parse_side(text: &str) -> Result<Vec3, String> {
 
 /// What `suggest` is asked.
 pub(super) struct Ask<'a> {
+    /// The kind of opening, its side, the seams to avoid and the longest wanted.
     pub(super) wishes: Wishes,
     /// How many passing openings to find.
     pub(super) count: usize,
     /// The most openings to test.
     pub(super) budget: usize,
+    /// Where to write the suggestions.
     pub(super) report: &'a Path,
     /// Record the best as the design's opening.
     pub(super) apply: bool,
@@ -74,7 +86,7 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
     }
     let (design, geometry) = (&rebuilt.design, &rebuilt.geometry);
     let guide = &geometry.guide.mesh;
-    let box_ = Aabb::of(&guide.positions).context("the hull has no points")?;
+    let bounds = Aabb::of(&guide.positions).context("the hull has no points")?;
     let bound = advisor::lower_bound(&guide.positions, design.relax.max_stretch)
         .context("the hull is too small to measure")?;
     let candidates = advisor::candidates(
@@ -82,10 +94,12 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
         &geometry.target.positions,
         &ask.wishes,
         &bound,
-        0.5 * (box_.min + box_.max),
-        box_.diagonal(),
+        0.5 * (bounds.min + bounds.max),
+        bounds.diagonal(),
     );
     let patterns = rebuilt.patterns()?;
+    // Nothing sets it on the command line: the search ends at the budget or once enough pass.
+    let stop = AtomicBool::new(false);
     let test = |open: &[OpenSeam]| -> Result<_> {
         let opening = rebuilt.opening(open)?;
         let printed = rebuilt.printed(&patterns, &opening, &design.pattern)?;
@@ -97,14 +111,13 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
             PREVIEW_TICKS,
             &design.uncover,
             &design.relax,
-            |_| true,
+            |_| !stop.load(Ordering::Relaxed),
         );
         Ok(run
             .map_err(|e| anyhow::anyhow!("{}: {e}", rebuilt.design_path.display()))?
             .0)
     };
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let never = AtomicBool::new(false);
     let advice = advisor::suggest(
         bound,
         &candidates,
@@ -112,7 +125,7 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
         ask.budget,
         workers,
         test,
-        &never,
+        &stop,
     )?;
     println!(
         "smallest girth {:.0} mm: no opening shorter than {:.0} mm can pass the object",

@@ -84,7 +84,8 @@ pub fn lower_bound(guide: &[Vec3], max_stretch: f32) -> Option<LowerBound> {
 pub struct Candidate {
     /// Its seams, whole, ascending by id.
     pub seams: Vec<SeamId>,
-    /// A zipper or a flap.
+    /// A zipper or a flap (a flap whose open seams also make one path is offered as the
+    /// zipper it also is).
     pub kind: Kind,
     /// Its length (mm).
     pub length_mm: f32,
@@ -196,7 +197,8 @@ fn paths(seams: &[&Seam]) -> Vec<Vec<SeamId>> {
         .filter_map(|s| Some((s.id, ends(s)?)))
         .collect();
     let mut found = Vec::new();
-    // Grown from one end: each path is found from both of its ends, and kept once.
+    // Grown from one end of its first seam (each seam is tried as the first, both ways
+    // round); a path found again, from its other end, is kept once.
     fn grow(
         open: &[(SeamId, [u32; 2])],
         path: &mut Vec<SeamId>,
@@ -232,6 +234,7 @@ fn paths(seams: &[&Seam]) -> Vec<Vec<SeamId>> {
     }
     for &(id, [a, b]) in &open {
         grow(&open, &mut vec![id], &mut vec![a, b], &mut found);
+        grow(&open, &mut vec![id], &mut vec![b, a], &mut found);
     }
     found
 }
@@ -298,20 +301,23 @@ pub const ZIPPER_LENGTHS_CM: [u32; 22] = [
     10, 12, 15, 18, 20, 23, 25, 30, 35, 40, 45, 50, 55, 60, 65, 70, 75, 80, 90, 100, 120, 150,
 ];
 
-/// The shortest zipper a shop sells that is at least `length_mm` long (cm).
+/// The shortest zipper a shop sells that is at least `length_mm` long (cm; a length that is
+/// not a positive number gets the shortest, an absurd one the longest a `u32` holds).
 pub fn zipper_to_buy_cm(length_mm: f32) -> u32 {
     let cm = (length_mm / 10.0).max(0.0);
     ZIPPER_LENGTHS_CM
         .iter()
         .copied()
         .find(|&z| z as f32 >= cm)
-        .unwrap_or_else(|| 10 * (cm / 10.0).ceil() as u32)
+        .unwrap_or_else(|| (10.0 * (cm / 10.0).ceil()).min(u32::MAX as f32) as u32)
 }
 
 /// Tests `candidates` in order (`workers` at a time, on threads) with `test` (the uncovering
-/// test of an opening, run as users get it) until `count` pass, at most `budget` of them are
-/// tested, or `cancel` is set; returns the advice. The suggestions do not depend on `workers`:
-/// they are the first `count` passing candidates in order.
+/// test of an opening, run as users get it, which should stop early once `cancel` is set)
+/// until `count` pass, at most `budget` of them are tested, or `cancel` is set; returns the
+/// advice. The suggestions do not depend on `workers`: they are the first `count` passing
+/// candidates in order. A test that fails (a simulation gone non-finite) ends the search
+/// with its error: a broken run says nothing about the openings after it.
 pub fn suggest<E: Send>(
     bound: LowerBound,
     candidates: &[Candidate],
@@ -341,11 +347,11 @@ pub fn suggest<E: Send>(
         });
         for (candidate, result) in batch.iter().zip(results) {
             let run = result?;
-            tested += 1;
-            if cancel.load(Ordering::Relaxed) && run.verdict.is_none() {
-                cancelled = true;
+            if run.verdict.is_none() {
+                cancelled = true; // stopped before its verdict: only a cancel does that
                 break 'batches;
             }
+            tested += 1;
             if run.verdict == Some(Verdict::Success) {
                 suggestions.push(Suggestion {
                     candidate: candidate.clone(),
@@ -353,7 +359,7 @@ pub fn suggest<E: Send>(
                     verdict: Verdict::Success,
                     iterations: run.iterations(),
                 });
-                if suggestions.len() == count {
+                if suggestions.len() >= count {
                     break 'batches;
                 }
             }
@@ -364,6 +370,6 @@ pub fn suggest<E: Send>(
         suggestions,
         candidates: candidates.len(),
         tested,
-        cancelled,
+        cancelled: cancelled || cancel.load(Ordering::Relaxed),
     })
 }

@@ -125,3 +125,113 @@ fn the_zipper_to_buy_is_the_next_length_shops_sell() {
         assert_eq!(zipper_to_buy_cm(mm), cm, "{mm} mm");
     }
 }
+
+#[test]
+fn every_zipper_of_one_or_two_seams_is_offered() {
+    // Recomputed from the seams alone: a seam with two ends, or two that meet at one end,
+    // long enough for the bound, must be among the zippers, whichever way round each runs.
+    let s = sewn(&coverwright::mesh::demo::camera().positions);
+    let (guide, positions) = (
+        &s.geometry.guide.mesh.positions,
+        &s.geometry.target.positions,
+    );
+    let bound = advisor::lower_bound(guide, 0.05).unwrap();
+    let g = Aabb::of(guide).unwrap();
+    let offered = advisor::candidates(
+        &s.seams,
+        positions,
+        &Wishes::default(),
+        &bound,
+        0.5 * (g.min + g.max),
+        g.diagonal(),
+    );
+    let ends = |x: &Seam| [x.edges[0][0], x.edges[x.edges.len() - 1][1]];
+    let length = |x: &Seam| -> f32 {
+        x.edges
+            .iter()
+            .map(|&[a, b]| positions[a as usize].distance(positions[b as usize]))
+            .sum()
+    };
+    let mut expected = 0;
+    for (i, a) in s.seams.iter().enumerate() {
+        for b in &s.seams[i..] {
+            let [a0, a1] = ends(a);
+            let [b0, b1] = ends(b);
+            let shared = [b0, b1].iter().filter(|v| [a0, a1].contains(v)).count();
+            let (mut ids, total) = if a.id == b.id {
+                (vec![a.id], length(a))
+            } else {
+                (vec![a.id, b.id], length(a) + length(b))
+            };
+            let path = a0 != a1 && b0 != b1 && (a.id == b.id || shared == 1);
+            if !path || total < bound.least_mm * 1.001 {
+                continue;
+            }
+            ids.sort_unstable();
+            expected += 1;
+            assert!(
+                offered.iter().any(|c| c.seams == ids),
+                "{ids:?} ({total:.0} mm) is not offered"
+            );
+        }
+    }
+    assert!(
+        expected >= 4,
+        "only {expected} zippers of one or two seams to look for"
+    );
+}
+
+#[test]
+fn a_search_told_to_stop_stops_and_its_advice_does_not_depend_on_the_threads() {
+    use coverwright::cloth::relax::RelaxParams;
+    use coverwright::cloth::uncover::{UncoverParams, test_cover};
+    use coverwright::sim::uncover::PREVIEW_TICKS;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let s = sewn(&crate::shapes::box_points(Vec3::new(120.0, 60.0, 80.0), 3));
+    let (guide, positions) = (&s.geometry.guide.mesh, &s.geometry.target.positions);
+    let bound = advisor::lower_bound(&guide.positions, 0.05).unwrap();
+    let g = Aabb::of(&guide.positions).unwrap();
+    let (centre, size) = (0.5 * (g.min + g.max), g.diagonal());
+    let offered = advisor::candidates(
+        &s.seams,
+        positions,
+        &Wishes::default(),
+        &bound,
+        centre,
+        size,
+    );
+    let stop = AtomicBool::new(false);
+    let test = |open: &[coverwright::cloth::opening::OpenSeam]| {
+        let opening = s.opening(open);
+        let params = (UncoverParams::default(), RelaxParams::default());
+        let run = test_cover(
+            s.cloth_for(&opening),
+            guide,
+            &opening,
+            PREVIEW_TICKS,
+            &params.0,
+            &params.1,
+            |_| !stop.load(Ordering::Relaxed),
+        );
+        run.map(|(test, _)| test)
+    };
+    // Told to stop while its first tests run: none finishes, nothing is suggested.
+    let stopping = |open: &[coverwright::cloth::opening::OpenSeam]| {
+        stop.store(true, Ordering::Relaxed);
+        test(open)
+    };
+    let stopped = advisor::suggest(bound, &offered, 1, 4, 2, stopping, &stop).unwrap();
+    assert!(stopped.cancelled && stopped.suggestions.is_empty() && stopped.tested == 0);
+    // Told before it starts: it tests nothing.
+    let never = |_: &[coverwright::cloth::opening::OpenSeam]| -> Result<_, ()> {
+        panic!("a search told to stop ran a test")
+    };
+    let before = advisor::suggest(bound, &offered, 1, 4, 2, never, &stop).unwrap();
+    assert!(before.cancelled && before.tested == 0);
+    // One thread or three: the same first passing opening.
+    stop.store(false, Ordering::Relaxed);
+    let one = advisor::suggest(bound, &offered, 1, 3, 1, test, &stop).unwrap();
+    let three = advisor::suggest(bound, &offered, 1, 3, 3, test, &stop).unwrap();
+    assert_eq!(one.suggestions, three.suggestions);
+    assert!(!one.cancelled && one.tested >= 1);
+}

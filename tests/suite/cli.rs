@@ -1377,4 +1377,5 @@ fn suggest_finds_a_zipper_that_uncover_confirms_and_the_same_one_twice() {
         "success"
     );
     fails_with(&["suggest", d, "--avoid", "99"], "no such seam");
+    fails_with(&["suggest", d, "--max-length", "-5"], "positive number");
 }
