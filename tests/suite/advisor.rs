@@ -1,7 +1,7 @@
 //! The opening advisor: the openings it offers keep to the wishes, and what it suggests the
 //! uncovering test confirms.
 
-use crate::openings::sewn;
+use crate::openings::{Sewn, sewn};
 use coverwright::cloth::advisor::{self, Kind, Wishes, zipper_to_buy_cm};
 use coverwright::mesh::Aabb;
 use coverwright::segment::Seam;
@@ -20,24 +20,49 @@ fn chosen<'a>(seams: &'a [Seam], ids: &[coverwright::segment::SeamId]) -> Vec<&'
         .collect()
 }
 
+/// A cover sewn as `design` sews it, with the advisor's bound and G's box.
+struct Asked {
+    s: Sewn,
+    bound: advisor::LowerBound,
+    centre: Vec3,
+    size: f32,
+}
+
+impl Asked {
+    fn new(points: &[Vec3]) -> Asked {
+        let s = sewn(points);
+        let guide = &s.geometry.guide.mesh.positions;
+        let bound = advisor::lower_bound(guide, 0.05).unwrap();
+        let g = Aabb::of(guide).unwrap();
+        let (centre, size) = (0.5 * (g.min + g.max), g.diagonal());
+        Asked {
+            s,
+            bound,
+            centre,
+            size,
+        }
+    }
+
+    /// The openings `wishes` allow.
+    fn offered(&self, wishes: &Wishes) -> Vec<advisor::Candidate> {
+        let positions = &self.s.geometry.target.positions;
+        advisor::candidates(
+            &self.s.seams,
+            positions,
+            wishes,
+            &self.bound,
+            self.centre,
+            self.size,
+        )
+    }
+}
+
 #[test]
 fn the_advisor_offers_only_openings_the_wishes_allow() {
-    let s = sewn(&coverwright::mesh::demo::camera().positions);
-    let (guide, positions) = (
-        &s.geometry.guide.mesh.positions,
-        &s.geometry.target.positions,
-    );
-    let bound = advisor::lower_bound(guide, 0.05).unwrap();
-    let g = Aabb::of(guide).unwrap();
-    let (centre, size) = (0.5 * (g.min + g.max), g.diagonal());
-    let all = advisor::candidates(
-        &s.seams,
-        positions,
-        &Wishes::default(),
-        &bound,
-        centre,
-        size,
-    );
+    let asked = Asked::new(&coverwright::mesh::demo::camera().positions);
+    let (s, bound, centre) = (&asked.s, &asked.bound, asked.centre);
+    let positions = &s.geometry.target.positions;
+    let all = asked.offered(&Wishes::default());
     assert!(!all.is_empty());
     let avoided = all[0].seams[0];
     let wishes = Wishes {
@@ -45,7 +70,7 @@ fn the_advisor_offers_only_openings_the_wishes_allow() {
         avoid: vec![avoided],
         ..Wishes::default()
     };
-    let bottom = advisor::candidates(&s.seams, positions, &wishes, &bound, centre, size);
+    let bottom = asked.offered(&wishes);
     assert!(!bottom.is_empty(), "some zipper runs along the bottom");
     for w in all.windows(2).chain(bottom.windows(2)) {
         assert!(w[0].length_mm <= w[1].length_mm, "shortest first");
@@ -91,7 +116,7 @@ fn the_advisor_offers_only_openings_the_wishes_allow() {
         max_length_mm: Some(250.0),
         ..Wishes::default()
     };
-    let short = advisor::candidates(&s.seams, positions, &short, &bound, centre, size);
+    let short = asked.offered(&short);
     assert!(!short.is_empty() && short.len() < all.len());
     for c in &short {
         let length: f32 = chosen(&s.seams, &c.seams).iter().map(|x| x.length_mm).sum();
@@ -102,7 +127,7 @@ fn the_advisor_offers_only_openings_the_wishes_allow() {
         kind: Kind::Flap,
         ..Wishes::default()
     };
-    for c in advisor::candidates(&s.seams, positions, &flaps, &bound, centre, size) {
+    for c in asked.offered(&flaps) {
         let seams = chosen(&s.seams, &c.seams);
         let patch = seams[0].patches.iter().copied().find(|p| {
             let around = s.seams.iter().filter(|x| x.patches.contains(p)).count();
@@ -130,21 +155,10 @@ fn the_zipper_to_buy_is_the_next_length_shops_sell() {
 fn every_zipper_of_one_or_two_seams_is_offered() {
     // Recomputed from the seams alone: a seam with two ends, or two that meet at one end,
     // long enough for the bound, must be among the zippers, whichever way round each runs.
-    let s = sewn(&coverwright::mesh::demo::camera().positions);
-    let (guide, positions) = (
-        &s.geometry.guide.mesh.positions,
-        &s.geometry.target.positions,
-    );
-    let bound = advisor::lower_bound(guide, 0.05).unwrap();
-    let g = Aabb::of(guide).unwrap();
-    let offered = advisor::candidates(
-        &s.seams,
-        positions,
-        &Wishes::default(),
-        &bound,
-        0.5 * (g.min + g.max),
-        g.diagonal(),
-    );
+    let asked = Asked::new(&coverwright::mesh::demo::camera().positions);
+    let (s, bound) = (&asked.s, &asked.bound);
+    let positions = &s.geometry.target.positions;
+    let offered = asked.offered(&Wishes::default());
     let ends = |x: &Seam| [x.edges[0][0], x.edges[x.edges.len() - 1][1]];
     let length = |x: &Seam| -> f32 {
         x.edges
@@ -187,19 +201,10 @@ fn a_search_told_to_stop_stops_and_its_advice_does_not_depend_on_the_threads() {
     use coverwright::cloth::uncover::{UncoverParams, test_cover};
     use coverwright::sim::uncover::PREVIEW_TICKS;
     use std::sync::atomic::{AtomicBool, Ordering};
-    let s = sewn(&crate::shapes::box_points(Vec3::new(120.0, 60.0, 80.0), 3));
-    let (guide, positions) = (&s.geometry.guide.mesh, &s.geometry.target.positions);
-    let bound = advisor::lower_bound(&guide.positions, 0.05).unwrap();
-    let g = Aabb::of(&guide.positions).unwrap();
-    let (centre, size) = (0.5 * (g.min + g.max), g.diagonal());
-    let offered = advisor::candidates(
-        &s.seams,
-        positions,
-        &Wishes::default(),
-        &bound,
-        centre,
-        size,
-    );
+    let asked = Asked::new(&crate::shapes::box_points(Vec3::new(120.0, 60.0, 80.0), 3));
+    let (s, bound) = (&asked.s, asked.bound);
+    let guide = &s.geometry.guide.mesh;
+    let offered = asked.offered(&Wishes::default());
     let stop = AtomicBool::new(false);
     let test = |open: &[coverwright::cloth::opening::OpenSeam]| {
         let opening = s.opening(open);
