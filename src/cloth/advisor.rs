@@ -16,6 +16,7 @@ use crate::cover::girth::smallest_girth;
 use crate::segment::{PatchId, Seam, SeamId};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// What kind of opening to look for.
@@ -134,10 +135,11 @@ pub fn candidates(
         sets.extend(flaps(seams, &usable).into_iter().map(|f| (f, Kind::Flap)));
     }
     let mut found: Vec<Candidate> = Vec::new();
+    let mut seen: BTreeSet<Vec<SeamId>> = BTreeSet::new();
     for (mut ids, kind) in sets {
         ids.sort_unstable();
-        if found.iter().any(|c| c.seams == ids) {
-            continue;
+        if !seen.insert(ids.clone()) {
+            continue; // the first kind offered keeps it
         }
         let chosen: Vec<&Seam> = ids
             .iter()
@@ -191,25 +193,23 @@ fn ends(seam: &Seam) -> Option<[u32; 2]> {
 
 /// Every simple path of up to [`MOST_SEAMS`] seams along the seam graph (seams meet at their
 /// end vertices), each once.
-fn paths(seams: &[&Seam]) -> Vec<Vec<SeamId>> {
+fn paths(seams: &[&Seam]) -> BTreeSet<Vec<SeamId>> {
     let open: Vec<(SeamId, [u32; 2])> = seams
         .iter()
         .filter_map(|s| Some((s.id, ends(s)?)))
         .collect();
-    let mut found = Vec::new();
+    let mut found = BTreeSet::new();
     // Grown from one end of its first seam (each seam is tried as the first, both ways
     // round); a path found again, from its other end, is kept once.
     fn grow(
         open: &[(SeamId, [u32; 2])],
         path: &mut Vec<SeamId>,
         visited: &mut Vec<u32>,
-        found: &mut Vec<Vec<SeamId>>,
+        found: &mut BTreeSet<Vec<SeamId>>,
     ) {
         let mut sorted = path.clone();
         sorted.sort_unstable();
-        if !found.contains(&sorted) {
-            found.push(sorted);
-        }
+        found.insert(sorted);
         if path.len() == MOST_SEAMS {
             return;
         }
