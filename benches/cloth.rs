@@ -43,10 +43,7 @@ fn bench_tick(c: &mut Criterion) {
     let around: Vec<OpenSeam> = seams
         .iter()
         .filter(|s| s.patches.contains(&seams[0].patches[0]))
-        .map(|s| OpenSeam {
-            seam: s.id,
-            fraction: 1.0,
-        })
+        .map(|s| OpenSeam::whole(s.id))
         .collect();
     let slit = [OpenSeam {
         fraction: 0.1,

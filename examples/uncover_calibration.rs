@@ -253,10 +253,5 @@ pub fn seam_path(seams: &[Seam], most: usize, rng: &mut impl Rng) -> Vec<OpenSea
         }
         path.push(next);
     }
-    path.iter()
-        .map(|s| OpenSeam {
-            seam: s.id,
-            fraction: 1.0,
-        })
-        .collect()
+    path.iter().map(|s| OpenSeam::whole(s.id)).collect()
 }

@@ -2,6 +2,7 @@
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
+use coverwright::cloth::advisor;
 use coverwright::cloth::opening::OpenSeam;
 use coverwright::cover::{CoverKind, CoverParams};
 use coverwright::flatten::{DEFAULT_STRETCH_LIMIT, FlattenOptions, Method, PAPER_MIN_RATIO};
@@ -64,7 +65,7 @@ pub struct WindowArgs {
     /// Show the sewn cover relaxing (the preview) at start.
     #[arg(long)]
     pub preview: bool,
-    /// Seams of the first patches to leave open, `SEAM` or `SEAM:F` (repeatable).
+    /// Seams of the first patches to leave open, `SEAM`, `SEAM:F` or `SEAM:F@end` (repeatable).
     #[arg(long = "open", value_name = "SEAM[:F]")]
     pub open: Vec<OpenSeam>,
     /// Run the uncovering test at start (with a screenshot: taken at its verdict).
@@ -73,6 +74,9 @@ pub struct WindowArgs {
     /// Open the pattern view as it prints at start.
     #[arg(long)]
     pub printed: bool,
+    /// Suggest openings at start (with a screenshot: taken once the search ends).
+    #[arg(long)]
+    pub suggest: bool,
     /// A saved design (`.cover.json`, or the `design.json` that `design` writes) to open.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["model", "demo"])]
     pub design: Option<PathBuf>,
@@ -146,9 +150,10 @@ enum Command {
     Uncover {
         /// The folder `design` wrote.
         dir: PathBuf,
-        /// A seam to leave open (its number in report.json), or `SEAM:F` for its middle
-        /// fraction F by length; repeat for more.
-        #[arg(long = "open", required = true, value_name = "SEAM[:F]")]
+        /// A seam to leave open (its number in report.json), `SEAM:F` for its middle
+        /// fraction F by length, or `SEAM:F@start` / `SEAM:F@end` for F of it from that end
+        /// (as `suggest` prints a trimmed zipper); repeat for more.
+        #[arg(long = "open", required = true, value_name = "SEAM[:F[@start|@end]]")]
         open: Vec<OpenSeam>,
         /// Give up after this many iterations.
         #[arg(long)]
@@ -185,11 +190,14 @@ enum Command {
         /// The longest opening wanted (mm).
         #[arg(long, value_name = "MM", value_parser = parse_length, allow_hyphen_values = true)]
         max_length: Option<f32>,
+        /// Only openings longer than this (mm): larger than one found stuck.
+        #[arg(long, value_name = "MM", value_parser = parse_length, allow_hyphen_values = true)]
+        min_length: Option<f32>,
         /// How many passing openings to find.
-        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=20))]
+        #[arg(long, default_value_t = advisor::DEFAULT_COUNT as u32, value_parser = clap::value_parser!(u32).range(1..=20))]
         count: u32,
         /// The most openings to test.
-        #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u32).range(1..))]
+        #[arg(long, default_value_t = advisor::DEFAULT_BUDGET as u32, value_parser = clap::value_parser!(u32).range(1..))]
         budget: u32,
         /// Where to write the suggestions as JSON (default DIR/suggestions.json).
         #[arg(long)]
@@ -449,13 +457,14 @@ pub fn run(args: Args) -> Result<()> {
             prefer,
             avoid,
             max_length,
+            min_length,
             count,
             budget,
             report,
             apply,
         }) => {
             let report = report.unwrap_or_else(|| dir.join("suggestions.json"));
-            let wishes = coverwright::cloth::advisor::Wishes {
+            let wishes = advisor::Wishes {
                 kind: kind.into(),
                 prefer,
                 avoid: avoid
@@ -463,6 +472,7 @@ pub fn run(args: Args) -> Result<()> {
                     .map(coverwright::segment::SeamId)
                     .collect(),
                 max_length_mm: max_length,
+                min_length_mm: min_length,
             };
             let ask = Ask {
                 wishes,
@@ -513,6 +523,7 @@ fn open_window(window: WindowArgs) -> Result<()> {
         open: window.open,
         uncover: window.uncover,
         printed: window.printed,
+        suggest: window.suggest,
         design: window.design,
     });
     Ok(())

@@ -103,6 +103,21 @@ impl Rebuilt {
         .with_context(|| format!("{}", self.design_path.display()))
     }
 
+    /// The cover ready to be tested with any opening, printed, relaxed and pulled off as the
+    /// design says.
+    pub(super) fn printed_cover(&self) -> Result<coverwright::pattern::tested::PrintedCover> {
+        Ok(coverwright::pattern::tested::PrintedCover {
+            cover: self.geometry.target.clone(),
+            guide: self.geometry.guide.mesh.clone(),
+            patterns: self.patterns()?,
+            seams: self.seams.clone(),
+            options: self.design.pattern.clone(),
+            floor: self.design.flatten.min_ratio,
+            uncover: self.design.uncover,
+            relax: self.design.relax,
+        })
+    }
+
     /// Every patch flattened with the design's options.
     pub(super) fn patterns(&self) -> Result<coverwright::flatten::Patterns> {
         flatten_patches(

@@ -2,10 +2,8 @@
 
 use super::rebuilt::Rebuilt;
 use anyhow::{Context, Result};
-use coverwright::cloth::Cloth;
 use coverwright::cloth::advisor::{self, Kind, Wishes};
 use coverwright::cloth::opening::OpenSeam;
-use coverwright::cloth::uncover::test_cover;
 use coverwright::cover::CoverKind;
 use coverwright::mesh::Aabb;
 use coverwright::project::write_json;
@@ -27,16 +25,7 @@ pub(super) fn parse_length(text: &str) -> Result<f32, String> {
 /// Reads a side of the object in model axes (+y up): `bottom`, `top`, `front` (+z), `back`,
 /// `left` (-x), `right`, or a direction `X,Y,Z`.
 pub(super) fn parse_side(text: &str) -> Result<Vec3, String> {
-    let named = match text.trim() {
-        "bottom" => Some(Vec3::NEG_Y),
-        "top" => Some(Vec3::Y),
-        "front" => Some(Vec3::Z),
-        "back" => Some(Vec3::NEG_Z),
-        "left" => Some(Vec3::NEG_X),
-        "right" => Some(Vec3::X),
-        _ => None,
-    };
-    if let Some(side) = named {
+    if let Some(&(_, side)) = advisor::SIDES.iter().find(|(name, _)| *name == text.trim()) {
         return Ok(side);
     }
     let parts: Vec<f32> = text
@@ -97,55 +86,53 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
         0.5 * (bounds.min + bounds.max),
         bounds.diagonal(),
     );
-    let patterns = rebuilt.patterns()?;
+    let bench = rebuilt.printed_cover()?;
     // Nothing sets it on the command line: the search ends at the budget or once enough pass.
     let stop = AtomicBool::new(false);
     let test = |open: &[OpenSeam]| -> Result<_> {
-        let opening = rebuilt.opening(open)?;
-        let printed = rebuilt.printed(&patterns, &opening, &design.pattern)?;
-        let cloth = Cloth::from_patterns(&geometry.target, &printed.patterns)?;
-        let run = test_cover(
-            cloth,
-            guide,
-            &opening,
-            PREVIEW_TICKS,
-            &design.uncover,
-            &design.relax,
-            |_| !stop.load(Ordering::Relaxed),
-        );
-        Ok(run
-            .map_err(|e| anyhow::anyhow!("{}: {e}", rebuilt.design_path.display()))?
-            .0)
+        let tested = bench
+            .test(open, PREVIEW_TICKS, |_| !stop.load(Ordering::Relaxed))
+            .with_context(|| format!("{}", rebuilt.design_path.display()))?;
+        Ok(tested.test)
     };
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let advice = advisor::suggest(
+    let mut advice = advisor::suggest(
         bound,
         &candidates,
         ask.count,
         ask.budget,
         workers,
-        test,
+        &test,
         &stop,
+        |_| {},
     )?;
+    if let Some(best) = advice.suggestions.first_mut() {
+        let positions = &geometry.target.positions;
+        *best = advisor::refine(
+            best,
+            &rebuilt.seams,
+            positions,
+            &bound,
+            workers,
+            &test,
+            &stop,
+        )?;
+    }
     println!(
         "smallest girth {:.0} mm: no opening shorter than {:.0} mm can pass the object",
         bound.girth_mm, bound.least_mm
     );
-    println!("| rank | seams | kind | length (mm) | zipper to buy | verdict | iterations |");
+    println!(
+        "| rank | open (`--open`) | kind | length (mm) | zipper to buy | verdict | iterations |"
+    );
     println!("|---:|---|---|---:|---:|---|---:|");
     for (rank, s) in advice.suggestions.iter().enumerate() {
-        let seams: Vec<String> = s
-            .candidate
-            .seams
-            .iter()
-            .map(|id| id.0.to_string())
-            .collect();
         println!(
             "| {} | {} | {:?} | {:.0} | {} cm | {} | {} |",
             rank + 1,
-            seams.join(" "),
+            open_text(&s.open),
             s.candidate.kind,
-            s.candidate.length_mm,
+            s.length_mm,
             s.zipper_cm,
             s.verdict.name(),
             s.iterations
@@ -162,7 +149,7 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
     match advice.suggestions.first() {
         Some(best) if ask.apply => {
             let mut design = design.clone();
-            design.opening = best.candidate.open();
+            design.opening = best.open.clone();
             design.save(&rebuilt.design_path)?;
             println!("the best is the design's opening now");
         }
@@ -172,6 +159,12 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
         _ => {}
     }
     Ok(())
+}
+
+/// An opening as `--open` takes it: `0:0.8@end 4`.
+fn open_text(open: &[OpenSeam]) -> String {
+    let parts: Vec<String> = open.iter().map(|o| o.to_string()).collect();
+    parts.join(" ")
 }
 
 /// The kind of opening, as the command line names it.

@@ -8,9 +8,10 @@
 //!   continuous zipper (a simple path of whole seams along the seam graph) or a flap (every
 //!   seam of a patch but one, the hinge);
 //! - [`suggest`]: runs the uncovering test on them in that order, on threads, until enough
-//!   pass (or it is told to stop), and keeps the passing ones, shortest first.
+//!   pass (or it is told to stop), and keeps the passing ones, shortest first;
+//! - [`refine`]: trims the best one's ends along their seams while it still passes.
 
-use super::opening::OpenSeam;
+use super::opening::{OpenSeam, Opening, Part};
 use super::uncover::{Uncover, Verdict};
 use crate::cover::girth::smallest_girth;
 use crate::segment::{PatchId, Seam, SeamId};
@@ -31,6 +32,30 @@ pub enum Kind {
     Any,
 }
 
+/// The sides of an object a user names, in model axes (+y up, +z to the front).
+pub const SIDES: [(&str, Vec3); 6] = [
+    ("bottom", Vec3::NEG_Y),
+    ("top", Vec3::Y),
+    ("front", Vec3::Z),
+    ("back", Vec3::NEG_Z),
+    ("left", Vec3::NEG_X),
+    ("right", Vec3::X),
+];
+
+impl Kind {
+    /// Every kind, as the window offers them.
+    pub const ALL: [Kind; 3] = [Kind::Zipper, Kind::Flap, Kind::Any];
+
+    /// The kind in the user's words.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Zipper => "one zipper",
+            Kind::Flap => "a flap",
+            Kind::Any => "either",
+        }
+    }
+}
+
 /// The user's wishes for the opening.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wishes {
@@ -43,6 +68,8 @@ pub struct Wishes {
     pub avoid: Vec<SeamId>,
     /// The longest opening wanted (mm).
     pub max_length_mm: Option<f32>,
+    /// Only openings longer than this (mm): larger than one found stuck.
+    pub min_length_mm: Option<f32>,
 }
 
 impl Default for Wishes {
@@ -52,6 +79,7 @@ impl Default for Wishes {
             prefer: None,
             avoid: Vec::new(),
             max_length_mm: None,
+            min_length_mm: None,
         }
     }
 }
@@ -100,10 +128,7 @@ impl Candidate {
     pub fn open(&self) -> Vec<OpenSeam> {
         self.seams
             .iter()
-            .map(|&seam| OpenSeam {
-                seam,
-                fraction: 1.0,
-            })
+            .map(|&seam| OpenSeam::whole(seam))
             .collect()
     }
 }
@@ -146,7 +171,8 @@ pub fn candidates(
             .filter_map(|id| seams.iter().find(|s| s.id == *id))
             .collect();
         let length_mm: f32 = chosen.iter().map(|s| s.length_mm).sum();
-        let fits = wishes.max_length_mm.is_none_or(|most| length_mm <= most);
+        let fits = wishes.max_length_mm.is_none_or(|most| length_mm <= most)
+            && wishes.min_length_mm.is_none_or(|least| length_mm > least);
         if !fits || length_mm < bound.least_mm {
             continue;
         }
@@ -271,8 +297,12 @@ fn flaps(seams: &[Seam], usable: &[&Seam]) -> Vec<Vec<SeamId>> {
 /// A tested opening that lets the object out.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Suggestion {
-    /// The opening.
+    /// The opening of whole seams it was found as.
     pub candidate: Candidate,
+    /// What to open: the candidate's seams, the ends maybe trimmed ([`refine`]).
+    pub open: Vec<OpenSeam>,
+    /// Its length (mm).
+    pub length_mm: f32,
     /// The zipper to buy: the opening's length rounded up to a length shops sell (cm).
     pub zipper_cm: u32,
     /// The test's verdict (a success).
@@ -296,6 +326,12 @@ pub struct Advice {
     pub cancelled: bool,
 }
 
+/// How many passing openings a search looks for unless told otherwise.
+pub const DEFAULT_COUNT: usize = 3;
+
+/// How many openings a search tests at most unless told otherwise.
+pub const DEFAULT_BUDGET: usize = 24;
+
 /// Zipper lengths shops sell (cm); longer ones come in 10 cm steps.
 pub const ZIPPER_LENGTHS_CM: [u32; 22] = [
     10, 12, 15, 18, 20, 23, 25, 30, 35, 40, 45, 50, 55, 60, 65, 70, 75, 80, 90, 100, 120, 150,
@@ -314,10 +350,12 @@ pub fn zipper_to_buy_cm(length_mm: f32) -> u32 {
 
 /// Tests `candidates` in order (`workers` at a time, on threads) with `test` (the uncovering
 /// test of an opening, run as users get it, which should stop early once `cancel` is set)
-/// until `count` pass, at most `budget` of them are tested, or `cancel` is set; returns the
-/// advice. The suggestions do not depend on `workers`: they are the first `count` passing
-/// candidates in order. A test that fails (a simulation gone non-finite) ends the search
-/// with its error: a broken run says nothing about the openings after it.
+/// until `count` pass, at most `budget` of them are tested, or `cancel` is set; shows
+/// `progress` the advice so far after each round of tests, and returns it. The suggestions do
+/// not depend on `workers`: they are the first `count` passing candidates in order. A test
+/// that fails (a simulation gone non-finite) ends the search with its error: a broken run
+/// says nothing about the openings after it.
+#[allow(clippy::too_many_arguments)]
 pub fn suggest<E: Send>(
     bound: LowerBound,
     candidates: &[Candidate],
@@ -326,13 +364,20 @@ pub fn suggest<E: Send>(
     workers: usize,
     test: impl Fn(&[OpenSeam]) -> Result<Uncover, E> + Sync,
     cancel: &AtomicBool,
+    mut progress: impl FnMut(&Advice),
 ) -> Result<Advice, E> {
     let workers = workers.max(1);
-    let (mut suggestions, mut tested, mut cancelled) = (Vec::new(), 0, false);
+    let mut advice = Advice {
+        bound,
+        suggestions: Vec::new(),
+        candidates: candidates.len(),
+        tested: 0,
+        cancelled: false,
+    };
     let tried = &candidates[..candidates.len().min(budget)];
-    'batches: for batch in tried.chunks(workers) {
+    for batch in tried.chunks(workers) {
         if cancel.load(Ordering::Relaxed) {
-            cancelled = true;
+            advice.cancelled = true;
             break;
         }
         let results: Vec<Result<Uncover, E>> = std::thread::scope(|scope| {
@@ -345,31 +390,158 @@ pub fn suggest<E: Send>(
                 .map(|r| r.join().expect("a test thread panicked"))
                 .collect()
         });
+        let mut done = false;
         for (candidate, result) in batch.iter().zip(results) {
             let run = result?;
             if run.verdict.is_none() {
-                cancelled = true; // stopped before its verdict: only a cancel does that
-                break 'batches;
+                advice.cancelled = true; // stopped before its verdict: only a cancel does that
+                done = true;
+                break;
             }
-            tested += 1;
+            advice.tested += 1;
             if run.verdict == Some(Verdict::Success) {
-                suggestions.push(Suggestion {
+                advice.suggestions.push(Suggestion {
                     candidate: candidate.clone(),
+                    open: candidate.open(),
+                    length_mm: candidate.length_mm,
                     zipper_cm: zipper_to_buy_cm(candidate.length_mm),
                     verdict: Verdict::Success,
                     iterations: run.iterations(),
                 });
-                if suggestions.len() >= count {
-                    break 'batches;
+                if advice.suggestions.len() >= count {
+                    done = true;
+                    break;
+                }
+            }
+        }
+        progress(&advice);
+        if done {
+            break;
+        }
+    }
+    advice.cancelled |= cancel.load(Ordering::Relaxed);
+    Ok(advice)
+}
+
+/// Rounds of [`refine`]; each tests [`TRIMS`] trims at once.
+const ROUNDS: usize = 2;
+
+/// Trims [`refine`] tests a round, evenly spaced over what is left to try.
+const TRIMS: usize = 2;
+
+/// Shortens the passing opening `best` by trimming its ends along their seams while it still
+/// passes: the trim is searched between none (it passes) and what would take it down to the
+/// bound's least length (it cannot pass), [`ROUNDS`] rounds of [`TRIMS`] tests each (on up to
+/// `workers` threads), a passing trim raising the floor and a stuck one lowering the ceiling.
+/// Returns the shortest passing trim found, or `best` itself when none passed, the opening
+/// cannot be trimmed (not one path of seams) or it was told to stop. `seams` are the cover's,
+/// on its vertices `positions`.
+#[allow(clippy::too_many_arguments)]
+pub fn refine<E: Send>(
+    best: &Suggestion,
+    seams: &[Seam],
+    positions: &[Vec3],
+    bound: &LowerBound,
+    workers: usize,
+    test: impl Fn(&[OpenSeam]) -> Result<Uncover, E> + Sync,
+    cancel: &AtomicBool,
+) -> Result<Suggestion, E> {
+    let chain: Vec<&Seam> = best
+        .candidate
+        .seams
+        .iter()
+        .filter_map(|id| seams.iter().find(|s| s.id == *id))
+        .collect();
+    let mut found = best.clone();
+    let (mut passes, mut fails) = (0.0f32, best.length_mm - bound.least_mm);
+    for _ in 0..ROUNDS {
+        let step = (fails - passes) / (TRIMS + 1) as f32;
+        // A trim that opens no fewer edges than the best so far is not worth a test.
+        let trims: Vec<(f32, Vec<OpenSeam>, f32)> = (1..=TRIMS)
+            .filter_map(|i| {
+                let trim = passes + step * i as f32;
+                let open = trimmed(&chain, trim)?;
+                let length = Opening::from_seams(positions, seams, &open).ok()?.length_mm;
+                (length < found.length_mm - 1e-3).then_some((trim, open, length))
+            })
+            .collect();
+        if trims.is_empty() || cancel.load(Ordering::Relaxed) {
+            break;
+        }
+        let results: Vec<Result<Uncover, E>> = std::thread::scope(|scope| {
+            let mut results = Vec::new();
+            for batch in trims.chunks(workers.max(1)) {
+                let running: Vec<_> = batch
+                    .iter()
+                    .map(|(_, open, _)| scope.spawn(|| test(open)))
+                    .collect();
+                results.extend(
+                    running
+                        .into_iter()
+                        .map(|r| r.join().expect("a test panicked")),
+                );
+            }
+            results
+        });
+        for ((trim, open, length_mm), result) in trims.into_iter().zip(results) {
+            let run = result?;
+            match run.verdict {
+                None => return Ok(found), // told to stop
+                Some(Verdict::Success) => {
+                    passes = trim;
+                    found = Suggestion {
+                        open,
+                        length_mm,
+                        zipper_cm: zipper_to_buy_cm(length_mm),
+                        iterations: run.iterations(),
+                        ..best.clone()
+                    };
+                }
+                Some(Verdict::Stuck(_)) => {
+                    fails = trim;
+                    break; // a longer trim would be stuck too
                 }
             }
         }
     }
-    Ok(Advice {
-        bound,
-        suggestions,
-        candidates: candidates.len(),
-        tested,
-        cancelled: cancelled || cancel.load(Ordering::Relaxed),
-    })
+    Ok(found)
+}
+
+/// The opening of the path of seams `chain` with `trim_mm` in all taken off its two free
+/// ends (half each, no end seam kept under a tenth of its length), the parts left running on
+/// from the joints; a single seam keeps its middle. `None` when `chain` is not one path or
+/// the trim takes nothing off.
+fn trimmed(chain: &[&Seam], trim_mm: f32) -> Option<Vec<OpenSeam>> {
+    let ends: Vec<[u32; 2]> = chain.iter().map(|s| ends(s)).collect::<Option<_>>()?;
+    let once = |v: u32| ends.iter().flatten().filter(|&&w| w == v).count() == 1;
+    let fraction = |seam: &Seam, cut: f32| (1.0 - cut / seam.length_mm.max(1e-6)).max(0.1);
+    if trim_mm <= 0.0 {
+        return None;
+    }
+    if let [seam] = chain {
+        return Some(vec![OpenSeam::middle(seam.id, fraction(seam, trim_mm))]);
+    }
+    let free: Vec<usize> = (0..chain.len())
+        .filter(|&i| ends[i].iter().any(|&v| once(v)))
+        .collect();
+    if free.len() != 2 {
+        return None;
+    }
+    let open = chain
+        .iter()
+        .zip(&ends)
+        .enumerate()
+        .map(|(i, (seam, [first, _]))| {
+            if !free.contains(&i) {
+                return OpenSeam::whole(seam.id);
+            }
+            // The free end is trimmed: the part runs from the other one, the joint.
+            let part = if once(*first) { Part::End } else { Part::Start };
+            OpenSeam {
+                part,
+                ..OpenSeam::middle(seam.id, fraction(seam, 0.5 * trim_mm))
+            }
+        })
+        .collect();
+    Some(open)
 }

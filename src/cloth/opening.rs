@@ -1,7 +1,7 @@
 //! The opening: seam edges left unsewn, so the cover can be taken off (paper 3.5).
 //!
-//! [`Opening::from_seams`] picks whole seams or the middle fraction of a seam by length (the
-//! CLI's `--open SEAM` and `--open SEAM:F`); [`cut`] duplicates the vertices along the opening
+//! [`Opening::from_seams`] picks whole seams, the middle fraction of a seam by length, or the
+//! fraction from one of its ends (the CLI's `--open SEAM`, `--open SEAM:F`, `SEAM:F@end`); [`cut`] duplicates the vertices along the opening
 //! so the cloth can part there.
 
 use super::Cloth;
@@ -10,27 +10,102 @@ use crate::mesh::union_find::UnionFind;
 use crate::segment::{Seam, SeamId};
 use std::collections::{BTreeSet, HashMap};
 
-/// One seam, or the middle part of it, to leave open.
+/// One seam, or part of it, to leave open.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OpenSeam {
     /// The seam.
     pub seam: SeamId,
-    /// The middle fraction of its length to open, in (0, 1].
+    /// The fraction of its length to open, in (0, 1].
     pub fraction: f32,
+    /// Where along the seam that part lies.
+    #[serde(default, skip_serializing_if = "Part::is_middle")]
+    pub part: Part,
+}
+
+/// Where the open part of a seam lies.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Part {
+    /// In its middle (the part a user opens with `SEAM:F`).
+    #[default]
+    Middle,
+    /// From its first end (the first vertex of its first edge).
+    Start,
+    /// From its last end: a zipper that runs on into the next seam there, trimmed at the
+    /// other end.
+    End,
+}
+
+impl Part {
+    /// Whether it is the middle (what a design saved before parts had).
+    pub fn is_middle(&self) -> bool {
+        *self == Part::Middle
+    }
+
+    /// The part's span along the seam for an open `fraction`, as shares of its length.
+    fn span(self, fraction: f32) -> (f32, f32) {
+        match self {
+            Part::Middle => (0.5 * (1.0 - fraction), 0.5 * (1.0 + fraction)),
+            Part::Start => (0.0, fraction),
+            Part::End => (1.0 - fraction, 1.0),
+        }
+    }
+}
+
+impl OpenSeam {
+    /// All of seam `seam`.
+    pub fn whole(seam: SeamId) -> OpenSeam {
+        OpenSeam::middle(seam, 1.0)
+    }
+
+    /// The middle `fraction` of seam `seam`.
+    pub fn middle(seam: SeamId, fraction: f32) -> OpenSeam {
+        OpenSeam {
+            seam,
+            fraction,
+            part: Part::Middle,
+        }
+    }
+}
+
+impl std::fmt::Display for OpenSeam {
+    /// As `--open` reads it: `SEAM`, `SEAM:F`, `SEAM:F@start` or `SEAM:F@end`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.seam.0)?;
+        if self.fraction < 1.0 {
+            write!(f, ":{}", self.fraction)?;
+            match self.part {
+                Part::Middle => {}
+                Part::Start => write!(f, "@start")?,
+                Part::End => write!(f, "@end")?,
+            }
+        }
+        Ok(())
+    }
 }
 
 impl std::str::FromStr for OpenSeam {
     type Err = String;
 
-    /// `SEAM` (all of it) or `SEAM:F` (its middle fraction F).
+    /// `SEAM` (all of it), `SEAM:F` (its middle fraction F), `SEAM:F@start` or
+    /// `SEAM:F@end` (the fraction F from that end).
     fn from_str(text: &str) -> Result<Self, String> {
-        let (seam, fraction) = match text.split_once(':') {
-            Some((s, f)) => (
-                s,
-                f.parse::<f32>()
-                    .map_err(|_| format!("`{f}` is not a fraction"))?,
-            ),
-            None => (text, 1.0),
+        let (seam, fraction, part) = match text.split_once(':') {
+            Some((s, rest)) => {
+                let (f, part) = match rest.split_once('@') {
+                    None => (rest, Part::Middle),
+                    Some((f, "start")) => (f, Part::Start),
+                    Some((f, "end")) => (f, Part::End),
+                    Some((_, other)) => {
+                        return Err(format!("`@{other}`: a part runs from @start or @end"));
+                    }
+                };
+                let fraction = f
+                    .parse::<f32>()
+                    .map_err(|_| format!("`{f}` is not a fraction"))?;
+                (s, fraction, part)
+            }
+            None => (text, 1.0, Part::Middle),
         };
         let seam = seam
             .trim()
@@ -42,6 +117,7 @@ impl std::str::FromStr for OpenSeam {
         Ok(OpenSeam {
             seam: SeamId(seam),
             fraction,
+            part,
         })
     }
 }
@@ -56,7 +132,7 @@ pub struct Opening {
 }
 
 impl Opening {
-    /// The opening made of these seams (or their middle parts) of the cover.
+    /// The opening made of these seams (or parts of them) of the cover.
     pub fn from_seams(
         positions: &[glam::Vec3],
         seams: &[Seam],
@@ -77,10 +153,8 @@ impl Opening {
                 .map(|&[a, b]| positions[a as usize].distance(positions[b as usize]))
                 .collect();
             let total: f32 = lengths.iter().sum();
-            let (from, to) = (
-                0.5 * total * (1.0 - choice.fraction),
-                0.5 * total * (1.0 + choice.fraction),
-            );
+            let (from, to) = choice.part.span(choice.fraction);
+            let (from, to, mid) = (from * total, to * total, 0.5 * (from + to) * total);
             let mut along = 0.0;
             let mut middle_edge = None;
             for (&[a, b], &l) in seam.edges.iter().zip(&lengths) {
@@ -88,12 +162,12 @@ impl Opening {
                 if (from..=to).contains(&centre) {
                     opening.edges.insert(sorted_edge(a, b));
                 }
-                if middle_edge.is_none() && along + l >= 0.5 * total {
+                if middle_edge.is_none() && along + l >= mid {
                     middle_edge = Some(sorted_edge(a, b));
                 }
                 along += l;
             }
-            // Even the smallest fraction opens at least the middle edge.
+            // Even the smallest fraction opens at least the edge at the part's middle.
             if let Some(edge) = middle_edge {
                 opening.edges.insert(edge);
             }

@@ -17,6 +17,7 @@ pub mod pdf;
 pub mod printed;
 pub mod smooth;
 pub mod svg;
+pub mod tested;
 
 use crate::flatten::{Patterns, extract_patch};
 use crate::mesh::{TriMesh, sorted_edge};

@@ -165,21 +165,32 @@ pub fn poll_flattening(
     }
 }
 
-/// The sewn cloth of `cover` from the pieces as they will be cut: the flattened patch entities'
-/// patterns (of the patches `patches`), carried onto the outlines the pattern `options` print
-/// with `opening` as hems (smoothing and hand edits included), so the uncovering test judges
-/// what gets cut; and those pieces against the floor `floor`. `None` until every patch entity
-/// has its pattern and is one of `patches` (after a new segmentation, until the entities
-/// follow); an error when the outlines cannot be made or the pieces do not fit the cover.
-pub fn sew_printed<'a>(
-    cover: &TriMesh,
+/// The patch entities and whether any is still flattening: what the tests sew their cover from.
+#[derive(bevy::ecs::system::SystemParam)]
+pub struct PatchPieces<'w, 's> {
+    pieces: Query<'w, 's, (&'static PatchPiece, Option<&'static Flattened>)>,
+    pending: Query<'w, 's, (), StillFlattening>,
+}
+
+impl PatchPieces<'_, '_> {
+    /// Whether there are patches and every one is flattened (or failed).
+    pub fn ready(&self) -> bool {
+        self.pending.is_empty() && !self.pieces.is_empty()
+    }
+
+    /// Every patch's pattern (see [`patterns_of`]).
+    pub fn patterns(&self, patches: &[crate::segment::Patch]) -> Option<crate::flatten::Patterns> {
+        patterns_of(patches, self.pieces.iter())
+    }
+}
+
+/// Every patch's pattern, gathered from the flattened patch entities `pieces` (of the patches
+/// `patches`): `None` until every entity has its pattern and is one of `patches` (after a new
+/// segmentation, until the entities follow).
+pub fn patterns_of<'a>(
     patches: &[crate::segment::Patch],
     pieces: impl IntoIterator<Item = (&'a PatchPiece, Option<&'a Flattened>)>,
-    seams: &[crate::segment::Seam],
-    opening: &std::collections::BTreeSet<[u32; 2]>,
-    options: &crate::pattern::PatternOptions,
-    floor: f64,
-) -> Option<Result<(crate::cloth::Cloth, crate::pattern::printed::FloorCheck), String>> {
+) -> Option<crate::flatten::Patterns> {
     let mut patterns = crate::flatten::Patterns {
         patches: Vec::new(),
         meshes: Vec::new(),
@@ -191,12 +202,24 @@ pub fn sew_printed<'a>(
         patterns.meshes.push(piece.mesh.clone());
         patterns.flats.push(flat?.0.clone());
     }
-    let made = crate::pattern::printed::printed(cover, &patterns, seams, opening, options, floor)
-        .map_err(|e| e.to_string())
-        .and_then(|printed| {
-            crate::cloth::Cloth::from_patterns(cover, &printed.patterns)
-                .map(|cloth| (cloth, printed.check))
-                .map_err(|e| e.to_string())
-        });
-    Some(made)
+    Some(patterns)
+}
+
+/// The sewn cloth of `cover` from the pieces as they will be cut: the flattened patch entities'
+/// patterns (see [`patterns_of`]), carried onto the outlines the pattern `options` print with
+/// `opening` as hems (smoothing and hand edits included), so the uncovering test judges what
+/// gets cut; and those pieces against the floor `floor`. `None` until every patch entity has
+/// its pattern; an error when the outlines cannot be made or the pieces do not fit the cover.
+pub fn sew_printed<'a>(
+    cover: &TriMesh,
+    patches: &[crate::segment::Patch],
+    pieces: impl IntoIterator<Item = (&'a PatchPiece, Option<&'a Flattened>)>,
+    seams: &[crate::segment::Seam],
+    opening: &std::collections::BTreeSet<[u32; 2]>,
+    options: &crate::pattern::PatternOptions,
+    floor: f64,
+) -> Option<Result<(crate::cloth::Cloth, crate::pattern::printed::FloorCheck), String>> {
+    let patterns = patterns_of(patches, pieces)?;
+    let sewn = crate::pattern::tested::sew(cover, &patterns, seams, opening, options, floor);
+    Some(sewn.map_err(|e| e.to_string()))
 }

@@ -11,13 +11,13 @@ use super::preview::PreviewSync;
 use super::print::{Outlines, PrintView, printing};
 use crate::cloth::opening::OpenSeam;
 use crate::cloth::relax::RelaxParams;
-use crate::cloth::uncover::{UncoverParams, Verdict, test_cover};
+use crate::cloth::uncover::{UncoverParams, Verdict};
 use crate::cover::CoverKind;
 use crate::pattern::printed::{FloorCheck, TOO_SHORT};
+use crate::pattern::tested::PrintedCover;
 use crate::sim::cloth::RelaxSettings;
-use crate::sim::flattening::{Flattened, PatchPiece, StillFlattening, sew_printed};
+use crate::sim::flattening::PatchPieces;
 use crate::sim::uncover::{PREVIEW_TICKS, UncoverSettings};
-use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy::tasks::futures_lite::future::{block_on, poll_once};
 use bevy::tasks::{AsyncComputeTaskPool, Task};
@@ -144,13 +144,6 @@ impl BackgroundTest {
     }
 }
 
-/// The patch entities the test sews its cover from.
-#[derive(SystemParam)]
-pub struct Pieces<'w, 's> {
-    pieces: Query<'w, 's, (&'static PatchPiece, Option<&'static Flattened>)>,
-    pending: Query<'w, 's, (), StillFlattening>,
-}
-
 /// Collects a finished test, notes the inputs, and starts a test when one is due.
 #[allow(clippy::too_many_arguments)]
 pub fn run_background_test(
@@ -161,7 +154,7 @@ pub fn run_background_test(
     relax: Res<RelaxSettings>,
     uncover: Res<UncoverSettings>,
     print: Res<PrintView>,
-    pieces: Pieces,
+    pieces: PatchPieces,
     mut background: ResMut<BackgroundTest>,
 ) {
     let background = &mut *background;
@@ -173,7 +166,7 @@ pub fn run_background_test(
             background.latest = Some((running.inputs, finding));
         }
     }
-    let ready = pieces.pending.is_empty() && !pieces.pieces.is_empty();
+    let ready = pieces.ready();
     let inputs = (workspace.params.kind == CoverKind::Wrapping
         && ready
         && !panel.open.is_empty()
@@ -196,63 +189,40 @@ pub fn run_background_test(
     let Some(geometry) = &workspace.geometry else {
         return;
     };
-    let opening = match panel.opening(&geometry.target.positions) {
-        Ok(opening) => opening,
-        Err(e) => {
-            background.latest = Some((inputs, Finding::Failed(e)));
-            return;
-        }
-    };
     let patches = match &workspace.segmentation {
         Some(segmentation) => segmentation.patches(&geometry.target),
         None => return,
     };
-    let options = printing(&inputs.outlines);
-    let sewn = sew_printed(
-        &geometry.target,
-        &patches,
-        pieces.pieces.iter(),
-        &panel.seams,
-        &opening.edges,
-        &options,
-        inputs.floor,
-    );
-    let (cloth, check) = match sewn {
-        Some(Ok(sewn)) => sewn,
-        Some(Err(why)) => {
-            let why = format!("the patterns cannot be sewn into one cover: {why}");
-            background.latest = Some((inputs, Finding::Failed(why)));
-            return;
-        }
-        None => return,
+    let Some(patterns) = pieces.patterns(&patches) else {
+        return;
     };
-    let guide = geometry.guide.mesh.clone();
+    let bench = PrintedCover {
+        cover: geometry.target.clone(),
+        guide: geometry.guide.mesh.clone(),
+        patterns,
+        seams: panel.seams.clone(),
+        options: printing(&inputs.outlines),
+        floor: inputs.floor,
+        uncover: inputs.params,
+        relax: inputs.relaxation,
+    };
     let (stop, iteration) = (
         Arc::new(AtomicBool::new(false)),
         Arc::new(AtomicUsize::new(0)),
     );
     let (task_stop, task_iteration) = (stop.clone(), Arc::clone(&iteration));
-    let (params, relaxation) = (inputs.params, inputs.relaxation);
+    let open = inputs.open.clone();
     let task = AsyncComputeTaskPool::get().spawn(async move {
         let keep_going = |test: &crate::cloth::uncover::Uncover| {
             task_iteration.store(test.iterations(), Ordering::Relaxed);
             !task_stop.load(Ordering::Relaxed)
         };
-        let tested = test_cover(
-            cloth,
-            &guide,
-            &opening,
-            PREVIEW_TICKS,
-            &params,
-            &relaxation,
-            keep_going,
-        );
-        match tested {
-            Ok((test, _)) => match test.verdict {
-                Some(verdict) => Finding::Verdict(verdict, test.iterations(), check),
+        match bench.test(&open, PREVIEW_TICKS, keep_going) {
+            Ok(tested) => match tested.test.verdict {
+                Some(verdict) => Finding::Verdict(verdict, tested.test.iterations(), tested.check),
                 None => Finding::Failed("stopped".into()),
             },
-            Err(e) => Finding::Failed(format!("the uncovering test cannot run: {e}")),
+            Err(e) => Finding::Failed(e.to_string()),
         }
     });
     background.running = Some(Running {

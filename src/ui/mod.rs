@@ -10,12 +10,14 @@
 //! - the patch entities of [`crate::sim`], flattened in the background, and the 2D pattern view;
 //! - the sewn-cover preview: the patterns sewn into cloth that relaxes every fixed tick;
 //! - the opening (picked on the seams) and the uncovering test run on the sewn cover, and
-//!   again in the background whenever the opening changes;
+//!   again in the background whenever the opening changes; the advisor that suggests where
+//!   the zipper should go;
 //! - [`record`]: videos of the uncovering test rendered without a window, and the record
 //!   button that captures the window's view;
 //! - the design as a document: save, open, undo and redo of every edit, autosave, the top
 //!   and bottom bars and the help window.
 
+mod advisor;
 mod background;
 mod document;
 mod jobs;
@@ -68,6 +70,8 @@ pub struct Launch {
     pub uncover: bool,
     /// Open the pattern view as printed at start.
     pub printed: bool,
+    /// Suggest openings at start.
+    pub suggest: bool,
     /// A saved design to open at start (in place of the model and options above).
     pub design: Option<PathBuf>,
 }
@@ -132,6 +136,7 @@ impl Plugin for UiPlugin {
             .init_resource::<ViewOptions>()
             .init_resource::<jobs::Jobs>()
             .init_resource::<background::BackgroundTest>()
+            .insert_resource(advisor::AdvisorPanel::at_launch(self.launch.suggest))
             .init_resource::<recorder::Recorder>()
             .insert_resource(
                 document::DocumentState::new(Default::default())
@@ -152,6 +157,7 @@ impl Plugin for UiPlugin {
                     opening::start_requested_test,
                     opening::read_verdicts,
                     background::run_background_test,
+                    advisor::run_advisor,
                     recorder::record_frames,
                     scene::show_model,
                     scene::show_cover,
@@ -183,6 +189,7 @@ impl Plugin for UiPlugin {
                 path.clone(),
                 self.launch.frames,
                 self.launch.uncover,
+                self.launch.suggest,
             ))
             .add_systems(Update, screenshot::take_screenshot);
         }

@@ -41,6 +41,9 @@ pub struct OpeningPanel {
     pub alert: bool,
     /// Why the last test could not run.
     pub failure: Option<String>,
+    /// An opening previewed in the 3D view in place of the chosen one (a suggestion the
+    /// pointer is over).
+    pub preview: Option<Vec<OpenSeam>>,
 }
 
 /// The steps of a run before its test starts.
@@ -90,10 +93,7 @@ impl OpeningPanel {
     /// Opens seam `id` whole (an open one stays as it is), or closes it.
     pub fn set_open(&mut self, id: SeamId, open: bool) {
         match (self.is_open(id), open) {
-            (false, true) => self.open.push(OpenSeam {
-                seam: id,
-                fraction: 1.0,
-            }),
+            (false, true) => self.open.push(OpenSeam::whole(id)),
             (true, false) => self.open.retain(|o| o.seam != id),
             _ => {}
         }
@@ -229,7 +229,7 @@ pub fn read_verdicts(
 const OPENING_COLOUR: Color = Color::srgb(1.0, 0.2, 0.45);
 
 /// Draws the opening as thick lines: along the cut while a test runs, else along the chosen
-/// seams on the preview's cloth or on C0.
+/// seams (or the previewed ones) on the preview's cloth or on C0.
 pub fn draw_opening(
     mut gizmos: Gizmos,
     workspace: Res<Workspace>,
@@ -244,7 +244,11 @@ pub fn draw_opening(
         cut_lines(&mut gizmos, cover, test);
         return;
     }
-    let Ok(opening) = panel.opening(&geometry.target.positions) else {
+    let shown = match &panel.preview {
+        Some(open) => Opening::from_seams(&geometry.target.positions, &panel.seams, open),
+        None => panel.opening(&geometry.target.positions),
+    };
+    let Ok(opening) = shown else {
         return;
     };
     let p = cloth.map_or(&geometry.target.positions, |(c, _)| &c.cloth.positions);
@@ -314,9 +318,11 @@ pub fn opening_section(
                     }
                 });
                 if changed {
+                    // The part keeps its end (a suggestion's trimmed end) as it is resized.
+                    let part = chosen.map(|i| panel.open[i].part).unwrap_or_default();
                     let next = on.then_some(OpenSeam {
-                        seam: seam.id,
-                        fraction,
+                        part,
+                        ..OpenSeam::middle(seam.id, fraction)
                     });
                     apply_choice(&mut panel.open, chosen, next);
                     break;
@@ -487,14 +493,16 @@ pub fn status_overlay(ctx: &egui::Context, panel: &OpeningPanel, running: Option
         });
 }
 
-/// The alert shown when the object is stuck, until dismissed.
-pub fn stuck_alert(ctx: &egui::Context, panel: &mut OpeningPanel) {
+/// The alert shown when the object is stuck, until dismissed; returns the stuck opening's
+/// length (mm) when the user asks for a larger one.
+pub fn stuck_alert(ctx: &egui::Context, panel: &mut OpeningPanel, cover: &[Vec3]) -> Option<f32> {
     let Some((Verdict::Stuck(reason), iterations)) = panel.verdict else {
-        return;
+        return None;
     };
     if !panel.alert {
-        return;
+        return None;
     }
+    let mut larger = None;
     egui::Window::new("The object is stuck")
         .collapsible(false)
         .resizable(false)
@@ -502,8 +510,19 @@ pub fn stuck_alert(ctx: &egui::Context, panel: &mut OpeningPanel) {
         .show(ctx, |ui| {
             ui.label(format!("Stuck after {iterations} iterations: {reason}."));
             ui.strong("Make the opening larger: open more seams, or more of each.");
-            if ui.button("OK").clicked() {
-                panel.alert = false;
-            }
+            ui.horizontal(|ui| {
+                if ui
+                    .button("Suggest a larger opening")
+                    .on_hover_text("Find the shortest longer openings that let the object out")
+                    .clicked()
+                {
+                    larger = panel.opening(cover).ok().map(|o| o.length_mm);
+                    panel.alert = false;
+                }
+                if ui.button("OK").clicked() {
+                    panel.alert = false;
+                }
+            });
         });
+    larger
 }

@@ -1,5 +1,6 @@
 //! The side panel: model, cover parameters, view toggles and the cover's measurements.
 
+use super::advisor::{AdvisorPanel, advisor_section};
 use super::background::BackgroundTest;
 use super::jobs::Jobs;
 use super::opening::{OpeningPanel, opening_section, status_overlay, stuck_alert, uncover_section};
@@ -44,6 +45,7 @@ pub struct Downstream<'w, 's> {
     patch_sync: Res<'w, PatchSync>,
     print: ResMut<'w, PrintView>,
     recorder: ResMut<'w, Recorder>,
+    advisor: ResMut<'w, AdvisorPanel>,
 }
 
 /// Draws the side panel and applies what the user changes.
@@ -136,7 +138,11 @@ pub fn side_panel(
                 let (opening_state, uncover_state) = (state(Step::Opening), state(Step::Uncover));
                 let uncover_word = word(Step::Uncover);
                 section(ui, Step::Opening, opening_state, None, true, |ui| {
-                    opening_section(ui, &mut d.opening, &workspace, &mut d.background)
+                    if workspace.params.kind == CoverKind::Wrapping && !d.opening.seams.is_empty() {
+                        advisor_section(ui, &mut d.advisor);
+                        ui.separator();
+                    }
+                    opening_section(ui, &mut d.opening, &workspace, &mut d.background);
                 });
                 section(ui, Step::Uncover, uncover_state, uncover_word, true, |ui| {
                     let running = d.running.single().ok().map(|u| &u.0);
@@ -169,7 +175,13 @@ pub fn side_panel(
     width.0 = response.response.rect.width();
     let d = &mut downstream;
     status_overlay(ctx, &d.opening, d.running.single().ok().map(|u| &u.0));
-    stuck_alert(ctx, &mut d.opening);
+    let cover = workspace
+        .geometry
+        .as_ref()
+        .map_or(&[][..], |g| &g.target.positions);
+    if let Some(stuck_mm) = stuck_alert(ctx, &mut d.opening, cover) {
+        d.advisor.ask_larger_than(stuck_mm);
+    }
     Ok(())
 }
 

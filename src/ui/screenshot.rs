@@ -1,7 +1,8 @@
 //! `--screenshot PATH`: after a number of frames (and once the cover is built, or a step has failed, and with
-//! `--uncover` once the test has its verdict), save the window to a PNG and quit. Used for the README and to check the GUI under Xvfb.
+//! `--uncover` once the test has its verdict, with `--suggest` once the advisor's search ends), save the window to a PNG and quit. Used for the README and to check the GUI under Xvfb.
 
 use super::Workspace;
+use super::advisor::AdvisorPanel;
 use super::jobs::Jobs;
 use super::opening::OpeningPanel;
 use super::pattern::PatchSync;
@@ -19,16 +20,20 @@ pub struct ScreenshotPlan {
     taken_at: Option<u32>,
     /// Wait for the uncovering test's verdict.
     verdict: bool,
+    /// Wait for the advisor's search to end.
+    advice: bool,
 }
 
 impl ScreenshotPlan {
-    /// A screenshot to `path` after `frames` frames (and the test's verdict, if `verdict`).
-    pub fn new(path: PathBuf, frames: u32, verdict: bool) -> Self {
+    /// A screenshot to `path` after `frames` frames (and the test's verdict, if `verdict`;
+    /// the advisor's suggestions, if `advice`).
+    pub fn new(path: PathBuf, frames: u32, verdict: bool, advice: bool) -> Self {
         ScreenshotPlan {
             path,
             frames_left: frames,
             taken_at: None,
             verdict,
+            advice,
         }
     }
 }
@@ -52,6 +57,7 @@ pub fn take_screenshot(
     flattening: Query<(), StillFlattening>,
     cloth: Res<ClothStats>,
     opening: Res<OpeningPanel>,
+    advisor: Res<AdvisorPanel>,
 ) {
     if let Some(frames_since) = plan.taken_at.as_mut() {
         *frames_since += 1;
@@ -71,7 +77,8 @@ pub fn take_screenshot(
             && flattening.is_empty()
             && (!workspace.preview || cloth.ticks >= PREVIEW_TICKS)
             && !opening.run_requested
-            && (!plan.verdict || opening.verdict.is_some());
+            && (!plan.verdict || opening.verdict.is_some())
+            && (!plan.advice || advisor.finished());
     if plan.frames_left == 0 && ready {
         let _ = std::fs::remove_file(&plan.path);
         commands

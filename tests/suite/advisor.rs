@@ -4,6 +4,7 @@
 use crate::openings::{Sewn, sewn};
 use coverwright::cloth::advisor::{self, Kind, Wishes, zipper_to_buy_cm};
 use coverwright::mesh::Aabb;
+use coverwright::pattern::tested::PrintedCover;
 use coverwright::segment::Seam;
 use glam::Vec3;
 use std::collections::HashMap;
@@ -40,6 +41,21 @@ impl Asked {
             bound,
             centre,
             size,
+        }
+    }
+
+    /// The cover ready to test any opening as users' tests do: printed with the pattern's
+    /// defaults, relaxed and pulled off with the CLI's.
+    fn bench(&self) -> PrintedCover {
+        PrintedCover {
+            cover: self.s.geometry.target.clone(),
+            guide: self.s.geometry.guide.mesh.clone(),
+            patterns: self.s.patterns.clone(),
+            seams: self.s.seams.clone(),
+            options: Default::default(),
+            floor: coverwright::flatten::FlattenOptions::default().min_ratio,
+            uncover: Default::default(),
+            relax: Default::default(),
         }
     }
 
@@ -111,7 +127,10 @@ fn the_advisor_offers_only_openings_the_wishes_allow() {
             c.seams
         );
     }
-    // No longer than asked, from the seams' own lengths.
+    // No longer, or no shorter, than asked, from the seams' own lengths.
+    let length = |c: &advisor::Candidate| -> f32 {
+        chosen(&s.seams, &c.seams).iter().map(|x| x.length_mm).sum()
+    };
     let short = Wishes {
         max_length_mm: Some(250.0),
         ..Wishes::default()
@@ -119,8 +138,20 @@ fn the_advisor_offers_only_openings_the_wishes_allow() {
     let short = asked.offered(&short);
     assert!(!short.is_empty() && short.len() < all.len());
     for c in &short {
-        let length: f32 = chosen(&s.seams, &c.seams).iter().map(|x| x.length_mm).sum();
-        assert!(length <= 250.0, "{:?} is {length:.0} mm", c.seams);
+        assert!(length(c) <= 250.0, "{:?} is {:.0} mm", c.seams, length(c));
+    }
+    let long = Wishes {
+        min_length_mm: Some(250.0),
+        ..Wishes::default()
+    };
+    let long = asked.offered(&long);
+    assert_eq!(
+        long.len() + short.len(),
+        all.len(),
+        "each is one or the other"
+    );
+    for c in &long {
+        assert!(length(c) > 250.0, "{:?} is {:.0} mm", c.seams, length(c));
     }
     // A flap opens every seam of one patch but one.
     let flaps = Wishes {
@@ -225,18 +256,79 @@ fn a_search_told_to_stop_stops_and_its_advice_does_not_depend_on_the_threads() {
         stop.store(true, Ordering::Relaxed);
         test(open)
     };
-    let stopped = advisor::suggest(bound, &offered, 1, 4, 2, stopping, &stop).unwrap();
+    let stopped = advisor::suggest(bound, &offered, 1, 4, 2, stopping, &stop, |_| {}).unwrap();
     assert!(stopped.cancelled && stopped.suggestions.is_empty() && stopped.tested == 0);
     // Told before it starts: it tests nothing.
     let never = |_: &[coverwright::cloth::opening::OpenSeam]| -> Result<_, ()> {
         panic!("a search told to stop ran a test")
     };
-    let before = advisor::suggest(bound, &offered, 1, 4, 2, never, &stop).unwrap();
+    let before = advisor::suggest(bound, &offered, 1, 4, 2, never, &stop, |_| {}).unwrap();
     assert!(before.cancelled && before.tested == 0);
     // One thread or three: the same first passing opening.
     stop.store(false, Ordering::Relaxed);
-    let one = advisor::suggest(bound, &offered, 1, 3, 1, test, &stop).unwrap();
-    let three = advisor::suggest(bound, &offered, 1, 3, 3, test, &stop).unwrap();
+    // It shows its progress after each test (one thread: one test a round), ending on the
+    // advice it returns.
+    let mut shown: Vec<advisor::Advice> = Vec::new();
+    let one = advisor::suggest(bound, &offered, 1, 3, 1, test, &stop, |a| {
+        shown.push(a.clone())
+    })
+    .unwrap();
+    let counts: Vec<usize> = shown.iter().map(|a| a.tested).collect();
+    assert_eq!(counts, (1..=one.tested).collect::<Vec<_>>());
+    assert_eq!(shown.last(), Some(&one));
+    let three = advisor::suggest(bound, &offered, 1, 3, 3, test, &stop, |_| {}).unwrap();
     assert_eq!(one.suggestions, three.suggestions);
     assert!(!one.cancelled && one.tested >= 1);
+}
+
+#[test]
+fn refining_trims_a_passing_zipper_at_its_ends_and_it_still_passes() {
+    use coverwright::cloth::opening::OpenSeam;
+    use coverwright::cloth::uncover::Verdict;
+    use coverwright::sim::uncover::PREVIEW_TICKS;
+    use std::sync::atomic::AtomicBool;
+    // A zipper of four seams of the tall cylinder, a loop of over two girths (one of
+    // `uncover::zippers_of_whole_seams_well_past_the_girth_come_out`): room to trim.
+    let asked = Asked::new(&crate::shapes::cylinder_points(40.0, 100.0, 48));
+    let (s, bench) = (&asked.s, asked.bench());
+    let offered = asked.offered(&Wishes::default());
+    let zipper = offered
+        .iter()
+        .find(|c| c.seams.iter().map(|id| id.0).eq([5, 7, 8, 9]))
+        .expect("the four-seam zipper is offered");
+    let test = |open: &[OpenSeam]| bench.test(open, PREVIEW_TICKS, |_| true).map(|t| t.test);
+    let best = advisor::Suggestion {
+        candidate: zipper.clone(),
+        open: zipper.open(),
+        length_mm: zipper.length_mm,
+        zipper_cm: zipper_to_buy_cm(zipper.length_mm),
+        verdict: Verdict::Success,
+        iterations: 0,
+    };
+    let positions = &s.geometry.target.positions;
+    let stop = AtomicBool::new(false);
+    let refined =
+        advisor::refine(&best, &s.seams, positions, &asked.bound, 2, test, &stop).unwrap();
+    // Recomputed from the openings: shorter, within the zipper, only the zipper's own edges,
+    // and still one path (two ends, no vertex on more than two of its edges).
+    let (whole, trimmed) = (s.opening(&best.open), s.opening(&refined.open));
+    assert!(
+        trimmed.length_mm < whole.length_mm - 10.0,
+        "{:.0} mm of {:.0}: {:?}",
+        trimmed.length_mm,
+        whole.length_mm,
+        refined.open
+    );
+    assert!((trimmed.length_mm - refined.length_mm).abs() < 1e-3);
+    assert!(trimmed.edges.is_subset(&whole.edges));
+    assert!(refined.zipper_cm as f32 * 10.0 >= trimmed.length_mm);
+    let mut degree: HashMap<u32, usize> = HashMap::new();
+    for v in trimmed.edges.iter().flatten() {
+        *degree.entry(*v).or_default() += 1;
+    }
+    assert_eq!(degree.values().filter(|&&d| d == 1).count(), 2, "one path");
+    assert!(degree.values().all(|&d| d <= 2), "one path");
+    // And the trimmed zipper lets the object out when tested again.
+    let again = bench.test(&refined.open, PREVIEW_TICKS, |_| true).unwrap();
+    assert_eq!(again.test.verdict, Some(Verdict::Success));
 }

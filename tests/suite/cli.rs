@@ -1346,13 +1346,27 @@ fn suggest_finds_a_zipper_that_uncover_confirms_and_the_same_one_twice() {
         "the same design, the same advice"
     );
     let best = &first["suggestions"][0];
-    let seams: Vec<String> = best["candidate"]["seams"]
-        .as_array()
-        .expect("a suggestion")
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    let length = best["candidate"]["length_mm"].as_f64().unwrap();
+    let open: Vec<coverwright::cloth::opening::OpenSeam> =
+        serde_json::from_value(best["open"].clone()).expect("a suggestion's opening");
+    assert!(!open.is_empty(), "{best}");
+    // Applied: the design's opening is the suggestion's.
+    let saved = coverwright::project::Design::open(&design_dir.join("design.json")).unwrap();
+    assert_eq!(saved.opening, open);
+    // And the uncovering test, run again from the CLI as the table prints the opening, lets
+    // the object out; its own length of the opening is the one suggested, within the zipper
+    // bought and past the bound.
+    let texts: Vec<String> = open.iter().map(|o| o.to_string()).collect();
+    let mut args = vec!["uncover", d];
+    for text in &texts {
+        args.extend(["--open", text.as_str()]);
+    }
+    let run = coverwright(&args);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let uncovered = read_json(&design_dir.join("uncover.json"));
+    assert_eq!(uncovered["verdict"], "success");
+    let length = uncovered["opening_length_mm"].as_f64().unwrap();
+    let said = best["length_mm"].as_f64().unwrap();
+    assert!((length - said).abs() < 0.5, "{length} mm, said {said}");
     assert!(
         best["zipper_cm"].as_f64().unwrap() * 10.0 >= length,
         "{best}"
@@ -1361,20 +1375,10 @@ fn suggest_finds_a_zipper_that_uncover_confirms_and_the_same_one_twice() {
         length >= first["bound"]["least_mm"].as_f64().unwrap(),
         "{first}"
     );
-    // Applied: the design's opening is the suggestion's seams.
-    let saved = coverwright::project::Design::open(&design_dir.join("design.json")).unwrap();
-    let applied: Vec<String> = saved.opening.iter().map(|o| o.seam.0.to_string()).collect();
-    assert_eq!(applied, seams);
-    // And the uncovering test, run again from the CLI, lets the object out.
-    let mut args = vec!["uncover", d];
-    for seam in &seams {
-        args.extend(["--open", seam.as_str()]);
-    }
-    let run = coverwright(&args);
-    assert!(run.status.success(), "{}", stderr(&run));
-    assert_eq!(
-        read_json(&design_dir.join("uncover.json"))["verdict"],
-        "success"
+    let whole: f64 = best["candidate"]["length_mm"].as_f64().unwrap();
+    assert!(
+        length <= whole + 1e-3,
+        "trimmed, never longer: {length} of {whole}"
     );
     fails_with(&["suggest", d, "--avoid", "99"], "no such seam");
     fails_with(&["suggest", d, "--max-length", "-5"], "positive number");

@@ -3,7 +3,7 @@
 //! openings read from seams and cut into the cloth.
 
 use crate::common::*;
-use coverwright::cloth::opening::{OpenSeam, Opening, cut};
+use coverwright::cloth::opening::{OpenSeam, Opening, Part, cut};
 use coverwright::cloth::relax::{Contact, Hull, RelaxParams, relax};
 use coverwright::cloth::{Cloth, SewError, SewnPiece};
 use coverwright::cover::{self, CoverKind, CoverParams};
@@ -125,23 +125,21 @@ fn pieces_must_cover_every_face_once() {
 }
 
 #[test]
-fn openings_are_read_as_seams_or_their_middle_parts() {
+fn openings_are_read_as_seams_or_their_parts() {
     let seam = |text: &str| text.parse::<OpenSeam>();
+    assert_eq!(seam("3").unwrap(), OpenSeam::whole(SeamId(3)));
+    assert_eq!(seam("3:0.25").unwrap(), OpenSeam::middle(SeamId(3), 0.25));
     assert_eq!(
-        seam("3").unwrap(),
+        seam("3:0.25@end").unwrap(),
         OpenSeam {
-            seam: SeamId(3),
-            fraction: 1.0
+            part: Part::End,
+            ..OpenSeam::middle(SeamId(3), 0.25)
         }
     );
-    assert_eq!(
-        seam("3:0.25").unwrap(),
-        OpenSeam {
-            seam: SeamId(3),
-            fraction: 0.25
-        }
-    );
-    for bad in ["x", "3:0", "3:1.5", "3:half", "-1"] {
+    for text in ["3", "3:0.25", "3:0.5@start", "3:0.125@end"] {
+        assert_eq!(seam(text).unwrap().to_string(), text, "printed as read");
+    }
+    for bad in ["x", "3:0", "3:1.5", "3:half", "-1", "3:0.5@middle", "3@end"] {
         assert!(seam(bad).is_err(), "{bad}");
     }
     let s = sewing(
@@ -154,24 +152,14 @@ fn openings_are_read_as_seams_or_their_middle_parts() {
         .iter()
         .max_by(|a, b| a.length_mm.total_cmp(&b.length_mm))
         .unwrap();
-    let whole = Opening::from_seams(
-        &s.target.positions,
-        &seams,
-        &[OpenSeam {
-            seam: longest.id,
-            fraction: 1.0,
-        }],
-    )
-    .unwrap();
+    let whole =
+        Opening::from_seams(&s.target.positions, &seams, &[OpenSeam::whole(longest.id)]).unwrap();
     assert_eq!(whole.edges.len(), longest.edges.len());
     assert!((whole.length_mm - longest.length_mm).abs() < 1e-3);
     let quarter = Opening::from_seams(
         &s.target.positions,
         &seams,
-        &[OpenSeam {
-            seam: longest.id,
-            fraction: 0.25,
-        }],
+        &[OpenSeam::middle(longest.id, 0.25)],
     )
     .unwrap();
     let edge = longest.length_mm / longest.edges.len() as f32;
@@ -182,20 +170,34 @@ fn openings_are_read_as_seams_or_their_middle_parts() {
         longest.length_mm
     );
     assert!(quarter.edges.is_subset(&whole.edges));
+    // A part from an end starts at that end's vertex and runs the fraction along the seam;
+    // the two halves from either end make the whole seam between them.
+    let part = |part: Part, fraction: f32| {
+        let open = OpenSeam {
+            part,
+            ..OpenSeam::middle(longest.id, fraction)
+        };
+        Opening::from_seams(&s.target.positions, &seams, &[open]).unwrap()
+    };
+    let (first, last) = (longest.edges[0], longest.edges[longest.edges.len() - 1]);
+    let start = part(Part::Start, 0.5);
+    let end = part(Part::End, 0.5);
+    assert!(start.edges.contains(&sorted_edge(first[0], first[1])));
+    assert!(!start.edges.contains(&sorted_edge(last[0], last[1])));
+    assert!(end.edges.contains(&sorted_edge(last[0], last[1])));
+    assert!(!end.edges.contains(&sorted_edge(first[0], first[1])));
+    assert!((start.length_mm - 0.5 * longest.length_mm).abs() <= 2.0 * edge);
+    let both: std::collections::BTreeSet<[u32; 2]> =
+        start.edges.union(&end.edges).copied().collect();
+    assert_eq!(both, whole.edges);
     let tiny = Opening::from_seams(
         &s.target.positions,
         &seams,
-        &[OpenSeam {
-            seam: longest.id,
-            fraction: 0.001,
-        }],
+        &[OpenSeam::middle(longest.id, 0.001)],
     )
     .unwrap();
     assert_eq!(tiny.edges.len(), 1, "the smallest opening is one edge");
-    let missing = OpenSeam {
-        seam: SeamId(999),
-        fraction: 1.0,
-    };
+    let missing = OpenSeam::whole(SeamId(999));
     assert!(
         Opening::from_seams(&s.target.positions, &seams, &[missing])
             .unwrap_err()
@@ -215,10 +217,7 @@ fn cutting_an_opening_parts_the_cloth_there_only() {
     let opening = Opening::from_seams(
         &s.target.positions,
         &seams,
-        &[OpenSeam {
-            seam: seam.id,
-            fraction: 0.5,
-        }],
+        &[OpenSeam::middle(seam.id, 0.5)],
     )
     .unwrap();
     let mut cloth = s.cloth().unwrap();

@@ -27,10 +27,7 @@ fn undo_and_redo_step_over_every_edit_and_a_slider_drag_is_one_step() {
     }
     // Two openings clicked in quick succession: a step each.
     let mut clicked = doc.design().clone();
-    clicked.opening.push(OpenSeam {
-        seam: SeamId(0),
-        fraction: 1.0,
-    });
+    clicked.opening.push(OpenSeam::whole(SeamId(0)));
     doc.record(clicked.clone(), 0.3);
     let mut unclicked = clicked.clone();
     unclicked.opening.clear();
@@ -39,10 +36,7 @@ fn undo_and_redo_step_over_every_edit_and_a_slider_drag_is_one_step() {
     assert_eq!(doc.undo(), Some(&stiffness(&start, 0.7)));
     // Then the opening, and the cover: two more steps.
     let mut opened = doc.design().clone();
-    opened.opening.push(OpenSeam {
-        seam: SeamId(2),
-        fraction: 1.0,
-    });
+    opened.opening.push(OpenSeam::whole(SeamId(2)));
     doc.record(opened.clone(), 0.5);
     let mut bigger = opened.clone();
     bigger.cover.play_mm = 5.0;
@@ -77,10 +71,7 @@ fn saving_and_opening_give_back_the_same_design_and_clear_the_marker() {
     assert!(doc.title().starts_with("untitled —"));
     let mut design = stiffness(doc.design(), 0.42);
     design.pattern.smoothing = 3;
-    design.opening.push(OpenSeam {
-        seam: SeamId(1),
-        fraction: 0.5,
-    });
+    design.opening.push(OpenSeam::middle(SeamId(1), 0.5));
     doc.record(design.clone(), 0.0);
     assert!(doc.title().contains('•'), "{}", doc.title());
     doc.save_as(&path).unwrap();

@@ -62,10 +62,7 @@ pub fn sewn(points: &[Vec3]) -> Sewn {
 
 /// The whole of `seam`, open.
 pub fn whole(seam: &Seam) -> OpenSeam {
-    OpenSeam {
-        seam: seam.id,
-        fraction: 1.0,
-    }
+    OpenSeam::whole(seam.id)
 }
 
 /// An opening of a sewn cover, picked among its seams.

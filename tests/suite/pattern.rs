@@ -303,10 +303,7 @@ fn pieces_keep_their_size_do_not_overlap_and_number_their_seams() {
 #[test]
 fn the_opening_is_hemmed_and_a_narrow_sheet_lengthens_the_layout() {
     let d = demo_design();
-    let open = [OpenSeam {
-        seam: SeamId(0),
-        fraction: 1.0,
-    }];
+    let open = [OpenSeam::whole(SeamId(0))];
     let opening = Opening::from_seams(&d.cover.positions, &d.seams, &open).unwrap();
     let wide = UNSMOOTHED;
     let p = d.pattern(&opening.edges, &wide);
@@ -813,10 +810,7 @@ fn a_seam_split_by_a_partial_opening_still_bends_on_both_sides() {
         .iter()
         .max_by(|a, b| a.length_mm.total_cmp(&b.length_mm))
         .unwrap();
-    let open = [OpenSeam {
-        seam: seam.id,
-        fraction: 0.3,
-    }];
+    let open = [OpenSeam::middle(seam.id, 0.3)];
     let opening: BTreeSet<[u32; 2]> = Opening::from_seams(&d.cover.positions, &d.seams, &open)
         .unwrap()
         .edges

@@ -717,10 +717,7 @@ fn zippers_of_whole_seams_well_past_the_girth_come_out() {
     // stuck (and this test is red so).
     use coverwright::cover::girth::smallest_girth;
     let path = |seams: &[u32]| -> Vec<OpenSeam> {
-        let id = |&seam: &u32| OpenSeam {
-            seam: coverwright::segment::SeamId(seam),
-            fraction: 1.0,
-        };
+        let id = |&seam: &u32| OpenSeam::whole(coverwright::segment::SeamId(seam));
         seams.iter().map(id).collect()
     };
     for (name, points, seams) in [
