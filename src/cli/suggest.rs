@@ -102,7 +102,7 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
         ask.count,
         ask.budget,
         workers,
-        &test,
+        test,
         &stop,
         |_| {},
     )?;
@@ -114,7 +114,7 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
             positions,
             &bound,
             workers,
-            &test,
+            test,
             &stop,
         )?;
     }

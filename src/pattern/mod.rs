@@ -564,7 +564,11 @@ fn make(
     let utilisation = cut_area / (sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
     let matches = match_seams(&pieces, seams);
     mark_easing(&mut pieces, seams, &matches);
-    let title_block = title_block(&options.title, options, sheet_mm, pieces.len());
+    let opening_mm: f64 = opening
+        .iter()
+        .map(|&[a, b]| cover.positions[a as usize].distance(cover.positions[b as usize]) as f64)
+        .sum();
+    let title_block = title_block(&options.title, options, sheet_mm, pieces.len(), opening_mm);
     Ok(Pattern {
         pieces,
         sheet_mm,
@@ -668,13 +672,15 @@ fn traced(
 }
 
 /// The title block's lines: the design, its cover, the fabric it needs (width, and length
-/// rounded up to what a shop sells: 10 cm, or an eighth of a yard), the seam allowance and
-/// the count of pieces.
+/// rounded up to what a shop sells: 10 cm, or an eighth of a yard), the seam allowance, the
+/// zipper to buy for an opening of `opening_mm` (none for no opening) and the count of
+/// pieces.
 fn title_block(
     title: &Title,
     options: &PatternOptions,
     sheet: DVec2,
     pieces: usize,
+    opening_mm: f64,
 ) -> Vec<String> {
     let name = printable(if title.name.is_empty() {
         "cover"
@@ -686,14 +692,19 @@ fn title_block(
     } else {
         format!("{} COVER", printable(&title.kind))
     };
-    vec![
+    let mut lines = vec![
         name,
         kind,
         format!("FABRIC {:.0} MM WIDE", sheet.x),
         format!("LENGTH {}", to_buy(sheet.y).to_uppercase()),
         format!("SEAM ALLOWANCE {} MM", options.seam_allowance_mm),
-        format!("{pieces} PIECES CUT 1 EACH"),
-    ]
+    ];
+    if opening_mm > 0.0 {
+        let zipper = crate::cloth::advisor::zipper_to_buy_cm(opening_mm as f32);
+        lines.push(format!("ZIPPER {zipper} CM FOR {opening_mm:.0} MM OPEN"));
+    }
+    lines.push(format!("{pieces} PIECES CUT 1 EACH"));
+    lines
 }
 
 /// The fabric to buy for a length of `mm`: metres rounded up to 10 cm, and eighths of a yard

@@ -4,7 +4,6 @@
 use crate::openings::{Sewn, sewn};
 use coverwright::cloth::advisor::{self, Kind, Wishes, zipper_to_buy_cm};
 use coverwright::mesh::Aabb;
-use coverwright::pattern::tested::PrintedCover;
 use coverwright::segment::Seam;
 use glam::Vec3;
 use std::collections::HashMap;
@@ -41,21 +40,6 @@ impl Asked {
             bound,
             centre,
             size,
-        }
-    }
-
-    /// The cover ready to test any opening as users' tests do: printed with the pattern's
-    /// defaults, relaxed and pulled off with the CLI's.
-    fn bench(&self) -> PrintedCover {
-        PrintedCover {
-            cover: self.s.geometry.target.clone(),
-            guide: self.s.geometry.guide.mesh.clone(),
-            patterns: self.s.patterns.clone(),
-            seams: self.s.seams.clone(),
-            options: Default::default(),
-            floor: coverwright::flatten::FlattenOptions::default().min_ratio,
-            uncover: Default::default(),
-            relax: Default::default(),
         }
     }
 
@@ -290,7 +274,7 @@ fn refining_trims_a_passing_zipper_at_its_ends_and_it_still_passes() {
     // A zipper of four seams of the tall cylinder, a loop of over two girths (one of
     // `uncover::zippers_of_whole_seams_well_past_the_girth_come_out`): room to trim.
     let asked = Asked::new(&crate::shapes::cylinder_points(40.0, 100.0, 48));
-    let (s, bench) = (&asked.s, asked.bench());
+    let (s, bench) = (&asked.s, asked.s.bench());
     let offered = asked.offered(&Wishes::default());
     let zipper = offered
         .iter()
@@ -331,4 +315,45 @@ fn refining_trims_a_passing_zipper_at_its_ends_and_it_still_passes() {
     // And the trimmed zipper lets the object out when tested again.
     let again = bench.test(&refined.open, PREVIEW_TICKS, |_| true).unwrap();
     assert_eq!(again.test.verdict, Some(Verdict::Success));
+}
+
+#[test]
+fn every_row_of_the_readme_suggestion_table_holds() {
+    // Rows under the header naming the best zipper: | model | open | length | least |
+    // critical | ratio | tested | s |. Each suggestion, tested again as users get it, lets
+    // the object out; its length and the bound, recomputed, are the README's.
+    use coverwright::cloth::opening::OpenSeam;
+    use coverwright::cloth::uncover::Verdict;
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+        .expect("README.md");
+    let rows: Vec<Vec<&str>> = readme
+        .lines()
+        .skip_while(|l| !l.contains("| best zipper (`--open`) |"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| l.split('|').map(str::trim).collect())
+        .collect();
+    let mut checked = 0;
+    for cells in &rows {
+        let model = cells[1];
+        let Some(points) = crate::common::named_model(model) else {
+            continue;
+        };
+        let asked = Asked::new(&points);
+        let open: Vec<OpenSeam> = cells[2]
+            .split_whitespace()
+            .map(|t| t.parse().expect("an opening as --open takes it"))
+            .collect();
+        let opening = asked.s.opening(&open);
+        let cell = |i: usize| cells[i].parse::<f32>().expect("a number");
+        assert_eq!(format!("{:.0}", opening.length_mm), cells[3], "{model}: length");
+        assert_eq!(format!("{:.0}", asked.bound.least_mm), cells[4], "{model}: least");
+        assert_eq!(format!("{:.0}", asked.bound.critical_mm), cells[5], "{model}: critical");
+        let ratio = opening.length_mm / asked.bound.critical_mm;
+        assert!((ratio - cell(6)).abs() <= 0.005 + 1e-4, "{model}: ratio {ratio:.3}");
+        let test = asked.s.test_as_users_get_it(&opening);
+        assert_eq!(test.verdict, Some(Verdict::Success), "{model}: {}", cells[2]);
+        checked += 1;
+    }
+    assert!(checked >= 4, "only {checked} rows of the suggestion table were checked");
 }

@@ -7,7 +7,7 @@ use glam::Vec3;
 use std::collections::HashMap;
 
 pub use crate::shapes::*;
-pub use crate::shared_meshes::{shared_mesh_list, shared_meshes};
+pub use crate::shared_meshes::{named_model, shared_mesh_list, shared_meshes};
 
 /// The faces on each edge of `mesh`, by sorted edge.
 pub fn edge_faces(mesh: &TriMesh) -> HashMap<[u32; 2], Vec<usize>> {

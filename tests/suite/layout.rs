@@ -297,6 +297,20 @@ fn labels_and_the_title_block_are_in_the_svg_the_pdf_and_the_dxf() {
         "SEAM ALLOWANCE 10 MM".to_string(),
         format!("{} PIECES CUT 1 EACH", p.pieces.len()),
     ];
+    // With an opening, the zipper to buy for it: its length recomputed from the cover.
+    let open = &d.seams[0].edges;
+    let opening: BTreeSet<[u32; 2]> = open.iter().map(|&[a, b]| [a.min(b), a.max(b)]).collect();
+    let open_mm: f32 = opening
+        .iter()
+        .map(|&[a, b]| d.cover.positions[a as usize].distance(d.cover.positions[b as usize]))
+        .sum();
+    let zipped = d.pattern(&opening, &options);
+    let zipper = format!(
+        "ZIPPER {} CM FOR {open_mm:.0} MM OPEN",
+        coverwright::cloth::advisor::zipper_to_buy_cm(open_mm)
+    );
+    assert_eq!(zipped.title_block[5], zipper);
+    assert_eq!(zipped.title_block.len(), lines.len() + 1);
     // SVG: every piece its number, the name and the cut count; the title block's lines.
     let svg = pattern::svg::to_svg(&p);
     let doc = roxmltree::Document::parse(&svg).expect("the SVG parses");

@@ -11,7 +11,7 @@ use coverwright::cover::{self, CoverGeometry, CoverParams};
 use coverwright::flatten::{FlattenOptions, Patterns, flatten_patches};
 use coverwright::mesh::{TriMesh, sorted_edge};
 use coverwright::pattern::PatternOptions;
-use coverwright::pattern::printed::printed;
+use coverwright::pattern::tested::PrintedCover;
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, PatchId, Seam};
 use coverwright::sim::uncover::PREVIEW_TICKS;
@@ -109,19 +109,25 @@ impl Sewn {
     /// The cloth users' tests sew for `opening`: the pieces as the pattern's defaults print
     /// them (smoothed), the opening as hems.
     pub fn cloth_for(&self, opening: &Opening) -> Cloth {
-        let target = &self.geometry.target;
-        let options = PatternOptions::default();
-        let floor = FlattenOptions::default().min_ratio;
-        let printed = printed(
-            target,
-            &self.patterns,
-            &self.seams,
-            &opening.edges,
-            &options,
-            floor,
-        )
-        .expect("the printed pattern");
-        Cloth::from_patterns(target, &printed.patterns).expect("sewn")
+        self.bench()
+            .sew(opening)
+            .expect("the printed pattern sews")
+            .0
+    }
+
+    /// The cover ready to test any opening as users' tests do: printed with the pattern's
+    /// defaults, relaxed and pulled off with the CLI's.
+    pub fn bench(&self) -> PrintedCover {
+        PrintedCover {
+            cover: self.geometry.target.clone(),
+            guide: self.geometry.guide.mesh.clone(),
+            patterns: self.patterns.clone(),
+            seams: self.seams.clone(),
+            options: PatternOptions::default(),
+            floor: FlattenOptions::default().min_ratio,
+            uncover: UncoverParams::default(),
+            relax: RelaxParams::default(),
+        }
     }
 
     /// The opening made of `open`.

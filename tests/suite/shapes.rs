@@ -107,3 +107,14 @@ pub fn tetrahedron_points(edge: f32) -> Vec<Vec3> {
         Vec3::new(-s, -s, s),
     ]
 }
+
+/// The shapes the README's tables name: `sphere`, `box` and `cylinder`, as the uncovering
+/// tests make them.
+pub fn named(name: &str) -> Option<Vec<Vec3>> {
+    match name {
+        "sphere" => Some(sphere_points(50.0, 1500, 4)),
+        "box" => Some(box_points(Vec3::new(120.0, 60.0, 80.0), 3)),
+        "cylinder" => Some(cylinder_points(40.0, 100.0, 48)),
+        _ => None,
+    }
+}

@@ -9,7 +9,6 @@ use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::OpenSeam;
 use coverwright::cloth::relax::RelaxParams;
 use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, one_side, test_cover};
-use coverwright::mesh::io::{self};
 use coverwright::sim::SimPlugin;
 use coverwright::sim::cloth::{CoverMesh, HullCollider, SimControl};
 use coverwright::sim::uncover::{
@@ -178,18 +177,10 @@ fn every_row_of_the_readme_uncovering_table_holds() {
             }
         }
     }
-    let shared = shared_meshes();
     let (mut checked, mut failures) = (0, Vec::new());
     for (model, lines) in &rows {
-        let points = if model == "demo camera" {
-            coverwright::mesh::demo::camera().positions
-        } else {
-            let Some(dir) = &shared else { continue };
-            let (_, opts) = shared_mesh_list()
-                .into_iter()
-                .find(|(name, _)| name == model)
-                .unwrap_or_else(|| panic!("the README's table names an unknown model {model}"));
-            io::load(&dir.join(model), &opts).unwrap().points
+        let Some(points) = named_model(model) else {
+            continue;
         };
         let s = sewn(&points);
         for line in lines {
