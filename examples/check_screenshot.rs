@@ -1,10 +1,11 @@
 //! CI's check that a screenshot of the window shows what it should: the panel and the 3D view
 //! are both there and differ, the view shows something besides its background (the cover),
-//! and, with `--verdict success|stuck`, the uncovering verdict is written over the top of the
-//! view in its colour (and the other verdict's is not).
+//! with `--verdict success|stuck` the uncovering verdict is written over the top of the view
+//! in its colour (and the other verdict's is not), and with `--opening` an opening is drawn
+//! in the view in its pink (the advisor's suggestion under the pointer, say).
 //!
-//! `cargo run --example check_screenshot -- SHOT.png [--verdict V]` prints what it measured
-//! and exits 1 when the screenshot fails a check.
+//! `cargo run --example check_screenshot -- SHOT.png [--verdict V] [--opening]` prints what
+//! it measured and exits 1 when the screenshot fails a check.
 
 use std::process::ExitCode;
 
@@ -16,20 +17,23 @@ const BACKGROUND: [u8; 3] = [41, 43, 48];
 /// success, stuck.
 const VERDICT_COLOURS: [(&str, [u8; 3]); 2] =
     [("success", [110, 220, 120]), ("stuck", [255, 110, 100])];
+/// The opening's colour in the view (`OPENING_COLOUR` in `src/ui/opening.rs`).
+const OPENING: [u8; 3] = [255, 51, 115];
 /// The verdict is written in the top this share of the view.
 const VERDICT_BAND: f64 = 0.15;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(path) = args.first() else {
-        eprintln!("usage: check_screenshot SHOT.png [--verdict success|stuck]");
+        eprintln!("usage: check_screenshot SHOT.png [--verdict success|stuck] [--opening]");
         return ExitCode::from(2);
     };
     let verdict = args
         .iter()
         .position(|a| a == "--verdict")
         .and_then(|i| args.get(i + 1));
-    match check(path, verdict.map(String::as_str)) {
+    let opening = args.iter().any(|a| a == "--opening");
+    match check(path, verdict.map(String::as_str), opening) {
         Ok(summary) => {
             println!("{path}: {summary}");
             ExitCode::SUCCESS
@@ -138,7 +142,18 @@ fn check_verdict(
     Ok(summary)
 }
 
-fn check(path: &str, verdict: Option<&str>) -> Result<String, String> {
+/// That an opening is drawn in the view: a line of its pink, some hundreds of pixels.
+fn check_opening(shot: &Shot, view: std::ops::Range<u32>) -> Result<String, String> {
+    let near = |p: [u8; 3]| (0..3).all(|c| (p[c] as i32 - OPENING[c] as i32).abs() <= 30);
+    let pink = shot.columns(view).filter(|&p| near(p)).count();
+    let summary = format!("{pink} pixels of the opening's pink in the view");
+    if pink < 300 {
+        return Err(format!("no opening is drawn: {summary}"));
+    }
+    Ok(summary)
+}
+
+fn check(path: &str, verdict: Option<&str>, opening: bool) -> Result<String, String> {
     let shot = Shot::read(path)?;
     if shot.width < 2 * PANEL || shot.height < 100 {
         return Err(format!("{}×{} is too small", shot.width, shot.height));
@@ -168,11 +183,16 @@ fn check(path: &str, verdict: Option<&str>) -> Result<String, String> {
     if panel_vs_view < 6.0 {
         return Err(format!("the panel looks like the view: {summary}"));
     }
-    match verdict {
-        Some(expected) => Ok(format!(
-            "{summary}; {}",
-            check_verdict(&shot, PANEL + 100..shot.width, expected)?
-        )),
-        None => Ok(summary),
+    let mut summary = summary;
+    if let Some(expected) = verdict {
+        let found = check_verdict(&shot, PANEL + 100..shot.width, expected)?;
+        summary = format!("{summary}; {found}");
     }
+    if opening {
+        summary = format!(
+            "{summary}; {}",
+            check_opening(&shot, PANEL + 100..shot.width)?
+        );
+    }
+    Ok(summary)
 }

@@ -1,15 +1,13 @@
 //! The opening advisor on the given models (or the demo camera; `sphere`, `box` and
 //! `cylinder` name the generated shapes of the tests): for each model's wrapping cover sewn
 //! with the CLI's defaults, the best zipper the advisor suggests (searched with its defaults,
-//! then trimmed), one Markdown row with the opening as `--open` takes it, its length, the lower
+//! then trimmed: `PrintedCover::advise`), one Markdown row with the opening as `--open` takes it, its length, the lower
 //! bound's least and critical lengths, the ratio of the length to the critical one, how many
 //! openings were tested, and the search's wall time. Each argument is `FILE`, `FILE:UNIT`,
 //! `FILE:UNIT:UP` or a shape's name.
 
-use coverwright::cloth::advisor::{self, DEFAULT_BUDGET, Wishes};
-use coverwright::cloth::opening::OpenSeam;
-use coverwright::mesh::Aabb;
-use coverwright::sim::uncover::PREVIEW_TICKS;
+use coverwright::cloth::advisor::{DEFAULT_BUDGET, Wishes};
+use coverwright::pattern::tested::Search;
 use glam::Vec3;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -37,36 +35,20 @@ fn main() {
         "| model | best zipper (`--open`) | length (mm) | least (mm) | critical (mm) | ratio | tested | s |"
     );
     println!("|---|---|---:|---:|---:|---:|---:|---:|");
-    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let search = Search {
+        count: 1,
+        budget: DEFAULT_BUDGET,
+        workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
     for (name, points) in models {
         let s = openings::sewn(&points);
-        let bench = s.bench();
-        let guide = &s.geometry.guide.mesh.positions;
-        let bound = advisor::lower_bound(guide, bench.relax.max_stretch).expect("a bound");
-        let g = Aabb::of(guide).expect("a hull");
-        let positions = &s.geometry.target.positions;
         let started = Instant::now();
-        let candidates = advisor::candidates(
-            &s.seams,
-            positions,
-            &Wishes::default(),
-            &bound,
-            0.5 * (g.min + g.max),
-            g.diagonal(),
-        );
         let stop = AtomicBool::new(false);
-        let test = |open: &[OpenSeam]| bench.test(open, PREVIEW_TICKS, |_| true).map(|t| t.test);
-        let advice = advisor::suggest(
-            bound,
-            &candidates,
-            1,
-            DEFAULT_BUDGET,
-            workers,
-            test,
-            &stop,
-            |_| {},
-        )
-        .expect("the tests run");
+        let advice = s
+            .bench()
+            .advise(&Wishes::default(), search, &stop, |_| {})
+            .expect("the tests run");
+        let bound = advice.bound;
         let Some(best) = advice.suggestions.first() else {
             let s = started.elapsed().as_secs_f64();
             println!(
@@ -75,8 +57,6 @@ fn main() {
             );
             continue;
         };
-        let best = advisor::refine(best, &s.seams, positions, &bound, workers, test, &stop)
-            .expect("the tests run");
         let seconds = started.elapsed().as_secs_f64();
         let open: Vec<String> = best.open.iter().map(|o| o.to_string()).collect();
         println!(

@@ -187,6 +187,10 @@ enum Command {
         /// A seam the opening must not use (its number in report.json); repeat for more.
         #[arg(long, value_name = "SEAM")]
         avoid: Vec<u32>,
+        /// A patch the opening must not run along (its number in report.json); repeat for
+        /// more.
+        #[arg(long, value_name = "PATCH")]
+        avoid_patch: Vec<u32>,
         /// The longest opening wanted (mm).
         #[arg(long, value_name = "MM", value_parser = parse_length, allow_hyphen_values = true)]
         max_length: Option<f32>,
@@ -456,6 +460,7 @@ pub fn run(args: Args) -> Result<()> {
             kind,
             prefer,
             avoid,
+            avoid_patch,
             max_length,
             min_length,
             count,
@@ -470,6 +475,10 @@ pub fn run(args: Args) -> Result<()> {
                 avoid: avoid
                     .into_iter()
                     .map(coverwright::segment::SeamId)
+                    .collect(),
+                avoid_patches: avoid_patch
+                    .into_iter()
+                    .map(coverwright::segment::PatchId)
                     .collect(),
                 max_length_mm: max_length,
                 min_length_mm: min_length,

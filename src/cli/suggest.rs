@@ -5,12 +5,11 @@ use anyhow::{Context, Result};
 use coverwright::cloth::advisor::{self, Kind, Wishes};
 use coverwright::cloth::opening::OpenSeam;
 use coverwright::cover::CoverKind;
-use coverwright::mesh::Aabb;
+use coverwright::pattern::tested::Search;
 use coverwright::project::write_json;
-use coverwright::sim::uncover::PREVIEW_TICKS;
 use glam::Vec3;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 /// Reads a longest opening in millimetres: a positive number.
 pub(super) fn parse_length(text: &str) -> Result<f32, String> {
@@ -43,7 +42,8 @@ pub(super) fn parse_side(text: &str) -> Result<Vec3, String> {
 
 /// What `suggest` is asked.
 pub(super) struct Ask<'a> {
-    /// The kind of opening, its side, the seams to avoid and the longest wanted.
+    /// The kind of opening, its side, the seams and patches to avoid, the longest and the
+    /// shortest wanted.
     pub(super) wishes: Wishes,
     /// How many passing openings to find.
     pub(super) count: usize,
@@ -73,51 +73,27 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
             );
         }
     }
-    let (design, geometry) = (&rebuilt.design, &rebuilt.geometry);
-    let guide = &geometry.guide.mesh;
-    let bounds = Aabb::of(&guide.positions).context("the hull has no points")?;
-    let bound = advisor::lower_bound(&guide.positions, design.relax.max_stretch)
-        .context("the hull is too small to measure")?;
-    let candidates = advisor::candidates(
-        &rebuilt.seams,
-        &geometry.target.positions,
-        &ask.wishes,
-        &bound,
-        0.5 * (bounds.min + bounds.max),
-        bounds.diagonal(),
-    );
+    for patch in &ask.wishes.avoid_patches {
+        if !rebuilt.seams.iter().any(|s| s.patches.contains(patch)) {
+            anyhow::bail!(
+                "{}: --avoid-patch {}: there is no such patch",
+                rebuilt.design_path.display(),
+                patch.0
+            );
+        }
+    }
     let bench = rebuilt.printed_cover()?;
     // Nothing sets it on the command line: the search ends at the budget or once enough pass.
     let stop = AtomicBool::new(false);
-    let test = |open: &[OpenSeam]| -> Result<_> {
-        let tested = bench
-            .test(open, PREVIEW_TICKS, |_| !stop.load(Ordering::Relaxed))
-            .with_context(|| format!("{}", rebuilt.design_path.display()))?;
-        Ok(tested.test)
+    let search = Search {
+        count: ask.count,
+        budget: ask.budget,
+        workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut advice = advisor::suggest(
-        bound,
-        &candidates,
-        ask.count,
-        ask.budget,
-        workers,
-        test,
-        &stop,
-        |_| {},
-    )?;
-    if let Some(best) = advice.suggestions.first_mut() {
-        let positions = &geometry.target.positions;
-        *best = advisor::refine(
-            best,
-            &rebuilt.seams,
-            positions,
-            &bound,
-            workers,
-            test,
-            &stop,
-        )?;
-    }
+    let advice = bench
+        .advise(&ask.wishes, search, &stop, |_| {})
+        .with_context(|| format!("{}", rebuilt.design_path.display()))?;
+    let bound = advice.bound;
     println!(
         "smallest girth {:.0} mm: no opening shorter than {:.0} mm can pass the object",
         bound.girth_mm, bound.least_mm
@@ -148,7 +124,7 @@ pub(super) fn suggest(dir: &Path, ask: &Ask) -> Result<()> {
         .with_context(|| format!("{}: cannot write", ask.report.display()))?;
     match advice.suggestions.first() {
         Some(best) if ask.apply => {
-            let mut design = design.clone();
+            let mut design = rebuilt.design.clone();
             design.opening = best.open.clone();
             design.save(&rebuilt.design_path)?;
             println!("the best is the design's opening now");

@@ -60,10 +60,11 @@ pub(super) fn uncover(
             .with_context(|| format!("{}: cannot write", report_path.display()));
     }
     // The cloth is sewn from the pieces as they will be cut, the opening as hems.
-    let printed = rebuilt.printed(&rebuilt.patterns()?, &opening, &design.pattern)?;
-    super::rebuilt::warn_below_floor(&printed.check);
-    let cloth = Cloth::from_patterns(&geometry.target, &printed.patterns)
+    let (cloth, check) = rebuilt
+        .printed_cover()?
+        .sew(&opening)
         .with_context(|| format!("{}", design_path.display()))?;
+    super::rebuilt::warn_below_floor(&check);
     let started = Instant::now();
     let test = match video {
         Some(video) => record(&rebuilt, cloth, opening, &design, video)?,
@@ -82,7 +83,7 @@ pub(super) fn uncover(
     };
     let ms = started.elapsed().as_secs_f64() * 1000.0;
     let limit = design.uncover.strain_limit(&design.relax);
-    let report = UncoverReport::new(&test, open, limit, ms, printed.check);
+    let report = UncoverReport::new(&test, open, limit, ms, check);
     write_json(report_path, &report)
         .with_context(|| format!("{}: cannot write", report_path.display()))?;
     design.save(design_path)?;

@@ -66,6 +66,8 @@ pub struct Wishes {
     pub prefer: Option<Vec3>,
     /// Seams the opening must not use.
     pub avoid: Vec<SeamId>,
+    /// Patches the opening must not run along (none of their seams open).
+    pub avoid_patches: Vec<PatchId>,
     /// The longest opening wanted (mm).
     pub max_length_mm: Option<f32>,
     /// Only openings longer than this (mm): larger than one found stuck.
@@ -78,6 +80,7 @@ impl Default for Wishes {
             kind: Kind::Zipper,
             prefer: None,
             avoid: Vec::new(),
+            avoid_patches: Vec::new(),
             max_length_mm: None,
             min_length_mm: None,
         }
@@ -151,6 +154,7 @@ pub fn candidates(
     let usable: Vec<&Seam> = seams
         .iter()
         .filter(|s| !s.edges.is_empty() && !wishes.avoid.contains(&s.id))
+        .filter(|s| !s.patches.iter().any(|p| wishes.avoid_patches.contains(p)))
         .collect();
     let mut sets: Vec<(Vec<SeamId>, Kind)> = Vec::new();
     if matches!(wishes.kind, Kind::Zipper | Kind::Any) {
@@ -351,10 +355,12 @@ pub fn zipper_to_buy_cm(length_mm: f32) -> u32 {
 /// Tests `candidates` in order (`workers` at a time, on threads) with `test` (the uncovering
 /// test of an opening, run as users get it, which should stop early once `cancel` is set)
 /// until `count` pass, at most `budget` of them are tested, or `cancel` is set; shows
-/// `progress` the advice so far after each round of tests, and returns it. The suggestions do
-/// not depend on `workers`: they are the first `count` passing candidates in order. A test
-/// that fails (a simulation gone non-finite) ends the search with its error: a broken run
-/// says nothing about the openings after it.
+/// `progress` the advice so far after each round of tests, and returns it. Should none of
+/// those pass, up to [`PROBES`] longer ones are probed ([`probes`]) and the first that passes
+/// is suggested: a longer zipper than might do, but one that does. The suggestions do not
+/// depend on `workers`: they are the first passing candidates in that order. A test that
+/// fails (a simulation gone non-finite) ends the search with its error: a broken run says
+/// nothing about the openings after it.
 #[allow(clippy::too_many_arguments)]
 pub fn suggest<E: Send>(
     bound: LowerBound,
@@ -366,7 +372,6 @@ pub fn suggest<E: Send>(
     cancel: &AtomicBool,
     mut progress: impl FnMut(&Advice),
 ) -> Result<Advice, E> {
-    let workers = workers.max(1);
     let mut advice = Advice {
         bound,
         suggestions: Vec::new(),
@@ -374,24 +379,38 @@ pub fn suggest<E: Send>(
         tested: 0,
         cancelled: false,
     };
-    let tried = &candidates[..candidates.len().min(budget)];
-    for batch in tried.chunks(workers) {
+    let (shortest, rest) = candidates.split_at(candidates.len().min(budget));
+    let mut search = |tried: &[&Candidate], count: usize, advice: &mut Advice| {
+        test_in_order(tried, count, workers, &test, cancel, advice, &mut progress)
+    };
+    search(&shortest.iter().collect::<Vec<_>>(), count, &mut advice)?;
+    if advice.suggestions.is_empty() && !advice.cancelled {
+        search(&probes(rest, bound.critical_mm), 1, &mut advice)?;
+    }
+    advice.cancelled |= cancel.load(Ordering::Relaxed);
+    Ok(advice)
+}
+
+/// Tests `tried` in order, `workers` at a time, into `advice` until `count` more pass or a
+/// test is stopped (see [`suggest`]).
+fn test_in_order<E: Send>(
+    tried: &[&Candidate],
+    count: usize,
+    workers: usize,
+    test: &(impl Fn(&[OpenSeam]) -> Result<Uncover, E> + Sync),
+    cancel: &AtomicBool,
+    advice: &mut Advice,
+    progress: &mut impl FnMut(&Advice),
+) -> Result<(), E> {
+    let mut passed = 0;
+    for batch in tried.chunks(workers.max(1)) {
         if cancel.load(Ordering::Relaxed) {
             advice.cancelled = true;
-            break;
+            return Ok(());
         }
-        let results: Vec<Result<Uncover, E>> = std::thread::scope(|scope| {
-            let running: Vec<_> = batch
-                .iter()
-                .map(|c| scope.spawn(|| test(&c.open())))
-                .collect();
-            running
-                .into_iter()
-                .map(|r| r.join().expect("a test thread panicked"))
-                .collect()
-        });
+        let opens: Vec<Vec<OpenSeam>> = batch.iter().map(|c| c.open()).collect();
         let mut done = false;
-        for (candidate, result) in batch.iter().zip(results) {
+        for (candidate, result) in batch.iter().zip(test_at_once(&opens, test)) {
             let run = result?;
             if run.verdict.is_none() {
                 advice.cancelled = true; // stopped before its verdict: only a cancel does that
@@ -401,26 +420,66 @@ pub fn suggest<E: Send>(
             advice.tested += 1;
             if run.verdict == Some(Verdict::Success) {
                 advice.suggestions.push(Suggestion {
-                    candidate: candidate.clone(),
+                    candidate: (*candidate).clone(),
                     open: candidate.open(),
                     length_mm: candidate.length_mm,
                     zipper_cm: zipper_to_buy_cm(candidate.length_mm),
                     verdict: Verdict::Success,
                     iterations: run.iterations(),
                 });
-                if advice.suggestions.len() >= count {
+                passed += 1;
+                if passed >= count {
                     done = true;
                     break;
                 }
             }
         }
-        progress(&advice);
+        progress(advice);
         if done {
             break;
         }
     }
-    advice.cancelled |= cancel.load(Ordering::Relaxed);
-    Ok(advice)
+    Ok(())
+}
+
+/// Runs `test` on every opening of `opens` at once, each on a thread of its own; the results
+/// in order.
+fn test_at_once<E: Send>(
+    opens: &[Vec<OpenSeam>],
+    test: &(impl Fn(&[OpenSeam]) -> Result<Uncover, E> + Sync),
+) -> Vec<Result<Uncover, E>> {
+    std::thread::scope(|scope| {
+        let running: Vec<_> = opens
+            .iter()
+            .map(|open| scope.spawn(move || test(open)))
+            .collect();
+        running
+            .into_iter()
+            .map(|r| r.join().expect("a test thread panicked"))
+            .collect()
+    })
+}
+
+/// The most longer openings [`suggest`] probes when none of the shortest passes.
+pub const PROBES: usize = 8;
+
+/// The openings [`suggest`] probes among `rest` (shortest first) when none of the shortest
+/// passed: the shortest at least 1.25 times the critical length `critical_mm`, then the
+/// shortest at least 15% longer than the last, and so on, at most [`PROBES`].
+fn probes(rest: &[Candidate], critical_mm: f32) -> Vec<&Candidate> {
+    let mut picked = Vec::new();
+    let mut at_least = 1.25 * critical_mm;
+    let mut from = 0;
+    while picked.len() < PROBES {
+        let Some(i) = rest[from..].iter().position(|c| c.length_mm >= at_least) else {
+            break;
+        };
+        let probe = &rest[from + i];
+        picked.push(probe);
+        at_least = 1.15 * probe.length_mm.max(at_least);
+        from += i + 1;
+    }
+    picked
 }
 
 /// Rounds of [`refine`]; each tests [`TRIMS`] trims at once.
@@ -430,9 +489,10 @@ const ROUNDS: usize = 2;
 const TRIMS: usize = 2;
 
 /// Shortens the passing opening `best` by trimming its ends along their seams while it still
-/// passes: the trim is searched between none (it passes) and what would take it down to the
-/// bound's least length (it cannot pass), [`ROUNDS`] rounds of [`TRIMS`] tests each (on up to
-/// `workers` threads), a passing trim raising the floor and a stuck one lowering the ceiling.
+/// passes: the trim is searched between none (it passes) and what would take it down to
+/// `least_mm` (the bound's least length, or a shortest length wished for), [`ROUNDS`] rounds
+/// of [`TRIMS`] tests each (on up to `workers` threads), a passing trim raising the floor and
+/// a stuck one lowering the ceiling; no opening it tests is `least_mm` long or shorter.
 /// Returns the shortest passing trim found, or `best` itself when none passed, the opening
 /// cannot be trimmed (not one path of seams) or it was told to stop. `seams` are the cover's,
 /// on its vertices `positions`.
@@ -441,7 +501,7 @@ pub fn refine<E: Send>(
     best: &Suggestion,
     seams: &[Seam],
     positions: &[Vec3],
-    bound: &LowerBound,
+    least_mm: f32,
     workers: usize,
     test: impl Fn(&[OpenSeam]) -> Result<Uncover, E> + Sync,
     cancel: &AtomicBool,
@@ -453,36 +513,34 @@ pub fn refine<E: Send>(
         .filter_map(|id| seams.iter().find(|s| s.id == *id))
         .collect();
     let mut found = best.clone();
-    let (mut passes, mut fails) = (0.0f32, best.length_mm - bound.least_mm);
+    let (mut passes, mut fails) = (0.0f32, best.length_mm - least_mm);
     for _ in 0..ROUNDS {
         let step = (fails - passes) / (TRIMS + 1) as f32;
-        // A trim that opens no fewer edges than the best so far is not worth a test.
-        let trims: Vec<(f32, Vec<OpenSeam>, f32)> = (1..=TRIMS)
-            .filter_map(|i| {
-                let trim = passes + step * i as f32;
-                let open = trimmed(&chain, trim)?;
-                let length = Opening::from_seams(positions, seams, &open).ok()?.length_mm;
-                (length < found.length_mm - 1e-3).then_some((trim, open, length))
-            })
-            .collect();
+        // A trim that opens no fewer edges than the best so far, or the same as the trim
+        // before it, is not worth a test.
+        let mut trims: Vec<(f32, Vec<OpenSeam>, f32)> = Vec::new();
+        for i in 1..=TRIMS {
+            let trim = passes + step * i as f32;
+            let Some(open) = trimmed(&chain, trim) else {
+                continue;
+            };
+            let Ok(opening) = Opening::from_seams(positions, seams, &open) else {
+                continue;
+            };
+            let length = opening.length_mm;
+            let again = trims.last().is_some_and(|t| (t.2 - length).abs() < 1e-3);
+            if length < found.length_mm - 1e-3 && length > least_mm && !again {
+                trims.push((trim, open, length));
+            }
+        }
         if trims.is_empty() || cancel.load(Ordering::Relaxed) {
             break;
         }
-        let results: Vec<Result<Uncover, E>> = std::thread::scope(|scope| {
-            let mut results = Vec::new();
-            for batch in trims.chunks(workers.max(1)) {
-                let running: Vec<_> = batch
-                    .iter()
-                    .map(|(_, open, _)| scope.spawn(|| test(open)))
-                    .collect();
-                results.extend(
-                    running
-                        .into_iter()
-                        .map(|r| r.join().expect("a test panicked")),
-                );
-            }
-            results
-        });
+        let mut results = Vec::new();
+        for batch in trims.chunks(workers.max(1)) {
+            let opens: Vec<Vec<OpenSeam>> = batch.iter().map(|(_, open, _)| open.clone()).collect();
+            results.extend(test_at_once(&opens, &test));
+        }
         for ((trim, open, length_mm), result) in trims.into_iter().zip(results) {
             let run = result?;
             match run.verdict {
@@ -507,14 +565,18 @@ pub fn refine<E: Send>(
     Ok(found)
 }
 
+/// The share of an end seam a trim may take: at least a tenth of it stays open.
+const MOST_TRIMMED: f32 = 0.9;
+
 /// The opening of the path of seams `chain` with `trim_mm` in all taken off its two free
-/// ends (half each, no end seam kept under a tenth of its length), the parts left running on
-/// from the joints; a single seam keeps its middle. `None` when `chain` is not one path or
-/// the trim takes nothing off.
+/// ends (half each; what one end seam cannot give, as no more than [`MOST_TRIMMED`] of it
+/// goes, the other gives), the parts left running on from the joints; a single seam keeps its
+/// middle. `None` when `chain` is not one path or the trim takes nothing off.
 fn trimmed(chain: &[&Seam], trim_mm: f32) -> Option<Vec<OpenSeam>> {
     let ends: Vec<[u32; 2]> = chain.iter().map(|s| ends(s)).collect::<Option<_>>()?;
     let once = |v: u32| ends.iter().flatten().filter(|&&w| w == v).count() == 1;
-    let fraction = |seam: &Seam, cut: f32| (1.0 - cut / seam.length_mm.max(1e-6)).max(0.1);
+    let most = |seam: &Seam| MOST_TRIMMED * seam.length_mm;
+    let fraction = |seam: &Seam, cut: f32| 1.0 - cut.min(most(seam)) / seam.length_mm.max(1e-6);
     if trim_mm <= 0.0 {
         return None;
     }
@@ -524,22 +586,28 @@ fn trimmed(chain: &[&Seam], trim_mm: f32) -> Option<Vec<OpenSeam>> {
     let free: Vec<usize> = (0..chain.len())
         .filter(|&i| ends[i].iter().any(|&v| once(v)))
         .collect();
-    if free.len() != 2 {
+    let &[a, b] = &free[..] else {
         return None;
-    }
+    };
+    // Half each, and what one cannot give from the other.
+    let (most_a, most_b) = (most(chain[a]), most(chain[b]));
+    let cut_a = (0.5 * trim_mm).max(trim_mm - most_b).min(most_a);
+    let cut_b = (trim_mm - cut_a).min(most_b);
     let open = chain
         .iter()
         .zip(&ends)
         .enumerate()
         .map(|(i, (seam, [first, _]))| {
-            if !free.contains(&i) {
-                return OpenSeam::whole(seam.id);
-            }
+            let cut = match i {
+                _ if i == a => cut_a,
+                _ if i == b => cut_b,
+                _ => return OpenSeam::whole(seam.id),
+            };
             // The free end is trimmed: the part runs from the other one, the joint.
             let part = if once(*first) { Part::End } else { Part::Start };
             OpenSeam {
                 part,
-                ..OpenSeam::middle(seam.id, fraction(seam, 0.5 * trim_mm))
+                ..OpenSeam::middle(seam.id, fraction(seam, cut))
             }
         })
         .collect();

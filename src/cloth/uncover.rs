@@ -756,6 +756,10 @@ fn keep_largest_piece(cloth: &mut Cloth) -> Vec<u32> {
     faces.into_iter().map(|f| f as u32).collect()
 }
 
+/// Ticks the sewn cover relaxes before the test cuts the opening: the test starts from the
+/// sewn cover's shape, as it does in the window after the preview.
+pub const PREVIEW_TICKS: usize = 60;
+
 /// The whole uncovering test on a freshly sewn `cloth`, as plain functions: it relaxes
 /// against G (`guide`) for `preview_ticks` ticks, is cut along `opening`, and is pulled off
 /// tick by tick while `keep_going` (shown the test before each tick) says so, to a verdict.

@@ -200,9 +200,7 @@ pub fn detect_uncovered(
     }
 }
 
-/// Ticks the sewn cover relaxes before the headless test cuts the opening: the test starts
-/// from the sewn cover's shape, as it does in the window after the preview.
-pub const PREVIEW_TICKS: usize = 60;
+pub use crate::cloth::uncover::PREVIEW_TICKS;
 
 /// An uncovering test to run in an app of one's own, one `FixedUpdate` tick per update.
 pub struct HeadlessTest<'a> {

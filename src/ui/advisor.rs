@@ -2,7 +2,7 @@
 //! opening and the side wanted) searches in the background for the shortest openings that let
 //! the object out, each judged by the uncovering test on the pieces as printed, and lists them
 //! as they pass, with the search's progress and the least opening any design could have;
-//! the best is then trimmed at its ends while it still passes.
+//! each is then trimmed at its ends while it still passes.
 //! Hovering one previews it on the cover; clicking one makes it the opening (one undo step, as
 //! any edit); **Watch** also runs its uncovering in the 3D view. The stuck alert asks here for
 //! a larger opening than the stuck one.
@@ -11,17 +11,17 @@
 //! starts and polls the search and puts a chosen suggestion on the [`OpeningPanel`].
 
 use super::Workspace;
+use super::background::CoverInputs;
 use super::opening::OpeningPanel;
 use super::preview::PreviewSync;
-use super::print::{PrintView, printing};
+use super::print::PrintView;
 use crate::cloth::advisor::{self, Advice, Kind, SIDES, Wishes};
 use crate::cloth::opening::OpenSeam;
 use crate::cover::CoverKind;
-use crate::mesh::Aabb;
-use crate::pattern::tested::PrintedCover;
+use crate::pattern::tested::{self, PrintedCover};
 use crate::sim::cloth::{RelaxSettings, SimControl};
 use crate::sim::flattening::PatchPieces;
-use crate::sim::uncover::{PREVIEW_TICKS, UncoverSettings};
+use crate::sim::uncover::UncoverSettings;
 use bevy::prelude::*;
 use bevy::tasks::futures_lite::future::{block_on, poll_once};
 use bevy::tasks::{AsyncComputeTaskPool, Task};
@@ -29,8 +29,9 @@ use bevy_egui::egui;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
-/// What a search's suggestions are for: they hold while the patches and patterns do.
-type Basis = (u64, u64);
+/// What a search's suggestions are for: they hold while the cover, its patterns and the
+/// test's and fabric's parameters do.
+type Basis = CoverInputs;
 
 /// A search in flight.
 struct Search {
@@ -99,10 +100,11 @@ impl AdvisorPanel {
         }
     }
 
-    /// Asks for openings longer than `stuck_mm` (the stuck alert's offer).
-    pub fn ask_larger_than(&mut self, stuck_mm: f32) {
+    /// Asks for openings longer than `stuck_mm` (the stuck alert's offer; any length when
+    /// that is not known).
+    pub fn ask_larger_than(&mut self, stuck_mm: Option<f32>) {
         self.asked = Some(Wishes {
-            min_length_mm: Some(stuck_mm),
+            min_length_mm: stuck_mm,
             ..self.wishes()
         });
     }
@@ -121,8 +123,9 @@ impl AdvisorPanel {
 /// How many suggestions the window lists.
 const LISTED: usize = 3;
 
-/// Starts an asked-for search, polls the running one, drops advice whose patches changed,
-/// and puts a chosen suggestion on the opening.
+/// Starts an asked-for search, polls the running one, drops advice whose cover or parameters
+/// changed, and previews the suggestion under the pointer and puts a chosen one on the
+/// opening.
 #[allow(clippy::too_many_arguments)]
 pub fn run_advisor(
     workspace: Res<Workspace>,
@@ -136,26 +139,29 @@ pub fn run_advisor(
     mut advisor: ResMut<AdvisorPanel>,
 ) {
     let advisor = &mut *advisor;
-    let basis = (workspace.segmentation_generation, sync.patterns());
+    let basis = CoverInputs::now(&workspace, &sync, &relax, &uncover, &print);
     if let Some(search) = &mut advisor.search {
         let so_far = search.so_far.lock().map(|a| a.clone()).ok().flatten();
         if let Some(so_far) = so_far {
-            advisor.advice = Some((search.basis, so_far));
+            advisor.advice = Some((search.basis.clone(), so_far));
         }
         if advisor.stop_asked {
             search.stop.store(true, Ordering::Relaxed);
         }
         if let Some(done) = block_on(poll_once(&mut search.task)) {
             match done {
-                Ok(advice) => advisor.advice = Some((search.basis, advice)),
+                Ok(advice) => advisor.advice = Some((search.basis.clone(), advice)),
                 Err(why) => advisor.failure = Some(why),
             }
             advisor.search = None;
         }
     }
-    advisor.stop_asked = false;
+    if advisor.stop_asked {
+        advisor.asked = None; // a search waiting to start is stopped too
+        advisor.stop_asked = false;
+    }
     if advisor.advice.as_ref().is_some_and(|(b, _)| *b != basis) {
-        advisor.advice = None; // new patches or patterns: other seams, other verdicts
+        advisor.advice = None; // another cover or parameters: other seams, other verdicts
         advisor.hovered = None;
         if let Some(search) = &advisor.search {
             search.stop.store(true, Ordering::Relaxed);
@@ -165,7 +171,7 @@ pub fn run_advisor(
     let open_of = |rank: usize| {
         suggestions
             .and_then(|s| s.get(rank))
-            .map(|s| s.candidate.open())
+            .map(|s| s.open.clone())
     };
     opening.preview = advisor.hovered.and_then(open_of);
     if let Some((rank, watch)) = advisor.picked.take()
@@ -185,108 +191,45 @@ pub fn run_advisor(
     }
     let wishes = advisor.asked.take().expect("checked above");
     advisor.failure = None;
-    match start(
-        &workspace, &opening, &pieces, &print, relax.0, uncover.0, &wishes,
-    ) {
-        Ok((task, stop, so_far)) => {
-            let search = Search {
-                basis,
-                task,
-                stop,
-                so_far,
-            };
-            advisor.advice = None;
-            advisor.hovered = None;
-            advisor.search = Some(search);
-        }
-        Err(why) => advisor.failure = Some(why),
+    if workspace.params.kind == CoverKind::Draping {
+        advisor.failure = Some("a draping cover comes off through its open bottom".into());
+        return;
     }
+    let Some(bench) = basis.printed_cover(&workspace, &opening.seams, &pieces) else {
+        advisor.failure = Some("build the cover and cut it into patches first".into());
+        return;
+    };
+    advisor.advice = None;
+    advisor.hovered = None;
+    advisor.search = Some(start(bench, wishes, basis));
 }
 
-/// A search just started: its task, its stop and its advice so far.
-type Started = (
-    Task<Result<Advice, String>>,
-    Arc<AtomicBool>,
-    Arc<Mutex<Option<Advice>>>,
-);
-
-/// Starts a search for openings that keep to `wishes` on the cover as it is.
-fn start(
-    workspace: &Workspace,
-    opening: &OpeningPanel,
-    pieces: &PatchPieces,
-    print: &PrintView,
-    relax: crate::cloth::relax::RelaxParams,
-    uncover: crate::cloth::uncover::UncoverParams,
-    wishes: &Wishes,
-) -> Result<Started, String> {
-    let (Some(geometry), Some(segmentation)) = (&workspace.geometry, &workspace.segmentation)
-    else {
-        return Err("build the cover and cut it into patches first".into());
-    };
-    if workspace.params.kind == CoverKind::Draping {
-        return Err("a draping cover comes off through its open bottom".into());
-    }
-    let guide = &geometry.guide.mesh;
-    let bound = advisor::lower_bound(&guide.positions, relax.max_stretch)
-        .ok_or("the hull is too small to measure")?;
-    let g = Aabb::of(&guide.positions).ok_or("the hull has no points")?;
-    let candidates = advisor::candidates(
-        &opening.seams,
-        &geometry.target.positions,
-        wishes,
-        &bound,
-        0.5 * (g.min + g.max),
-        g.diagonal(),
-    );
-    let patterns = pieces
-        .patterns(&segmentation.patches(&geometry.target))
-        .ok_or("the patches are still flattening")?;
-    let bench = PrintedCover {
-        cover: geometry.target.clone(),
-        guide: guide.clone(),
-        patterns,
-        seams: opening.seams.clone(),
-        options: printing(&print.outlines()),
-        floor: workspace.flatten.min_ratio,
-        uncover,
-        relax,
-    };
+/// Starts a search on `bench` for openings that keep to `wishes`, in a task.
+fn start(bench: PrintedCover, wishes: Wishes, basis: Basis) -> Search {
     let stop = Arc::new(AtomicBool::new(false));
     let so_far = Arc::new(Mutex::new(None));
     let (task_stop, task_so_far) = (Arc::clone(&stop), Arc::clone(&so_far));
     let task = AsyncComputeTaskPool::get().spawn(async move {
-        let test = |open: &[OpenSeam]| {
-            bench
-                .test(open, PREVIEW_TICKS, |_| !task_stop.load(Ordering::Relaxed))
-                .map(|tested| tested.test)
-                .map_err(|e| e.to_string())
-        };
-        let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
         let show = |advice: &Advice| {
             if let Ok(mut shown) = task_so_far.lock() {
                 *shown = Some(advice.clone());
             }
         };
-        let budget = advisor::DEFAULT_BUDGET;
-        let stop = &task_stop;
-        let mut advice = advisor::suggest(
-            bound,
-            &candidates,
-            LISTED,
-            budget,
-            workers,
-            test,
-            stop,
-            show,
-        )?;
-        if let Some(best) = advice.suggestions.first_mut() {
-            let positions = &bench.cover.positions;
-            *best = advisor::refine(best, &bench.seams, positions, &bound, workers, test, stop)?;
-        }
-        Ok(advice)
+        let search = tested::Search {
+            count: LISTED,
+            budget: advisor::DEFAULT_BUDGET,
+            workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
+        };
+        bench
+            .advise(&wishes, search, &task_stop, show)
+            .map_err(|e| e.to_string())
     });
-    Ok((task, stop, so_far))
+    Search {
+        basis,
+        task,
+        stop,
+        so_far,
+    }
 }
 
 /// The advisor's part of the Opening section: the kind and side, Suggest (or Stop), the

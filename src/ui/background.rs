@@ -2,8 +2,8 @@
 //! patches, their patterns or the test's parameters change, the whole test runs again on a
 //! freshly sewn cover in a task on `AsyncComputeTaskPool`, and the Uncover section shows its
 //! verdict within moments while the 3D view goes on relaxing. It runs the steps a Run in the
-//! window runs ([`test_cover`], [`PREVIEW_TICKS`] ticks of relaxation, then the cut), so the
-//! two verdicts agree.
+//! window runs ([`PrintedCover::test`], [`PREVIEW_TICKS`] ticks of relaxation, then the cut),
+//! so the two verdicts agree.
 
 use super::Workspace;
 use super::opening::OpeningPanel;
@@ -15,6 +15,7 @@ use crate::cloth::uncover::{UncoverParams, Verdict};
 use crate::cover::CoverKind;
 use crate::pattern::printed::{FloorCheck, TOO_SHORT};
 use crate::pattern::tested::PrintedCover;
+use crate::segment::Seam;
 use crate::sim::cloth::RelaxSettings;
 use crate::sim::flattening::PatchPieces;
 use crate::sim::uncover::{PREVIEW_TICKS, UncoverSettings};
@@ -29,15 +30,14 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 /// slider does not start a test per frame.
 const SETTLE_SECONDS: f64 = 0.3;
 
-/// What a background verdict is for: it is current while these are.
+/// What any test of the cover as it is depends on, besides the opening: a verdict (or the
+/// advisor's suggestions) holds while these do.
 #[derive(Clone, Debug, PartialEq)]
-pub struct TestInputs {
+pub struct CoverInputs {
     /// The segmentation generation.
     segmentation: u64,
     /// The patterns' generation (see [`PreviewSync::patterns`]).
     patterns: u64,
-    /// The opening.
-    open: Vec<OpenSeam>,
     /// The test's parameters.
     params: UncoverParams,
     /// The relaxation's parameters.
@@ -47,6 +47,60 @@ pub struct TestInputs {
     outlines: Outlines,
     /// The floor the printed pieces are checked against.
     floor: f64,
+}
+
+impl CoverInputs {
+    /// The inputs as they are now.
+    pub fn now(
+        workspace: &Workspace,
+        sync: &PreviewSync,
+        relax: &RelaxSettings,
+        uncover: &UncoverSettings,
+        print: &PrintView,
+    ) -> CoverInputs {
+        CoverInputs {
+            segmentation: workspace.segmentation_generation,
+            patterns: sync.patterns(),
+            params: uncover.0,
+            relaxation: relax.0,
+            outlines: print.outlines(),
+            floor: workspace.flatten.min_ratio,
+        }
+    }
+
+    /// The cover these inputs test, ready for any opening of the seams `seams`: `None`
+    /// until the cover, its patches and every pattern are in place.
+    pub fn printed_cover(
+        &self,
+        workspace: &Workspace,
+        seams: &[Seam],
+        pieces: &PatchPieces,
+    ) -> Option<PrintedCover> {
+        let (geometry, segmentation) = (
+            workspace.geometry.as_ref()?,
+            workspace.segmentation.as_ref()?,
+        );
+        let patterns = pieces.patterns(&segmentation.patches(&geometry.target))?;
+        Some(PrintedCover {
+            cover: geometry.target.clone(),
+            guide: geometry.guide.mesh.clone(),
+            patterns,
+            seams: seams.to_vec(),
+            options: printing(&self.outlines),
+            floor: self.floor,
+            uncover: self.params,
+            relax: self.relaxation,
+        })
+    }
+}
+
+/// What a background verdict is for: it is current while these are.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TestInputs {
+    /// The cover as it is.
+    cover: CoverInputs,
+    /// The opening.
+    open: Vec<OpenSeam>,
 }
 
 /// What a finished background test found.
@@ -173,38 +227,19 @@ pub fn run_background_test(
         && workspace.segmentation.is_some()
         && panel.follows(workspace.segmentation_generation))
     .then(|| TestInputs {
-        segmentation: workspace.segmentation_generation,
-        patterns: sync.patterns(),
+        cover: CoverInputs::now(&workspace, &sync, &relax, &uncover, &print),
         open: panel.open.clone(),
-        params: uncover.0,
-        relaxation: relax.0,
-        outlines: print.outlines(),
-        floor: workspace.flatten.min_ratio,
     });
     let now = time.elapsed_secs_f64();
     background.observe(inputs, now);
     let Some(inputs) = background.due(now).cloned() else {
         return;
     };
-    let Some(geometry) = &workspace.geometry else {
+    let Some(bench) = inputs
+        .cover
+        .printed_cover(&workspace, &panel.seams, &pieces)
+    else {
         return;
-    };
-    let patches = match &workspace.segmentation {
-        Some(segmentation) => segmentation.patches(&geometry.target),
-        None => return,
-    };
-    let Some(patterns) = pieces.patterns(&patches) else {
-        return;
-    };
-    let bench = PrintedCover {
-        cover: geometry.target.clone(),
-        guide: geometry.guide.mesh.clone(),
-        patterns,
-        seams: panel.seams.clone(),
-        options: printing(&inputs.outlines),
-        floor: inputs.floor,
-        uncover: inputs.params,
-        relax: inputs.relaxation,
     };
     let (stop, iteration) = (
         Arc::new(AtomicBool::new(false)),

@@ -44,6 +44,8 @@ pub struct OpeningPanel {
     /// An opening previewed in the 3D view in place of the chosen one (a suggestion the
     /// pointer is over).
     pub preview: Option<Vec<OpenSeam>>,
+    /// The opening of the last run, as it was cut.
+    ran: Vec<OpenSeam>,
 }
 
 /// The steps of a run before its test starts.
@@ -183,6 +185,7 @@ pub fn start_requested_test(
             panel.alert = false;
             match panel.opening(&geometry.target.positions) {
                 Ok(opening) => {
+                    panel.ran = panel.open.clone();
                     let after_ticks = PREVIEW_TICKS as u64;
                     commands.entity(entity).insert(OpenCover {
                         opening,
@@ -493,9 +496,13 @@ pub fn status_overlay(ctx: &egui::Context, panel: &OpeningPanel, running: Option
         });
 }
 
-/// The alert shown when the object is stuck, until dismissed; returns the stuck opening's
-/// length (mm) when the user asks for a larger one.
-pub fn stuck_alert(ctx: &egui::Context, panel: &mut OpeningPanel, cover: &[Vec3]) -> Option<f32> {
+/// The alert shown when the object is stuck, until dismissed; returns, when the user asks
+/// for a larger opening, the stuck one's length (mm) if it is known.
+pub fn stuck_alert(
+    ctx: &egui::Context,
+    panel: &mut OpeningPanel,
+    cover: &[Vec3],
+) -> Option<Option<f32>> {
     let Some((Verdict::Stuck(reason), iterations)) = panel.verdict else {
         return None;
     };
@@ -516,7 +523,8 @@ pub fn stuck_alert(ctx: &egui::Context, panel: &mut OpeningPanel, cover: &[Vec3]
                     .on_hover_text("Find the shortest longer openings that let the object out")
                     .clicked()
                 {
-                    larger = panel.opening(cover).ok().map(|o| o.length_mm);
+                    let ran = Opening::from_seams(cover, &panel.seams, &panel.ran);
+                    larger = Some(ran.ok().map(|o| o.length_mm));
                     panel.alert = false;
                 }
                 if ui.button("OK").clicked() {

@@ -111,6 +111,23 @@ fn the_advisor_offers_only_openings_the_wishes_allow() {
             c.seams
         );
     }
+    // Never along an avoided patch: none of its seams opens.
+    let patch = s.seams[0].patches[0];
+    let away = Wishes {
+        avoid_patches: vec![patch],
+        ..Wishes::default()
+    };
+    let away = asked.offered(&away);
+    assert!(!away.is_empty() && away.len() < all.len());
+    for c in &away {
+        for seam in chosen(&s.seams, &c.seams) {
+            assert!(
+                !seam.patches.contains(&patch),
+                "{:?} runs along {patch:?}",
+                c.seams
+            );
+        }
+    }
     // No longer, or no shorter, than asked, from the seams' own lengths.
     let length = |c: &advisor::Candidate| -> f32 {
         chosen(&s.seams, &c.seams).iter().map(|x| x.length_mm).sum()
@@ -291,8 +308,16 @@ fn refining_trims_a_passing_zipper_at_its_ends_and_it_still_passes() {
     };
     let positions = &s.geometry.target.positions;
     let stop = AtomicBool::new(false);
-    let refined =
-        advisor::refine(&best, &s.seams, positions, &asked.bound, 2, test, &stop).unwrap();
+    let refined = advisor::refine(
+        &best,
+        &s.seams,
+        positions,
+        asked.bound.least_mm,
+        2,
+        test,
+        &stop,
+    )
+    .unwrap();
     // Recomputed from the openings: shorter, within the zipper, only the zipper's own edges,
     // and still one path (two ends, no vertex on more than two of its edges).
     let (whole, trimmed) = (s.opening(&best.open), s.opening(&refined.open));
@@ -346,14 +371,70 @@ fn every_row_of_the_readme_suggestion_table_holds() {
             .collect();
         let opening = asked.s.opening(&open);
         let cell = |i: usize| cells[i].parse::<f32>().expect("a number");
-        assert_eq!(format!("{:.0}", opening.length_mm), cells[3], "{model}: length");
-        assert_eq!(format!("{:.0}", asked.bound.least_mm), cells[4], "{model}: least");
-        assert_eq!(format!("{:.0}", asked.bound.critical_mm), cells[5], "{model}: critical");
+        assert_eq!(
+            format!("{:.0}", opening.length_mm),
+            cells[3],
+            "{model}: length"
+        );
+        assert_eq!(
+            format!("{:.0}", asked.bound.least_mm),
+            cells[4],
+            "{model}: least"
+        );
+        assert_eq!(
+            format!("{:.0}", asked.bound.critical_mm),
+            cells[5],
+            "{model}: critical"
+        );
         let ratio = opening.length_mm / asked.bound.critical_mm;
-        assert!((ratio - cell(6)).abs() <= 0.005 + 1e-4, "{model}: ratio {ratio:.3}");
+        assert!(
+            (ratio - cell(6)).abs() <= 0.005 + 1e-4,
+            "{model}: ratio {ratio:.3}"
+        );
         let test = asked.s.test_as_users_get_it(&opening);
-        assert_eq!(test.verdict, Some(Verdict::Success), "{model}: {}", cells[2]);
+        assert_eq!(
+            test.verdict,
+            Some(Verdict::Success),
+            "{model}: {}",
+            cells[2]
+        );
         checked += 1;
     }
-    assert!(checked >= 4, "only {checked} rows of the suggestion table were checked");
+    assert!(
+        checked >= 4,
+        "only {checked} rows of the suggestion table were checked"
+    );
+}
+
+#[test]
+fn when_none_of_the_shortest_passes_longer_ones_are_probed() {
+    use coverwright::cloth::opening::OpenSeam;
+    use coverwright::cloth::uncover::Verdict;
+    use coverwright::sim::uncover::PREVIEW_TICKS;
+    use std::sync::atomic::AtomicBool;
+    // The tall cylinder's shortest zippers (within the bound) are all stuck: with a budget
+    // of two, the search would suggest nothing; it probes longer ones instead.
+    let asked = Asked::new(&crate::shapes::cylinder_points(40.0, 100.0, 48));
+    let bench = asked.s.bench();
+    let offered = asked.offered(&Wishes::default());
+    let test = |open: &[OpenSeam]| bench.test(open, PREVIEW_TICKS, |_| true).map(|t| t.test);
+    let stop = AtomicBool::new(false);
+    let advice = advisor::suggest(asked.bound, &offered, 1, 2, 2, test, &stop, |_| {}).unwrap();
+    let found = advice.suggestions.first().expect("a probe passes");
+    assert!(
+        advice.tested > 2 && advice.tested <= 2 + advisor::PROBES,
+        "{}",
+        advice.tested
+    );
+    // Recomputed: longer than 1.25 critical lengths, none of the two shortest, and it lets
+    // the object out when tested again.
+    let opening = asked.s.opening(&found.open);
+    assert!(opening.length_mm >= 1.25 * asked.bound.critical_mm);
+    assert!(
+        offered[..2]
+            .iter()
+            .all(|c| c.seams != found.candidate.seams)
+    );
+    let again = bench.test(&found.open, PREVIEW_TICKS, |_| true).unwrap();
+    assert_eq!(again.test.verdict, Some(Verdict::Success));
 }

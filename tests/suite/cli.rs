@@ -1381,5 +1381,6 @@ fn suggest_finds_a_zipper_that_uncover_confirms_and_the_same_one_twice() {
         "trimmed, never longer: {length} of {whole}"
     );
     fails_with(&["suggest", d, "--avoid", "99"], "no such seam");
+    fails_with(&["suggest", d, "--avoid-patch", "99"], "no such patch");
     fails_with(&["suggest", d, "--max-length", "-5"], "positive number");
 }

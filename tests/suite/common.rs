@@ -7,7 +7,7 @@ use glam::Vec3;
 use std::collections::HashMap;
 
 pub use crate::shapes::*;
-pub use crate::shared_meshes::{named_model, shared_mesh_list, shared_meshes};
+pub use crate::shared_meshes::{shared_mesh_list, shared_meshes};
 
 /// The faces on each edge of `mesh`, by sorted edge.
 pub fn edge_faces(mesh: &TriMesh) -> HashMap<[u32; 2], Vec<usize>> {
@@ -129,4 +129,26 @@ pub fn cover_of(points: &[Vec3], kind: CoverKind) -> TriMesh {
     )
     .unwrap()
     .target
+}
+
+/// The points of a model a README table names: the demo camera, a generated shape
+/// ([`crate::shapes::named`]) or a shared mesh. `None` for a shared mesh where they are absent
+/// (see `shared_meshes`); panics on a name nothing knows.
+pub fn named_model(name: &str) -> Option<Vec<glam::Vec3>> {
+    if name == "demo camera" {
+        return Some(coverwright::mesh::demo::camera().positions);
+    }
+    if let Some(points) = crate::shapes::named(name) {
+        return Some(points);
+    }
+    let dir = shared_meshes()?;
+    let (_, opts) = shared_mesh_list()
+        .into_iter()
+        .find(|(file, _)| *file == name)
+        .unwrap_or_else(|| panic!("a README table names an unknown model {name}"));
+    Some(
+        coverwright::mesh::io::load(&dir.join(name), &opts)
+            .unwrap()
+            .points,
+    )
 }

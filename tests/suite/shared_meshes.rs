@@ -51,21 +51,3 @@ pub fn shared_mesh_list() -> Vec<(&'static str, LoadOptions)> {
         ("milk_carton_scan.ply", opts(Unit::M, UpAxis::Y)),
     ]
 }
-
-/// The points of a model a README table names: the demo camera, a generated shape
-/// ([`crate::shapes::named`]) or a shared mesh. `None` for a shared mesh where they are absent
-/// (see [`shared_meshes`]); panics on a name nothing knows.
-pub fn named_model(name: &str) -> Option<Vec<glam::Vec3>> {
-    if name == "demo camera" {
-        return Some(coverwright::mesh::demo::camera().positions);
-    }
-    if let Some(points) = crate::shapes::named(name) {
-        return Some(points);
-    }
-    let dir = shared_meshes()?;
-    let (_, opts) = shared_mesh_list()
-        .into_iter()
-        .find(|(file, _)| *file == name)
-        .unwrap_or_else(|| panic!("a README table names an unknown model {name}"));
-    Some(coverwright::mesh::io::load(&dir.join(name), &opts).unwrap().points)
-}
