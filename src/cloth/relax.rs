@@ -348,26 +348,14 @@ impl Hull {
     pub fn push_out(&self, cloth: &mut Cloth, contact: &mut Contact) -> usize {
         contact.fit(cloth.positions.len());
         let mut pushed = 0;
-        let Contact {
-            witness,
-            outside,
-            settled,
-        } = contact;
-        for (((p, w), last), settled) in cloth
+        let Contact { witness, outside } = contact;
+        for ((p, w), last) in cloth
             .positions
             .iter_mut()
             .zip(witness.iter_mut())
             .zip(outside)
-            .zip(settled)
         {
-            // Found outside at exactly this point the last time, and not moved since: this
-            // push would find the same and change nothing (it is a function of the point,
-            // its witness and its last outside point, all as they were).
-            if *settled && *p == *last {
-                continue;
-            }
             let f = *w as usize;
-            *settled = true;
             if *w != u32::MAX && (*p - self.corners[f]).dot(self.normals[f]) > 0.0 {
                 *last = *p;
                 continue;
@@ -382,7 +370,7 @@ impl Hull {
             } else {
                 (q, face)
             };
-            (*p, *last, *w, *settled) = (to, to, face, false);
+            (*p, *last, *w) = (to, to, face);
             pushed += 1;
         }
         pushed
@@ -422,9 +410,6 @@ impl Hull {
 pub struct Contact {
     witness: Vec<u32>,
     outside: Vec<Vec3>,
-    /// Whether the vertex was found outside G at exactly its `outside` point (not pushed
-    /// there): until it moves, a push out has nothing to do for it.
-    settled: Vec<bool>,
 }
 
 impl Contact {
@@ -438,10 +423,8 @@ impl Contact {
         }
         let witness = origin.iter().map(|&o| self.witness.get(o as usize));
         let outside = origin.iter().map(|&o| self.outside.get(o as usize));
-        let settled = origin.iter().map(|&o| self.settled.get(o as usize));
         self.witness = witness.map(|w| w.copied().unwrap_or(u32::MAX)).collect();
         self.outside = outside.map(|p| p.copied().unwrap_or(Vec3::NAN)).collect();
-        self.settled = settled.map(|s| s.copied().unwrap_or(false)).collect();
     }
 
     /// Fits the cache to a cloth of `vertices` vertices; a cloth of another size (one just
@@ -450,7 +433,6 @@ impl Contact {
         if self.witness.len() != vertices {
             self.witness = vec![u32::MAX; vertices];
             self.outside = vec![Vec3::NAN; vertices];
-            self.settled = vec![false; vertices];
         }
     }
 }
