@@ -536,28 +536,26 @@ pub fn refine<E: Send>(
         if trims.is_empty() || cancel.load(Ordering::Relaxed) {
             break;
         }
-        let mut results = Vec::new();
-        for batch in trims.chunks(workers.max(1)) {
+        'round: for batch in trims.chunks(workers.max(1)) {
             let opens: Vec<Vec<OpenSeam>> = batch.iter().map(|(_, open, _)| open.clone()).collect();
-            results.extend(test_at_once(&opens, &test));
-        }
-        for ((trim, open, length_mm), result) in trims.into_iter().zip(results) {
-            let run = result?;
-            match run.verdict {
-                None => return Ok(found), // told to stop
-                Some(Verdict::Success) => {
-                    passes = trim;
-                    found = Suggestion {
-                        open,
-                        length_mm,
-                        zipper_cm: zipper_to_buy_cm(length_mm),
-                        iterations: run.iterations(),
-                        ..best.clone()
-                    };
-                }
-                Some(Verdict::Stuck(_)) => {
-                    fails = trim;
-                    break; // a longer trim would be stuck too
+            for ((trim, open, length_mm), result) in batch.iter().zip(test_at_once(&opens, &test)) {
+                let run = result?;
+                match run.verdict {
+                    None => return Ok(found), // told to stop
+                    Some(Verdict::Success) => {
+                        passes = *trim;
+                        found = Suggestion {
+                            open: open.clone(),
+                            length_mm: *length_mm,
+                            zipper_cm: zipper_to_buy_cm(*length_mm),
+                            iterations: run.iterations(),
+                            ..best.clone()
+                        };
+                    }
+                    Some(Verdict::Stuck(_)) => {
+                        fails = *trim;
+                        break 'round; // a longer trim would be stuck too: not worth a test
+                    }
                 }
             }
         }

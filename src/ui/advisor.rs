@@ -40,7 +40,7 @@ struct Search {
     task: Task<Result<Advice, String>>,
     /// Set to stop it (the user's Stop, or its patches changed).
     stop: Arc<AtomicBool>,
-    /// The advice so far, as the search shows it after each round of tests.
+    /// The advice the search has shown (after a round of tests) since a frame last took it.
     so_far: Arc<Mutex<Option<Advice>>>,
 }
 
@@ -141,7 +141,8 @@ pub fn run_advisor(
     let advisor = &mut *advisor;
     let basis = CoverInputs::now(&workspace, &sync, &relax, &uncover, &print);
     if let Some(search) = &mut advisor.search {
-        let so_far = search.so_far.lock().map(|a| a.clone()).ok().flatten();
+        // Taken, not copied: a frame copies the advice only when the search has shown more.
+        let so_far = search.so_far.lock().ok().and_then(|mut a| a.take());
         if let Some(so_far) = so_far {
             advisor.advice = Some((search.basis.clone(), so_far));
         }
@@ -173,7 +174,10 @@ pub fn run_advisor(
             .and_then(|s| s.get(rank))
             .map(|s| s.open.clone())
     };
-    opening.preview = advisor.hovered.and_then(open_of);
+    let preview = advisor.hovered.and_then(open_of);
+    if opening.preview != preview {
+        opening.preview = preview;
+    }
     if let Some((rank, watch)) = advisor.picked.take()
         && let Some(open) = open_of(rank)
     {
