@@ -161,12 +161,13 @@ pub fn run_advisor(
         advisor.asked = None; // a search waiting to start is stopped too
         advisor.stop_asked = false;
     }
+    // Another cover or parameters: other seams, other verdicts.
     if advisor.advice.as_ref().is_some_and(|(b, _)| *b != basis) {
-        advisor.advice = None; // another cover or parameters: other seams, other verdicts
+        advisor.advice = None;
         advisor.hovered = None;
-        if let Some(search) = &advisor.search {
-            search.stop.store(true, Ordering::Relaxed);
-        }
+    }
+    if let Some(search) = advisor.search.as_ref().filter(|s| s.basis != basis) {
+        search.stop.store(true, Ordering::Relaxed);
     }
     let suggestions = advisor.advice.as_ref().map(|(_, a)| &a.suggestions[..]);
     let open_of = |rank: usize| {
@@ -285,7 +286,11 @@ pub fn advisor_section(ui: &mut egui::Ui, advisor: &mut AdvisorPanel) {
         "No opening shorter than {:.0} mm can let it out (its smallest girth is {:.0} mm).",
         advice.bound.least_mm, advice.bound.girth_mm
     ));
-    let tried = advice.candidates.min(advisor::DEFAULT_BUDGET);
+    // Probes past the budget count too.
+    let tried = advice
+        .candidates
+        .min(advisor::DEFAULT_BUDGET)
+        .max(advice.tested);
     let passed = advice.suggestions.len();
     let progress = format!(
         "{} of {tried} openings tested, {passed} pass",
