@@ -311,6 +311,47 @@ impl UncoverReport {
     }
 }
 
+/// What `coverwright pull` measured: its report file.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PullReport {
+    /// Whether the object came out by hand.
+    pub came_out: bool,
+    /// How far it had moved when it came out (mm), if it did.
+    pub out_at_mm: Option<f32>,
+    /// How far it moved in all (mm): where it came out, stopped, or the whole distance.
+    pub pulled_mm: f32,
+    /// How far it was to be pulled (mm), and which way (a unit vector in model axes).
+    pub distance_mm: f32,
+    /// See `distance_mm`.
+    pub direction: [f32; 3],
+    /// The largest strain of any edge on the way (0.05: 5% past its rest length), the
+    /// largest the pull judged the cloth by (the uncovering test's quantile of the edges'
+    /// strains), and the most the fabric gives as the test judges it.
+    pub largest_strain: f32,
+    /// See `largest_strain`.
+    pub judged_strain: f32,
+    /// See `largest_strain`.
+    pub strain_limit: f32,
+    /// Held back by the hand: the object would have pushed into the held cloth (pull the
+    /// other way, or hold the cover elsewhere), rather than by the cloth at its limit.
+    pub blocked_by_hand: bool,
+    /// Ticks the pull ran.
+    pub ticks: usize,
+    /// G vertices still covered at the end.
+    pub covered: usize,
+    /// The cover vertices the hand held the cloth around.
+    pub holds: Vec<u32>,
+    /// The opening as chosen.
+    pub opening: Vec<OpenSeam>,
+    /// The rest length of the longest hole the opening makes, and the object's smallest
+    /// girth, in millimetres.
+    pub hole_mm: f32,
+    /// See `hole_mm`.
+    pub girth_mm: f32,
+    /// Milliseconds the pull took (cutting the opening included, building the cover not).
+    pub ms: f64,
+}
+
 /// A patch as report.json gives it.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PatchReport {

@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 mod design;
 mod export;
 mod flatten;
+mod pull;
 mod rebuilt;
 mod suggest;
 mod uncover;
@@ -24,6 +25,7 @@ mod uncover;
 use design::{Choices, design};
 use export::{ExportOptions, export};
 use flatten::flatten_one;
+use pull::{parse_hold, pull};
 use suggest::{Ask, KindArg, parse_length, parse_side, suggest};
 use uncover::{Video, parse_size, uncover};
 
@@ -77,6 +79,10 @@ pub struct WindowArgs {
     /// Suggest openings at start (with a screenshot: taken once the search ends).
     #[arg(long)]
     pub suggest: bool,
+    /// Start with the pull object tool, to pull the object out by hand (with a screenshot:
+    /// taken once a pull is over and the pointer has let go).
+    #[arg(long)]
+    pub pull_object: bool,
     /// A saved design (`.cover.json`, or the `design.json` that `design` writes) to open.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["model", "demo"])]
     pub design: Option<PathBuf>,
@@ -163,6 +169,39 @@ enum Command {
         report: Option<PathBuf>,
         /// Record a video of the test: `.gif`, `.mp4` (needs ffmpeg) or a folder for PNG
         /// frames, one frame at the start and one per iteration (rendered without a window).
+        #[arg(long, value_name = "OUT")]
+        record: Option<PathBuf>,
+        /// The video's frame size.
+        #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+        size: (u32, u32),
+        /// The video's frames per second.
+        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=120))]
+        fps: u32,
+    },
+    /// Pull the object out of its cover by hand along a straight line, the cover held, and
+    /// say whether it comes out or the cloth holds it back.
+    Pull {
+        /// The folder `design` wrote.
+        dir: PathBuf,
+        /// A seam to leave open, as `uncover` takes it; repeat for more.
+        #[arg(long = "open", required = true, value_name = "SEAM[:F[@start|@end]]")]
+        open: Vec<OpenSeam>,
+        /// Which way to pull: bottom, top, front (+z), back, left (-x), right, or a
+        /// direction X,Y,Z in model axes (+y up).
+        #[arg(long, value_parser = parse_side, allow_hyphen_values = true)]
+        direction: glam::Vec3,
+        /// How far to pull the object (mm; default: twice the cover's size).
+        #[arg(long, value_name = "MM", value_parser = parse_length, allow_hyphen_values = true)]
+        distance: Option<f32>,
+        /// Where the hand holds the cover: `auto` (the cloth farthest from the opening) or
+        /// a cover vertex (a disc of cloth around it); repeat for more.
+        #[arg(long, value_name = "auto|VERTEX", value_parser = parse_hold, default_value = "auto")]
+        hold: Vec<Option<u32>>,
+        /// Where to write the result as JSON (default DIR/pull.json).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Record a video of the pull: `.gif`, `.mp4` (needs ffmpeg) or a folder for PNG
+        /// frames (rendered without a window).
         #[arg(long, value_name = "OUT")]
         record: Option<PathBuf>,
         /// The video's frame size.
@@ -455,6 +494,27 @@ pub fn run(args: Args) -> Result<()> {
             let video = record.map(|out| Video { out, size, fps });
             uncover(&dir, &open, max_iterations, &report, video.as_ref())
         }
+        Some(Command::Pull {
+            dir,
+            open,
+            direction,
+            distance,
+            hold,
+            report,
+            record,
+            size,
+            fps,
+        }) => {
+            let report = report.unwrap_or_else(|| dir.join("pull.json"));
+            let video = record.map(|out| Video { out, size, fps });
+            let ask = pull::Ask {
+                open: &open,
+                direction,
+                distance,
+                holds: hold.into_iter().flatten().collect(),
+            };
+            pull(&dir, &ask, &report, video.as_ref())
+        }
         Some(Command::Suggest {
             dir,
             kind,
@@ -533,6 +593,7 @@ fn open_window(window: WindowArgs) -> Result<()> {
         uncover: window.uncover,
         printed: window.printed,
         suggest: window.suggest,
+        pull_object: window.pull_object,
         design: window.design,
     });
     Ok(())

@@ -7,11 +7,13 @@
 //!   keeps triangles near their rest shape, flattens folds except at seams, and pushes
 //!   vertices that entered G back out;
 //! - [`pull`] draws a grabbed point of the cloth toward the pointer (pulling by hand);
+//! - [`pull_out`] drags the object out of the cut cover held by a hand, as in real life;
 //! - [`advisor`] finds the shortest openings that let the object out, by the uncovering test.
 
 pub mod advisor;
 pub mod opening;
 pub mod pull;
+pub mod pull_out;
 pub mod relax;
 pub mod uncover;
 
@@ -139,6 +141,26 @@ impl Cloth {
             positions: self.positions.clone(),
             faces: self.faces.clone(),
         }
+    }
+
+    /// Per vertex, whether some face uses it (a patch the opening cut loose leaves its
+    /// vertices behind, unused).
+    pub fn vertices_in_use(&self) -> Vec<bool> {
+        let mut used = vec![false; self.positions.len()];
+        self.faces
+            .iter()
+            .flatten()
+            .for_each(|&v| used[v as usize] = true);
+        used
+    }
+
+    /// The mean rest length of the cloth's edges (mm; 1 for a cloth with none): the unit the
+    /// simulation's steps are measured in.
+    pub fn mean_rest_edge(&self) -> f32 {
+        if self.edges.is_empty() {
+            return 1.0;
+        }
+        self.edges.iter().map(|e| e.rest).sum::<f32>() / self.edges.len() as f32
     }
 
     /// Each edge's strain: current length / rest length - 1 (0 at rest, negative when slack).

@@ -28,9 +28,8 @@ impl Grab {
     pub fn new(cloth: &Cloth, vertex: u32, reach_mm: f32) -> Grab {
         let (_, distance) = nearest_through_cloth(cloth, &[vertex]);
         let reach = reach_mm.max(f32::MIN_POSITIVE);
-        let edges = cloth.edges.len().max(1) as f32;
         Grab {
-            max_step_mm: 0.5 * cloth.edges.iter().map(|e| e.rest).sum::<f32>() / edges,
+            max_step_mm: 0.5 * cloth.mean_rest_edge(),
             vertex,
             target: cloth.positions[vertex as usize],
             weights: distance

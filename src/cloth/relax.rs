@@ -129,24 +129,51 @@ pub fn relax_outside(
     hull: &Hull,
     contact: &mut Contact,
 ) -> usize {
+    relax_held(cloth, params, hull, contact, &[])
+}
+
+/// A cloth vertex held in place, as a hand holds a bag, and where it is held (mm).
+pub type Pin = (u32, Vec3);
+
+/// [`relax_outside`] with some vertices held: after every step of every pass each pinned
+/// vertex is put back where it is held, so the rest of the cloth gives around it. A pin inside
+/// G is the caller's to refuse (the object cannot pass through the hand).
+pub fn relax_held(
+    cloth: &mut Cloth,
+    params: &RelaxParams,
+    hull: &Hull,
+    contact: &mut Contact,
+    pins: &[Pin],
+) -> usize {
     let one_pass = RelaxParams {
         iterations: 1,
         ..*params
     };
+    let hold = |cloth: &mut Cloth| {
+        for &(v, at) in pins {
+            cloth.positions[v as usize] = at;
+        }
+    };
     let mut pushed = 0;
     for _ in 0..params.iterations {
         relax(cloth, &one_pass);
+        hold(cloth);
         hull.push_out(cloth, contact);
         // The stretch limit and G meet where the cloth is tight over the object: a sweep of
         // the one then a push out of the other, a few times, settles them far sooner than
         // the pass's own sweeps before a single push out.
         for _ in 0..CONTACT_SWEEPS {
             limit_stretch(cloth, params.max_stretch);
+            hold(cloth);
             pushed = hull.push_out(cloth, contact);
         }
     }
     pushed
 }
+
+/// The steepest a smoothed normal is followed out of a face, as the cosine of its angle to
+/// the face's own normal (60 degrees): past it the point goes out at that slant.
+const SMOOTHED_TILT_COS: f32 = 0.5;
 
 /// Rounds of one hard-limit sweep and one push out of G that end each pass against G.
 const CONTACT_SWEEPS: usize = 16;
@@ -311,6 +338,9 @@ pub struct Hull {
     surface: Surface,
     normals: Vec<Vec3>,
     corners: Vec<Vec3>,
+    /// Per face, its corners' positions and vertex normals, for the normal of G smoothed over
+    /// its edges (see [`Hull::smoothed_normal`]).
+    triangles: Vec<([Vec3; 3], [Vec3; 3])>,
     /// A length far below G's edges (a thousandth of the mean), for backing up a ray.
     tolerance: f32,
 }
@@ -326,6 +356,16 @@ impl Hull {
                 .iter()
                 .map(|f| guide.positions[f[0] as usize])
                 .collect(),
+            triangles: {
+                let normals = guide.vertex_normals();
+                let face = |f: &[u32; 3]| {
+                    (
+                        f.map(|v| guide.positions[v as usize]),
+                        f.map(|v| normals[v as usize]),
+                    )
+                };
+                guide.faces.iter().map(face).collect()
+            },
             tolerance: 1e-3 * guide.mean_edge_length(),
         })
     }
@@ -348,7 +388,11 @@ impl Hull {
     pub fn push_out(&self, cloth: &mut Cloth, contact: &mut Contact) -> usize {
         contact.fit(cloth.positions.len());
         let mut pushed = 0;
-        let Contact { witness, outside } = contact;
+        let Contact {
+            witness,
+            outside,
+            off_edges,
+        } = contact;
         for ((p, w), last) in cloth
             .positions
             .iter_mut()
@@ -365,7 +409,10 @@ impl Hull {
                 (*w, *last) = (face, *p);
                 continue;
             }
-            let (to, face) = if last.is_finite() {
+            let near = *off_edges && (q - *p).dot(*p - *last) <= 0.0;
+            let (to, face) = if near {
+                (self.out_smoothly(*p, q, face), face)
+            } else if last.is_finite() {
                 self.swept(*last, *p).unwrap_or((q, face))
             } else {
                 (q, face)
@@ -374,6 +421,32 @@ impl Hull {
             pushed += 1;
         }
         pushed
+    }
+
+    /// G's normal at `q` on `face`, its corners' vertex normals blended by where `q` lies: near
+    /// an edge of G it leans toward the faces across it, as over a rounded edge.
+    fn smoothed_normal(&self, q: Vec3, face: u32) -> Vec3 {
+        let ([a, b, c], corner_normals) = self.triangles[face as usize];
+        let flat = self.normals[face as usize];
+        let area = |u: Vec3, v: Vec3, w: Vec3| (v - u).cross(w - u).dot(flat);
+        let whole = area(a, b, c);
+        if whole <= f32::MIN_POSITIVE {
+            return flat;
+        }
+        let weights = [area(q, b, c), area(a, q, c), area(a, b, q)].map(|w| w.max(0.0) / whole);
+        let blended: Vec3 = (0..3).map(|k| corner_normals[k] * weights[k]).sum();
+        blended.try_normalize().unwrap_or(flat)
+    }
+
+    /// Where `p`, inside G with `q` on `face` the nearest point, goes out: back to the face's
+    /// plane along G's smoothed normal there, so cloth pushed into G near an edge slides
+    /// toward the edge and over it, as cloth does over a rim, instead of sitting on the face
+    /// and riding along with it.
+    fn out_smoothly(&self, p: Vec3, q: Vec3, face: u32) -> Vec3 {
+        let flat = self.normals[face as usize];
+        let smooth = self.smoothed_normal(q, face);
+        let depth = (q - p).dot(flat).max(0.0);
+        p + smooth * (depth / smooth.dot(flat).max(SMOOTHED_TILT_COS))
     }
 
     /// Where a point moving from `from` (outside G) to `to` (inside) ends when it slides over
@@ -410,9 +483,23 @@ impl Hull {
 pub struct Contact {
     witness: Vec<u32>,
     outside: Vec<Vec3>,
+    /// Whether a vertex may go to the nearest point of G when reaching it does not carry on
+    /// along the vertex's way (see [`Contact::slide_off_edges`]).
+    off_edges: bool,
 }
 
 impl Contact {
+    /// From now on the cloth slides off G's edges: a vertex pushed in near an edge goes to
+    /// the nearest point of G, over the edge, unless getting there carries on along the
+    /// vertex's way from where it last was outside (as it would through a thin object, to its
+    /// far side). Traced back the way it came, a vertex lying over an edge that the object
+    /// pushes into it stays on the face it met and is carried along; a pulled object needs
+    /// its cloth to slip over its rims. The uncovering test traces every way (its verdicts are
+    /// calibrated so).
+    pub fn slide_off_edges(&mut self) {
+        self.off_edges = true;
+    }
+
     /// The memory of a cloth just cut open: each vertex of the cut cloth remembers what the
     /// vertex it was copied from did (`origin`, as [`super::opening::cut`] returns it), so the
     /// first push after the cut still traces every vertex's way instead of sending it to the

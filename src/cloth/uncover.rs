@@ -196,7 +196,7 @@ pub enum UncoverError {
 }
 
 /// `strain` (the cloth's judged strain), or the error that the cloth or it is not finite.
-fn finite(cloth: &Cloth, strain: f32, tick: usize) -> Result<f32, UncoverError> {
+pub(super) fn finite(cloth: &Cloth, strain: f32, tick: usize) -> Result<f32, UncoverError> {
     if let Some(vertex) = cloth.positions.iter().position(|p| !p.is_finite()) {
         return Err(UncoverError::NonFinite {
             tick,
@@ -238,17 +238,7 @@ pub struct Uncover {
     pub verdict: Option<Verdict>,
     /// Ticks run so far (iterations and the ticks spent waiting for the cloth to give).
     pub ticks: usize,
-    guide_normals: Vec<Vec3>,
-    /// Per G vertex, where its coverage ray starts: inside G, a little toward the middle of a
-    /// face at the vertex, so the ray does not pass exactly through the cover's own vertex
-    /// above it (C0 stands off G along the same normals), where a hit is a toss-up; and up to
-    /// an edge deep (half G's thickness there at most), so that cloth whose edges cut across
-    /// a sharp edge of G, as over the rim of a thin object, still covers the vertices there:
-    /// the cloth is kept out of G at its vertices only.
-    ray_origins: Vec<Vec3>,
-    /// Per G vertex, how far its coverage ray looks: from its origin out to a few edges
-    /// past G.
-    ray_reach: Vec<f32>,
+    coverage: Coverage,
     /// Per cloth vertex, the opening vertex it follows.
     leader: Vec<u32>,
     /// Per cloth vertex, its distance to that vertex through the cloth.
@@ -281,60 +271,19 @@ impl Uncover {
         guide: &TriMesh,
         limit: f32,
     ) -> Result<Uncover, UncoverError> {
-        let origin = cut(cloth, opening);
-        let face_origin = keep_largest_piece(cloth);
+        let (origin, face_origin) = cut_open(cloth, opening);
         let hole_mm = longest_hole(cloth);
         let girth_mm = smallest_girth(&guide.positions).map_or(0.0, |g| g.perimeter_mm);
-        // The cut cloth's border edges that come from the opening, with the corner across each.
-        let open_edges: Vec<[u32; 3]> = cloth
-            .edges
-            .iter()
-            .filter(|e| e.opposite[1] == u32::MAX)
-            .filter(|e| {
-                let [a, b] = e.vertices.map(|v| origin[v as usize]);
-                opening.edges.contains(&sorted_edge(a, b))
-            })
-            .map(|e| [e.vertices[0], e.vertices[1], e.opposite[0]])
-            .collect();
-        let mut opening_vertices: Vec<u32> =
-            open_edges.iter().flat_map(|&[a, b, _]| [a, b]).collect();
-        opening_vertices.sort_unstable();
-        opening_vertices.dedup();
-        let mean_edge =
-            cloth.edges.iter().map(|e| e.rest).sum::<f32>() / cloth.edges.len().max(1) as f32;
+        let open_edges = open_edges(cloth, &origin, opening);
+        let opening_vertices = vertices_of(&open_edges);
+        let mean_edge = cloth.mean_rest_edge();
         let (leader, distance) = nearest_through_cloth(cloth, &opening_vertices);
         let size_mm = crate::mesh::Aabb::of(&cloth.positions).map_or(1.0, |b| b.diagonal());
         let mut is_opening = vec![false; cloth.positions.len()];
         opening_vertices
             .iter()
             .for_each(|&v| is_opening[v as usize] = true);
-        let guide_normals = guide.vertex_normals();
-        let mut toward_face = vec![Vec3::ZERO; guide.positions.len()];
-        for face in &guide.faces {
-            let centre = face
-                .map(|v| guide.positions[v as usize])
-                .iter()
-                .sum::<Vec3>()
-                / 3.0;
-            for &v in face {
-                if toward_face[v as usize] == Vec3::ZERO {
-                    toward_face[v as usize] = centre - guide.positions[v as usize];
-                }
-            }
-        }
-        let solid = Surface::new(guide)?;
-        let (ray_origins, ray_reach) = guide
-            .positions
-            .iter()
-            .zip(&guide_normals)
-            .zip(&toward_face)
-            .map(|((&p, &n), &t)| {
-                let start = p + 0.01 * t - n * (0.05 * mean_edge);
-                let thickness = solid.ray_hit(start, -n, 2.0 * mean_edge).unwrap_or(0.0);
-                let deeper = (0.5 * thickness).min(mean_edge);
-                (start - n * deeper, deeper + COVER_REACH_EDGES * mean_edge)
-            })
-            .unzip();
+        let coverage = Coverage::new(guide, mean_edge)?;
         let mut test = Uncover {
             moved: vec![Vec3::ZERO; cloth.positions.len()],
             is_opening,
@@ -350,9 +299,7 @@ impl Uncover {
             largest_history: Vec::new(),
             verdict: None,
             ticks: 0,
-            guide_normals,
-            ray_origins,
-            ray_reach,
+            coverage,
             leader,
             distance,
             size_mm,
@@ -409,7 +356,7 @@ impl Uncover {
 
     /// How many G vertices the coverage test casts a ray from (all of them).
     pub fn ray_count(&self) -> usize {
-        self.ray_origins.len()
+        self.coverage.ray_count()
     }
 
     /// Iterations run so far (ticks that moved the opening).
@@ -548,7 +495,7 @@ impl Uncover {
     fn judge(&self, covered: &[u32], params: &UncoverParams) -> Option<Verdict> {
         let normals: Vec<Vec3> = covered
             .iter()
-            .map(|&v| self.guide_normals[v as usize])
+            .map(|&v| self.coverage.normals[v as usize])
             .collect();
         if one_side(&normals, params.side_tolerance) {
             return Some(Verdict::Success);
@@ -571,16 +518,114 @@ impl Uncover {
 
     /// The G vertices the cloth still lies over.
     pub fn covered(&self, cloth: &Cloth) -> Result<Vec<u32>, SurfaceError> {
+        self.coverage.covered(cloth)
+    }
+}
+
+/// Which of G's vertices the cloth lies over: a ray from each along its normal that meets the
+/// cloth within a few edges of G. The uncovering test and a pull by hand judge by it.
+#[derive(Clone, Debug)]
+pub struct Coverage {
+    /// G's vertex normals.
+    pub normals: Vec<Vec3>,
+    /// Per G vertex, where its coverage ray starts: inside G, a little toward the middle of a
+    /// face at the vertex, so the ray does not pass exactly through the cover's own vertex
+    /// above it (C0 stands off G along the same normals), where a hit is a toss-up; and up to
+    /// an edge deep (half G's thickness there at most), so that cloth whose edges cut across
+    /// a sharp edge of G, as over the rim of a thin object, still covers the vertices there:
+    /// the cloth is kept out of G at its vertices only.
+    origins: Vec<Vec3>,
+    /// Per G vertex, how far its coverage ray looks: from its origin out to a few edges
+    /// past G.
+    reach: Vec<f32>,
+}
+
+impl Coverage {
+    /// The rays of G (`guide`), for a cloth whose mean edge is `mean_edge` mm.
+    pub fn new(guide: &TriMesh, mean_edge: f32) -> Result<Coverage, SurfaceError> {
+        let normals = guide.vertex_normals();
+        let mut toward_face = vec![Vec3::ZERO; guide.positions.len()];
+        for face in &guide.faces {
+            let centre = face
+                .map(|v| guide.positions[v as usize])
+                .iter()
+                .sum::<Vec3>()
+                / 3.0;
+            for &v in face {
+                if toward_face[v as usize] == Vec3::ZERO {
+                    toward_face[v as usize] = centre - guide.positions[v as usize];
+                }
+            }
+        }
+        let solid = Surface::new(guide)?;
+        let (origins, reach) = guide
+            .positions
+            .iter()
+            .zip(&normals)
+            .zip(&toward_face)
+            .map(|((&p, &n), &t)| {
+                let start = p + 0.01 * t - n * (0.05 * mean_edge);
+                let thickness = solid.ray_hit(start, -n, 2.0 * mean_edge).unwrap_or(0.0);
+                let deeper = (0.5 * thickness).min(mean_edge);
+                (start - n * deeper, deeper + COVER_REACH_EDGES * mean_edge)
+            })
+            .unzip();
+        Ok(Coverage {
+            normals,
+            origins,
+            reach,
+        })
+    }
+
+    /// How many G vertices cast a ray (all of them).
+    pub fn ray_count(&self) -> usize {
+        self.origins.len()
+    }
+
+    /// The G vertices the cloth lies over.
+    pub fn covered(&self, cloth: &Cloth) -> Result<Vec<u32>, SurfaceError> {
         let surface = Surface::new(&cloth.mesh())?;
-        Ok((0..self.ray_origins.len() as u32)
+        Ok((0..self.origins.len() as u32)
             .filter(|&v| {
-                let n = self.guide_normals[v as usize];
+                let v = v as usize;
                 surface
-                    .ray_hit(self.ray_origins[v as usize], n, self.ray_reach[v as usize])
+                    .ray_hit(self.origins[v], self.normals[v], self.reach[v])
                     .is_some()
             })
             .collect())
     }
+}
+
+/// Cuts `cloth` open along `opening` and drops what the cut set loose (see
+/// [`keep_largest_piece`]); returns, per vertex of the cut cloth, the vertex it was, and per
+/// face, the face it was.
+pub fn cut_open(cloth: &mut Cloth, opening: &Opening) -> (Vec<u32>, Vec<u32>) {
+    let origin = cut(cloth, opening);
+    let face_origin = keep_largest_piece(cloth);
+    (origin, face_origin)
+}
+
+/// The cut cloth's border edges that come from the opening (`origin` as [`cut_open`] returns
+/// it), each with the corner of its face across it.
+pub(super) fn open_edges(cloth: &Cloth, origin: &[u32], opening: &Opening) -> Vec<[u32; 3]> {
+    cloth
+        .edges
+        .iter()
+        .filter(|e| e.opposite[1] == u32::MAX)
+        .filter(|e| {
+            let [a, b] = e.vertices.map(|v| origin[v as usize]);
+            opening.edges.contains(&sorted_edge(a, b))
+        })
+        .map(|e| [e.vertices[0], e.vertices[1], e.opposite[0]])
+        .collect()
+}
+
+/// The vertices of `edges` (as [`open_edges`] gives them), sorted, each once.
+pub(super) fn vertices_of(edges: &[[u32; 3]]) -> Vec<u32> {
+    let mut vertices: Vec<u32> = edges.iter().flat_map(|&[a, b, _]| [a, b]).collect();
+    vertices.sort_unstable();
+    vertices.dedup();
+    vertices
 }
 
 /// Whether some direction lies within 90 degrees (plus `tolerance` in cosine) of every normal:
@@ -703,7 +748,7 @@ impl PartialOrd for Entry {
 
 /// The rest length of the longest loop of the cloth's border (edges with one face), each
 /// loop found as the border edges joined at their vertices.
-fn longest_hole(cloth: &Cloth) -> f32 {
+pub(super) fn longest_hole(cloth: &Cloth) -> f32 {
     let mut loops = UnionFind::new(cloth.positions.len());
     let border = || cloth.edges.iter().filter(|e| e.opposite[1] == u32::MAX);
     for e in border() {

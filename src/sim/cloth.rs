@@ -136,11 +136,12 @@ pub fn pull_grabbed(
     }
 }
 
-/// Relaxes every cloth with the current settings, against the hull where there is one.
+/// Relaxes every cloth with the current settings, against the hull where there is one (but
+/// a cloth held by a hand while its object is pulled out, which its pull relaxes).
 pub fn relax_cloth(
     settings: Res<RelaxSettings>,
     hull: Option<Single<&HullCollider>>,
-    mut cloths: Query<&mut CoverMesh>,
+    mut cloths: Query<&mut CoverMesh, Without<super::pull::PullingOut>>,
     mut stats: ResMut<ClothStats>,
 ) {
     stats.pushed = cloths

@@ -6,18 +6,22 @@
 //!   flattening on `AsyncComputeTaskPool`, and a [`flattening::FlattenFinished`] message says
 //!   when its result is in place;
 //! - [`cloth`]: the sewn cover relaxing against the hull every `FixedUpdate` tick;
-//! - [`uncover`]: the uncovering test, run by the same ticks.
+//! - [`uncover`]: the uncovering test, run by the same ticks;
+//! - [`pull`]: the object pulled out of the cover by hand, the cloth held.
 //!
 //! A tick's sets, chained here in one place: start tests, advance openings, drag the cloth,
-//! pull grabbed points, relax it, measure it, detect verdicts; then a paused single step is used up.
+//! pull grabbed points, start pulls and move their objects, relax the cloth, measure it,
+//! detect verdicts; then a paused single step is used up.
 
 pub mod cloth;
 pub mod flattening;
+pub mod pull;
 pub mod uncover;
 
 use bevy::app::{App, FixedUpdate, Plugin};
 use bevy::ecs::prelude::*;
 use cloth::{ClothSet, sim_ticking, use_up_step};
+use pull::PullSet;
 use uncover::UncoverSet;
 
 /// Everything in [`sim`](self).
@@ -29,6 +33,7 @@ impl Plugin for SimPlugin {
             flattening::FlattenPlugin,
             cloth::ClothPlugin,
             uncover::UncoverPlugin,
+            pull::PullPlugin,
         ))
         .configure_sets(
             FixedUpdate,
@@ -37,6 +42,8 @@ impl Plugin for SimPlugin {
                 UncoverSet::Advance,
                 UncoverSet::Drag,
                 ClothSet::Pull,
+                PullSet::Start,
+                PullSet::Move,
                 ClothSet::Relax,
                 ClothSet::Measure,
                 UncoverSet::Detect,

@@ -11,8 +11,8 @@
 //! - the sewn-cover preview: the patterns sewn into cloth that relaxes every fixed tick;
 //! - the opening (picked on the seams) and the uncovering test run on the sewn cover, and
 //!   again in the background whenever the opening changes; the advisor that suggests where
-//!   the zipper should go;
-//! - [`record`]: videos of the uncovering test rendered without a window, and the record
+//!   the zipper should go; the object pulled out by hand, the cover held (`hand`);
+//! - [`record`]: videos of the uncovering test and of a pull rendered without a window, and the record
 //!   button that captures the window's view;
 //! - the design as a document: save, open, undo and redo of every edit, autosave, the top
 //!   and bottom bars and the help window.
@@ -20,6 +20,7 @@
 mod advisor;
 mod background;
 mod document;
+mod hand;
 mod jobs;
 mod nesting;
 mod opening;
@@ -72,6 +73,8 @@ pub struct Launch {
     pub printed: bool,
     /// Suggest openings at start.
     pub suggest: bool,
+    /// Start with the pull object tool (and the preview).
+    pub pull_object: bool,
     /// A saved design to open at start (in place of the model and options above).
     pub design: Option<PathBuf>,
 }
@@ -114,7 +117,7 @@ impl Plugin for UiPlugin {
             },
             params: self.launch.cover.clone(),
             flatten: self.launch.flatten,
-            preview: self.launch.preview || self.launch.uncover,
+            preview: self.launch.preview || self.launch.uncover || self.launch.pull_object,
             ..Default::default()
         };
         // The demo stays in place if the requested model cannot be opened.
@@ -161,7 +164,12 @@ impl Plugin for UiPlugin {
                     recorder::record_frames,
                     scene::show_model,
                     scene::show_cover,
-                    preview::show_preview,
+                    (
+                        preview::show_preview,
+                        hand::follow_object_pose,
+                        hand::follow_pull,
+                    )
+                        .chain(),
                     opening::draw_opening,
                     scene::apply_view_options,
                     document::record_edits,
@@ -169,8 +177,13 @@ impl Plugin for UiPlugin {
                 )
                     .chain(),
             )
-            .init_resource::<tools::Tool>()
+            .insert_resource(if self.launch.pull_object {
+                tools::Tool::PullObject
+            } else {
+                tools::Tool::default()
+            })
             .init_resource::<tools::ToolState>()
+            .init_resource::<hand::HandPull>()
             .add_systems(
                 Update,
                 (
@@ -178,6 +191,9 @@ impl Plugin for UiPlugin {
                     tools::use_tools,
                     tools::pull_by_hand,
                     tools::draw_pull,
+                    hand::pull_object_by_hand,
+                    hand::hold_by_hand,
+                    hand::draw_hands,
                 ),
             )
             .add_systems(
@@ -190,6 +206,7 @@ impl Plugin for UiPlugin {
                 self.launch.frames,
                 self.launch.uncover,
                 self.launch.suggest,
+                self.launch.pull_object,
             ))
             .add_systems(Update, screenshot::take_screenshot);
         }

@@ -13,6 +13,7 @@ use crate::cloth::uncover::{TEST_PRESETS, Uncover, UncoverParams, Verdict};
 use crate::cover::CoverKind;
 use crate::segment::{Seam, SeamId};
 use crate::sim::cloth::{CoverMesh, SimControl};
+use crate::sim::pull::{ObjectPose, PullingOut};
 use crate::sim::uncover::{
     OpenCover, PREVIEW_TICKS, UncoverFailed, UncoverSettings, UncoverStuck, UncoverSucceeded,
     Uncovering,
@@ -231,20 +232,25 @@ pub fn read_verdicts(
 /// The opening's colour in the 3D view.
 const OPENING_COLOUR: Color = Color::srgb(1.0, 0.2, 0.45);
 
-/// Draws the opening as thick lines: along the cut while a test runs, else along the chosen
-/// seams (or the previewed ones) on the preview's cloth or on C0.
+/// Draws the opening as thick lines: along the cut while a test or a pull by hand runs (there
+/// moved with the object's pose), else along the chosen seams (or the previewed ones) on the
+/// preview's cloth or on C0.
 pub fn draw_opening(
     mut gizmos: Gizmos,
     workspace: Res<Workspace>,
     panel: Res<OpeningPanel>,
-    covers: Query<(&CoverMesh, Option<&Uncovering>)>,
+    covers: Query<(&CoverMesh, Option<&Uncovering>, Option<&PullingOut>)>,
+    pose: Query<&ObjectPose>,
 ) {
     let Some(geometry) = &workspace.geometry else {
         return;
     };
     let cloth = covers.single().ok();
-    if let Some((cover, Some(test))) = cloth {
-        cut_lines(&mut gizmos, cover, test);
+    if let Some((cover, test, pull)) = cloth
+        && let Some(edges) = cut_of(test, pull)
+    {
+        let offset = pose.single().map_or(Vec3::ZERO, |p| p.0);
+        cut_lines(&mut gizmos, cover, edges, offset);
         return;
     }
     let shown = match &panel.preview {
@@ -254,24 +260,44 @@ pub fn draw_opening(
     let Ok(opening) = shown else {
         return;
     };
-    let p = cloth.map_or(&geometry.target.positions, |(c, _)| &c.cloth.positions);
+    let p = cloth.map_or(&geometry.target.positions, |(c, _, _)| &c.cloth.positions);
     for [a, b] in &opening.edges {
         gizmos.line(p[*a as usize], p[*b as usize], OPENING_COLOUR);
     }
 }
 
-/// The opening along the cut of a running test.
-fn cut_lines(gizmos: &mut Gizmos, cover: &CoverMesh, test: &Uncovering) {
-    let p = &cover.cloth.positions;
-    for [a, b] in test.0.opening_edges() {
-        gizmos.line(p[a as usize], p[b as usize], OPENING_COLOUR);
+/// The edges of the cut cloth along the opening, where a test or a pull has cut it.
+fn cut_of(test: Option<&Uncovering>, pull: Option<&PullingOut>) -> Option<Vec<[u32; 2]>> {
+    match (test, pull) {
+        (Some(test), _) => Some(test.0.opening_edges().collect()),
+        (None, Some(pull)) => Some(pull.0.rim.clone()),
+        (None, None) => None,
     }
 }
 
-/// Draws the opening along the cut of every running test (a recording's view).
-pub fn draw_cut(mut gizmos: Gizmos, tests: Query<(&CoverMesh, &Uncovering)>) {
-    for (cover, test) in &tests {
-        cut_lines(&mut gizmos, cover, test);
+/// The opening along the cut, moved by `offset`.
+fn cut_lines(gizmos: &mut Gizmos, cover: &CoverMesh, edges: Vec<[u32; 2]>, offset: Vec3) {
+    let p = &cover.cloth.positions;
+    for [a, b] in edges {
+        gizmos.line(
+            p[a as usize] + offset,
+            p[b as usize] + offset,
+            OPENING_COLOUR,
+        );
+    }
+}
+
+/// Draws the opening along the cut of every running test or pull (a recording's view).
+pub fn draw_cut(
+    mut gizmos: Gizmos,
+    cut: Query<(&CoverMesh, Option<&Uncovering>, Option<&PullingOut>)>,
+    pose: Query<&ObjectPose>,
+) {
+    let offset = pose.single().map_or(Vec3::ZERO, |p| p.0);
+    for (cover, test, pull) in &cut {
+        if let Some(edges) = cut_of(test, pull) {
+            cut_lines(&mut gizmos, cover, edges, offset);
+        }
     }
 }
 

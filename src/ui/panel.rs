@@ -2,6 +2,7 @@
 
 use super::advisor::{AdvisorPanel, advisor_section};
 use super::background::BackgroundTest;
+use super::hand::{HandPull, PullStatus, hand_overlay, hand_section};
 use super::jobs::Jobs;
 use super::opening::{OpeningPanel, opening_section, status_overlay, stuck_alert, uncover_section};
 use super::pattern::PatchSync;
@@ -21,6 +22,7 @@ use crate::mesh::Aabb;
 use crate::mesh::io::{Unit, UpAxis, units};
 use crate::pipeline::{State, Step, states};
 use crate::sim::cloth::{ClothStats, RelaxSettings, SimControl};
+use crate::sim::pull::PullingOut;
 use crate::sim::uncover::{UncoverSettings, Uncovering};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
@@ -46,6 +48,8 @@ pub struct Downstream<'w, 's> {
     print: ResMut<'w, PrintView>,
     recorder: ResMut<'w, Recorder>,
     advisor: ResMut<'w, AdvisorPanel>,
+    hand: ResMut<'w, HandPull>,
+    pulls: Query<'w, 's, &'static PullingOut>,
 }
 
 /// Draws the side panel and applies what the user changes.
@@ -155,10 +159,18 @@ pub fn side_panel(
                         &mut d.preview_sync,
                         running,
                     );
+                    let pulling = d.pulls.single().ok().map(|p| PullStatus::of(&p.0));
                     if workspace.params.kind == CoverKind::Wrapping {
-                        let busy = running.is_some_and(|t| t.verdict.is_none());
+                        let busy =
+                            running.is_some_and(|t| t.verdict.is_none()) || pulling.is_some();
                         d.recorder.row(ui, &mut d.opening, busy);
                     }
+                    egui::CollapsingHeader::new("By hand")
+                        .default_open(true)
+                        .show(ui, |ui| {
+                            let limit = d.uncover.0.strain_limit(&d.relax.0);
+                            hand_section(ui, &mut d.hand, &mut d.tool, pulling, limit);
+                        });
                 });
                 let export_state = state(Step::Export);
                 section(ui, Step::Export, export_state, None, false, |ui| {
@@ -174,7 +186,10 @@ pub fn side_panel(
         });
     width.0 = response.response.rect.width();
     let d = &mut downstream;
-    status_overlay(ctx, &d.opening, d.running.single().ok().map(|u| &u.0));
+    match d.pulls.single() {
+        Ok(pull) => hand_overlay(ctx, &d.hand, PullStatus::of(&pull.0)),
+        Err(_) => status_overlay(ctx, &d.opening, d.running.single().ok().map(|u| &u.0)),
+    }
     let cover = workspace
         .geometry
         .as_ref()

@@ -5,12 +5,14 @@
 use super::Workspace;
 use super::opening::OpeningPanel;
 use super::print::{Outlines, PrintView, printing};
-use super::scene::{CoverSurface, CoverWireframe, SeamLines, lines, patch_mesh};
+use super::scene::{CoverSurface, CoverWireframe, SeamLines, lines, patch_mesh, strain_mesh};
+use crate::sim::cloth::RelaxSettings;
 use crate::sim::cloth::{ClothStats, CoverMesh, HullCollider};
 use crate::sim::flattening::{
     FlattenFinished, Flattened, PatchPiece, StillFlattening, sew_printed,
 };
-use crate::sim::uncover::Uncovering;
+use crate::sim::pull::PullingOut;
+use crate::sim::uncover::{UncoverSettings, Uncovering};
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 
@@ -136,26 +138,25 @@ type CoverLayers<'w, 's> = Query<
 
 /// Draws the relaxing cloth in place of C0 (the cover's surface, wireframe and seams follow
 /// it every frame); once a test has cut it, each face keeps the colour of the patch it came
-/// from.
+/// from; while the object is pulled out by hand, the surface shows the cloth's strain.
 pub fn show_preview(
     workspace: Res<Workspace>,
-    cloth: Option<Single<(&CoverMesh, Option<&Uncovering>)>>,
+    cloth: Option<Single<(&CoverMesh, Option<&Uncovering>, Option<&PullingOut>)>>,
+    limit: (Res<UncoverSettings>, Res<RelaxSettings>),
     mut meshes: ResMut<Assets<Mesh>>,
     layers: CoverLayers,
 ) {
     let (Some(cloth), Some(segmentation)) = (cloth, &workspace.segmentation) else {
         return;
     };
-    let (cover, test) = *cloth;
+    let (cover, test, pull) = *cloth;
     let cloth = &cover.cloth;
     let labels = &segmentation.labels;
-    let face_labels: Vec<_> = match test {
-        Some(test) => test
-            .0
-            .face_origin
-            .iter()
-            .map(|&f| labels[f as usize])
-            .collect(),
+    let cut = test
+        .map(|t| &t.0.face_origin)
+        .or(pull.map(|p| &p.0.face_origin));
+    let face_labels: Vec<_> = match cut {
+        Some(face_origin) => face_origin.iter().map(|&f| labels[f as usize]).collect(),
         None if cloth.faces.len() == labels.len() => labels.clone(),
         None => return,
     };
@@ -164,7 +165,9 @@ pub fn show_preview(
         let Some(mut asset) = meshes.get_mut(&handle.0) else {
             continue;
         };
-        if surface {
+        if surface && pull.is_some() {
+            *asset = strain_mesh(cloth, limit.0.0.strain_limit(&limit.1.0));
+        } else if surface {
             *asset = patch_mesh(&mesh, face_labels.iter().copied());
         } else if wireframe {
             let edges: Vec<[u32; 2]> = cloth.edges.iter().map(|e| e.vertices).collect();

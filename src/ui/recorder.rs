@@ -1,14 +1,16 @@
 //! The window's record button: while the uncovering test runs, the 3D view (the window less
-//! its panels and bars) is captured at every iteration of the test, one simulation tick per
-//! frame so that none is skipped; recording stops at the verdict or a second press, and the
+//! its panels and bars) is captured at every iteration of the test (or every few ticks of a
+//! pull by hand), one simulation tick per frame so that none is skipped; recording stops at
+//! the verdict (the object out of the hand) or a second press, and the
 //! frames are stamped with the same overlay as the command line's and written in the
 //! background by [`crate::video::VideoWriter`] (GIF, MP4 or PNG
 //! frames, by the path's extension), as the command line's `uncover --record` writes them.
 
 use super::document::BarSpace;
 use super::opening::OpeningPanel;
-use super::record::{caption, stamp_caption, to_frame};
+use super::record::{PULL_TICKS_PER_FRAME, caption, pull_caption, stamp_caption, to_frame};
 use super::scene::PanelWidth;
+use crate::sim::pull::PullingOut;
 use crate::sim::uncover::Uncovering;
 use crate::video::{Frame, VideoWriter};
 use bevy::prelude::*;
@@ -109,12 +111,14 @@ impl Recorder {
     }
 }
 
-/// Captures the view at every new iteration while recording, and writes the video once the
-/// test has its verdict or the user stopped, and every frame asked for has arrived.
+/// Captures the view at every new iteration (or every few ticks of a pull by hand) while
+/// recording, and writes the video once the test has its verdict (the object is out of the
+/// hand) or the user stopped, and every frame asked for has arrived.
 pub fn record_frames(
     mut commands: Commands,
     mut recorder: ResMut<Recorder>,
     tests: Query<&Uncovering>,
+    pulls: Query<&PullingOut>,
     window: Single<&Window, With<PrimaryWindow>>,
     panel: Res<PanelWidth>,
     bars: Res<BarSpace>,
@@ -147,18 +151,25 @@ pub fn record_frames(
         let bottom = ((bars.bottom * scale) as u32).min(h - top - 16);
         *rect = [left, top, w - left, h - top - bottom];
     }
-    // A test finished before the recording began is not the one to record.
-    let test = tests
-        .single()
-        .ok()
-        .filter(|t| *asked > 0 || t.0.verdict.is_none());
-    if let Some(test) = test
-        && *last != Some(test.0.iterations())
+    // What is shown now: which frame it is, its overlay, and whether it is the last. A test
+    // (or pull) finished before the recording began is not the one to record.
+    let test = tests.single().ok().map(|t| {
+        let t = &t.0;
+        (t.iterations(), caption(t), t.verdict.is_some())
+    });
+    let pull = pulls.single().ok().map(|p| {
+        let p = &p.0;
+        let out = p.is_out();
+        (p.ticks / PULL_TICKS_PER_FRAME, pull_caption(p, out), out)
+    });
+    let shown = test.or(pull).filter(|s| *asked > 0 || !s.2);
+    if let Some((frame, caption, _)) = &shown
+        && *last != Some(*frame)
         && !*stopping
     {
-        *last = Some(test.0.iterations());
+        *last = Some(*frame);
         *asked += 1;
-        let (frames, rect, caption) = (frames.clone(), *rect, caption(&test.0));
+        let (frames, rect, caption) = (frames.clone(), *rect, caption.clone());
         commands.spawn(Screenshot::primary_window()).observe(
             move |captured: On<ScreenshotCaptured>| {
                 let mut frame = to_frame(&captured.image).crop(rect);
@@ -167,7 +178,7 @@ pub fn record_frames(
             },
         );
     }
-    let finished = test.is_some_and(|t| t.0.verdict.is_some());
+    let finished = shown.is_some_and(|s| s.2);
     let arrived = frames.lock().expect("frames").len();
     if !(finished || *stopping) || arrived < *asked {
         return;

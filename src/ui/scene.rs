@@ -371,6 +371,35 @@ pub fn patch_mesh(mesh: &TriMesh, labels: impl IntoIterator<Item = PatchId>) -> 
     flat_mesh(mesh).with_inserted_attribute(Mesh::ATTRIBUTE_COLOR, colours)
 }
 
+/// The cloth as a flat-shaded mesh, each face coloured by its most stretched edge against its
+/// rest triangle: white at rest (or slack), red at `limit` and past it.
+pub fn strain_mesh(cloth: &crate::cloth::Cloth, limit: f32) -> Mesh {
+    let white = LinearRgba::WHITE.to_f32_array();
+    let red = LinearRgba::rgb(0.9, 0.05, 0.05).to_f32_array();
+    let colours: Vec<[f32; 4]> = cloth
+        .faces
+        .iter()
+        .zip(&cloth.rest)
+        .flat_map(|(face, rest)| {
+            let strain = (0..3)
+                .map(|k| {
+                    let [a, b] = [face[(k + 1) % 3], face[(k + 2) % 3]];
+                    let length = cloth.positions[a as usize].distance(cloth.positions[b as usize]);
+                    length
+                        / rest[(k + 1) % 3]
+                            .distance(rest[(k + 2) % 3])
+                            .max(f32::MIN_POSITIVE)
+                        - 1.0
+                })
+                .fold(0.0f32, f32::max);
+            let t = (strain / limit.max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
+            let colour: [f32; 4] = std::array::from_fn(|i| white[i] + (red[i] - white[i]) * t);
+            [colour; 3]
+        })
+        .collect();
+    flat_mesh(&cloth.mesh()).with_inserted_attribute(Mesh::ATTRIBUTE_COLOR, colours)
+}
+
 /// Shows or hides the model and the cover layers, sets the cover's opacity, and keeps the 3D
 /// viewport to the right of the side panel.
 #[expect(

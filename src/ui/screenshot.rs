@@ -1,8 +1,10 @@
 //! `--screenshot PATH`: after a number of frames (and once the cover is built, or a step has failed, and with
-//! `--uncover` once the test has its verdict, with `--suggest` once the advisor's search ends), save the window to a PNG and quit. Used for the README and to check the GUI under Xvfb.
+//! `--uncover` once the test has its verdict, with `--suggest` once the advisor's search ends,
+//! with `--pull-object` once a pull by hand is over), save the window to a PNG and quit. Used for the README and to check the GUI under Xvfb.
 
 use super::Workspace;
 use super::advisor::AdvisorPanel;
+use super::hand::HandState;
 use super::jobs::Jobs;
 use super::opening::OpeningPanel;
 use super::pattern::PatchSync;
@@ -22,18 +24,21 @@ pub struct ScreenshotPlan {
     verdict: bool,
     /// Wait for the advisor's search to end.
     advice: bool,
+    /// Wait for a pull by hand to be over.
+    hand: bool,
 }
 
 impl ScreenshotPlan {
     /// A screenshot to `path` after `frames` frames (and the test's verdict, if `verdict`;
-    /// the advisor's suggestions, if `advice`).
-    pub fn new(path: PathBuf, frames: u32, verdict: bool, advice: bool) -> Self {
+    /// the advisor's suggestions, if `advice`; a pull by hand over, if `hand`).
+    pub fn new(path: PathBuf, frames: u32, verdict: bool, advice: bool, hand: bool) -> Self {
         ScreenshotPlan {
             path,
             frames_left: frames,
             taken_at: None,
             verdict,
             advice,
+            hand,
         }
     }
 }
@@ -58,6 +63,7 @@ pub fn take_screenshot(
     cloth: Res<ClothStats>,
     opening: Res<OpeningPanel>,
     advisor: Res<AdvisorPanel>,
+    pull: HandState,
 ) {
     if let Some(frames_since) = plan.taken_at.as_mut() {
         *frames_since += 1;
@@ -78,7 +84,8 @@ pub fn take_screenshot(
             && (!workspace.preview || cloth.ticks >= PREVIEW_TICKS)
             && !opening.run_requested
             && (!plan.verdict || opening.verdict.is_some())
-            && (!plan.advice || advisor.finished());
+            && (!plan.advice || advisor.finished())
+            && (!plan.hand || pull.over());
     if plan.frames_left == 0 && ready {
         let _ = std::fs::remove_file(&plan.path);
         commands

@@ -2,7 +2,8 @@
 //! click (both mirrored when symmetry is on), paint the opening along the seams (a drag opens
 //! every seam it passes, or closes them if it starts on an open one), and pull the sewn cover
 //! by hand (a drag holds the cloth where it starts and draws it after the pointer while it
-//! relaxes, during a test too). The camera stays still while a tool is active, and nothing
+//! relaxes, during a test too); the tools that pull the object out by hand are `hand`'s. The
+//! camera stays still while a tool is active, and nothing
 //! happens while the pointer is over a panel. (Undo and redo are the document's.)
 
 use super::Workspace;
@@ -31,6 +32,10 @@ pub enum Tool {
     Open,
     /// Hold the sewn cover and pull it.
     Pull,
+    /// Put a hand on the cover, or take one away (see `hand`).
+    Hold,
+    /// Drag the object out of its cover, the cover held (see `hand`).
+    PullObject,
 }
 
 /// The seam tools' working state: the stroke in progress and the cover's
@@ -64,14 +69,24 @@ pub struct Pointer<'w, 's> {
 }
 
 impl Pointer<'_, '_> {
+    /// Whether the left button is down.
+    pub(super) fn pressed(&self) -> bool {
+        self.buttons.pressed(MouseButton::Left)
+    }
+
+    /// Whether the left button went down this frame.
+    pub(super) fn just_pressed(&self) -> bool {
+        self.buttons.just_pressed(MouseButton::Left)
+    }
+
     /// Whether the pointer is over a panel (or egui has it).
-    fn over_panel(&self) -> bool {
+    pub(super) fn over_panel(&self) -> bool {
         let wants = self.wants.as_ref();
         wants.is_some_and(|w| w.wants_pointer_input() || w.is_pointer_over_area())
     }
 
     /// The ray from the camera through the pointer: origin and direction.
-    fn ray(&self) -> Option<(Vec3, Vec3)> {
+    pub(super) fn ray(&self) -> Option<(Vec3, Vec3)> {
         let (camera, transform) = *self.camera;
         let cursor = self.window.cursor_position()?;
         let ray = camera.viewport_to_world(transform, cursor).ok()?;
@@ -79,7 +94,7 @@ impl Pointer<'_, '_> {
     }
 
     /// The camera's view direction.
-    fn forward(&self) -> Vec3 {
+    pub(super) fn forward(&self) -> Vec3 {
         *self.camera.1.forward()
     }
 }
@@ -94,7 +109,8 @@ pub fn use_tools(
 ) {
     let (buttons, over_panel) = (&pointer.buttons, pointer.over_panel());
     let busy = !state.stroke.is_empty() || state.painting.is_some();
-    if matches!(*tool, Tool::Orbit | Tool::Pull) || over_panel && !busy {
+    let seam_tool = matches!(*tool, Tool::Draw | Tool::Erase | Tool::Open);
+    if !seam_tool || over_panel && !busy {
         return;
     }
     let Some(geometry) = &workspace.geometry else {
@@ -166,7 +182,7 @@ pub fn use_tools(
                 opening.set_open(seam, opens);
             }
         }
-        Tool::Orbit | Tool::Pull => {}
+        Tool::Orbit | Tool::Pull | Tool::Hold | Tool::PullObject => {}
     }
 }
 

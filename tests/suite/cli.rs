@@ -1384,3 +1384,82 @@ fn suggest_finds_a_zipper_that_uncover_confirms_and_the_same_one_twice() {
     fails_with(&["suggest", d, "--avoid-patch", "99"], "no such patch");
     fails_with(&["suggest", d, "--max-length", "-5"], "positive number");
 }
+
+#[test]
+fn pull_takes_the_camera_out_through_its_left_end_and_a_slit_holds_it_back() {
+    let dir = temp_dir("pull");
+    let design_dir = design_demo(&dir.join("camera"), &[]);
+    let design = design_dir.to_str().unwrap();
+    let pull = |open: &[&str], extra: &[&str], report: &Path| {
+        let mut args = vec!["pull", design, "--direction", "left"];
+        for seam in open {
+            args.extend(["--open", seam]);
+        }
+        args.extend(extra);
+        args.extend(["--report", report.to_str().unwrap()]);
+        coverwright(&args)
+    };
+    let out_path = dir.join("out.json");
+    let run = pull(&["0", "4", "5", "6"], &[], &out_path);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let out = read_json(&out_path);
+    assert_eq!(out["came_out"], true, "{out}");
+    let number = |r: &serde_json::Value, key: &str| {
+        r[key].as_f64().unwrap_or_else(|| panic!("{key} in {r}"))
+    };
+    // The camera is 130 mm long: it has come out of its cover once it has moved about that.
+    assert!(number(&out, "out_at_mm") > 100.0, "{out}");
+    assert!(
+        number(&out, "judged_strain") <= number(&out, "strain_limit"),
+        "{out}"
+    );
+    assert!(
+        number(&out, "largest_strain") >= number(&out, "judged_strain"),
+        "{out}"
+    );
+    assert_eq!(out["direction"], serde_json::json!([-1.0, 0.0, 0.0]));
+    let slit_path = dir.join("slit.json");
+    let run = pull(&["0:0.3"], &[], &slit_path);
+    assert!(
+        run.status.success(),
+        "held back still exits 0: {}",
+        stderr(&run)
+    );
+    let slit = read_json(&slit_path);
+    assert_eq!(slit["came_out"], false, "{slit}");
+    assert!(
+        number(&slit, "pulled_mm") < 0.5 * number(&slit, "distance_mm"),
+        "{slit}"
+    );
+    assert!(String::from_utf8_lossy(&run.stdout).contains("held back"));
+    // A hold given by vertex is kept; one the cover does not have is refused by name.
+    let held_path = dir.join("held.json");
+    let run = pull(&["0", "4", "5", "6"], &["--hold", "3"], &held_path);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(read_json(&held_path)["holds"], serde_json::json!([3]));
+    let run = pull(&["0"], &["--hold", "99999"], &dir.join("none.json"));
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(
+        stderr(&run).contains("no cover vertex 99999"),
+        "{}",
+        stderr(&run)
+    );
+    assert!(stderr(&run).contains("design.json"), "{}", stderr(&run));
+    fails_with(
+        &["pull", design, "--open", "0", "--direction", "0,0,0"],
+        "the direction has no length",
+    );
+    fails_with(
+        &[
+            "pull",
+            design,
+            "--open",
+            "0",
+            "--direction",
+            "left",
+            "--hold",
+            "here",
+        ],
+        "a hold is `auto` or a cover vertex number",
+    );
+}

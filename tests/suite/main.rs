@@ -13,6 +13,7 @@ mod loading;
 mod openings;
 mod pattern;
 mod pipeline;
+mod pull_out;
 mod saving;
 mod segment;
 mod shapes;
