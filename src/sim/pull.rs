@@ -155,6 +155,13 @@ pub fn start_pulling(
     }
 }
 
+/// The hull collider as a pull moves it: G, the hand's target, the object's pose.
+type PulledObject<'a> = (
+    &'a HullCollider,
+    Option<&'a PullTarget>,
+    Option<&'a mut ObjectPose>,
+);
+
 /// Moves the object of every pull toward the hand's target, as far as its cloth gives, and
 /// writes its pose; announces it once it is out.
 #[allow(clippy::too_many_arguments)]
@@ -162,7 +169,7 @@ pub fn pull_object(
     mut commands: Commands,
     settings: Res<UncoverSettings>,
     relax: Res<RelaxSettings>,
-    hull: Option<Single<(&HullCollider, Option<&PullTarget>, Option<&mut ObjectPose>)>>,
+    hull: Option<Single<PulledObject>>,
     mut pulls: Query<(Entity, &mut PullingOut, &mut CoverMesh)>,
     mut out: MessageWriter<PulledOut>,
     mut failed: MessageWriter<PullFailed>,

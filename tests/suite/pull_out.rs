@@ -361,3 +361,52 @@ fn the_hand_holds_where_it_is_told_and_the_object_cannot_pass_through_it() {
         "{error}"
     );
 }
+
+#[test]
+fn cloth_sliding_off_the_rims_still_never_hops_through_a_thin_object() {
+    // The tablet of `no_cloth_vertex_enters_the_object_during_a_pull`, 8 mm thick.
+    let s = sewn(&box_points(Vec3::new(250.0, 8.0, 175.0), 11));
+    let g = &s.geometry.guide.mesh;
+    let hull = Hull::new(g).unwrap();
+    let mut cloth = s.cloth.clone();
+    let mut contact = Contact::default();
+    contact.slide_off_edges();
+    hull.push_out(&mut cloth, &mut contact);
+    let top = (0..cloth.positions.len())
+        .max_by(|&a, &b| {
+            let score = |v: usize| cloth.positions[v].y - 0.1 * cloth.positions[v].length();
+            score(a).total_cmp(&score(b))
+        })
+        .unwrap();
+    // From above the top (C0 stands 2 mm off it) down to 1.5 mm under the middle: nearer
+    // the bottom face than the top, where the nearest point of G lies.
+    let start = cloth.positions[top];
+    cloth.positions[top] = Vec3::new(start.x, -1.5, start.z);
+    hull.push_out(&mut cloth, &mut contact);
+    let back = cloth.positions[top];
+    assert!(
+        back.y > 3.9,
+        "a vertex that went in through the top came out at y = {:.2} (from {start})",
+        back.y
+    );
+    // Pushed in a little near a rim, it slides off over the rim to the side.
+    let rim = (0..cloth.positions.len())
+        .filter(|&v| cloth.positions[v].y > 3.9)
+        .max_by(|&a, &b| cloth.positions[a].x.total_cmp(&cloth.positions[b].x))
+        .unwrap();
+    let edge_x = g
+        .positions
+        .iter()
+        .map(|p| p.x)
+        .fold(f32::NEG_INFINITY, f32::max);
+    let at = Vec3::new(edge_x - 0.5, 4.0, cloth.positions[rim].z);
+    cloth.positions[rim] = at;
+    hull.push_out(&mut cloth, &mut contact);
+    cloth.positions[rim] = at - Vec3::Y * 1.0;
+    hull.push_out(&mut cloth, &mut contact);
+    let slid = cloth.positions[rim];
+    assert!(
+        slid.x > edge_x - 0.01 && slid.y < 4.0,
+        "pushed 1 mm into the top 0.5 mm from its rim, it stays on the top: {at} -> {slid}"
+    );
+}
