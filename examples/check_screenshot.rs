@@ -1,8 +1,9 @@
 //! CI's check that a screenshot of the window shows what it should: the panel and the 3D view
 //! are both there and differ, the view shows something besides its background (the cover),
-//! with `--verdict success|stuck` the uncovering verdict is written over the top of the view
-//! in its colour (and the other verdict's is not), and with `--opening` an opening is drawn
-//! in the view in its pink (the advisor's suggestion under the pointer, say).
+//! with `--verdict success|stuck|held` the uncovering verdict (or a pull by hand's: out, in
+//! the success colour, or held back) is written over the top of the view in its colour (and
+//! the others' are not), and with `--opening` an opening is drawn in the view in its pink (the
+//! advisor's suggestion under the pointer, say).
 //!
 //! `cargo run --example check_screenshot -- SHOT.png [--verdict V] [--opening]` prints what
 //! it measured and exits 1 when the screenshot fails a check.
@@ -13,10 +14,14 @@ use std::process::ExitCode;
 const PANEL: u32 = 250;
 /// The view's background, as `ClearColor` sets it (sRGB bytes).
 const BACKGROUND: [u8; 3] = [41, 43, 48];
-/// The colours of the verdict over the view (`status_overlay` in `src/ui/opening.rs`):
-/// success, stuck.
-const VERDICT_COLOURS: [(&str, [u8; 3]); 2] =
-    [("success", [110, 220, 120]), ("stuck", [255, 110, 100])];
+/// The colours of the verdict over the view (`status_overlay` in `src/ui/opening.rs`, and
+/// `hand_overlay` in `src/ui/hand.rs` for a pull by hand): success (or out by hand), stuck,
+/// held back by hand.
+const VERDICT_COLOURS: [(&str, [u8; 3]); 3] = [
+    ("success", [110, 220, 120]),
+    ("stuck", [255, 110, 100]),
+    ("held", [255, 170, 80]),
+];
 /// The opening's colour in the view (`OPENING_COLOUR` in `src/ui/opening.rs`).
 const OPENING: [u8; 3] = [255, 51, 115];
 /// The verdict is written in the top this share of the view.
@@ -25,7 +30,7 @@ const VERDICT_BAND: f64 = 0.15;
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(path) = args.first() else {
-        eprintln!("usage: check_screenshot SHOT.png [--verdict success|stuck] [--opening]");
+        eprintln!("usage: check_screenshot SHOT.png [--verdict success|stuck|held] [--opening]");
         return ExitCode::from(2);
     };
     let verdict = args

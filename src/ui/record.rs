@@ -64,6 +64,9 @@ struct ClothView;
 #[derive(Component)]
 struct ModelShown;
 
+/// How far along its pull a recording frames the object, in lengths of the object that way.
+const FRAMED_TRAVEL: f32 = 1.3;
+
 /// Ticks of a pull between two frames.
 pub(super) const PULL_TICKS_PER_FRAME: usize = 2;
 
@@ -127,13 +130,18 @@ pub fn record_pull(
     let writer = VideoWriter::create(out, width, height, fps).map_err(|e| e.to_string())?;
     let mut app = recording_app(recording.labels);
     let (target, params) = (recording.pull.target, recording.pull.params);
-    let image = setup_scene(
-        app.world_mut(),
-        recording.model,
-        recording.pull.guide,
-        recording.size,
-        target,
-    );
+    // Framed on the object and where it is once clear of where it was (with some margin):
+    // a pull that goes farther leaves the picture, one that stops short is not lost in it.
+    let guide = recording.pull.guide;
+    let extent = target.try_normalize().map_or(0.0, |d| {
+        let along = guide.positions.iter().map(|p| p.dot(d));
+        let (low, high) = along.fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), a| {
+            (l.min(a), h.max(a))
+        });
+        high - low
+    });
+    let travel = target.clamp_length_max(FRAMED_TRAVEL * extent);
+    let image = setup_scene(app.world_mut(), recording.model, guide, recording.size, travel);
     let named = |e: String| format!("{}: {e}", out.display());
     let (cover, _) = recording.pull.set_up(&mut app).map_err(named)?;
     let mut frames = Capture::new(image);
