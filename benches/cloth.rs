@@ -1,11 +1,13 @@
 //! Benchmarks of the sewn cover on the demo camera's 2000-vertex cover: one relaxation tick
 //! (the default passes, each pushed out of G, as the ECS ticks), one tick of the uncovering
 //! test, and whole tests (a large opening that comes off, a slit that is stuck, and the large
-//! opening run through the headless ECS). The baseline is one pass over the cloth's edges that
-//! only measures their strain, the least any tick must do.
+//! opening run through the headless ECS), and the object pulled out by hand through the large
+//! opening. The baseline is one pass over the cloth's edges that only measures their strain,
+//! the least any tick must do.
 
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
+use coverwright::cloth::pull_out::{Holds, PullOut, PullParams};
 use coverwright::cloth::relax::{Contact, Hull, RelaxParams, relax, relax_outside};
 use coverwright::cloth::uncover::{Uncover, UncoverParams, test_cover};
 use coverwright::cover::{self, CoverParams};
@@ -113,6 +115,41 @@ fn bench_tick(c: &mut Criterion) {
                 |_| true,
             );
             test.expect("verdict").0.verdict
+        })
+    });
+    // Pulled by hand out through the large opening, straight toward it, held farthest from it.
+    let rim = large
+        .edges
+        .iter()
+        .map(|&[a, _]| cloth.positions[a as usize]);
+    let rim = rim.sum::<glam::Vec3>() / large.edges.len() as f32;
+    let middle = guide.positions.iter().sum::<glam::Vec3>() / guide.positions.len() as f32;
+    let target = (rim - middle).normalize() * 400.0;
+    group.bench_function("pull_one_patch_open", |b| {
+        b.iter(|| {
+            let (mut moving, mut witness) = (cloth.clone(), Contact::default());
+            let pull_params = PullParams::default();
+            let mut pull = PullOut::new(
+                &mut moving,
+                &mut witness,
+                &large,
+                &guide,
+                &Holds::Auto,
+                &pull_params,
+            )
+            .expect("pull");
+            pull.run_straight(
+                &mut moving,
+                &hull,
+                &mut witness,
+                target,
+                &pull_params,
+                &uncover_params,
+                &params,
+                |_, _| {},
+            )
+            .expect("pulled");
+            pull.out_at_mm.expect("out")
         })
     });
     group.bench_function("uncover_one_patch_open_ecs", |b| {

@@ -93,7 +93,7 @@ pub(super) fn pull(dir: &Path, ask: &Ask, report_path: &Path, video: Option<&Vid
     write_json(report_path, &report)
         .with_context(|| format!("{}: cannot write", report_path.display()))?;
     let strain = format!(
-        "strain up to {:.1}% (the fabric gives {:.1}%; {:.1}% at the most stretched edge)",
+        "strain up to {:.1}% of the {:.1}% the fabric gives, {:.1}% at the most stretched edge",
         100.0 * report.judged_strain,
         100.0 * report.strain_limit,
         100.0 * report.largest_strain

@@ -30,11 +30,9 @@ use super::uncover::{
 use crate::cover::girth::smallest_girth;
 use crate::mesh::TriMesh;
 use glam::Vec3;
-use serde::{Deserialize, Serialize};
 
-/// How a pull by hand moves; read every tick.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+/// How a pull by hand moves; read when it starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PullParams {
     /// The most the object moves in a tick, in mean edge lengths: a quarter, half the
     /// uncovering test's step, since here every vertex the object meets is swept along by it.
@@ -58,8 +56,7 @@ impl Default for PullParams {
 }
 
 /// Where the hand holds the cloth.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Holds {
     /// A disc of cloth farthest from the opening (through the cloth), where a person holds a
     /// bag to pull its content out.
@@ -85,6 +82,9 @@ pub enum PullError {
     /// The holds grip no cloth (the cloth they were on fell away with a patch cut loose).
     #[error("the holds grip no cloth: every vertex asked for fell away with its patch")]
     NothingHeld,
+    /// A step that is not a positive number, or a hold radius that is not a length.
+    #[error("the pull's step ({}) must be a positive number of edges and its hold radius ({}) a length", .0.step, .0.hold_radius)]
+    BadParams(PullParams),
 }
 
 /// A pull by hand under way: everything but the cloth it moves.
@@ -97,7 +97,7 @@ pub struct PullOut {
     /// The held cloth vertices and where the hand holds each, in the world (which is G's
     /// frame before the object moved).
     pub held: Vec<Pin>,
-    /// The cover vertices the holds are centred on.
+    /// The cover vertices the holds are centred on (those on cloth the opening left).
     pub hold_centres: Vec<u32>,
     /// The opening's edges in the cut cloth (both sides).
     pub rim: Vec<[u32; 2]>,
@@ -119,7 +119,8 @@ pub struct PullOut {
     pub out_at_mm: Option<f32>,
     /// Ticks run.
     pub ticks: usize,
-    /// The longest hole of the cut cloth (mm of rest length) and G's smallest girth (mm).
+    /// The rest length of the longest hole of the cut cloth (mm): with the fabric's stretch, it
+    /// must reach G's smallest girth for the object to pass.
     pub hole_mm: f32,
     /// G's smallest girth (mm).
     pub girth_mm: f32,
@@ -130,7 +131,8 @@ pub struct PullOut {
 impl PullOut {
     /// Cuts `cloth` (the sewn cover, relaxed) open along `opening` in place and gets ready to
     /// pull the object (G, `guide`) out of it, held at `holds`; `contact` (the hull's memory
-    /// of the cloth) follows the cut and from now on lets the cloth slide off G's rims.
+    /// of the cloth) follows the cut and from now on lets the cloth slide off G's rims. On an
+    /// error both are left as they were.
     pub fn new(
         cloth: &mut Cloth,
         contact: &mut Contact,
@@ -148,6 +150,25 @@ impl PullOut {
                 count: cover_vertices,
             });
         }
+        let sane = |x: f32, least: f32| x.is_finite() && x >= least;
+        if !sane(params.step, f32::MIN_POSITIVE) || !sane(params.hold_radius, 0.0) {
+            return Err(PullError::BadParams(*params));
+        }
+        let (mut cut, mut memory) = (cloth.clone(), contact.clone());
+        let pull = PullOut::cut_and_hold(&mut cut, &mut memory, opening, guide, holds, params)?;
+        (*cloth, *contact) = (cut, memory);
+        Ok(pull)
+    }
+
+    /// [`PullOut::new`]'s work, on the cloth and contact it may then keep.
+    fn cut_and_hold(
+        cloth: &mut Cloth,
+        contact: &mut Contact,
+        opening: &Opening,
+        guide: &TriMesh,
+        holds: &Holds,
+        params: &PullParams,
+    ) -> Result<PullOut, PullError> {
         let (origin, face_origin) = cut_open(cloth, opening);
         contact.follow_cut(&origin);
         contact.slide_off_edges();
@@ -173,8 +194,9 @@ impl PullOut {
                     });
                 far.into_iter().collect()
             }
+            // (a hold on cloth the opening cut loose holds nothing)
             Holds::At(vertices) => (0..cloth.positions.len() as u32)
-                .filter(|&v| vertices.contains(&origin[v as usize]))
+                .filter(|&v| in_use[v as usize] && vertices.contains(&origin[v as usize]))
                 .collect(),
         };
         let mut gripped = vec![false; cloth.positions.len()];
@@ -241,8 +263,8 @@ impl PullOut {
     }
 
     /// One tick of pulling the object toward `target` (where the hand wants its offset, mm),
-    /// `cloth` being the cut cloth in G's frame and `contact` the hull's memory of it.
-    /// `params.step` is read every tick; the fabric's limit is the test's.
+    /// `cloth` being the cut cloth in G's frame and `contact` the hull's memory of it. The
+    /// fabric's limit is the test's, read every tick.
     pub fn tick(
         &mut self,
         cloth: &mut Cloth,

@@ -444,9 +444,16 @@ impl Hull {
     /// and riding along with it.
     fn out_smoothly(&self, p: Vec3, q: Vec3, face: u32) -> Vec3 {
         let flat = self.normals[face as usize];
-        let smooth = self.smoothed_normal(q, face);
+        let mut out = self.smoothed_normal(q, face);
+        let tilt = out.dot(flat);
+        if tilt < SMOOTHED_TILT_COS {
+            // Leaning too far: out at the steepest slant allowed, the same way round.
+            let across = (out - flat * tilt).normalize_or_zero();
+            let sin = (1.0 - SMOOTHED_TILT_COS * SMOOTHED_TILT_COS).sqrt();
+            out = flat * SMOOTHED_TILT_COS + across * sin;
+        }
         let depth = (q - p).dot(flat).max(0.0);
-        p + smooth * (depth / smooth.dot(flat).max(SMOOTHED_TILT_COS))
+        p + out * (depth / out.dot(flat))
     }
 
     /// Where a point moving from `from` (outside G) to `to` (inside) ends when it slides over

@@ -20,6 +20,7 @@ pub mod uncover;
 
 use bevy::app::{App, FixedUpdate, Plugin};
 use bevy::ecs::prelude::*;
+use bevy::ecs::schedule::SingleThreadedExecutor;
 use cloth::{ClothSet, sim_ticking, use_up_step};
 use pull::PullSet;
 use uncover::UncoverSet;
@@ -51,6 +52,12 @@ impl Plugin for SimPlugin {
                 .chain()
                 .run_if(sim_ticking),
         )
-        .add_systems(FixedUpdate, use_up_step.after(UncoverSet::Detect));
+        .add_systems(FixedUpdate, use_up_step.after(UncoverSet::Detect))
+        // A tick's sets are chained: nothing in it can run in parallel, so it runs on the
+        // calling thread, off the task pools. Apps sharing the global compute pool (tests
+        // side by side) were seen to hang in the multi-threaded executor's scope.
+        .edit_schedule(FixedUpdate, |tick| {
+            tick.set_executor(SingleThreadedExecutor::new());
+        });
     }
 }

@@ -51,7 +51,7 @@ pub struct StartPull {
 #[derive(Component, Clone, Debug)]
 pub struct PullingOut(pub PullOut);
 
-/// How the pull moves, read every tick.
+/// How a pull moves, read when it starts.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
 pub struct PullSettings(pub PullParams);
 

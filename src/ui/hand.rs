@@ -70,8 +70,10 @@ pub struct PullStatus {
     pub resisting: bool,
     /// Whether what holds it back is the hand (the object would push into the held cloth).
     pub by_hand: bool,
-    /// The largest strain so far.
+    /// The largest strain of any edge so far, and the largest the pull judged the cloth by.
     pub largest_strain: f32,
+    /// See `largest_strain`.
+    pub judged_strain: f32,
     /// G vertices still covered, of how many.
     pub covered: (usize, usize),
 }
@@ -84,6 +86,7 @@ impl PullStatus {
             resisting: pull.resisting > 0,
             by_hand: pull.resisting > 0 && pull.blocked_by_hand,
             largest_strain: pull.largest_strain,
+            judged_strain: pull.judged_strain,
             covered: (pull.covered, pull.ray_count()),
         }
     }
@@ -225,11 +228,14 @@ pub fn hold_by_hand(
     };
     let origin_of = pull.map(|p| &p.0.origin).or(test.map(|t| &t.0.origin));
     let cover_vertex = |v: usize| origin_of.map_or(v as u32, |o| o[v]);
-    let Some(nearest) = (0..shown.positions.len()).min_by(|&a, &b| {
-        shown.positions[a]
-            .distance(hit)
-            .total_cmp(&shown.positions[b].distance(hit))
-    }) else {
+    let used = cloth.vertices_in_use(); // a patch the cut set loose leaves its vertices behind
+    let Some(nearest) = (0..shown.positions.len())
+        .filter(|&v| used[v])
+        .min_by(|&a, &b| {
+            let d = |v: usize| shown.positions[v].distance(hit);
+            d(a).total_cmp(&d(b))
+        })
+    else {
         return;
     };
     let reach = 1.5 * cloth.mean_rest_edge();
@@ -364,10 +370,12 @@ pub fn hand_section(
     ui.small("With no hold, the hand holds the cloth farthest from the opening. Holds apply from the next pull.");
     if let Some(s) = status {
         let line = format!(
-            "pulled {:.0} mm · strain up to {:.1}% (the fabric gives {:.1}%) · covered {} of {}",
+            "pulled {:.0} mm · strain up to {:.1}% of the {:.1}% the fabric gives (the most \
+             stretched edge {:.1}%) · covered {} of {}",
             s.moved_mm,
-            100.0 * s.largest_strain,
+            100.0 * s.judged_strain,
             100.0 * limit,
+            100.0 * s.largest_strain,
             s.covered.0,
             s.covered.1
         );
@@ -385,7 +393,7 @@ pub fn hand_section(
         ui.colored_label(
             egui::Color32::from_rgb(120, 220, 120),
             format!(
-                "It came out by hand after {mm:.0} mm, the cloth stretched {:.1}% at most.",
+                "It came out by hand after {mm:.0} mm; the most stretched edge reached {:.1}%.",
                 100.0 * strain
             ),
         );
@@ -400,7 +408,7 @@ pub fn hand_overlay(ctx: &egui::Context, hand: &HandPull, status: PullStatus) {
     let (text, colour) = match hand.outcome {
         Some((mm, strain)) => (
             format!(
-                "By hand: it came out after {mm:.0} mm (strain up to {:.1}%)",
+                "By hand: it came out after {mm:.0} mm (most stretched edge {:.1}%)",
                 100.0 * strain
             ),
             egui::Color32::from_rgb(110, 220, 120),

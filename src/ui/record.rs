@@ -141,7 +141,13 @@ pub fn record_pull(
         high - low
     });
     let travel = target.clamp_length_max(FRAMED_TRAVEL * extent);
-    let image = setup_scene(app.world_mut(), recording.model, guide, recording.size, travel);
+    let image = setup_scene(
+        app.world_mut(),
+        recording.model,
+        guide,
+        recording.size,
+        travel,
+    );
     let named = |e: String| format!("{}: {e}", out.display());
     let (cover, _) = recording.pull.set_up(&mut app).map_err(named)?;
     let mut frames = Capture::new(image);

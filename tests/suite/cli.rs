@@ -1391,7 +1391,7 @@ fn pull_takes_the_camera_out_through_its_left_end_and_a_slit_holds_it_back() {
     let design_dir = design_demo(&dir.join("camera"), &[]);
     let design = design_dir.to_str().unwrap();
     let pull = |open: &[&str], extra: &[&str], report: &Path| {
-        let mut args = vec!["pull", design, "--direction", "left"];
+        let mut args = vec!["pull", design];
         for seam in open {
             args.extend(["--open", seam]);
         }
@@ -1400,26 +1400,31 @@ fn pull_takes_the_camera_out_through_its_left_end_and_a_slit_holds_it_back() {
         coverwright(&args)
     };
     let out_path = dir.join("out.json");
-    let run = pull(&["0", "4", "5", "6"], &[], &out_path);
+    let left = ["--direction", "left"];
+    let run = pull(&["0", "4", "5", "6"], &left, &out_path);
     assert!(run.status.success(), "{}", stderr(&run));
     let out = read_json(&out_path);
     assert_eq!(out["came_out"], true, "{out}");
     let number = |r: &serde_json::Value, key: &str| {
         r[key].as_f64().unwrap_or_else(|| panic!("{key} in {r}"))
     };
-    // The camera is 130 mm long: it has come out of its cover once it has moved about that.
-    assert!(number(&out, "out_at_mm") > 100.0, "{out}");
+    // The camera is 130 mm long: it has come out of its cover once it has moved about that,
+    // well short of the whole distance (twice the cover's size).
+    let out_at = number(&out, "out_at_mm");
     assert!(
-        number(&out, "judged_strain") <= number(&out, "strain_limit"),
-        "{out}"
-    );
-    assert!(
-        number(&out, "largest_strain") >= number(&out, "judged_strain"),
+        out_at > 100.0 && out_at < 0.6 * number(&out, "distance_mm"),
         "{out}"
     );
     assert_eq!(out["direction"], serde_json::json!([-1.0, 0.0, 0.0]));
+    // Pulled the other way, into the hand holding the far end, it does not move.
+    let into_path = dir.join("into.json");
+    let run = pull(&["0", "4", "5", "6"], &["--direction", "right"], &into_path);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let into = read_json(&into_path);
+    assert!(number(&into, "pulled_mm") < 1.0, "{into}");
+    assert_eq!(into["blocked_by_hand"], true, "{into}");
     let slit_path = dir.join("slit.json");
-    let run = pull(&["0:0.3"], &[], &slit_path);
+    let run = pull(&["0:0.3"], &left, &slit_path);
     assert!(
         run.status.success(),
         "held back still exits 0: {}",
@@ -1434,10 +1439,18 @@ fn pull_takes_the_camera_out_through_its_left_end_and_a_slit_holds_it_back() {
     assert!(String::from_utf8_lossy(&run.stdout).contains("held back"));
     // A hold given by vertex is kept; one the cover does not have is refused by name.
     let held_path = dir.join("held.json");
-    let run = pull(&["0", "4", "5", "6"], &["--hold", "3"], &held_path);
+    let run = pull(
+        &["0", "4", "5", "6"],
+        &["--direction", "left", "--hold", "3"],
+        &held_path,
+    );
     assert!(run.status.success(), "{}", stderr(&run));
     assert_eq!(read_json(&held_path)["holds"], serde_json::json!([3]));
-    let run = pull(&["0"], &["--hold", "99999"], &dir.join("none.json"));
+    let run = pull(
+        &["0"],
+        &["--direction", "left", "--hold", "99999"],
+        &dir.join("none.json"),
+    );
     assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
     assert!(
         stderr(&run).contains("no cover vertex 99999"),

@@ -58,11 +58,17 @@ impl Pulling {
     }
 
     /// Straight to `target`, as `coverwright pull` goes, calling `each` after every tick.
-    fn run(&mut self, target: Vec3, mut each: impl FnMut(&PullOut, &Cloth)) {
-        while !self.pull.finished(target, &PullParams::default()) {
-            self.tick(target);
-            each(&self.pull, &self.cloth);
-        }
+    fn run(&mut self, target: Vec3, each: impl FnMut(&PullOut, &Cloth)) {
+        let (test, relax) = (UncoverParams::default(), RelaxParams::default());
+        let Pulling {
+            pull,
+            cloth,
+            contact,
+            hull,
+        } = self;
+        let params = PullParams::default();
+        pull.run_straight(cloth, hull, contact, target, &params, &test, &relax, each)
+            .unwrap();
     }
 
     /// The cloth vertices any face uses, with their place in the world (the object moved).
@@ -142,6 +148,17 @@ fn a_box_pulled_through_a_large_opening_away_from_the_hold_comes_out() {
             let target = direction * distance;
             let mut pulling = Pulling::new(&s, &open, &Holds::Auto);
             let held: Vec<(u32, Vec3)> = pulling.pull.held.clone();
+            // Held where a hand holds a bag to pull its content out: on the far side.
+            let far = held
+                .iter()
+                .map(|&(_, at)| at.dot(direction))
+                .fold(f32::NEG_INFINITY, f32::max);
+            let middle = s.geometry.guide.mesh.positions.iter().sum::<Vec3>()
+                / s.geometry.guide.mesh.positions.len() as f32;
+            assert!(
+                far < middle.dot(direction),
+                "{name} through {what}: the hand holds the cloth on the opening's side"
+            );
             pulling.run(target, |_, _| {});
             let pull = &pulling.pull;
             assert!(
@@ -324,15 +341,19 @@ fn the_hand_holds_where_it_is_told_and_the_object_cannot_pass_through_it() {
         .unwrap();
     let pulling = Pulling::new(&s, &open, &Holds::At(vec![lowest]));
     assert_eq!(pulling.pull.hold_centres, vec![lowest]);
-    let centre = pulling
+    // The held disc is around that vertex, a few edges across, measured on the cloth.
+    let at = cover[lowest as usize];
+    let reach = pulling
         .pull
         .held
         .iter()
-        .map(|&(v, _)| pulling.pull.origin[v as usize])
-        .any(|o| o == lowest);
+        .map(|&(_, p)| p.distance(at))
+        .fold(0.0f32, f32::max);
+    let edge = pulling.cloth.mean_rest_edge();
     assert!(
-        centre,
-        "the cloth at the hold is not among the held vertices"
+        reach < 3.0 * edge && pulling.pull.held.len() > 3,
+        "{} vertices held, up to {reach:.0} mm from the hold",
+        pulling.pull.held.len()
     );
     // Pulled down, into the hand: the object stops at once.
     let mut pulling = pulling;
@@ -341,6 +362,10 @@ fn the_hand_holds_where_it_is_told_and_the_object_cannot_pass_through_it() {
         pulling.pull.offset.length() < 2.0 * pulling.cloth.mean_rest_edge(),
         "the object went {:.0} mm into the hand holding the cover under it",
         pulling.pull.offset.length()
+    );
+    assert!(
+        pulling.pull.blocked_by_hand,
+        "held back, but not by the hand"
     );
     // A vertex the cover does not have is refused, by name.
     let opening = s.opening(&open);
