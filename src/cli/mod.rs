@@ -40,6 +40,28 @@ pub struct Args {
     window: WindowArgs,
 }
 
+/// A video to record of a simulation, rendered without a window.
+#[derive(clap::Args, Debug)]
+pub struct VideoArgs {
+    /// Record a video: `.gif`, `.mp4` (needs ffmpeg) or a folder for PNG frames.
+    #[arg(long, value_name = "OUT")]
+    record: Option<PathBuf>,
+    /// The video's frame size.
+    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+    size: (u32, u32),
+    /// The video's frames per second.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=120))]
+    fps: u32,
+}
+
+impl VideoArgs {
+    /// The video asked for, if any.
+    fn video(self) -> Option<Video> {
+        let (size, fps) = (self.size, self.fps);
+        self.record.map(|out| Video { out, size, fps })
+    }
+}
+
 /// Options of the designer window.
 #[derive(clap::Args, Debug)]
 pub struct WindowArgs {
@@ -167,16 +189,9 @@ enum Command {
         /// Where to write the result as JSON (default DIR/uncover.json).
         #[arg(long)]
         report: Option<PathBuf>,
-        /// Record a video of the test: `.gif`, `.mp4` (needs ffmpeg) or a folder for PNG
-        /// frames, one frame at the start and one per iteration (rendered without a window).
-        #[arg(long, value_name = "OUT")]
-        record: Option<PathBuf>,
-        /// The video's frame size.
-        #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
-        size: (u32, u32),
-        /// The video's frames per second.
-        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=120))]
-        fps: u32,
+        /// Record a video of the test (one frame at the start and one per iteration).
+        #[command(flatten)]
+        video: VideoArgs,
     },
     /// Pull the object out of its cover by hand along a straight line, the cover held, and
     /// say whether it comes out or the cloth holds it back.
@@ -200,16 +215,9 @@ enum Command {
         /// Where to write the result as JSON (default DIR/pull.json).
         #[arg(long)]
         report: Option<PathBuf>,
-        /// Record a video of the pull: `.gif`, `.mp4` (needs ffmpeg) or a folder for PNG
-        /// frames (rendered without a window).
-        #[arg(long, value_name = "OUT")]
-        record: Option<PathBuf>,
-        /// The video's frame size.
-        #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
-        size: (u32, u32),
-        /// The video's frames per second.
-        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=120))]
-        fps: u32,
+        /// Record a video of the pull (a frame every two ticks).
+        #[command(flatten)]
+        video: VideoArgs,
     },
     /// Suggest where the zipper should go: the shortest openings of whole seams that let
     /// the object out (each judged by the uncovering test), with the zipper to buy.
@@ -486,12 +494,10 @@ pub fn run(args: Args) -> Result<()> {
             open,
             max_iterations,
             report,
-            record,
-            size,
-            fps,
+            video,
         }) => {
             let report = report.unwrap_or_else(|| dir.join("uncover.json"));
-            let video = record.map(|out| Video { out, size, fps });
+            let video = video.video();
             uncover(&dir, &open, max_iterations, &report, video.as_ref())
         }
         Some(Command::Pull {
@@ -501,12 +507,10 @@ pub fn run(args: Args) -> Result<()> {
             distance,
             hold,
             report,
-            record,
-            size,
-            fps,
+            video,
         }) => {
             let report = report.unwrap_or_else(|| dir.join("pull.json"));
-            let video = record.map(|out| Video { out, size, fps });
+            let video = video.video();
             let ask = pull::Ask {
                 open: &open,
                 direction,

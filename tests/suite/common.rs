@@ -152,3 +152,19 @@ pub fn named_model(name: &str) -> Option<Vec<glam::Vec3>> {
             .points,
     )
 }
+
+/// How deep `p` lies inside the convex mesh `g` (its faces' planes, `normals` their outward
+/// normals): negative outside.
+pub fn depth_inside(g: &TriMesh, normals: &[Vec3], p: Vec3) -> f32 {
+    (0..g.faces.len())
+        .map(|f| (g.positions[g.faces[f][0] as usize] - p).dot(normals[f]))
+        .fold(f32::INFINITY, f32::min)
+}
+
+/// The deepest inside the convex mesh `g` that the straight way from `q` to `p` goes (sampled
+/// in sixteenths): a vertex's way between two ticks.
+pub fn deepest_on_way(g: &TriMesh, normals: &[Vec3], q: Vec3, p: Vec3) -> f32 {
+    (1..16)
+        .map(|k| depth_inside(g, normals, q.lerp(p, k as f32 / 16.0)))
+        .fold(f32::NEG_INFINITY, f32::max)
+}

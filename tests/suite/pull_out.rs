@@ -2,6 +2,7 @@
 //! settings `coverwright pull` uses. Whether the cloth enters G is recomputed from the
 //! positions, tick by tick, independently of the pull's own collision.
 
+use crate::common::{deepest_on_way, depth_inside};
 use crate::openings::{Sewn, sewn};
 use crate::shapes::box_points;
 use bevy::prelude::*;
@@ -10,7 +11,6 @@ use coverwright::cloth::opening::OpenSeam;
 use coverwright::cloth::pull_out::{Holds, PullOut, PullParams};
 use coverwright::cloth::relax::{Contact, Hull, RelaxParams, relax_outside};
 use coverwright::cloth::uncover::{PREVIEW_TICKS, UncoverParams};
-use coverwright::mesh::TriMesh;
 use coverwright::sim::pull::{HeadlessPull, run_headless};
 
 /// A pull set up as `coverwright pull` sets it up: the printed cover of `open` relaxed for
@@ -109,13 +109,6 @@ fn length_along(s: &Sewn, direction: Vec3) -> f32 {
         (l.min(a), h.max(a))
     });
     high - low
-}
-
-/// How deep `p` lies inside the convex mesh `g` (its faces' planes): negative outside.
-fn depth_inside(g: &TriMesh, normals: &[Vec3], p: Vec3) -> f32 {
-    (0..g.faces.len())
-        .map(|f| (g.positions[g.faces[f][0] as usize] - p).dot(normals[f]))
-        .fold(f32::INFINITY, f32::min)
 }
 
 /// The largest strain of the cloth's edges, measured from its positions and rest triangles.
@@ -262,9 +255,7 @@ fn no_cloth_vertex_enters_the_object_during_a_pull() {
                     );
                     // Its way since the last tick, in the object's frame, passes no deeper
                     // than a slide over a corner cuts it (a hop through the slab goes 4 mm).
-                    let deepest = (1..16)
-                        .map(|k| depth_inside(g, &normals, q.lerp(p, k as f32 / 16.0)))
-                        .fold(f32::NEG_INFINITY, f32::max);
+                    let deepest = deepest_on_way(g, &normals, q, p);
                     assert!(
                         deepest < 1.5,
                         "{name} through {what}, tick {}: vertex {v} went {deepest:.2} mm deep through G",

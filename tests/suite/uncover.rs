@@ -473,13 +473,6 @@ fn tablet() -> Sewn {
     sewn(&box_points(Vec3::new(250.0, 8.0, 175.0), 11))
 }
 
-/// How deep `p` lies inside the convex mesh `g` (its faces' planes): negative outside.
-fn depth_inside(g: &coverwright::mesh::TriMesh, normals: &[Vec3], p: Vec3) -> f32 {
-    (0..g.faces.len())
-        .map(|f| (g.positions[g.faces[f][0] as usize] - p).dot(normals[f]))
-        .fold(f32::INFINITY, f32::min)
-}
-
 #[test]
 fn a_vertex_pushed_through_a_thin_object_comes_back_on_its_own_side() {
     use coverwright::cloth::relax::{Contact, Hull};
@@ -557,9 +550,7 @@ fn no_cloth_vertex_crosses_a_thin_object_during_a_test() {
                 if p.distance(q) < 2.9 {
                     continue;
                 }
-                let deepest = (1..16)
-                    .map(|k| depth_inside(g, &normals, q.lerp(p, k as f32 / 16.0)))
-                    .fold(f32::NEG_INFINITY, f32::max);
+                let deepest = deepest_on_way(g, &normals, q, p);
                 assert!(
                     deepest < 1.5,
                     "{what}, tick {}: vertex {v} went {deepest:.2} mm deep through G from {q} to {p}",
