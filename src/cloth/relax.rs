@@ -385,6 +385,8 @@ impl Hull {
     /// object): it goes back along its way from where it last was outside G (`contact`) to
     /// where it entered, and slides from there over the face it met by what is left of its
     /// move. A vertex with no such past (a cloth just sewn or cut) goes to the nearest point.
+    /// A vertex gone non-finite (a simulation that blew up) is left alone: the uncovering test
+    /// and a pull stop on it with an error, and a closest point to it is no point and slow.
     pub fn push_out(&self, cloth: &mut Cloth, contact: &mut Contact) -> usize {
         contact.fit(cloth.positions.len());
         let mut pushed = 0;
@@ -399,6 +401,9 @@ impl Hull {
             .zip(witness.iter_mut())
             .zip(outside)
         {
+            if !p.is_finite() {
+                continue; // blown up: no point of G is nearest, and the test says so
+            }
             let f = *w as usize;
             if *w != u32::MAX && (*p - self.corners[f]).dot(self.normals[f]) > 0.0 {
                 *last = *p;

@@ -39,7 +39,8 @@ pub struct Recorder {
 enum State {
     Idle,
     /// Capturing: the view's rectangle (physical pixels), the frames that arrived, how many
-    /// were asked for, and the iteration of the last one asked for.
+    /// were asked for, the iteration (or pull frame) of the last one asked for, and whether
+    /// the last has been asked for (the verdict's, or the user's stop).
     Recording {
         rect: [u32; 4],
         frames: Arc<Mutex<Vec<Frame>>>,
@@ -178,9 +179,10 @@ pub fn record_frames(
             },
         );
     }
-    let finished = shown.is_some_and(|s| s.2);
+    // The last frame is asked for: no more (a pull ticks on after the object is out).
+    *stopping |= shown.is_some_and(|s| s.2);
     let arrived = frames.lock().expect("frames").len();
-    if !(finished || *stopping) || arrived < *asked {
+    if !*stopping || arrived < *asked {
         return;
     }
     commands.insert_resource(TimeUpdateStrategy::Automatic);
