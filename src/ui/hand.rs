@@ -92,9 +92,16 @@ impl PullStatus {
     }
 }
 
+/// The cover entity as the pull object tool reads it: whether a pull runs or is due, and
+/// whether a test has cut it.
+type CoverState = (Entity, Has<PullingOut>, Has<StartPull>, Has<OpenCover>);
+
 /// The pull object tool: a press starts a pull (once the preview is sewn), a drag moves the
 /// hand's target.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a Bevy system: the pointer, the keys, the document, the cover and the collider"
+)]
 pub fn pull_object_by_hand(
     tool: Res<Tool>,
     mut hand: ResMut<HandPull>,
@@ -104,7 +111,7 @@ pub fn pull_object_by_hand(
     opening: Res<OpeningPanel>,
     mut sync: ResMut<PreviewSync>,
     stats: Res<ClothStats>,
-    covers: Query<(Entity, Has<PullingOut>, Has<StartPull>, Has<OpenCover>), With<CoverMesh>>,
+    covers: Query<CoverState, With<CoverMesh>>,
     mut collider: Query<(&HullCollider, Option<&ObjectPose>, Option<&mut PullTarget>)>,
     mut commands: Commands,
 ) {
@@ -190,8 +197,20 @@ fn middle(points: &[Vec3]) -> Vec3 {
     points.iter().sum::<Vec3>() / points.len().max(1) as f32
 }
 
+/// The 3D view's layers a pull moves with the object.
+type MovedLayers = Or<(
+    With<ModelView>,
+    With<CoverSurface>,
+    With<CoverWireframe>,
+    With<SeamLines>,
+)>;
+
 /// The hold tool: a click on the cover puts a hold on the cover vertex under it, or takes
 /// away the hold there. Holds go when the cover changes.
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a Bevy system: the pointer, the cloth, the pose and the holds"
+)]
 pub fn hold_by_hand(
     tool: Res<Tool>,
     mut hand: ResMut<HandPull>,
@@ -304,15 +323,7 @@ pub fn draw_hands(
 /// cloth in the object's frame).
 pub fn follow_object_pose(
     pose: Query<&ObjectPose, With<HullCollider>>,
-    mut shown: Query<
-        &mut Transform,
-        Or<(
-            With<ModelView>,
-            With<CoverSurface>,
-            With<CoverWireframe>,
-            With<SeamLines>,
-        )>,
-    >,
+    mut shown: Query<&mut Transform, MovedLayers>,
 ) {
     let offset = pose.single().map_or(Vec3::ZERO, |p| p.0);
     for mut transform in &mut shown {

@@ -136,12 +136,19 @@ type CoverLayers<'w, 's> = Query<
     ),
 >;
 
+/// The cloth as the preview draws it, with the test or pull that cut it.
+type ShownCloth<'a> = (
+    &'a CoverMesh,
+    Option<&'a Uncovering>,
+    Option<&'a PullingOut>,
+);
+
 /// Draws the relaxing cloth in place of C0 (the cover's surface, wireframe and seams follow
 /// it every frame); once a test has cut it, each face keeps the colour of the patch it came
 /// from; while the object is pulled out by hand, the surface shows the cloth's strain.
 pub fn show_preview(
     workspace: Res<Workspace>,
-    cloth: Option<Single<(&CoverMesh, Option<&Uncovering>, Option<&PullingOut>)>>,
+    cloth: Option<Single<ShownCloth>>,
     limit: (Res<UncoverSettings>, Res<RelaxSettings>),
     mut meshes: ResMut<Assets<Mesh>>,
     layers: CoverLayers,

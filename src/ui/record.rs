@@ -374,11 +374,14 @@ fn setup_scene(
     target
 }
 
+/// The entities a pull moves with the object: the model and the cloth.
+type Moved = Or<(With<ModelShown>, With<ClothView>)>;
+
 /// Moves the model and the cloth with the object's pose (a pull simulates the cloth in the
 /// object's frame).
 fn follow_pose(
     pose: Option<Single<&ObjectPose, With<HullCollider>>>,
-    mut shown: Query<&mut Transform, Or<(With<ModelShown>, With<ClothView>)>>,
+    mut shown: Query<&mut Transform, Moved>,
 ) {
     let offset = pose.map_or(Vec3::ZERO, |p| p.0);
     for mut transform in &mut shown {
