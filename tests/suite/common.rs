@@ -168,3 +168,12 @@ pub fn deepest_on_way(g: &TriMesh, normals: &[Vec3], q: Vec3, p: Vec3) -> f32 {
         .map(|k| depth_inside(g, normals, q.lerp(p, k as f32 / 16.0)))
         .fold(f32::NEG_INFINITY, f32::max)
 }
+
+/// Of `points` (a cover around a slab lying on y = 0, say), the one over the middle of the
+/// top: high, near the y axis.
+pub fn over_the_middle_of_the_top(points: &[Vec3]) -> usize {
+    let score = |v: usize| points[v].y - 0.1 * points[v].length();
+    (0..points.len())
+        .max_by(|&a, &b| score(a).total_cmp(&score(b)))
+        .expect("points")
+}

@@ -2,7 +2,7 @@
 //! settings `coverwright pull` uses. Whether the cloth enters G is recomputed from the
 //! positions, tick by tick, independently of the pull's own collision.
 
-use crate::common::{deepest_on_way, depth_inside};
+use crate::common::{deepest_on_way, depth_inside, over_the_middle_of_the_top};
 use crate::openings::{Sewn, sewn};
 use crate::shapes::box_points;
 use bevy::prelude::*;
@@ -388,12 +388,7 @@ fn cloth_sliding_off_the_rims_still_never_hops_through_a_thin_object() {
     let mut contact = Contact::default();
     contact.slide_off_edges();
     hull.push_out(&mut cloth, &mut contact);
-    let top = (0..cloth.positions.len())
-        .max_by(|&a, &b| {
-            let score = |v: usize| cloth.positions[v].y - 0.1 * cloth.positions[v].length();
-            score(a).total_cmp(&score(b))
-        })
-        .unwrap();
+    let top = over_the_middle_of_the_top(&cloth.positions);
     // From above the top (C0 stands 2 mm off it) down to 1.5 mm under the middle: nearer
     // the bottom face than the top, where the nearest point of G lies.
     let start = cloth.positions[top];

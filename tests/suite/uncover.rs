@@ -484,12 +484,7 @@ fn a_vertex_pushed_through_a_thin_object_comes_back_on_its_own_side() {
     hull.push_out(&mut cloth, &mut contact);
     // The cloth vertex over the middle of the top face, moved 6 mm down: through the top
     // face and past the middle of the 8 mm slab, nearer the bottom face than the top.
-    let top = (0..cloth.positions.len())
-        .max_by(|&a, &b| {
-            let score = |v: usize| cloth.positions[v].y - 0.1 * cloth.positions[v].length();
-            score(a).total_cmp(&score(b))
-        })
-        .unwrap();
+    let top = over_the_middle_of_the_top(&cloth.positions);
     let start = cloth.positions[top];
     // Down and 3 mm sideways: it enters the top a quarter of the way along, then slides.
     let through = start + Vec3::new(3.0, -8.0, 0.0);
