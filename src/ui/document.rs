@@ -584,6 +584,14 @@ pub const HELP: &[(&str, &str)] = &[
         "pull tool: drag the sewn cover",
         "hold it there and pull; it follows as far as the cloth gives",
     ),
+    (
+        "pull object tool: drag / Shift+drag",
+        "pull the object out through the opening / along one axis",
+    ),
+    (
+        "hold tool: click the cover",
+        "hold it there (click a hold to let go)",
+    ),
     ("pattern view: drag a piece / R", "move it / turn it 15°"),
     (
         "pattern view: drag a stitch point / S",
