@@ -13,8 +13,8 @@ use super::opening::OpeningPanel;
 use super::preview::PreviewSync;
 use super::scene::{CoverSurface, CoverWireframe, ModelView, SeamLines};
 use super::tools::{Pointer, Tool};
-use crate::cloth::Cloth;
 use crate::cover::CoverKind;
+use crate::mesh::TriMesh;
 use crate::mesh::parry_bridge::Surface;
 use crate::sim::cloth::{ClothStats, CoverMesh, HullCollider};
 use crate::sim::pull::{
@@ -234,27 +234,25 @@ pub fn hold_by_hand(
     };
     let offset = pose.single().map_or(Vec3::ZERO, |p| p.0);
     let cloth = &cover.cloth;
-    let shown = Cloth {
-        positions: cloth.positions.iter().map(|&p| p + offset).collect(),
-        ..cloth.clone()
+    let shown: Vec<Vec3> = cloth.positions.iter().map(|&p| p + offset).collect();
+    let mesh = TriMesh {
+        positions: shown.clone(),
+        faces: cloth.faces.clone(),
     };
-    let Some(hit) = Surface::new(&shown.mesh())
+    let Some(hit) = Surface::new(&mesh)
         .ok()
         .and_then(|s| s.ray_hit(origin, direction, f32::MAX))
         .map(|t| origin + direction * t)
     else {
         return;
     };
-    let origin_of = pull.map(|p| &p.0.origin).or(test.map(|t| &t.0.origin));
+    let origin_of = cut_origin(pull, test);
     let cover_vertex = |v: usize| origin_of.map_or(v as u32, |o| o[v]);
     let used = cloth.vertices_in_use(); // a patch the cut set loose leaves its vertices behind
-    let Some(nearest) = (0..shown.positions.len())
-        .filter(|&v| used[v])
-        .min_by(|&a, &b| {
-            let d = |v: usize| shown.positions[v].distance(hit);
-            d(a).total_cmp(&d(b))
-        })
-    else {
+    let Some(nearest) = (0..shown.len()).filter(|&v| used[v]).min_by(|&a, &b| {
+        let d = |v: usize| shown[v].distance(hit);
+        d(a).total_cmp(&d(b))
+    }) else {
         return;
     };
     let reach = 1.5 * cloth.mean_rest_edge();
@@ -271,14 +269,22 @@ pub fn hold_by_hand(
     }
 }
 
-/// Where `vertex` of the cover is shown: the first cloth vertex cut from it (`origin`, where
-/// the cloth was cut).
-fn shown_vertex(shown: &Cloth, origin: Option<&Vec<u32>>, vertex: u32) -> Option<Vec3> {
+/// Where `vertex` of the cover is among the cloth's `positions`: at the first cloth vertex
+/// cut from it (`origin`, where the cloth was cut).
+fn shown_vertex(positions: &[Vec3], origin: Option<&Vec<u32>>, vertex: u32) -> Option<Vec3> {
     let v = match origin {
         Some(origin) => origin.iter().position(|&o| o == vertex)?,
         None => vertex as usize,
     };
-    shown.positions.get(v).copied()
+    positions.get(v).copied()
+}
+
+/// Per vertex of the cut cloth, the cover vertex it was, where a pull or a test cut it.
+fn cut_origin<'a>(
+    pull: Option<&'a PullingOut>,
+    test: Option<&'a Uncovering>,
+) -> Option<&'a Vec<u32>> {
+    pull.map(|p| &p.0.origin).or(test.map(|t| &t.0.origin))
 }
 
 /// The holds as markers on the cover, and the line from the object to the hand's target where
@@ -296,11 +302,11 @@ pub fn draw_hands(
         return;
     };
     let offset = pose.map_or(Vec3::ZERO, |p| p.0);
-    let origin = pull.map(|p| &p.0.origin).or(test.map(|t| &t.0.origin));
+    let origin = cut_origin(pull, test);
     let blue = Color::srgb(0.25, 0.55, 1.0);
     let radius = cover.cloth.mean_rest_edge();
     for hold in &holds {
-        let at = shown_vertex(&cover.cloth, origin, hold.vertex).map(|p| p + offset);
+        let at = shown_vertex(&cover.cloth.positions, origin, hold.vertex).map(|p| p + offset);
         if let Some(at) = at {
             gizmos.sphere(Isometry3d::from_translation(at), radius, blue);
         }

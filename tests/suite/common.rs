@@ -177,3 +177,33 @@ pub fn over_the_middle_of_the_top(points: &[Vec3]) -> usize {
         .max_by(|&a, &b| score(a).total_cmp(&score(b)))
         .expect("points")
 }
+
+/// One tick of a cloth against the convex mesh `g` (`normals` its faces'), recomputed from the
+/// positions: no vertex that `used` marks lies inside G, and none whose way from `before` to
+/// `after` is at least `min_way` mm long went more than 1.5 mm deep through it on the way (a
+/// slide over a corner cuts it by well under that; a hop through an 8 mm slab goes 4 mm deep).
+/// `at` names the tick in a failure.
+pub fn assert_kept_out(
+    g: &TriMesh,
+    normals: &[Vec3],
+    (before, after): (&[Vec3], &[Vec3]),
+    used: &[bool],
+    min_way: f32,
+    at: &str,
+) {
+    for (v, (&p, &q)) in after.iter().zip(before).enumerate() {
+        if !used[v] {
+            continue;
+        }
+        let inside = depth_inside(g, normals, p);
+        assert!(inside < 1e-2, "{at}: vertex {v} {inside:.3} mm inside G");
+        if p.distance(q) < min_way {
+            continue;
+        }
+        let deepest = deepest_on_way(g, normals, q, p);
+        assert!(
+            deepest < 1.5,
+            "{at}: vertex {v} went {deepest:.2} mm deep through G from {q} to {p}"
+        );
+    }
+}

@@ -2,7 +2,7 @@
 //! settings `coverwright pull` uses. Whether the cloth enters G is recomputed from the
 //! positions, tick by tick, independently of the pull's own collision.
 
-use crate::common::{deepest_on_way, depth_inside, over_the_middle_of_the_top};
+use crate::common::{assert_kept_out, over_the_middle_of_the_top};
 use crate::openings::{Sewn, sewn};
 use crate::shapes::box_points;
 use bevy::prelude::*;
@@ -243,25 +243,10 @@ fn no_cloth_vertex_enters_the_object_during_a_pull() {
             let mut before = pulling.cloth.positions.clone();
             let used = pulling.cloth.vertices_in_use();
             pulling.run(target, |pull, cloth| {
-                for (v, (&p, &q)) in cloth.positions.iter().zip(&before).enumerate() {
-                    if !used[v] {
-                        continue;
-                    }
-                    let inside = depth_inside(g, &normals, p);
-                    assert!(
-                        inside < 1e-2,
-                        "{name} through {what}, tick {}: vertex {v} {inside:.3} mm inside G",
-                        pull.ticks
-                    );
-                    // Its way since the last tick, in the object's frame, passes no deeper
-                    // than a slide over a corner cuts it (a hop through the slab goes 4 mm).
-                    let deepest = deepest_on_way(g, &normals, q, p);
-                    assert!(
-                        deepest < 1.5,
-                        "{name} through {what}, tick {}: vertex {v} went {deepest:.2} mm deep through G",
-                        pull.ticks
-                    );
-                }
+                // Each way since the last tick is in the object's frame.
+                let at = format!("{name} through {what}, tick {}", pull.ticks);
+                let ways = (&before[..], &cloth.positions[..]);
+                assert_kept_out(g, &normals, ways, &used, 0.0, &at);
                 before.clone_from(&cloth.positions);
             });
         }

@@ -534,24 +534,11 @@ fn no_cloth_vertex_crosses_a_thin_object_during_a_test() {
             let verdict = test
                 .step(&mut cloth, &hull, &mut contact, &params, &relax)
                 .unwrap();
-            for (v, (&p, &q)) in cloth.positions.iter().zip(&before).enumerate() {
-                let inside = depth_inside(g, &normals, p);
-                assert!(
-                    inside < 1e-2,
-                    "{what}, tick {}: vertex {v} {inside:.3} mm inside G",
-                    test.ticks
-                );
-                // Both ends outside: the way can reach no deeper than half its length.
-                if p.distance(q) < 2.9 {
-                    continue;
-                }
-                let deepest = deepest_on_way(g, &normals, q, p);
-                assert!(
-                    deepest < 1.5,
-                    "{what}, tick {}: vertex {v} went {deepest:.2} mm deep through G from {q} to {p}",
-                    test.ticks
-                );
-            }
+            // Both ends outside: a way shorter than 2.9 mm can reach no deeper than half it.
+            let all = vec![true; cloth.positions.len()];
+            let at = format!("{what}, tick {}", test.ticks);
+            let ways = (&before[..], &cloth.positions[..]);
+            assert_kept_out(g, &normals, ways, &all, 2.9, &at);
             before.clone_from(&cloth.positions);
             if verdict.is_some() {
                 break;
