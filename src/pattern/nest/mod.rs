@@ -34,13 +34,20 @@ use std::time::{Duration, Instant};
 /// Positions sampled across the sheet for each piece, before the best is refined.
 const ACROSS: usize = 100;
 
+/// A piece dropping onto the others is raised in steps of its height divided by this, until
+/// it fits: a slot shallower than a step may be missed, and far fewer queries are made.
+const DROP_STEPS: f64 = 8.0;
+
+/// Halvings of the last step that find where a dropped piece first fits.
+const HALVINGS: usize = 9;
+
 /// Orders tried in a row without a shorter sheet before the first layout is taken.
 const STALL_ORDERS: usize = 15;
 
 /// Collision queries each search may make: its budget of work, which ends it at the same
-/// point whatever the machine's speed (about 0.9 s for the demo's six pieces on this
-/// project's 2-core machine, a release build), so the time limit binds only on a machine or a
-/// moment at least twice as slow.
+/// point whatever the machine's speed (about 1.2 s for the demo's six pieces on this
+/// project's 2-core machine, a release build, up to 1.8 s for larger patterns), so the time
+/// limit binds only on a slower machine or a busier moment.
 const QUERIES: u64 = 400_000;
 
 /// What the second search's seed adds to the first's.
@@ -462,7 +469,8 @@ fn lowest(
 }
 
 /// How low the item goes at `from.x` (its lower corner's height), searching up from
-/// `from.y` (a gap in from the sheet's start) in steps of a fiftieth of its height (at least 0.5 mm) and then halving back down;
+/// `from.y` (a gap in from the sheet's start) in steps of [`DROP_STEPS`]ths of its height (at
+/// least 0.5 mm), then [`HALVINGS`] halvings back down;
 /// `None` if it only fits with its corner at `above` or higher.
 fn drop(
     layout: &Layout,
@@ -474,7 +482,7 @@ fn drop(
     above: f64,
 ) -> Option<f64> {
     let (x, gap) = (from.x, from.y);
-    let step = (size.y / 50.0).max(0.5);
+    let step = (size.y / DROP_STEPS).max(0.5);
     let collides = |shape: &mut SPolygon, y: f64| {
         shape.transform_from(
             item.shape_cd(),
@@ -498,7 +506,7 @@ fn drop(
     }
     // The last step collided and this one does not: the lowest place is between.
     let (mut low, mut high) = (y - step, y);
-    for _ in 0..6 {
+    for _ in 0..HALVINGS {
         let mid = 0.5 * (low + high);
         if collides(shape, mid) {
             low = mid;

@@ -1,11 +1,15 @@
 //! Shrinking a feasible layout by separation, after Gardeyn and Wauters's overlap
-//! minimisation (the idea behind sparrow, jagua-rs's own optimiser), much simplified: ask for
-//! a sheet a little shorter, push the pieces that reach past it down into it, and move the
-//! pieces that then collide, one at a time, to the place where they overlap the others
-//! least; overlaps measured by the pieces' inscribed poles (jagua-rs's fail-fast surrogates)
-//! and weighted up pair by pair while they persist, so pieces that keep colliding make room
-//! for each other. A layout with no collision left (checked by the engine, exactly) is kept;
-//! else the step halves.
+//! minimisation ("An open-source heuristic to reboot 2D nesting research", the method behind
+//! sparrow, jagua-rs's own optimiser), scaled down to a budget of seconds: ask for a sheet a
+//! little shorter (the pieces above a random line across it slid down by the difference),
+//! then move the colliding pieces, one at a time, to where their weighted overlap with the
+//! others is least, until nothing collides. Overlaps are estimated from the pieces'
+//! inscribed poles (jagua-rs's fail-fast surrogates) with a tail that still ranks near misses,
+//! and each colliding pair's weight grows while it lasts (a guided local search), so pieces
+//! that keep colliding make room for each other. Collisions themselves are the engine's,
+//! exact, so a separated layout is feasible. A separation that stops improving gets a few
+//! strikes from its best layout; when it fails, the last feasible layout comes back and the
+//! step halves.
 
 use super::{Candidate, HAIR, Limits, Packing, Search, Spot, translation};
 use glam::DVec2;
@@ -22,23 +26,53 @@ use rand_chacha::ChaCha8Rng;
 /// length.
 const STEP: (f64, f64) = (0.01, 0.001);
 
-/// Failures in a row at the smallest step before the search stops.
+/// Failed separations in a row at the smallest step before the search stops.
 const STALL: usize = 20;
 
-/// Rounds of moves a separation gets before it gives up.
-const ROUNDS: usize = 80;
+/// Failed separations at one length before the step halves.
+const ATTEMPTS: usize = 6;
 
-/// Places sampled anywhere, and near the piece, for each move.
-const SAMPLES: (usize, usize) = (30, 12);
+/// How the pool's layouts are picked: the deviation of a half normal over the pool.
+const POOL_SPREAD: f64 = 0.25;
 
-/// How much a pair's weight grows each round it still collides.
-const WEIGHT_GROWTH: f64 = 1.3;
+/// The large pieces a disruption swaps: those making this share of the area, largest first.
+const LARGE_SHARE: f64 = 0.75;
 
-/// The overlap charged to a colliding pair whose poles do not overlap (mm): a shallow
-/// collision near the outlines.
-const SHALLOW: f64 = 0.5;
+/// Rounds of moves without a clearly smaller overlap before a separation takes a strike.
+const PATIENCE: usize = 12;
 
-/// Shrinks the sheet of `packing` while separations succeed and time is left.
+/// Strikes (attempts from the best layout that bring no clear gain) before a separation fails.
+const STRIKES: usize = 3;
+
+/// What counts as a clear gain: the overlap down to this share of the best so far.
+const CLEAR_GAIN: f64 = 0.98;
+
+/// Places sampled anywhere in the sheet, and near the piece, in each of its turns, for each
+/// move.
+const SAMPLES: (usize, usize) = (40, 20);
+
+/// The best samples refined by coordinate descent.
+const DESCENTS: usize = 3;
+
+/// How a colliding pair's weight grows each round: from the first, for the pair that overlaps
+/// least, to the second, for the one that overlaps most.
+const WEIGHT_GROWTH: (f64, f64) = (1.2, 2.0);
+
+/// How a pair's weight decays back toward 1 each round it does not collide.
+const WEIGHT_DECAY: f64 = 0.95;
+
+/// Poles of each shape that measure an overlap: the largest (jagua-rs makes them largest
+/// first).
+const POLES: usize = 16;
+
+/// The near-miss scale of the overlap estimate, as a share of the larger shape's diameter.
+const NEAR_MISS: f64 = 0.01;
+
+/// Shrinks the sheet of `packing` while separations succeed and the search may go on. A
+/// separation that fails leaves its least overlapping layout in a pool; the next starts from
+/// one of the pool's (the better, the likelier) with two large pieces swapped. After
+/// [`ATTEMPTS`] failures at one length the last feasible layout comes back and the step
+/// halves.
 pub(super) fn shrink(
     packing: &mut Packing,
     candidates: &[Candidate],
@@ -47,95 +81,139 @@ pub(super) fn shrink(
     search: &mut Search,
 ) {
     let n = candidates.len();
+    if n < 2 {
+        return;
+    }
     let mut step = STEP.0;
     let mut failures = 0;
-    while n > 1 && failures < STALL && search.go_on(packing.length()) {
-        let target = packing.length() * (1.0 - step);
-        let saved = packing.clone();
-        for k in 0..n {
-            if packing.placed[k].2 > target {
-                let mut spot = packing.placed[k].1;
-                let size = candidates[k].turns[spot.turn].2;
-                spot.at.y = (target - size.y).max(limits.gap + HAIR);
-                packing.move_to(k, spot, candidates);
+    let mut probe = Probe::new(packing, candidates);
+    let mut feasible = packing.clone();
+    let mut pool: Vec<(f64, Packing)> = Vec::new();
+    probe.target = feasible.length() * (1.0 - step);
+    squeeze(packing, candidates, limits, probe.target, rng);
+    while failures < STALL && search.go_on(feasible.length()) {
+        if probe.separate(packing, candidates, limits, rng, search) {
+            feasible = packing.clone();
+            pool.clear();
+        } else {
+            let at = pool.partition_point(|p| p.0 <= probe.total());
+            pool.insert(at, (probe.total(), packing.clone()));
+            if pool.len() < ATTEMPTS {
+                *packing = pool[pick(rng, pool.len())].1.clone();
+                disrupt(packing, candidates, limits, probe.target, rng);
+                continue;
+            }
+            pool.clear();
+            *packing = feasible.clone();
+            if step > STEP.1 {
+                step = (0.5 * step).max(STEP.1);
+            } else {
+                failures += 1;
             }
         }
-        if separate(packing, candidates, limits, target, rng, search) {
-            continue;
-        }
-        *packing = saved;
-        if step > STEP.1 {
-            step = (0.5 * step).max(STEP.1);
-        } else {
-            failures += 1;
-        }
+        probe.target = feasible.length() * (1.0 - step);
+        squeeze(packing, candidates, limits, probe.target, rng);
     }
+    *packing = feasible;
 }
 
-/// Moves colliding pieces until none collides (true) or [`ROUNDS`] rounds have passed.
-fn separate(
+/// An index into a pool of `len` sorted best first: the better, the likelier (a half normal
+/// of deviation [`POOL_SPREAD`] over the pool).
+fn pick(rng: &mut ChaCha8Rng, len: usize) -> usize {
+    // Box and Muller's normal sample.
+    let (u, v): (f64, f64) = (rng.random_range(f64::EPSILON..1.0), rng.random());
+    let normal = (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos();
+    ((normal.abs() * POOL_SPREAD).min(0.999) * len as f64) as usize
+}
+
+/// Swaps the places of two large pieces (among those that make three quarters of the area,
+/// and of other sizes where there are such), each keeping its turn, to leave the basin a
+/// failed separation ended in.
+fn disrupt(
     packing: &mut Packing,
     candidates: &[Candidate],
     limits: &Limits,
     target: f64,
     rng: &mut ChaCha8Rng,
-    search: &mut Search,
-) -> bool {
-    let n = candidates.len();
-    let mut probe = Probe {
-        weights: vec![1.0f64; n * n],
-        collector: BasicHazardCollector::new(),
-        shapes: candidates
-            .iter()
-            .map(|c| {
-                c.turns
-                    .iter()
-                    .map(|t| t.3.shape_cd().as_ref().clone())
-                    .collect()
-            })
-            .collect(),
-        target,
+) {
+    let mut by_area: Vec<usize> = (0..candidates.len()).collect();
+    by_area.sort_by(|&a, &b| candidates[b].area.total_cmp(&candidates[a].area));
+    let total: f64 = candidates.iter().map(|c| c.area).sum();
+    let mut sum = 0.0;
+    let large = by_area
+        .iter()
+        .position(|&k| {
+            sum += candidates[k].area;
+            sum >= LARGE_SHARE * total
+        })
+        .map_or(by_area.len(), |i| i + 1)
+        .max(2);
+    let first = by_area[rng.random_range(0..large)];
+    let others: Vec<usize> = by_area[..large]
+        .iter()
+        .copied()
+        .filter(|&k| (candidates[k].area - candidates[first].area).abs() > 0.01 * candidates[first].area)
+        .collect();
+    let second = if others.is_empty() {
+        let k = rng.random_range(0..candidates.len() - 1);
+        if k >= first { k + 1 } else { k }
+    } else {
+        others[rng.random_range(0..others.len())]
     };
-    for _ in 0..ROUNDS {
-        let mut colliding: Vec<usize> = (0..n)
-            .filter(|&k| {
-                !probe
-                    .hits(packing, candidates, limits, k, packing.placed[k].1)
-                    .is_empty()
-            })
-            .collect();
-        if colliding.is_empty() {
-            return true;
-        }
-        if !search.go_on(packing.length()) {
-            return false;
-        }
-        colliding.shuffle(rng);
-        for &k in &colliding {
-            let spot = probe.least_overlap(packing, candidates, limits, k, rng);
-            packing.move_to(k, spot, candidates);
-        }
-        for k in 0..n {
-            for l in probe
-                .hits(packing, candidates, limits, k, packing.placed[k].1)
-                .into_iter()
-                .flatten()
-            {
-                probe.weights[k * n + l] *= WEIGHT_GROWTH;
-                probe.weights[l * n + k] *= WEIGHT_GROWTH;
-            }
-        }
+    let centre = |k: usize| {
+        let spot = packing.placed[k].1;
+        spot.at + 0.5 * candidates[k].turns[spot.turn].2
+    };
+    let (a, b) = (centre(first), centre(second));
+    for (k, to) in [(first, b), (second, a)] {
+        let turn = packing.placed[k].1.turn;
+        let size = candidates[k].turns[turn].2;
+        let (low, high) = room(limits, size, target);
+        let at = (to - 0.5 * size).clamp(low, high.max(low));
+        packing.move_to(k, Spot { turn, at }, candidates);
     }
-    false
 }
 
-/// What a separation keeps between moves: each pair's weight, and buffers for the queries.
+/// Shortens the sheet to `target`: the pieces whose middle lies above a random line across it
+/// slide down by the difference, and any piece still reaching past the end comes down into it.
+fn squeeze(
+    packing: &mut Packing,
+    candidates: &[Candidate],
+    limits: &Limits,
+    target: f64,
+    rng: &mut ChaCha8Rng,
+) {
+    let length = packing.length();
+    let cut = rng.random_range(0.0..=length);
+    for k in 0..candidates.len() {
+        let mut spot = packing.placed[k].1;
+        let size = candidates[k].turns[spot.turn].2;
+        if spot.at.y + 0.5 * size.y > cut {
+            spot.at.y -= length - target;
+        }
+        let (low, high) = room(limits, size, target);
+        spot.at = spot.at.clamp(low, high.max(low));
+        if spot.at != packing.placed[k].1.at {
+            packing.move_to(k, spot, candidates);
+        }
+    }
+}
+
+/// What a separation keeps: each pair's overlap and weight, and buffers for the queries.
 struct Probe {
-    /// Weight of the overlap of candidates k and l, at `k * n + l`.
+    /// Candidates.
+    n: usize,
+    /// Overlap of candidates k and l at `k * n + l` (both ways); at `k * n + k`, the
+    /// overlap of candidate k with the pinned pieces and the sheet's edge.
+    overlap: Vec<f64>,
+    /// The weights of the same pairs, kept across separations (they decay while a pair is
+    /// apart).
     weights: Vec<f64>,
     collector: BasicHazardCollector,
     /// Each candidate's shape in each turn, moved about for queries.
     shapes: Vec<Vec<SPolygon>>,
+    /// Each candidate's poles in each turn, unmoved.
+    poles: Vec<Vec<Poles>>,
     /// The shortened sheet's length.
     target: f64,
 }
@@ -150,16 +228,177 @@ impl HazardFilter<BasicHazardEntity> for Except {
 }
 
 impl Probe {
-    /// What candidate `k` would collide with at `spot` (itself ignored): each other
-    /// candidate's index, or `None` for a pinned piece or the sheet's edge.
-    fn hits(
+    /// A probe for the candidates of `packing`, every weight 1.
+    fn new(packing: &Packing, candidates: &[Candidate]) -> Probe {
+        let n = candidates.len();
+        Probe {
+            n,
+            overlap: vec![0.0; n * n],
+            weights: vec![1.0; n * n],
+            collector: BasicHazardCollector::new(),
+            shapes: candidates
+                .iter()
+                .map(|c| {
+                    c.turns
+                        .iter()
+                        .map(|t| t.3.shape_cd().as_ref().clone())
+                        .collect()
+                })
+                .collect(),
+            poles: candidates
+                .iter()
+                .map(|c| {
+                    c.turns
+                        .iter()
+                        .map(|t| Poles::of(t.3.shape_cd(), DVec2::ZERO))
+                        .collect()
+                })
+                .collect(),
+            target: packing.length(),
+        }
+    }
+
+    /// Moves colliding pieces until none collides (true), or the strikes run out or the
+    /// search may not go on (false, `packing` left at the least overlap found).
+    fn separate(
+        &mut self,
+        packing: &mut Packing,
+        candidates: &[Candidate],
+        limits: &Limits,
+        rng: &mut ChaCha8Rng,
+        search: &mut Search,
+    ) -> bool {
+        for k in 0..self.n {
+            self.measure(packing, candidates, limits, k);
+        }
+        let mut best = (self.total(), packing.clone(), self.overlap.clone());
+        let mut strikes = 0;
+        while strikes < STRIKES {
+            let start = best.0;
+            let mut idle = 0;
+            while idle < PATIENCE {
+                if best.0 == 0.0 {
+                    *packing = best.1;
+                    return true;
+                }
+                if !search.go_on(packing.length()) {
+                    *packing = best.1;
+                    return false;
+                }
+                self.round(packing, candidates, limits, rng);
+                let now = self.total();
+                if now < best.0 {
+                    if now < CLEAR_GAIN * best.0 {
+                        idle = 0;
+                    } else {
+                        idle += 1;
+                    }
+                    best = (now, packing.clone(), self.overlap.clone());
+                } else {
+                    idle += 1;
+                }
+                self.reweigh();
+            }
+            if best.0 == 0.0 {
+                *packing = best.1;
+                return true;
+            }
+            strikes = if best.0 < CLEAR_GAIN * start {
+                0
+            } else {
+                strikes + 1
+            };
+            *packing = best.1.clone();
+            self.overlap.clone_from(&best.2);
+        }
+        *packing = best.1;
+        false
+    }
+
+    /// One round: every colliding candidate, in a random order, moved to where its weighted
+    /// overlap is least (if that is less than where it is).
+    fn round(
+        &mut self,
+        packing: &mut Packing,
+        candidates: &[Candidate],
+        limits: &Limits,
+        rng: &mut ChaCha8Rng,
+    ) {
+        let mut colliding: Vec<usize> = (0..self.n).filter(|&k| self.of(k) > 0.0).collect();
+        colliding.shuffle(rng);
+        for k in colliding {
+            if self.of(k) == 0.0 {
+                continue;
+            }
+            if let Some(spot) = self.least_overlap(packing, candidates, limits, k, rng) {
+                packing.move_to(k, spot, candidates);
+                self.measure(packing, candidates, limits, k);
+            }
+        }
+    }
+
+    /// The overlap of candidate `k` with everything.
+    fn of(&self, k: usize) -> f64 {
+        self.overlap[k * self.n..(k + 1) * self.n].iter().sum()
+    }
+
+    /// The overlap of the whole layout.
+    fn total(&self) -> f64 {
+        (0..self.n)
+            .map(|k| {
+                self.overlap[k * self.n + k]
+                    + self.overlap[k * self.n + k + 1..(k + 1) * self.n]
+                        .iter()
+                        .sum::<f64>()
+            })
+            .sum()
+    }
+
+    /// Weighs up the pairs that collide (the more, the more they overlap) and lets the
+    /// others decay toward 1.
+    fn reweigh(&mut self) {
+        let most = self.overlap.iter().copied().fold(0.0, f64::max);
+        for (w, &o) in self.weights.iter_mut().zip(&self.overlap) {
+            let factor = if o > 0.0 {
+                WEIGHT_GROWTH.0 + (WEIGHT_GROWTH.1 - WEIGHT_GROWTH.0) * o / most
+            } else {
+                WEIGHT_DECAY
+            };
+            *w = (*w * factor).max(1.0);
+        }
+    }
+
+    /// Records the overlaps of candidate `k` where it is placed.
+    fn measure(&mut self, packing: &Packing, candidates: &[Candidate], limits: &Limits, k: usize) {
+        let n = self.n;
+        for l in 0..n {
+            self.overlap[k * n + l] = 0.0;
+            self.overlap[l * n + k] = 0.0;
+        }
+        let spot = packing.placed[k].1;
+        let mut overlaps = std::mem::take(&mut self.overlap);
+        self.each_overlap(packing, candidates, limits, k, spot, |l, overlap| {
+            overlaps[k * n + l] += overlap;
+            if l != k {
+                overlaps[l * n + k] += overlap;
+            }
+            true
+        });
+        self.overlap = overlaps;
+    }
+
+    /// Tells `visit` what candidate `k` would collide with at `spot` (itself ignored), and
+    /// by how much: each other candidate by its index, a pinned piece or the sheet's edge as
+    /// `k`; stops where `visit` returns false.
+    fn each_overlap(
         &mut self,
         packing: &Packing,
         candidates: &[Candidate],
         limits: &Limits,
         k: usize,
         spot: Spot,
-    ) -> Vec<Option<usize>> {
+        mut visit: impl FnMut(usize, f64) -> bool,
+    ) {
         let item = &candidates[k].turns[spot.turn].3;
         let shape = &mut self.shapes[k][spot.turn];
         shape.transform_from(item.shape_cd(), &translation(spot.at).compose());
@@ -170,53 +409,55 @@ impl Probe {
             &Except(packing.placed[k].0),
             &mut self.collector,
         );
-        self.collector
-            .iter()
-            .map(|(_, entity)| match entity {
+        let mine = &self.poles[k][spot.turn];
+        for (_, entity) in self.collector.iter() {
+            let (l, overlap) = match entity {
                 BasicHazardEntity::PlacedItem { pk, .. } => {
-                    packing.placed.iter().position(|p| p.0 == *pk)
+                    match packing.placed.iter().position(|p| p.0 == *pk) {
+                        Some(l) => {
+                            let theirs = packing.placed[l].1;
+                            let other = &self.poles[l][theirs.turn];
+                            (l, overlap(mine, spot.at, other, theirs.at))
+                        }
+                        None => {
+                            let other = Poles::of(packing.layout.placed_items()[*pk].shape(), DVec2::ZERO);
+                            (k, overlap(mine, spot.at, &other, DVec2::ZERO))
+                        }
+                    }
                 }
-                _ => None,
-            })
-            .collect()
+                _ => (k, overlap(mine, spot.at, mine, spot.at)),
+            };
+            if !visit(l, overlap) {
+                return;
+            }
+        }
     }
 
-    /// The weighted overlap of candidate `k` at `spot`, clamped into the shortened sheet, and
-    /// the spot.
-    fn overlap_at(
+    /// The weighted overlap of candidate `k` at `spot`, or some value past `bound` once it
+    /// passes it.
+    fn weighted(
         &mut self,
         packing: &Packing,
         candidates: &[Candidate],
         limits: &Limits,
         k: usize,
         spot: Spot,
-    ) -> (f64, Spot) {
-        let n = candidates.len();
-        let (_, _, size, item) = &candidates[k].turns[spot.turn];
-        let (low, high) = room(limits, *size, self.target);
-        let spot = Spot {
-            turn: spot.turn,
-            at: spot.at.clamp(low, high.max(low)),
-        };
-        let cost = self
-            .hits(packing, candidates, limits, k, spot)
-            .into_iter()
-            .map(|l| match l {
-                Some(l) => {
-                    let other = &packing.placed[l].1;
-                    let theirs = &candidates[l].turns[other.turn].3;
-                    let depth = pole_overlap(item.shape_cd(), spot.at, theirs.shape_cd(), other.at);
-                    self.weights[k * n + l] * (depth + SHALLOW)
-                }
-                None => 4.0 * SHALLOW,
-            })
-            .sum();
-        (cost, spot)
+        bound: f64,
+    ) -> f64 {
+        let row = k * self.n;
+        let weights = std::mem::take(&mut self.weights);
+        let mut sum = 0.0;
+        self.each_overlap(packing, candidates, limits, k, spot, |l, overlap| {
+            sum += weights[row + l] * overlap;
+            sum <= bound
+        });
+        self.weights = weights;
+        sum
     }
 
-    /// The place for candidate `k` where its weighted overlap with the rest is least, inside
-    /// the shortened sheet: the best of samples anywhere and near where it is, in each of
-    /// its turns, refined by steps that halve.
+    /// The place for candidate `k` inside the shortened sheet where its weighted overlap with
+    /// the rest is least, if less than where it is: the best few of samples anywhere and near
+    /// where it is, in each of its turns, each refined by coordinate descent.
     fn least_overlap(
         &mut self,
         packing: &Packing,
@@ -224,56 +465,88 @@ impl Probe {
         limits: &Limits,
         k: usize,
         rng: &mut ChaCha8Rng,
-    ) -> Spot {
+    ) -> Option<Spot> {
         let here = packing.placed[k].1;
-        let mut best = (f64::INFINITY, here);
-        let consider = |probe: &mut Probe, spot: Spot, best: &mut (f64, Spot)| {
-            let tried = probe.overlap_at(packing, candidates, limits, k, spot);
-            if tried.0 < best.0 {
-                *best = tried;
-            }
-        };
+        let now = self.weighted(packing, candidates, limits, k, here, f64::INFINITY);
+        let descents = DESCENTS;
+        // The best samples so far, best first.
+        let mut samples: Vec<(f64, Spot)> = Vec::with_capacity(descents + 1);
         for (turn, (_, _, size, _)) in candidates[k].turns.iter().enumerate() {
             let (low, high) = room(limits, *size, self.target);
             if high.x < low.x || high.y < low.y {
                 continue;
             }
-            if turn == here.turn {
-                consider(self, here, &mut best);
-            }
-            for _ in 0..SAMPLES.0 {
-                let at = DVec2::new(
-                    rng.random_range(low.x..=high.x),
-                    rng.random_range(low.y..=high.y),
-                );
-                consider(self, Spot { turn, at }, &mut best);
-            }
-            for _ in 0..SAMPLES.1 {
+            let near = |rng: &mut ChaCha8Rng| {
                 let jitter = DVec2::new(rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0));
-                let at = here.at + jitter * (0.2 * *size);
-                consider(self, Spot { turn, at }, &mut best);
+                (here.at + jitter * (0.25 * *size)).clamp(low, high)
+            };
+            for s in 0..SAMPLES.0 + SAMPLES.1 {
+                let at = if s < SAMPLES.0 {
+                    DVec2::new(
+                        rng.random_range(low.x..=high.x),
+                        rng.random_range(low.y..=high.y),
+                    )
+                } else {
+                    near(rng)
+                };
+                let spot = Spot { turn, at };
+                let bound = if samples.len() < descents {
+                    f64::INFINITY
+                } else {
+                    samples[descents - 1].0
+                };
+                let cost = self.weighted(packing, candidates, limits, k, spot, bound);
+                if cost < bound {
+                    let at = samples.partition_point(|s| s.0 <= cost);
+                    samples.insert(at, (cost, spot));
+                    samples.truncate(descents);
+                }
+            }
+        }
+        let mut best = (now, here);
+        for &(cost, spot) in &samples {
+            let refined = self.descend(packing, candidates, limits, k, (cost, spot));
+            if refined.0 < best.0 {
+                best = refined;
             }
             if best.0 == 0.0 {
                 break;
             }
         }
-        let size = candidates[k].turns[best.1.turn].2;
+        (best.0 < now).then_some(best.1)
+    }
+
+    /// Refines a place for candidate `k` by steps along the axes, halving when none helps.
+    fn descend(
+        &mut self,
+        packing: &Packing,
+        candidates: &[Candidate],
+        limits: &Limits,
+        k: usize,
+        start: (f64, Spot),
+    ) -> (f64, Spot) {
+        let size = candidates[k].turns[start.1.turn].2;
+        let (low, high) = room(limits, size, self.target);
+        let mut best = start;
         let mut step = 0.1 * size.max_element();
         while step > 0.05 && best.0 > 0.0 {
             let centre = best.1;
-            let before = best.0;
             for d in [DVec2::X, -DVec2::X, DVec2::Y, -DVec2::Y] {
+                let at = (centre.at + d * step).clamp(low, high.max(low));
                 let spot = Spot {
                     turn: centre.turn,
-                    at: centre.at + d * step,
+                    at,
                 };
-                consider(self, spot, &mut best);
+                let cost = self.weighted(packing, candidates, limits, k, spot, best.0);
+                if cost < best.0 {
+                    best = (cost, spot);
+                }
             }
-            if best.0 >= before {
+            if best.1.at == centre.at {
                 step *= 0.5;
             }
         }
-        best.1
+        best
     }
 }
 
@@ -284,24 +557,50 @@ fn room(limits: &Limits, size: DVec2, target: f64) -> (DVec2, DVec2) {
     (low, high)
 }
 
-/// Poles of each shape that measure an overlap: the largest (jagua-rs makes them largest
-/// first).
-const POLES: usize = 12;
+/// A shape's largest poles (jagua-rs makes them largest first), its diameter and the square
+/// root of its convex hull's area: what [`overlap`] reads.
+struct Poles {
+    poles: Vec<(DVec2, f64)>,
+    diameter: f64,
+    size: f64,
+}
 
-/// How deep two shapes (moved by `a` and `b`) overlap, by their largest poles: the summed
-/// depth of every pair of overlapping poles (mm).
-fn pole_overlap(first: &SPolygon, a: DVec2, second: &SPolygon, b: DVec2) -> f64 {
-    let offset = a - b;
-    let mut depth = 0.0;
-    for c in first.surrogate().poles.iter().take(POLES) {
-        let centre = DVec2::new(c.center.0 as f64, c.center.1 as f64) + offset;
-        for d in second.surrogate().poles.iter().take(POLES) {
-            let other = DVec2::new(d.center.0 as f64, d.center.1 as f64);
-            let gap = centre.distance(other) - (c.radius + d.radius) as f64;
-            if gap < 0.0 {
-                depth -= gap;
-            }
+impl Poles {
+    /// The poles of `shape`, moved by `at`.
+    fn of(shape: &SPolygon, at: DVec2) -> Poles {
+                Poles {
+            poles: shape
+                .surrogate()
+                .poles
+                .iter()
+                .take(POLES)
+                .map(|c| (DVec2::new(c.center.0 as f64, c.center.1 as f64) + at, c.radius as f64))
+                .collect(),
+            diameter: shape.diameter() as f64,
+            size: (shape.surrogate().convex_hull_area as f64).sqrt(),
         }
     }
-    depth
+}
+
+/// How much two shapes (moved by `a` and `b`) overlap, estimated from their largest poles:
+/// each pair of poles adds its depth of overlap times the smaller radius, and pairs that
+/// miss add a little that fades with the distance between them, so that the estimate ranks
+/// near misses too; scaled by the shapes' sizes, so a collision of large pieces weighs more.
+fn overlap(first: &Poles, a: DVec2, second: &Poles, b: DVec2) -> f64 {
+    let near = NEAR_MISS * first.diameter.max(second.diameter);
+    let offset = a - b;
+    let mut sum = 0.0;
+    for &(c, r) in &first.poles {
+        let centre = c + offset;
+        for &(d, s) in &second.poles {
+            let depth = r + s - centre.distance(d);
+            let depth = if depth >= near {
+                depth
+            } else {
+                near * near / (2.0 * near - depth)
+            };
+            sum += depth * r.min(s);
+        }
+    }
+    (std::f64::consts::PI * sum + near * near).sqrt() * (first.size * second.size).sqrt()
 }
