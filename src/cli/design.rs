@@ -34,6 +34,8 @@ pub(super) struct Choices {
     pub(super) pattern: PatternOptions,
     /// The sheet width was asked for: a piece wider than it is an error, not a wider sheet.
     pub(super) sheet_fixed: bool,
+    /// Cut the mirror pairs on folded fabric (`--fold-pairs on`).
+    pub(super) fold_pairs: bool,
 }
 
 /// Designs a cover for the model at `path` as `choices` say and writes every file of it to
@@ -46,6 +48,12 @@ pub(super) fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &P
         flatten: flatten_options,
         ..
     } = choices;
+    if choices.fold_pairs && symmetry.is_none() {
+        anyhow::bail!(
+            "{}: --fold-pairs needs a symmetric design: add --symmetric or --mirror",
+            path.display()
+        );
+    }
     let started = Instant::now();
     let model = io::load(path, opts)?;
     let load_ms = started.elapsed().as_secs_f64() * 1000.0;
@@ -112,6 +120,7 @@ pub(super) fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &P
     geometry.timings.flatten = started.elapsed().as_secs_f64() * 1000.0;
     warn_too_curved(path, &patterns, choices.split_curved);
     let mut pattern_options = choices.pattern.clone();
+    pattern_options.fold_pairs = mirror.filter(|_| choices.fold_pairs);
     let asked = pattern_options.sheet_width_mm;
     let make = |options: &PatternOptions| {
         pattern::build(

@@ -44,6 +44,8 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
         options.smoothing = passes;
     }
     asked.layout.apply(&mut options);
+    let mirror = rebuilt.design.segmentation.as_ref().and_then(|s| s.mirror);
+    asked.layout.fold(&mut options, mirror, &rebuilt.design_path)?;
     options.title = rebuilt.design.title();
     let opening = rebuilt.opening(&rebuilt.design.opening)?;
     let patterns = rebuilt.patterns()?;
@@ -88,10 +90,17 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
         Some(n) if n.timed_out => ", nested (the time limit cut the search short)",
         Some(_) => ", nested",
     };
+    let sheet = match options.fold_pairs {
+        Some(_) => format!(
+            "{:.0} mm wide fabric folded to {:.0} mm",
+            2.0 * pattern.sheet_mm.x,
+            pattern.sheet_mm.x
+        ),
+        None => format!("a {:.0} mm wide sheet", pattern.sheet_mm.x),
+    };
     println!(
-        "{} pieces on a {:.0} mm wide sheet, {:.0} mm long (buy {}; {:.0}% used{nested}), {} of {} seams to ease{pages} -> {}",
+        "{} pieces on {sheet}, {:.0} mm long (buy {}; {:.0}% used{nested}), {} of {} seams to ease{pages} -> {}",
         pattern.pieces.len(),
-        pattern.sheet_mm.x,
         pattern.sheet_mm.y,
         pattern::to_buy(pattern.sheet_mm.y),
         100.0 * pattern.utilisation,

@@ -337,6 +337,20 @@ pub struct LayoutArgs {
     /// The nesting's seed: the same seed gives the same layout. Default 1.
     #[arg(long)]
     nest_seed: Option<u64>,
+    /// `on`: cut each mirror pair of a symmetric design (`--symmetric` or `--mirror`) from
+    /// one piece marked "CUT 2 MIRRORED" on fabric folded in half lengthwise, the layout half
+    /// the fabric's width. Default off (for `export`, the design's).
+    #[arg(long, value_enum)]
+    fold_pairs: Option<Switch>,
+}
+
+/// On or off.
+#[derive(Clone, Copy, Debug, PartialEq, clap::ValueEnum)]
+pub enum Switch {
+    /// On.
+    On,
+    /// Off.
+    Off,
 }
 
 impl LayoutArgs {
@@ -351,6 +365,30 @@ impl LayoutArgs {
         if let Some(seed) = self.nest_seed {
             options.nest_seed = seed;
         }
+    }
+
+    /// Folds the mirror pairs of `options` across `mirror` (the design's plane) as asked (on,
+    /// off, or as `options` had it); an error naming `design` when they are to fold and the
+    /// design has no mirror plane.
+    fn fold(
+        &self,
+        options: &mut PatternOptions,
+        mirror: Option<coverwright::segment::symmetry::Mirror>,
+        design: &Path,
+    ) -> Result<()> {
+        let wanted = match self.fold_pairs {
+            Some(switch) => switch == Switch::On,
+            None => options.fold_pairs.is_some(),
+        };
+        options.fold_pairs = match (wanted, mirror) {
+            (false, _) => None,
+            (true, Some(mirror)) => Some(mirror),
+            (true, None) => anyhow::bail!(
+                "{}: --fold-pairs needs a symmetric design: design it with --symmetric or --mirror",
+                design.display()
+            ),
+        };
+        Ok(())
     }
 }
 
@@ -480,6 +518,7 @@ pub fn run(args: Args) -> Result<()> {
                 split_curved,
                 pattern,
                 sheet_fixed: sheet_width.is_some(),
+                fold_pairs: layout.fold_pairs == Some(Switch::On),
             };
             design(&model, &load.options(), &choices, &out)
         }

@@ -9,6 +9,7 @@
 
 pub mod dxf;
 pub mod edit;
+mod fold;
 pub mod font;
 pub mod grain;
 pub mod layout;
@@ -21,7 +22,9 @@ pub mod tested;
 
 use crate::flatten::{Patterns, extract_patch};
 use crate::mesh::{TriMesh, sorted_edge};
+use crate::segment::symmetry::{self, Mirror};
 use crate::segment::{PatchId, Seam, SeamId};
+use fold::{Cut, fold};
 use edit::OutlineEdit;
 use geo::{Buffer, Contains, InteriorPoint};
 use glam::DVec2;
@@ -58,6 +61,11 @@ pub struct PatternOptions {
     /// What the title block and the pieces say the pattern is (empty: the design's
     /// [`crate::project::Design::title`]).
     pub title: Title,
+    /// Cut each mirror pair of patches across this plane from one piece, on fabric folded in
+    /// half lengthwise: the piece is placed once, says "CUT 2 MIRRORED" and each seam's number
+    /// on both copies, and the layout is half the fabric's width. `None`: every piece cut
+    /// once from single fabric.
+    pub fold_pairs: Option<Mirror>,
 }
 
 /// What a pattern is for, as its title block and its pieces name it.
@@ -120,6 +128,7 @@ impl Default for PatternOptions {
                 name: String::new(),
                 kind: String::new(),
             },
+            fold_pairs: None,
         }
     }
 }
@@ -553,22 +562,53 @@ fn make(
     for piece in &mut pieces {
         add_notches(piece, &lengths_3d, options);
     }
+    let matches = match_seams(&pieces, seams);
+    let pairs = options
+        .fold_pairs
+        .map(|mirror| symmetry::mirror_pairs(cover, &patterns.patches, seams, &mirror));
+    let (pieces, uprights, layout_options) = match &pairs {
+        Some(pairs) => fold(pieces, uprights, pairs, options),
+        None => (pieces, uprights, std::borrow::Cow::Borrowed(options)),
+    };
+    let mut pieces = pieces;
     let (sheet_mm, nesting) = match like {
         Some(like) => (layout::keep(&mut pieces, like, options.gap_mm), None),
-        None => layout::lay_out(&mut pieces, &uprights, options, progress)?,
+        None => match layout::lay_out(&mut pieces, &uprights, &layout_options, progress) {
+            // A folded sheet needs twice the width the layout asks.
+            Err(PatternError::TooWide {
+                patch,
+                width,
+                height,
+                needed,
+                ..
+            }) if pairs.is_some() => {
+                return Err(PatternError::TooWide {
+                    patch,
+                    width,
+                    height,
+                    sheet: options.sheet_width_mm,
+                    needed: 2.0 * needed,
+                });
+            }
+            laid => laid?,
+        },
     };
-    pieces
-        .iter_mut()
-        .for_each(|piece| add_labels(piece, &options.title));
+    for piece in &mut pieces {
+        let cut = Cut::of(piece.patch, pairs.as_ref());
+        add_labels(piece, &options.title, &cut);
+    }
     let cut_area: f64 = pieces.iter().map(|p| polygon_area(&p.cut)).sum();
     let utilisation = cut_area / (sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
-    let matches = match_seams(&pieces, seams);
     mark_easing(&mut pieces, seams, &matches);
     let opening_mm: f64 = opening
         .iter()
         .map(|&[a, b]| cover.positions[a as usize].distance(cover.positions[b as usize]) as f64)
         .sum();
-    let title_block = title_block(&options.title, options, sheet_mm, pieces.len(), opening_mm);
+    let cuts: Vec<Cut> = pieces
+        .iter()
+        .map(|p| Cut::of(p.patch, pairs.as_ref()))
+        .collect();
+    let title_block = title_block(&options.title, options, sheet_mm, &cuts, opening_mm);
     Ok(Pattern {
         pieces,
         sheet_mm,
@@ -679,7 +719,7 @@ fn title_block(
     title: &Title,
     options: &PatternOptions,
     sheet: DVec2,
-    pieces: usize,
+    cuts: &[Cut],
     opening_mm: f64,
 ) -> Vec<String> {
     let name = printable(if title.name.is_empty() {
@@ -692,18 +732,19 @@ fn title_block(
     } else {
         format!("{} COVER", printable(&title.kind))
     };
-    let mut lines = vec![
-        name,
-        kind,
-        format!("FABRIC {:.0} MM WIDE", sheet.x),
+    let folded = options.fold_pairs.map(|_| sheet.x);
+    let (fold, count) = fold::fabric_lines(folded, cuts);
+    let mut lines = vec![name, kind, format!("FABRIC {:.0} MM WIDE", options.sheet_width_mm.max(sheet.x))];
+    lines.extend(fold);
+    lines.extend([
         format!("LENGTH {}", to_buy(sheet.y).to_uppercase()),
         format!("SEAM ALLOWANCE {} MM", options.seam_allowance_mm),
-    ];
+    ]);
     if opening_mm > 0.0 {
         let zipper = crate::cloth::advisor::zipper_to_buy_cm(opening_mm as f32);
         lines.push(format!("ZIPPER {zipper} CM FOR {opening_mm:.0} MM OPEN"));
     }
-    lines.push(format!("{pieces} PIECES CUT 1 EACH"));
+    lines.push(count);
     lines
 }
 
@@ -923,10 +964,10 @@ const SEAM_NUMBER_MM: f64 = 6.0;
 /// Letter height of the design's name and the cut count on a piece (mm).
 const PIECE_TEXT_MM: f64 = 5.0;
 
-/// The piece number inside the piece with the design's name and "CUT 1" under it, the grain
+/// The piece number inside the piece with the design's name and its cut count under it, the grain
 /// line beside them, and each seam's number (and "H" on hems) just inside the stitch line at
 /// the middle of its run.
-fn add_labels(piece: &mut Piece, title: &Title) {
+fn add_labels(piece: &mut Piece, title: &Title, cut: &Cut) {
     let inside = to_geo(&piece.stitch)
         .interior_point()
         .map_or_else(|| centroid(&piece.stitch), |p| DVec2::new(p.x(), p.y()));
@@ -938,7 +979,7 @@ fn add_labels(piece: &mut Piece, title: &Title) {
     let lines: Vec<(String, f64)> = [
         ((piece.patch.0 + 1).to_string(), number),
         (name, text),
-        ("CUT 1".to_string(), text),
+        (cut.text().to_string(), text),
     ]
     .into_iter()
     .filter(|(line, _)| !line.is_empty())
@@ -951,10 +992,13 @@ fn add_labels(piece: &mut Piece, title: &Title) {
             let (at, along) = point_at(&points, 0.5 * run.length_mm)?;
             let inward = DVec2::new(-along.y, along.x);
             let (text, seam, kind) = match run.kind {
-                EdgeKind::Seam(id) => ((id.0 + 1).to_string(), Some(id), LabelKind::SeamNumber),
+                EdgeKind::Seam(id) => (cut.seam_text(id), Some(id), LabelKind::SeamNumber),
                 EdgeKind::Hem => ("H".to_string(), None, LabelKind::Hem),
             };
-            let height = SEAM_NUMBER_MM.min(0.3 * depth(&piece.stitch, at, inward));
+            // Lettering no longer than most of its run, so that a seam's number stays by it.
+            let height = SEAM_NUMBER_MM
+                .min(0.3 * depth(&piece.stitch, at, inward))
+                .min(0.8 * run.length_mm / font::width(&text, 1.0).max(f64::MIN_POSITIVE));
             Some(Label {
                 text,
                 at: at + inward * (height * 1.2),

@@ -7,7 +7,7 @@
 //! the positive side gets a mirrored twin with a new id.
 
 use super::auto::repair_to_disks;
-use super::{PatchId, Segmentation};
+use super::{Patch, PatchId, Seam, SeamId, Segmentation};
 use crate::mesh::parry_bridge::Surface;
 use crate::mesh::{Aabb, TriMesh};
 use glam::Vec3;
@@ -113,4 +113,81 @@ pub fn symmetrize(mesh: &TriMesh, segmentation: &Segmentation, mirror: &Mirror) 
         };
     }
     repair_to_disks(mesh, Segmentation { labels })
+}
+
+/// The patches and seams of a symmetric segmentation that are each other's mirror images: what
+/// lets a pattern cut a pair from one piece on folded fabric.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MirrorPairs {
+    /// Patches paired with their mirror image, smaller id first (a patch across the plane is
+    /// its own image and in no pair).
+    pub patches: Vec<[PatchId; 2]>,
+    /// Each seam's mirror image (itself for a seam on the plane or joining a patch to its
+    /// twin), by seam id; missing where none matches.
+    pub seams: HashMap<SeamId, SeamId>,
+}
+
+/// The mirror pairs of the patches of `mesh` across `mirror`: a patch's image is the patch
+/// where most of its faces' reflected centroids land (the nearest face), and two patches pair
+/// when each is the other's image. A seam's image joins the images of its patches, the one
+/// nearest its reflected middle where there are several.
+pub fn mirror_pairs(
+    mesh: &TriMesh,
+    patches: &[Patch],
+    seams: &[Seam],
+    mirror: &Mirror,
+) -> MirrorPairs {
+    let Ok(surface) = Surface::new(mesh) else {
+        return MirrorPairs::default();
+    };
+    let mut label = vec![PatchId(u32::MAX); mesh.faces.len()];
+    for patch in patches {
+        for &f in &patch.faces {
+            label[f as usize] = patch.id;
+        }
+    }
+    let image: HashMap<PatchId, PatchId> = patches
+        .iter()
+        .filter_map(|patch| {
+            let mut votes: HashMap<PatchId, usize> = HashMap::new();
+            for &f in &patch.faces {
+                let centroid = mesh.triangle(f as usize).iter().sum::<Vec3>() / 3.0;
+                let (_, face) = surface.closest_point(mirror.reflect(centroid));
+                *votes.entry(label[face as usize]).or_default() += 1;
+            }
+            let best = votes
+                .into_iter()
+                .max_by_key(|&(id, count)| (count, std::cmp::Reverse(id.0)))?;
+            Some((patch.id, best.0))
+        })
+        .collect();
+    let patches: Vec<[PatchId; 2]> = image
+        .iter()
+        .filter(|&(a, b)| a.0 < b.0 && image.get(b) == Some(a))
+        .map(|(&a, &b)| [a, b])
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    let middle = |seam: &Seam| {
+        let sum: Vec3 = seam.edges.iter().map(|&[a, _]| mesh.positions[a as usize]).sum();
+        sum / seam.edges.len().max(1) as f32
+    };
+    let seams = seams
+        .iter()
+        .filter_map(|seam| {
+            let [a, b] = seam.patches.map(|p| image.get(&p).copied().unwrap_or(p));
+            let wanted = if a.0 <= b.0 { [a, b] } else { [b, a] };
+            let reflected = mirror.reflect(middle(seam));
+            let twin = seams
+                .iter()
+                .filter(|s| s.patches == wanted)
+                .min_by(|s, t| {
+                    middle(s)
+                        .distance(reflected)
+                        .total_cmp(&middle(t).distance(reflected))
+                })?;
+            Some((seam.id, twin.id))
+        })
+        .collect();
+    MirrorPairs { patches, seams }
 }

@@ -198,7 +198,7 @@ pub fn pattern_window(
             if print.on {
                 let made = print.pattern(&workspace, &status.done, &opening);
                 let pattern = made.as_deref().and_then(|m| m.as_ref().ok());
-                print_header(ui, &mut print, pattern);
+                print_header(ui, &mut print, pattern, workspace.mirror);
                 let size = egui::vec2(ui.available_width(), ui.available_height().max(120.0));
                 match made.as_deref() {
                     Some(Ok(pattern)) => {

@@ -14,6 +14,7 @@ use crate::pattern::Title;
 use crate::pattern::dxf::to_dxf;
 use crate::pattern::edit::{OutlineChange, add_edit};
 use crate::pattern::grain::{GrainRule, GrainSetting, snap};
+use crate::segment::symmetry::Mirror;
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
 use crate::pattern::printed::{FloorCheck, TOO_SHORT, printed};
 use crate::pattern::{
@@ -556,9 +557,19 @@ pub fn point_position(pattern: &Pattern, (patch, vertex): (PatchId, u32)) -> Opt
 /// The fabric widths a shop sells, for the width presets (cm).
 const FABRIC_WIDTHS_CM: [u16; 4] = [90, 110, 140, 150];
 
-/// The options and export row above the printed pattern.
-pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&Pattern>) {
+/// The options and export row above the printed pattern; `mirror` is the design's mirror plane
+/// (symmetry on), across which mirror pairs can be cut on folded fabric.
+pub fn print_header(
+    ui: &mut egui::Ui,
+    print: &mut PrintView,
+    pattern: Option<&Pattern>,
+    mirror: Option<Mirror>,
+) {
     let mut options = print.options.clone();
+    // Folding follows the design's plane, and ends with its symmetry.
+    if options.fold_pairs.is_some() {
+        options.fold_pairs = mirror;
+    }
     ui.horizontal(|ui| {
         ui.add(
             egui::Slider::new(&mut options.seam_allowance_mm, 0.0..=30.0).text("allowance (mm)"),
@@ -603,6 +614,18 @@ pub fn print_header(ui: &mut egui::Ui, print: &mut PrintView, pattern: Option<&P
             );
         ui.add(egui::Slider::new(&mut options.nest_seconds, 0.0..=20.0).text("nesting (s)"))
             .on_hover_text("How long the true-shape nesting may search; 0 packs rectangles only");
+        let mut fold = options.fold_pairs.is_some();
+        if ui
+            .add_enabled(mirror.is_some(), egui::Checkbox::new(&mut fold, "fold pairs"))
+            .on_hover_text(
+                "Cut each mirror pair from one piece (CUT 2 MIRRORED) on fabric folded in half \
+                 lengthwise, laid out on half its width",
+            )
+            .on_disabled_hover_text("Mirror pairs need a mirror-symmetric design (Patches)")
+            .changed()
+        {
+            options.fold_pairs = mirror.filter(|_| fold);
+        }
     });
     if options != print.options {
         print.options = options;

@@ -1476,3 +1476,66 @@ fn pull_takes_the_camera_out_through_its_left_end_and_a_slit_holds_it_back() {
         "a hold is `auto` or a cover vertex number",
     );
 }
+
+/// `--fold-pairs on` folds a symmetric design's mirror pairs: written in design.json, the
+/// pattern half the fabric wide, and `export` says so and can turn it off; on a design with
+/// no mirror plane it is refused (exit 2, naming the model) before anything is written.
+#[test]
+fn fold_pairs_cuts_mirror_pairs_on_folded_fabric() {
+    let dir = temp_dir("fold-pairs");
+    let model = dir.join("box.xyz");
+    let points = crate::shapes::box_points(glam::Vec3::new(160.0, 90.0, 60.0), 3);
+    let text: String = points
+        .iter()
+        .map(|p| format!("{} {} {}\n", p.x, p.y, p.z))
+        .collect();
+    std::fs::write(&model, text).unwrap();
+    let out = dir.join("box");
+    let made = design(
+        &model,
+        &["--symmetric", "--fold-pairs", "on", "--sheet-width", "600"],
+        &out,
+    );
+    assert!(made.status.success(), "{}", stderr(&made));
+    let saved = read_json(&out.join("design.json"));
+    assert!(
+        saved["pattern"]["fold_pairs"].is_object(),
+        "{}",
+        saved["pattern"]
+    );
+    let svg = std::fs::read_to_string(out.join("pattern.svg")).unwrap();
+    assert!(svg.contains("data-text=\"CUT 2 MIRRORED\""));
+    assert!(svg.contains("FOLDED IN HALF TO 300 MM"));
+    let exported = coverwright(&[
+        "export",
+        out.to_str().unwrap(),
+        "--out",
+        dir.join("folded.svg").to_str().unwrap(),
+    ]);
+    let said = String::from_utf8_lossy(&exported.stdout).into_owned();
+    assert!(
+        said.contains("600 mm wide fabric folded to 300 mm"),
+        "{said}{}",
+        stderr(&exported)
+    );
+    let unfolded = coverwright(&[
+        "export",
+        out.to_str().unwrap(),
+        "--fold-pairs",
+        "off",
+        "--out",
+        dir.join("single.svg").to_str().unwrap(),
+    ]);
+    assert!(unfolded.status.success(), "{}", stderr(&unfolded));
+    let single = std::fs::read_to_string(dir.join("single.svg")).unwrap();
+    assert!(!single.contains("CUT 2 MIRRORED"));
+    assert!(String::from_utf8_lossy(&unfolded.stdout).contains("a 600 mm wide sheet"));
+    let refused = design(&demo_model(), &["--fold-pairs", "on"], &dir.join("camera"));
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(
+        stderr(&refused).contains("camera.obj") && stderr(&refused).contains("symmetric"),
+        "{}",
+        stderr(&refused)
+    );
+    assert!(!dir.join("camera").exists(), "a refused design wrote files");
+}

@@ -545,3 +545,128 @@ fn without_a_gap_nested_pieces_touch_at_most() {
     );
     check_spacing("no gap", &p, &options);
 }
+
+/// A box made mirror-symmetric, its pattern with the mirror pairs folded (the other options a
+/// user's): each pair is one piece, "CUT 2 MIRRORED", whose twin is the patch its mirror image
+/// lands on (found here from the patches' centroids and areas, not by the pattern's pairing);
+/// each of its seams shows the twin's seam number too (that seam's middle the mirror image of
+/// this one's); the layout is half the fabric wide, keeps the gap, and the title block says
+/// how to fold and what to cut.
+#[test]
+fn mirror_pairs_are_cut_once_on_folded_fabric_with_both_seam_numbers() {
+    use coverwright::cover::{self, CoverParams};
+    use coverwright::flatten::{FlattenOptions, flatten_patches};
+    use coverwright::segment::auto::{AutoOptions, auto_segment};
+    use coverwright::segment::symmetry::{find_mirror, symmetrize};
+    let points = crate::shapes::box_points(Vec3::new(160.0, 90.0, 60.0), 3);
+    let geometry = cover::build(&points, &CoverParams::default()).unwrap();
+    let c0 = &geometry.target;
+    let mirror = find_mirror(&geometry.hull.mesh, None).expect("a box is symmetric");
+    let auto = auto_segment(c0, &AutoOptions::default()).unwrap();
+    let segmentation = symmetrize(c0, &auto, &mirror);
+    let seams = coverwright::segment::seams(c0, &segmentation);
+    let patterns = flatten_patches(c0, &segmentation, &FlattenOptions::default()).unwrap();
+    let single = PatternOptions {
+        sheet_width_mm: 600.0,
+        nest_seconds: 60.0,
+        ..PatternOptions::default()
+    };
+    let folded = PatternOptions {
+        fold_pairs: Some(mirror),
+        ..single.clone()
+    };
+    let none = BTreeSet::new();
+    let one = pattern::build(c0, &patterns, &seams, &none, &single).unwrap();
+    let two = pattern::build(c0, &patterns, &seams, &none, &folded).unwrap();
+    let says = |piece: &pattern::Piece, text: &str| piece.labels.iter().any(|l| l.text == text);
+    assert!(one.pieces.iter().all(|p| says(p, "CUT 1")));
+    let pairs: Vec<&pattern::Piece> = two
+        .pieces
+        .iter()
+        .filter(|p| says(p, "CUT 2 MIRRORED"))
+        .collect();
+    assert!(!pairs.is_empty(), "the box's mirror pair is not folded");
+    assert_eq!(two.pieces.len() + pairs.len(), one.pieces.len());
+    // Each pair's twin: the left-out patch nearest the mirror image of the piece's patch.
+    let diagonal = {
+        let (lo, hi) = c0.positions.iter().fold(
+            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        (hi - lo).length()
+    };
+    let centroid = |id: coverwright::segment::PatchId| {
+        let patch = patterns.patches.iter().find(|p| p.id == id).unwrap();
+        let sum: Vec3 = patch
+            .faces
+            .iter()
+            .map(|&f| c0.triangle(f as usize).iter().sum::<Vec3>() / 3.0)
+            .sum();
+        (sum / patch.faces.len() as f32, patch.area_mm2)
+    };
+    let printed: Vec<_> = two.pieces.iter().map(|p| p.patch).collect();
+    let mut left_out: Vec<_> = patterns
+        .patches
+        .iter()
+        .map(|p| p.id)
+        .filter(|id| !printed.contains(id))
+        .collect();
+    let middle = |id: u32| {
+        let seam = &seams[id as usize - 1];
+        let sum: Vec3 = seam.edges.iter().map(|&[a, _]| c0.positions[a as usize]).sum();
+        sum / seam.edges.len() as f32
+    };
+    for piece in &pairs {
+        let (at, area) = centroid(piece.patch);
+        let image = mirror.reflect(at);
+        let k = (0..left_out.len())
+            .min_by(|&a, &b| {
+                let d = |k: usize| centroid(left_out[k]).0.distance(image);
+                d(a).total_cmp(&d(b))
+            })
+            .expect("a twin for every pair");
+        let twin = left_out.remove(k);
+        let (twin_at, twin_area) = centroid(twin);
+        assert!(
+            twin_at.distance(image) < 0.02 * diagonal && (twin_area - area).abs() < 0.03 * area,
+            "patch {} and its twin {} are not mirror images",
+            piece.patch.0,
+            twin.0
+        );
+        let both: Vec<(u32, u32)> = piece
+            .labels
+            .iter()
+            .filter(|l| l.seam.is_some())
+            .filter_map(|l| {
+                let (a, b) = l.text.split(' ').next()?.split_once('/')?;
+                Some((a.parse().ok()?, b.parse().ok()?))
+            })
+            .collect();
+        assert!(!both.is_empty(), "no seam of piece {} shows its twin's", piece.patch.0);
+        for (a, b) in both {
+            assert!(
+                mirror.reflect(middle(a)).distance(middle(b)) < 0.02 * diagonal
+                    && seams[b as usize - 1].patches.contains(&twin),
+                "seam {a}'s twin is not seam {b}"
+            );
+        }
+    }
+    assert!(left_out.is_empty(), "patches neither printed nor paired: {left_out:?}");
+    assert_eq!(two.sheet_mm.x, 300.0, "the layout is half the fabric's width");
+    check_spacing("folded box", &two, &folded);
+    let cut_once = two.pieces.len() - pairs.len();
+    for line in [
+        "FABRIC 600 MM WIDE".to_string(),
+        "FOLDED IN HALF TO 300 MM WITH THE FOLD AT LEFT".to_string(),
+        format!(
+            "{} PIECES - {cut_once} CUT 1 FROM ONE LAYER AND {} CUT 2 MIRRORED",
+            two.pieces.len(),
+            pairs.len()
+        ),
+    ] {
+        assert!(two.title_block.contains(&line), "{line:?} not in {:?}", two.title_block);
+    }
+    // The SVG names the cut count of every pair as drawn.
+    let svg = pattern::svg::to_svg(&two);
+    assert_eq!(svg.matches("data-text=\"CUT 2 MIRRORED\"").count(), pairs.len());
+}

@@ -37,6 +37,7 @@ pub const UNSMOOTHED: PatternOptions = PatternOptions {
         name: String::new(),
         kind: String::new(),
     },
+    fold_pairs: None,
 };
 
 pub struct Design {

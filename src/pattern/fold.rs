@@ -1,0 +1,84 @@
+//! Mirror pairs cut on folded fabric: a symmetric design's pair of mirror-image patches cut
+//! from one piece through both layers of fabric folded in half lengthwise (selvages
+//! together), as commercial patterns mark "cut 2". The piece is placed once, on a layout half
+//! the fabric's width.
+
+use super::{Piece, PatternOptions};
+use crate::segment::symmetry::MirrorPairs;
+use crate::segment::{PatchId, SeamId};
+use std::borrow::Cow;
+
+/// How many of a piece to cut.
+#[derive(Clone, Copy)]
+pub(super) enum Cut<'a> {
+    /// One, from one layer.
+    Once,
+    /// Two, mirrored, through both layers: the piece and its twin, whose seams are `pairs`'s
+    /// images of the piece's.
+    Pair(&'a MirrorPairs),
+}
+
+impl<'a> Cut<'a> {
+    /// How many of `patch`'s piece to cut, with the pairs of a folded pattern (if folded).
+    pub(super) fn of(patch: PatchId, pairs: Option<&'a MirrorPairs>) -> Cut<'a> {
+        match pairs {
+            Some(pairs) if pairs.patches.iter().any(|p| p[0] == patch) => Cut::Pair(pairs),
+            _ => Cut::Once,
+        }
+    }
+
+    /// What the piece says.
+    pub(super) fn text(&self) -> &'static str {
+        match self {
+            Cut::Once => "CUT 1",
+            Cut::Pair(_) => "CUT 2 MIRRORED",
+        }
+    }
+
+    /// Seam `id`'s number as the piece shows it: on a pair, "3/7" where the twin sews along
+    /// seam 7 in place of 3 (one number for a seam that is its own image).
+    pub(super) fn seam_text(&self, id: SeamId) -> String {
+        match self {
+            Cut::Pair(pairs) => match pairs.seams.get(&id) {
+                Some(&twin) if twin != id => format!("{}/{}", id.0 + 1, twin.0 + 1),
+                _ => (id.0 + 1).to_string(),
+            },
+            Cut::Once => (id.0 + 1).to_string(),
+        }
+    }
+}
+
+/// The pieces of a folded pattern: each pair's twin (its larger patch id) left out, and the
+/// options of its layout, on half the fabric's width.
+pub(super) fn fold<'o>(
+    pieces: Vec<Piece>,
+    uprights: Vec<f64>,
+    pairs: &MirrorPairs,
+    options: &'o PatternOptions,
+) -> (Vec<Piece>, Vec<f64>, Cow<'o, PatternOptions>) {
+    let (pieces, uprights): (Vec<Piece>, Vec<f64>) = pieces
+        .into_iter()
+        .zip(uprights)
+        .filter(|(piece, _)| !pairs.patches.iter().any(|p| p[1] == piece.patch))
+        .unzip();
+    let mut half = options.clone();
+    half.sheet_width_mm *= 0.5;
+    (pieces, uprights, Cow::Owned(half))
+}
+
+/// The title block's lines for the fabric of a folded pattern `folded_mm` wide (the layout's
+/// width), and for the count of `cuts`.
+pub(super) fn fabric_lines(folded_mm: Option<f64>, cuts: &[Cut]) -> (Option<String>, String) {
+    let pairs = cuts.iter().filter(|c| matches!(c, Cut::Pair(_))).count();
+    let fold = folded_mm.map(|w| format!("FOLDED IN HALF TO {w:.0} MM WITH THE FOLD AT LEFT"));
+    let count = if folded_mm.is_some() {
+        format!(
+            "{} PIECES - {} CUT 1 FROM ONE LAYER AND {pairs} CUT 2 MIRRORED",
+            cuts.len(),
+            cuts.len() - pairs
+        )
+    } else {
+        format!("{} PIECES CUT 1 EACH", cuts.len())
+    };
+    (fold, count)
+}
