@@ -22,7 +22,7 @@ type Job<T> = Task<Result<T, String>>;
 #[derive(Resource, Default)]
 pub struct Jobs {
     open: Option<Job<(PathBuf, Model)>>,
-    build: Option<(CoverParams, Job<(CoverGeometry, CoverReport)>)>,
+    build: Option<(CoverParams, u64, Job<(CoverGeometry, CoverReport)>)>,
     dialog: Option<Task<Option<PathBuf>>>,
     /// Segmenting: for which options and which cover.
     segment: Option<(AutoOptions, u64, Job<Segmentation>)>,
@@ -137,6 +137,7 @@ pub fn start_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
     let task_params = params.clone();
     jobs.build = Some((
         params,
+        workspace.model_generation,
         pool.spawn(async move {
             let geometry = cover::build(&points, &task_params).map_err(|e| e.to_string())?;
             let report = CoverReport::new(&geometry, &task_params);
@@ -176,13 +177,16 @@ pub fn poll_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
             Err(message) => workspace.error = Some(message),
         }
     }
-    if let Some((params, task)) = &mut jobs.build
+    if let Some((params, generation, task)) = &mut jobs.build
         && let Some(result) = block_on(poll_once(task))
     {
-        let built_for = params.clone();
+        let built_for = (params.clone(), *generation);
         jobs.build = None;
-        if built_for != workspace.params {
-            workspace.cover_stale = true; // the user moved on while it ran
+        // The user moved on while it ran: other parameters, or another model (a design
+        // opened at start-up replaces the demo while the demo's cover is building, and the
+        // demo's cover would end the design's symmetry).
+        if built_for != (workspace.params.clone(), workspace.model_generation) {
+            workspace.cover_stale = true;
             return;
         }
         match result {
@@ -323,5 +327,52 @@ mod tests {
                 patch.id
             );
         }
+    }
+
+    /// A design opened at start-up replaces the demo while the demo's cover is still
+    /// building: that cover is dropped, the design's model gets its own, and the design's
+    /// symmetry survives (the demo's cover has no mirror plane, and used to end it).
+    #[test]
+    fn a_cover_built_for_a_replaced_model_is_dropped_and_symmetry_kept() {
+        let corners = (0..8).map(|i| {
+            let bit = |b: u32, s: f32| if i & b != 0 { s } else { -s };
+            Vec3::new(bit(1, 80.0), bit(2, 45.0), bit(4, 30.0))
+        });
+        let faces = (0..200).map(|k| {
+            let t = k as f32 / 200.0;
+            Vec3::new(160.0 * t - 80.0, 45.0, 60.0 * (t * 7.0).fract() - 30.0)
+        });
+        let model: Vec<Vec3> = corners.chain(faces).collect();
+        let params = CoverParams::default();
+        let mirror = find_mirror(&cover::build(&model, &params).unwrap().hull.mesh, None);
+        assert!(mirror.is_some(), "the box is symmetric");
+        let mut workspace = Workspace::default();
+        workspace.use_demo();
+        let mut app = App::new();
+        app.add_plugins(MinimalPlugins)
+            .init_resource::<Jobs>()
+            .insert_resource(workspace)
+            .add_systems(Update, (start_jobs, poll_jobs).chain());
+        app.update();
+        assert!(app.world().resource::<Jobs>().building(), "the demo's cover is building");
+        // The design is opened: its model installed, its mirror plane set.
+        {
+            let mut w = app.world_mut().resource_mut::<Workspace>();
+            w.set_model("box".into(), None, None, model.clone(), Vec::new());
+            w.mirror = mirror;
+        }
+        for _ in 0..4000 {
+            app.update();
+            let w = app.world().resource::<Workspace>();
+            if w.geometry.is_some() && !w.cover_stale && !app.world().resource::<Jobs>().building() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        let w = app.world().resource::<Workspace>();
+        let built = w.geometry.as_ref().expect("a cover");
+        let extent = built.hull.mesh.positions.iter().map(|p| p.x.abs()).fold(0.0, f32::max);
+        assert!((extent - 80.0).abs() < 1.0, "the cover is the box's, not the demo's ({extent})");
+        assert_eq!(w.mirror, mirror, "the design's symmetry was ended");
     }
 }

@@ -464,6 +464,13 @@ fn the_readmes_fabric_table_is_what_the_layouts_need() {
             // for a given build, but a debug build's rounding takes it elsewhere than the
             // release build that printed the table.
             let mm = |s: &str| s.parse::<f64>().unwrap();
+            // Under either rule the nest never needs more than the skyline under that rule.
+            for (skyline, nested) in [(&got[0], &got[1]), (&got[2], &got[3])] {
+                assert!(
+                    mm(nested) <= mm(skyline),
+                    "{name} at {width} mm: nested {nested} against a {skyline} skyline"
+                );
+            }
             for (k, (got, want)) in got.iter().zip(&row[3..7]).enumerate() {
                 let close = if k % 2 == 0 {
                     got == want
