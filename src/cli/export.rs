@@ -45,7 +45,9 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
     }
     asked.layout.apply(&mut options);
     let mirror = rebuilt.design.segmentation.as_ref().and_then(|s| s.mirror);
-    asked.layout.fold(&mut options, mirror, &rebuilt.design_path)?;
+    asked
+        .layout
+        .fold(&mut options, mirror, &rebuilt.design_path)?;
     options.title = rebuilt.design.title();
     let opening = rebuilt.opening(&rebuilt.design.opening)?;
     let patterns = rebuilt.patterns()?;

@@ -368,25 +368,23 @@ impl LayoutArgs {
     }
 
     /// Folds the mirror pairs of `options` across `mirror` (the design's plane) as asked (on,
-    /// off, or as `options` had it); an error naming `design` when they are to fold and the
-    /// design has no mirror plane.
+    /// off, or as `options` had it, while the design is symmetric); an error naming `design`
+    /// when asked on and the design has no mirror plane.
     fn fold(
         &self,
         options: &mut PatternOptions,
         mirror: Option<coverwright::segment::symmetry::Mirror>,
         design: &Path,
     ) -> Result<()> {
-        let wanted = match self.fold_pairs {
-            Some(switch) => switch == Switch::On,
-            None => options.fold_pairs.is_some(),
-        };
-        options.fold_pairs = match (wanted, mirror) {
-            (false, _) => None,
-            (true, Some(mirror)) => Some(mirror),
-            (true, None) => anyhow::bail!(
+        options.fold_pairs = match (self.fold_pairs, mirror) {
+            (Some(Switch::Off), _) => None,
+            (Some(Switch::On), Some(mirror)) => Some(mirror),
+            (Some(Switch::On), None) => anyhow::bail!(
                 "{}: --fold-pairs needs a symmetric design: design it with --symmetric or --mirror",
                 design.display()
             ),
+            // As saved, across the design's plane (none once its symmetry was turned off).
+            (None, mirror) => options.fold_pairs.and(mirror),
         };
         Ok(())
     }

@@ -3,7 +3,7 @@
 //! together), as commercial patterns mark "cut 2". The piece is placed once, on a layout half
 //! the fabric's width.
 
-use super::{Piece, PatternOptions};
+use super::{EdgeKind, PatternOptions, Piece};
 use crate::segment::symmetry::MirrorPairs;
 use crate::segment::{PatchId, SeamId};
 use std::borrow::Cow;
@@ -24,6 +24,18 @@ impl<'a> Cut<'a> {
         match pairs {
             Some(pairs) if pairs.patches.iter().any(|p| p[0] == patch) => Cut::Pair(pairs),
             _ => Cut::Once,
+        }
+    }
+
+    /// The number of `patch`'s piece: on a pair, "3/5", its twin being piece 5.
+    pub(super) fn piece_text(&self, patch: PatchId) -> String {
+        let twin = match self {
+            Cut::Pair(pairs) => pairs.patches.iter().find(|p| p[0] == patch).map(|p| p[1]),
+            Cut::Once => None,
+        };
+        match twin {
+            Some(twin) => format!("{}/{}", patch.0 + 1, twin.0 + 1),
+            None => (patch.0 + 1).to_string(),
         }
     }
 
@@ -81,4 +93,38 @@ pub(super) fn fabric_lines(folded_mm: Option<f64>, cuts: &[Cut]) -> (Option<Stri
         format!("{} PIECES CUT 1 EACH", cuts.len())
     };
     (fold, count)
+}
+
+/// The pieces as they will be cut from a folded pattern: each twin replaced by its pair's
+/// piece, renamed to the twin and its seams to their mirror images (what the seams are
+/// matched on, since that is the cloth a twin's neighbours are sewn to).
+pub(super) fn as_cut(pieces: &[Piece], pairs: &MirrorPairs) -> Vec<Piece> {
+    pieces
+        .iter()
+        .map(|piece| {
+            let Some(&[kept, _]) = pairs.patches.iter().find(|p| p[1] == piece.patch) else {
+                return piece.clone();
+            };
+            let Some(original) = pieces.iter().find(|p| p.patch == kept) else {
+                return piece.clone();
+            };
+            let mut copy = original.clone();
+            copy.patch = piece.patch;
+            for run in &mut copy.runs {
+                if let EdgeKind::Seam(id) = run.kind {
+                    run.kind = EdgeKind::Seam(pairs.seams.get(&id).copied().unwrap_or(id));
+                }
+            }
+            copy
+        })
+        .collect()
+}
+
+/// Where a folded pattern prints seam `seam` of `patch`'s piece: a twin's on its pair's
+/// piece, at the seam's mirror image; any other where it is.
+pub(super) fn printed_as(pairs: &MirrorPairs, patch: PatchId, seam: SeamId) -> (PatchId, SeamId) {
+    match pairs.patches.iter().find(|p| p[1] == patch) {
+        Some(&[kept, _]) => (kept, pairs.seams.get(&seam).copied().unwrap_or(seam)),
+        None => (patch, seam),
+    }
 }

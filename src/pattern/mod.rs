@@ -24,8 +24,8 @@ use crate::flatten::{Patterns, extract_patch};
 use crate::mesh::{TriMesh, sorted_edge};
 use crate::segment::symmetry::{self, Mirror};
 use crate::segment::{PatchId, Seam, SeamId};
-use fold::{Cut, fold};
 use edit::OutlineEdit;
+use fold::{Cut, fold};
 use geo::{Buffer, Contains, InteriorPoint};
 use glam::DVec2;
 use grain::{GrainRule, GrainSetting};
@@ -562,10 +562,16 @@ fn make(
     for piece in &mut pieces {
         add_notches(piece, &lengths_3d, options);
     }
-    let matches = match_seams(&pieces, seams);
+    // Folded only where there are pairs to fold.
     let pairs = options
         .fold_pairs
-        .map(|mirror| symmetry::mirror_pairs(cover, &patterns.patches, seams, &mirror));
+        .map(|mirror| symmetry::mirror_pairs(cover, &patterns.patches, seams, &mirror))
+        .filter(|pairs| !pairs.patches.is_empty());
+    // The seams as they will be sewn: a twin cut as its pair's mirror image.
+    let matches = match &pairs {
+        Some(pairs) => match_seams(&fold::as_cut(&pieces, pairs), seams),
+        None => match_seams(&pieces, seams),
+    };
     let (pieces, uprights, layout_options) = match &pairs {
         Some(pairs) => fold(pieces, uprights, pairs, options),
         None => (pieces, uprights, std::borrow::Cow::Borrowed(options)),
@@ -599,7 +605,7 @@ fn make(
     }
     let cut_area: f64 = pieces.iter().map(|p| polygon_area(&p.cut)).sum();
     let utilisation = cut_area / (sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
-    mark_easing(&mut pieces, seams, &matches);
+    mark_easing(&mut pieces, seams, &matches, pairs.as_ref());
     let opening_mm: f64 = opening
         .iter()
         .map(|&[a, b]| cover.positions[a as usize].distance(cover.positions[b as usize]) as f64)
@@ -623,7 +629,8 @@ fn make(
 /// patch's, mirrored where the flattening mirrored the patch; not laid out): traced from the
 /// patterns, smoothed, edited by hand, their runs measured. No cut lines, notches or labels.
 /// What the cloth of the uncovering test is sewn from ([`printed::as_printed`]), so that the
-/// test judges the pieces that will be cut.
+/// test judges the pieces that will be cut (a twin of a folded pattern, cut as its pair's
+/// mirror image, by its own outline: the same up to the mesh's resolution).
 pub fn outlines(
     cover: &TriMesh,
     patterns: &Patterns,
@@ -711,10 +718,10 @@ fn traced(
     Ok((pieces, uprights))
 }
 
-/// The title block's lines: the design, its cover, the fabric it needs (width, and length
-/// rounded up to what a shop sells: 10 cm, or an eighth of a yard), the seam allowance, the
-/// zipper to buy for an opening of `opening_mm` (none for no opening) and the count of
-/// pieces.
+/// The title block's lines: the design, its cover, the fabric it needs (width, how it is
+/// folded for mirror pairs, and length rounded up to what a shop sells: 10 cm, or an eighth
+/// of a yard), the seam allowance, the zipper to buy for an opening of `opening_mm` (none for
+/// no opening) and the count of pieces, and how many to cut of each (`cuts`).
 fn title_block(
     title: &Title,
     options: &PatternOptions,
@@ -732,9 +739,16 @@ fn title_block(
     } else {
         format!("{} COVER", printable(&title.kind))
     };
-    let folded = options.fold_pairs.map(|_| sheet.x);
+    let folded = cuts
+        .iter()
+        .any(|c| matches!(c, Cut::Pair(_)))
+        .then_some(sheet.x);
     let (fold, count) = fold::fabric_lines(folded, cuts);
-    let mut lines = vec![name, kind, format!("FABRIC {:.0} MM WIDE", options.sheet_width_mm.max(sheet.x))];
+    let mut lines = vec![
+        name,
+        kind,
+        format!("FABRIC {:.0} MM WIDE", options.sheet_width_mm.max(sheet.x)),
+    ];
     lines.extend(fold);
     lines.extend([
         format!("LENGTH {}", to_buy(sheet.y).to_uppercase()),
@@ -788,8 +802,14 @@ fn printable(text: &str) -> String {
         .join(" ")
 }
 
-/// Marks the longer side of every seam that needs easing: its number reads "N EASE".
-fn mark_easing(pieces: &mut [Piece], seams: &[Seam], matches: &[SeamMatch]) {
+/// Marks the longer side of every seam that needs easing: its number reads "N EASE" (on a
+/// folded pattern, a twin's side is marked on its pair's piece, at the seam it mirrors).
+fn mark_easing(
+    pieces: &mut [Piece],
+    seams: &[Seam],
+    matches: &[SeamMatch],
+    pairs: Option<&symmetry::MirrorPairs>,
+) {
     for (seam, m) in seams.iter().zip(matches) {
         if !m.easing {
             continue;
@@ -799,11 +819,13 @@ fn mark_easing(pieces: &mut [Piece], seams: &[Seam], matches: &[SeamMatch]) {
         } else {
             seam.patches[1]
         };
+        let (longer, id) =
+            pairs.map_or((longer, seam.id), |p| fold::printed_as(p, longer, seam.id));
         let labels = pieces
             .iter_mut()
             .filter(|p| p.patch == longer)
             .flat_map(|p| p.labels.iter_mut())
-            .filter(|l| l.seam == Some(seam.id));
+            .filter(|l| l.seam == Some(id) && !l.text.ends_with(" EASE"));
         for label in labels {
             label.text.push_str(" EASE");
         }
@@ -977,7 +999,7 @@ fn add_labels(piece: &mut Piece, title: &Title, cut: &Cut) {
     let text = PIECE_TEXT_MM.min(0.4 * number);
     let name = printable(&title.name);
     let lines: Vec<(String, f64)> = [
-        ((piece.patch.0 + 1).to_string(), number),
+        (cut.piece_text(piece.patch), number),
         (name, text),
         (cut.text().to_string(), text),
     ]

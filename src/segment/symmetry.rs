@@ -169,7 +169,11 @@ pub fn mirror_pairs(
         .into_iter()
         .collect();
     let middle = |seam: &Seam| {
-        let sum: Vec3 = seam.edges.iter().map(|&[a, _]| mesh.positions[a as usize]).sum();
+        let sum: Vec3 = seam
+            .edges
+            .iter()
+            .map(|&[a, _]| mesh.positions[a as usize])
+            .sum();
         sum / seam.edges.len().max(1) as f32
     };
     let seams = seams

@@ -354,7 +354,10 @@ mod tests {
             .insert_resource(workspace)
             .add_systems(Update, (start_jobs, poll_jobs).chain());
         app.update();
-        assert!(app.world().resource::<Jobs>().building(), "the demo's cover is building");
+        assert!(
+            app.world().resource::<Jobs>().building(),
+            "the demo's cover is building"
+        );
         // The design is opened: its model installed, its mirror plane set.
         {
             let mut w = app.world_mut().resource_mut::<Workspace>();
@@ -364,15 +367,25 @@ mod tests {
         for _ in 0..4000 {
             app.update();
             let w = app.world().resource::<Workspace>();
-            if w.geometry.is_some() && !w.cover_stale && !app.world().resource::<Jobs>().building() {
+            if w.geometry.is_some() && !w.cover_stale && !app.world().resource::<Jobs>().building()
+            {
                 break;
             }
             std::thread::sleep(std::time::Duration::from_millis(5));
         }
         let w = app.world().resource::<Workspace>();
         let built = w.geometry.as_ref().expect("a cover");
-        let extent = built.hull.mesh.positions.iter().map(|p| p.x.abs()).fold(0.0, f32::max);
-        assert!((extent - 80.0).abs() < 1.0, "the cover is the box's, not the demo's ({extent})");
+        let extent = built
+            .hull
+            .mesh
+            .positions
+            .iter()
+            .map(|p| p.x.abs())
+            .fold(0.0, f32::max);
+        assert!(
+            (extent - 80.0).abs() < 1.0,
+            "the cover is the box's, not the demo's ({extent})"
+        );
         assert_eq!(w.mirror, mirror, "the design's symmetry was ended");
     }
 }

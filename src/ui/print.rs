@@ -14,7 +14,6 @@ use crate::pattern::Title;
 use crate::pattern::dxf::to_dxf;
 use crate::pattern::edit::{OutlineChange, add_edit};
 use crate::pattern::grain::{GrainRule, GrainSetting, snap};
-use crate::segment::symmetry::Mirror;
 use crate::pattern::pdf::{Paper, tiles, to_pdf};
 use crate::pattern::printed::{FloorCheck, TOO_SHORT, printed};
 use crate::pattern::{
@@ -23,6 +22,7 @@ use crate::pattern::{
 };
 use crate::pipeline::Own;
 use crate::segment::PatchId;
+use crate::segment::symmetry::Mirror;
 use crate::sim::flattening::PatchPiece;
 use bevy::prelude::*;
 use bevy_egui::egui;
@@ -616,7 +616,10 @@ pub fn print_header(
             .on_hover_text("How long the true-shape nesting may search; 0 packs rectangles only");
         let mut fold = options.fold_pairs.is_some();
         if ui
-            .add_enabled(mirror.is_some(), egui::Checkbox::new(&mut fold, "fold pairs"))
+            .add_enabled(
+                mirror.is_some(),
+                egui::Checkbox::new(&mut fold, "fold pairs"),
+            )
             .on_hover_text(
                 "Cut each mirror pair from one piece (CUT 2 MIRRORED) on fabric folded in half \
                  lengthwise, laid out on half its width",

@@ -1530,6 +1530,23 @@ fn fold_pairs_cuts_mirror_pairs_on_folded_fabric() {
     let single = std::fs::read_to_string(dir.join("single.svg")).unwrap();
     assert!(!single.contains("CUT 2 MIRRORED"));
     assert!(String::from_utf8_lossy(&unfolded.stdout).contains("a 600 mm wide sheet"));
+    let plain = design(&demo_model(), &[], &dir.join("plain"));
+    assert!(plain.status.success(), "{}", stderr(&plain));
+    let unasked = coverwright(&[
+        "export",
+        dir.join("plain").to_str().unwrap(),
+        "--fold-pairs",
+        "on",
+        "--out",
+        dir.join("plain.svg").to_str().unwrap(),
+    ]);
+    assert_eq!(unasked.status.code(), Some(2), "{}", stderr(&unasked));
+    assert!(
+        stderr(&unasked).contains("design.json"),
+        "{}",
+        stderr(&unasked)
+    );
+    assert!(!dir.join("plain.svg").exists());
     let refused = design(&demo_model(), &["--fold-pairs", "on"], &dir.join("camera"));
     assert_eq!(refused.status.code(), Some(2));
     assert!(

@@ -334,6 +334,24 @@ fn labels_and_the_title_block_are_in_the_svg_the_pdf_and_the_dxf() {
         }
     }
     assert_eq!(texts("piece-number").len(), p.pieces.len());
+    // Every seam's number is no longer than most of its run, so it stays by its seam.
+    for piece in &p.pieces {
+        for label in piece.labels.iter().filter(|l| l.seam.is_some()) {
+            let run: f64 = piece
+                .runs
+                .iter()
+                .filter(|r| r.kind == pattern::EdgeKind::Seam(label.seam.unwrap()))
+                .map(|r| r.length_mm)
+                .fold(0.0, f64::max);
+            let number = label.text.trim_end_matches(" EASE");
+            let long = pattern::font::width(number, label.height);
+            assert!(
+                long <= 0.8 * run + 1e-9,
+                "piece {}: {number:?} is {long:.1} mm long on a {run:.1} mm run",
+                piece.patch.0
+            );
+        }
+    }
     // The title block's first stroke, and each piece's grain line, as the PDF draws them.
     let pdf =
         String::from_utf8_lossy(&pattern::pdf::to_pdf(&p, pattern::pdf::Paper::A4)).into_owned();
@@ -464,11 +482,12 @@ fn the_readmes_fabric_table_is_what_the_layouts_need() {
             // for a given build, but a debug build's rounding takes it elsewhere than the
             // release build that printed the table.
             let mm = |s: &str| s.parse::<f64>().unwrap();
-            // Under either rule the nest never needs more than the skyline under that rule.
-            for (skyline, nested) in [(&got[0], &got[1]), (&got[2], &got[3])] {
+            // The README's claim: under either rule the nest never needs more than the skyline
+            // under that rule.
+            for (skyline, nested) in [(&row[3], &row[4]), (&row[5], &row[6])] {
                 assert!(
                     mm(nested) <= mm(skyline),
-                    "{name} at {width} mm: nested {nested} against a {skyline} skyline"
+                    "{name} at {width} mm: the README's nest {nested} against a {skyline} skyline"
                 );
             }
             for (k, (got, want)) in got.iter().zip(&row[3..7]).enumerate() {
@@ -620,7 +639,11 @@ fn mirror_pairs_are_cut_once_on_folded_fabric_with_both_seam_numbers() {
         .collect();
     let middle = |id: u32| {
         let seam = &seams[id as usize - 1];
-        let sum: Vec3 = seam.edges.iter().map(|&[a, _]| c0.positions[a as usize]).sum();
+        let sum: Vec3 = seam
+            .edges
+            .iter()
+            .map(|&[a, _]| c0.positions[a as usize])
+            .sum();
         sum / seam.edges.len() as f32
     };
     for piece in &pairs {
@@ -640,26 +663,50 @@ fn mirror_pairs_are_cut_once_on_folded_fabric_with_both_seam_numbers() {
             piece.patch.0,
             twin.0
         );
-        let both: Vec<(u32, u32)> = piece
-            .labels
-            .iter()
-            .filter(|l| l.seam.is_some())
-            .filter_map(|l| {
-                let (a, b) = l.text.split(' ').next()?.split_once('/')?;
-                Some((a.parse().ok()?, b.parse().ok()?))
-            })
-            .collect();
-        assert!(!both.is_empty(), "no seam of piece {} shows its twin's", piece.patch.0);
-        for (a, b) in both {
-            assert!(
-                mirror.reflect(middle(a)).distance(middle(b)) < 0.02 * diagonal
-                    && seams[b as usize - 1].patches.contains(&twin),
-                "seam {a}'s twin is not seam {b}"
-            );
+        assert!(
+            says(piece, &format!("{}/{}", piece.patch.0 + 1, twin.0 + 1)),
+            "piece {} is not numbered for its twin {} too",
+            piece.patch.0,
+            twin.0
+        );
+        // Every seam that is not its own mirror image shows its twin's number, and that seam
+        // is the mirror image of this one.
+        for label in piece.labels.iter().filter(|l| l.seam.is_some()) {
+            let id = label.seam.unwrap().0 + 1;
+            let number = label.text.split(' ').next().unwrap();
+            match number.split_once('/') {
+                Some((a, b)) => {
+                    let (a, b): (u32, u32) = (a.parse().unwrap(), b.parse().unwrap());
+                    assert_eq!(a, id, "{:?} on seam {id}", label.text);
+                    assert!(
+                        mirror.reflect(middle(a)).distance(middle(b)) < 0.02 * diagonal
+                            && seams[b as usize - 1].patches.contains(&twin),
+                        "seam {a}'s twin is not seam {b}"
+                    );
+                }
+                None => assert!(
+                    mirror.reflect(middle(id)).distance(middle(id)) < 0.02 * diagonal,
+                    "seam {id} of piece {} shows no twin, but is not its own mirror image",
+                    piece.patch.0
+                ),
+            }
         }
     }
-    assert!(left_out.is_empty(), "patches neither printed nor paired: {left_out:?}");
-    assert_eq!(two.sheet_mm.x, 300.0, "the layout is half the fabric's width");
+    assert!(
+        left_out.is_empty(),
+        "patches neither printed nor paired: {left_out:?}"
+    );
+    for piece in two.pieces.iter().filter(|p| !says(p, "CUT 2 MIRRORED")) {
+        assert!(
+            says(piece, "CUT 1"),
+            "piece {} says no cut count",
+            piece.patch.0
+        );
+    }
+    assert_eq!(
+        two.sheet_mm.x, 300.0,
+        "the layout is half the fabric's width"
+    );
     check_spacing("folded box", &two, &folded);
     let cut_once = two.pieces.len() - pairs.len();
     for line in [
@@ -671,9 +718,16 @@ fn mirror_pairs_are_cut_once_on_folded_fabric_with_both_seam_numbers() {
             pairs.len()
         ),
     ] {
-        assert!(two.title_block.contains(&line), "{line:?} not in {:?}", two.title_block);
+        assert!(
+            two.title_block.contains(&line),
+            "{line:?} not in {:?}",
+            two.title_block
+        );
     }
     // The SVG names the cut count of every pair as drawn.
     let svg = pattern::svg::to_svg(&two);
-    assert_eq!(svg.matches("data-text=\"CUT 2 MIRRORED\"").count(), pairs.len());
+    assert_eq!(
+        svg.matches("data-text=\"CUT 2 MIRRORED\"").count(),
+        pairs.len()
+    );
 }

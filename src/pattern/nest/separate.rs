@@ -8,8 +8,9 @@
 //! and each colliding pair's weight grows while it lasts (a guided local search), so pieces
 //! that keep colliding make room for each other. Collisions themselves are the engine's,
 //! exact, so a separated layout is feasible. A separation that stops improving gets a few
-//! strikes from its best layout; when it fails, the last feasible layout comes back and the
-//! step halves.
+//! strikes from its best layout; when it fails, the next starts from one of the failures'
+//! least overlapping layouts with two large pieces swapped, and after a few such failures at
+//! one length the last feasible layout comes back and the step halves.
 
 use super::{Candidate, HAIR, Limits, Packing, Search, Spot, translation};
 use glam::DVec2;
@@ -26,7 +27,8 @@ use rand_chacha::ChaCha8Rng;
 /// length.
 const STEP: (f64, f64) = (0.01, 0.001);
 
-/// Failed separations in a row at the smallest step before the search stops.
+/// Lengths given up at the smallest step (each after [`ATTEMPTS`] failed separations) before
+/// the search stops.
 const STALL: usize = 20;
 
 /// Failed separations at one length before the step halves.
@@ -86,13 +88,17 @@ pub(super) fn shrink(
     }
     let mut step = STEP.0;
     let mut failures = 0;
-    let mut probe = Probe::new(packing, candidates);
+    let mut probe = Probe::new(candidates);
     let mut feasible = packing.clone();
     let mut pool: Vec<(f64, Packing)> = Vec::new();
     probe.target = feasible.length() * (1.0 - step);
     squeeze(packing, candidates, limits, probe.target, rng);
     while failures < STALL && search.go_on(feasible.length()) {
-        if probe.separate(packing, candidates, limits, rng, search) {
+        // A piece too tall for the shortened sheet stays past its end with nothing in its
+        // way: no shorter sheet, so that counts as a failure.
+        if probe.separate(packing, candidates, limits, rng, search)
+            && packing.length() <= probe.target + 1e-9
+        {
             feasible = packing.clone();
             pool.clear();
         } else {
@@ -126,9 +132,9 @@ fn pick(rng: &mut ChaCha8Rng, len: usize) -> usize {
     ((normal.abs() * POOL_SPREAD).min(0.999) * len as f64) as usize
 }
 
-/// Swaps the places of two large pieces (among those that make three quarters of the area,
-/// and of other sizes where there are such), each keeping its turn, to leave the basin a
-/// failed separation ended in.
+/// Swaps the places of two pieces, each keeping its turn, to leave the basin a failed
+/// separation ended in: a large one (among those that make three quarters of the area) and
+/// another large one of another size, or where there is none any other piece.
 fn disrupt(
     packing: &mut Packing,
     candidates: &[Candidate],
@@ -152,7 +158,9 @@ fn disrupt(
     let others: Vec<usize> = by_area[..large]
         .iter()
         .copied()
-        .filter(|&k| (candidates[k].area - candidates[first].area).abs() > 0.01 * candidates[first].area)
+        .filter(|&k| {
+            (candidates[k].area - candidates[first].area).abs() > 0.01 * candidates[first].area
+        })
         .collect();
     let second = if others.is_empty() {
         let k = rng.random_range(0..candidates.len() - 1);
@@ -228,8 +236,8 @@ impl HazardFilter<BasicHazardEntity> for Except {
 }
 
 impl Probe {
-    /// A probe for the candidates of `packing`, every weight 1.
-    fn new(packing: &Packing, candidates: &[Candidate]) -> Probe {
+    /// A probe for `candidates`, every weight 1 (its target set before each separation).
+    fn new(candidates: &[Candidate]) -> Probe {
         let n = candidates.len();
         Probe {
             n,
@@ -247,14 +255,9 @@ impl Probe {
                 .collect(),
             poles: candidates
                 .iter()
-                .map(|c| {
-                    c.turns
-                        .iter()
-                        .map(|t| Poles::of(t.3.shape_cd(), DVec2::ZERO))
-                        .collect()
-                })
+                .map(|c| c.turns.iter().map(|t| Poles::of(t.3.shape_cd())).collect())
                 .collect(),
-            target: packing.length(),
+            target: 0.0,
         }
     }
 
@@ -283,6 +286,7 @@ impl Probe {
                 }
                 if !search.go_on(packing.length()) {
                     *packing = best.1;
+                    self.overlap = best.2;
                     return false;
                 }
                 self.round(packing, candidates, limits, rng);
@@ -311,7 +315,6 @@ impl Probe {
             *packing = best.1.clone();
             self.overlap.clone_from(&best.2);
         }
-        *packing = best.1;
         false
     }
 
@@ -420,7 +423,7 @@ impl Probe {
                             (l, overlap(mine, spot.at, other, theirs.at))
                         }
                         None => {
-                            let other = Poles::of(packing.layout.placed_items()[*pk].shape(), DVec2::ZERO);
+                            let other = Poles::of(packing.layout.placed_items()[*pk].shape());
                             (k, overlap(mine, spot.at, &other, DVec2::ZERO))
                         }
                     }
@@ -468,9 +471,8 @@ impl Probe {
     ) -> Option<Spot> {
         let here = packing.placed[k].1;
         let now = self.weighted(packing, candidates, limits, k, here, f64::INFINITY);
-        let descents = DESCENTS;
         // The best samples so far, best first.
-        let mut samples: Vec<(f64, Spot)> = Vec::with_capacity(descents + 1);
+        let mut samples: Vec<(f64, Spot)> = Vec::with_capacity(DESCENTS + 1);
         for (turn, (_, _, size, _)) in candidates[k].turns.iter().enumerate() {
             let (low, high) = room(limits, *size, self.target);
             if high.x < low.x || high.y < low.y {
@@ -490,16 +492,16 @@ impl Probe {
                     near(rng)
                 };
                 let spot = Spot { turn, at };
-                let bound = if samples.len() < descents {
+                let bound = if samples.len() < DESCENTS {
                     f64::INFINITY
                 } else {
-                    samples[descents - 1].0
+                    samples[DESCENTS - 1].0
                 };
                 let cost = self.weighted(packing, candidates, limits, k, spot, bound);
                 if cost < bound {
                     let at = samples.partition_point(|s| s.0 <= cost);
                     samples.insert(at, (cost, spot));
-                    samples.truncate(descents);
+                    samples.truncate(DESCENTS);
                 }
             }
         }
@@ -566,15 +568,20 @@ struct Poles {
 }
 
 impl Poles {
-    /// The poles of `shape`, moved by `at`.
-    fn of(shape: &SPolygon, at: DVec2) -> Poles {
-                Poles {
+    /// The poles of `shape`, where it is.
+    fn of(shape: &SPolygon) -> Poles {
+        Poles {
             poles: shape
                 .surrogate()
                 .poles
                 .iter()
                 .take(POLES)
-                .map(|c| (DVec2::new(c.center.0 as f64, c.center.1 as f64) + at, c.radius as f64))
+                .map(|c| {
+                    (
+                        DVec2::new(c.center.0 as f64, c.center.1 as f64),
+                        c.radius as f64,
+                    )
+                })
                 .collect(),
             diameter: shape.diameter() as f64,
             size: (shape.surrogate().convex_hull_area as f64).sqrt(),
