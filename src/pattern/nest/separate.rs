@@ -559,32 +559,37 @@ fn room(limits: &Limits, size: DVec2, target: f64) -> (DVec2, DVec2) {
     (low, high)
 }
 
-/// A shape's largest poles (jagua-rs makes them largest first), its diameter and the square
-/// root of its convex hull's area: what [`overlap`] reads.
+/// A shape's largest poles (jagua-rs makes them largest first) as columns of centres and
+/// radii (so the loops over them vectorise), its diameter and the square root of its convex
+/// hull's area: what [`overlap`] reads.
 struct Poles {
-    poles: Vec<(DVec2, f64)>,
-    diameter: f64,
-    size: f64,
+    x: Vec<f32>,
+    y: Vec<f32>,
+    r: Vec<f32>,
+    diameter: f32,
+    size: f32,
 }
+
+/// Lanes of the overlap's inner loop: each shape's poles are padded to a multiple of this
+/// with poles of radius 0 (which add nothing), so the loop runs on whole chunks and vectorises.
+const LANES: usize = 8;
 
 impl Poles {
     /// The poles of `shape`, where it is.
     fn of(shape: &SPolygon) -> Poles {
+        let poles = &shape.surrogate().poles[..shape.surrogate().poles.len().min(POLES)];
+        let padded = poles.len().div_ceil(LANES) * LANES;
+        let column = |f: fn(&jagua_rs::geometry::primitives::Circle) -> f32| {
+            let mut column: Vec<f32> = poles.iter().map(f).collect();
+            column.resize(padded, 0.0);
+            column
+        };
         Poles {
-            poles: shape
-                .surrogate()
-                .poles
-                .iter()
-                .take(POLES)
-                .map(|c| {
-                    (
-                        DVec2::new(c.center.0 as f64, c.center.1 as f64),
-                        c.radius as f64,
-                    )
-                })
-                .collect(),
-            diameter: shape.diameter() as f64,
-            size: (shape.surrogate().convex_hull_area as f64).sqrt(),
+            x: column(|c| c.center.0),
+            y: column(|c| c.center.1),
+            r: column(|c| c.radius),
+            diameter: shape.diameter(),
+            size: shape.surrogate().convex_hull_area.sqrt(),
         }
     }
 }
@@ -594,20 +599,27 @@ impl Poles {
 /// miss add a little that fades with the distance between them, so that the estimate ranks
 /// near misses too; scaled by the shapes' sizes, so a collision of large pieces weighs more.
 fn overlap(first: &Poles, a: DVec2, second: &Poles, b: DVec2) -> f64 {
-    let near = NEAR_MISS * first.diameter.max(second.diameter);
-    let offset = a - b;
-    let mut sum = 0.0;
-    for &(c, r) in &first.poles {
-        let centre = c + offset;
-        for &(d, s) in &second.poles {
-            let depth = r + s - centre.distance(d);
-            let depth = if depth >= near {
-                depth
-            } else {
-                near * near / (2.0 * near - depth)
-            };
-            sum += depth * r.min(s);
+    let near = NEAR_MISS as f32 * first.diameter.max(second.diameter);
+    let offset = (a - b).as_vec2();
+    let mut sum = 0.0f32;
+    for ((&x, &y), &r) in first.x.iter().zip(&first.y).zip(&first.r) {
+        if r == 0.0 {
+            continue;
         }
+        let (x, y) = (x + offset.x, y + offset.y);
+        let mut lanes = [0.0f32; LANES];
+        let columns = second
+            .x
+            .chunks_exact(LANES)
+            .zip(second.y.chunks_exact(LANES));
+        for ((u, v), s) in columns.zip(second.r.chunks_exact(LANES)) {
+            for l in 0..LANES {
+                let depth = r + s[l] - ((x - u[l]) * (x - u[l]) + (y - v[l]) * (y - v[l])).sqrt();
+                let fading = near * near / (2.0 * near - depth.min(near));
+                lanes[l] += depth.max(fading) * r.min(s[l]);
+            }
+        }
+        sum += lanes.iter().sum::<f32>();
     }
-    (std::f64::consts::PI * sum + near * near).sqrt() * (first.size * second.size).sqrt()
+    f64::from((std::f32::consts::PI * sum + near * near).sqrt() * (first.size * second.size).sqrt())
 }
