@@ -334,24 +334,38 @@ fn labels_and_the_title_block_are_in_the_svg_the_pdf_and_the_dxf() {
         }
     }
     assert_eq!(texts("piece-number").len(), p.pieces.len());
-    // Every seam's number is no longer than most of its run, so it stays by its seam.
-    for piece in &p.pieces {
-        for label in piece.labels.iter().filter(|l| l.seam.is_some()) {
-            let run: f64 = piece
-                .runs
-                .iter()
-                .filter(|r| r.kind == pattern::EdgeKind::Seam(label.seam.unwrap()))
-                .map(|r| r.length_mm)
-                .fold(0.0, f64::max);
-            let number = label.text.trim_end_matches(" EASE");
-            let long = pattern::font::width(number, label.height);
-            assert!(
-                long <= 0.8 * run + 1e-9,
-                "piece {}: {number:?} is {long:.1} mm long on a {run:.1} mm run",
-                piece.patch.0
-            );
-        }
-    }
+    seam_numbers_fit(&p);
+    // Spot in ten patches has seams a few millimetres long, whose numbers the rule shrinks.
+    let Some(spot) = named_model("spot.obj") else {
+        eprintln!("skipped the seam numbers on spot's short seams: no ../shared/meshes");
+        return;
+    };
+    let geometry =
+        coverwright::cover::build(&spot, &coverwright::cover::CoverParams::default()).unwrap();
+    let auto = coverwright::segment::auto::AutoOptions {
+        patches: 10,
+        ..Default::default()
+    };
+    let segmentation = coverwright::segment::auto::auto_segment(&geometry.target, &auto).unwrap();
+    let patterns = coverwright::flatten::flatten_patches(
+        &geometry.target,
+        &segmentation,
+        &coverwright::flatten::FlattenOptions::default(),
+    )
+    .unwrap();
+    let seams = coverwright::segment::seams(&geometry.target, &segmentation);
+    let many = pattern::build(
+        &geometry.target,
+        &patterns,
+        &seams,
+        &BTreeSet::new(),
+        &PatternOptions {
+            nest_seconds: 0.0,
+            ..PatternOptions::default()
+        },
+    )
+    .unwrap();
+    seam_numbers_fit(&many);
     // The title block's first stroke, and each piece's grain line, as the PDF draws them.
     let pdf =
         String::from_utf8_lossy(&pattern::pdf::to_pdf(&p, pattern::pdf::Paper::A4)).into_owned();
@@ -403,6 +417,28 @@ fn labels_and_the_title_block_are_in_the_svg_the_pdf_and_the_dxf() {
         on_text > title_strokes,
         "the title block's lettering is on TEXT"
     );
+}
+
+/// Every seam's number is no longer than most of its run, so it stays by its seam (its length
+/// measured with the stroke font).
+fn seam_numbers_fit(p: &Pattern) {
+    for piece in &p.pieces {
+        for label in piece.labels.iter().filter(|l| l.seam.is_some()) {
+            let run: f64 = piece
+                .runs
+                .iter()
+                .filter(|r| r.kind == pattern::EdgeKind::Seam(label.seam.unwrap()))
+                .map(|r| r.length_mm)
+                .fold(0.0, f64::max);
+            let number = label.text.trim_end_matches(" EASE");
+            let long = pattern::font::width(number, label.height);
+            assert!(
+                long <= 0.8 * run + 1e-9,
+                "piece {}: {number:?} is {long:.1} mm long on a {run:.1} mm run",
+                piece.patch.0
+            );
+        }
+    }
 }
 
 /// The README's table of the fabric each pattern needs, as `examples/nest_table` printed it.
@@ -708,6 +744,7 @@ fn mirror_pairs_are_cut_once_on_folded_fabric_with_both_seam_numbers() {
         "the layout is half the fabric's width"
     );
     check_spacing("folded box", &two, &folded);
+    seam_numbers_fit(&two);
     let cut_once = two.pieces.len() - pairs.len();
     for line in [
         "FABRIC 600 MM WIDE".to_string(),
