@@ -248,7 +248,8 @@ pub struct Pattern {
     pub pieces: Vec<Piece>,
     /// The sheet used: the given width, and the length the layout needs (mm).
     pub sheet_mm: DVec2,
-    /// Area of the cut pieces over the sheet area used.
+    /// Area of the cut pieces over the fabric's area used (both layers of folded fabric, a
+    /// mirror pair's piece counted twice).
     pub utilisation: f64,
     /// Every seam's two sides.
     pub seams: Vec<SeamMatch>,
@@ -603,8 +604,21 @@ fn make(
         let cut = Cut::of(piece.patch, pairs.as_ref());
         add_labels(piece, &options.title, &cut);
     }
-    let cut_area: f64 = pieces.iter().map(|p| polygon_area(&p.cut)).sum();
-    let utilisation = cut_area / (sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
+    // On folded fabric both layers are used: a pair's piece twice over twice the sheet.
+    let (cut_area, layers) = match &pairs {
+        Some(pairs) => (
+            pieces
+                .iter()
+                .map(|p| match Cut::of(p.patch, Some(pairs)) {
+                    Cut::Pair(_) => 2.0 * polygon_area(&p.cut),
+                    Cut::Once => polygon_area(&p.cut),
+                })
+                .sum::<f64>(),
+            2.0,
+        ),
+        None => (pieces.iter().map(|p| polygon_area(&p.cut)).sum(), 1.0),
+    };
+    let utilisation = cut_area / (layers * sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
     mark_easing(&mut pieces, seams, &matches, pairs.as_ref());
     let opening_mm: f64 = opening
         .iter()

@@ -744,6 +744,22 @@ fn mirror_pairs_are_cut_once_on_folded_fabric_with_both_seam_numbers() {
         "the layout is half the fabric's width"
     );
     check_spacing("folded box", &two, &folded);
+    // The fabric used is both layers, and a pair's piece is cut twice.
+    let cut: f64 = two
+        .pieces
+        .iter()
+        .map(|p| {
+            let copies = if says(p, "CUT 2 MIRRORED") { 2.0 } else { 1.0 };
+            copies * pattern::polygon_area(&p.cut)
+        })
+        .sum();
+    let used = cut / (2.0 * two.sheet_mm.x * two.sheet_mm.y);
+    assert!(
+        (two.utilisation - used).abs() < 1e-9,
+        "{} used, reported {}",
+        used,
+        two.utilisation
+    );
     seam_numbers_fit(&two);
     let cut_once = two.pieces.len() - pairs.len();
     for line in [
