@@ -49,10 +49,7 @@ pub(super) fn design(path: &Path, opts: &LoadOptions, choices: &Choices, out: &P
         ..
     } = choices;
     if choices.fold_pairs && symmetry.is_none() {
-        anyhow::bail!(
-            "{}: --fold-pairs needs a symmetric design: add --symmetric or --mirror",
-            path.display()
-        );
+        return Err(super::no_mirror_to_fold(path));
     }
     let started = Instant::now();
     let model = io::load(path, opts)?;

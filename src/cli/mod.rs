@@ -379,15 +379,20 @@ impl LayoutArgs {
         options.fold_pairs = match (self.fold_pairs, mirror) {
             (Some(Switch::Off), _) => None,
             (Some(Switch::On), Some(mirror)) => Some(mirror),
-            (Some(Switch::On), None) => anyhow::bail!(
-                "{}: --fold-pairs needs a symmetric design: design it with --symmetric or --mirror",
-                design.display()
-            ),
+            (Some(Switch::On), None) => return Err(no_mirror_to_fold(design)),
             // As saved, across the design's plane (none once its symmetry was turned off).
             (None, mirror) => options.fold_pairs.and(mirror),
         };
         Ok(())
     }
+}
+
+/// Why `--fold-pairs on` is refused for the design or model at `path`.
+fn no_mirror_to_fold(path: &Path) -> anyhow::Error {
+    anyhow::anyhow!(
+        "{}: --fold-pairs needs a symmetric design: design it with --symmetric or --mirror",
+        path.display()
+    )
 }
 
 /// How patches are flattened.

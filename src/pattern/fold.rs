@@ -13,29 +13,40 @@ use std::borrow::Cow;
 pub(super) enum Cut<'a> {
     /// One, from one layer.
     Once,
-    /// Two, mirrored, through both layers: the piece and its twin, whose seams are `pairs`'s
-    /// images of the piece's.
-    Pair(&'a MirrorPairs),
+    /// Two, mirrored, through both layers: the piece and its `twin`, whose seams are
+    /// `pairs`'s images of the piece's.
+    Pair {
+        twin: PatchId,
+        pairs: &'a MirrorPairs,
+    },
 }
 
 impl<'a> Cut<'a> {
     /// How many of `patch`'s piece to cut, with the pairs of a folded pattern (if folded).
     pub(super) fn of(patch: PatchId, pairs: Option<&'a MirrorPairs>) -> Cut<'a> {
-        match pairs {
-            Some(pairs) if pairs.patches.iter().any(|p| p[0] == patch) => Cut::Pair(pairs),
-            _ => Cut::Once,
+        pairs
+            .and_then(|pairs| {
+                Some(Cut::Pair {
+                    twin: pairs.twin_of(patch)?,
+                    pairs,
+                })
+            })
+            .unwrap_or(Cut::Once)
+    }
+
+    /// How many copies are cut.
+    pub(super) fn copies(&self) -> f64 {
+        match self {
+            Cut::Once => 1.0,
+            Cut::Pair { .. } => 2.0,
         }
     }
 
     /// The number of `patch`'s piece: on a pair, "3/5", its twin being piece 5.
     pub(super) fn piece_text(&self, patch: PatchId) -> String {
-        let twin = match self {
-            Cut::Pair(pairs) => pairs.patches.iter().find(|p| p[0] == patch).map(|p| p[1]),
-            Cut::Once => None,
-        };
-        match twin {
-            Some(twin) => format!("{}/{}", patch.0 + 1, twin.0 + 1),
-            None => (patch.0 + 1).to_string(),
+        match self {
+            Cut::Pair { twin, .. } => format!("{}/{}", patch.0 + 1, twin.0 + 1),
+            Cut::Once => (patch.0 + 1).to_string(),
         }
     }
 
@@ -43,7 +54,7 @@ impl<'a> Cut<'a> {
     pub(super) fn text(&self) -> &'static str {
         match self {
             Cut::Once => "CUT 1",
-            Cut::Pair(_) => "CUT 2 MIRRORED",
+            Cut::Pair { .. } => "CUT 2 MIRRORED",
         }
     }
 
@@ -51,11 +62,10 @@ impl<'a> Cut<'a> {
     /// seam 7 in place of 3 (one number for a seam that is its own image).
     pub(super) fn seam_text(&self, id: SeamId) -> String {
         match self {
-            Cut::Pair(pairs) => match pairs.seams.get(&id) {
-                Some(&twin) if twin != id => format!("{}/{}", id.0 + 1, twin.0 + 1),
-                _ => (id.0 + 1).to_string(),
-            },
-            Cut::Once => (id.0 + 1).to_string(),
+            Cut::Pair { pairs, .. } if pairs.image(id) != id => {
+                format!("{}/{}", id.0 + 1, pairs.image(id).0 + 1)
+            }
+            _ => (id.0 + 1).to_string(),
         }
     }
 }
@@ -71,28 +81,38 @@ pub(super) fn fold<'o>(
     let (pieces, uprights): (Vec<Piece>, Vec<f64>) = pieces
         .into_iter()
         .zip(uprights)
-        .filter(|(piece, _)| !pairs.patches.iter().any(|p| p[1] == piece.patch))
+        .filter(|(piece, _)| pairs.paired_with(piece.patch).is_none())
         .unzip();
     let mut half = options.clone();
     half.sheet_width_mm *= 0.5;
     (pieces, uprights, Cow::Owned(half))
 }
 
-/// The title block's lines for the fabric of a folded pattern `folded_mm` wide (the layout's
-/// width), and for the count of `cuts`.
-pub(super) fn fabric_lines(folded_mm: Option<f64>, cuts: &[Cut]) -> (Option<String>, String) {
-    let pairs = cuts.iter().filter(|c| matches!(c, Cut::Pair(_))).count();
-    let fold = folded_mm.map(|w| format!("FOLDED IN HALF TO {w:.0} MM WITH THE FOLD AT LEFT"));
-    let count = if folded_mm.is_some() {
+/// The title block's lines for the fabric of a pattern laid out `layout_mm` wide (its width,
+/// and how it is folded where a piece is cut in pairs), and the line counting its pieces
+/// (`cuts`).
+pub(super) fn fabric_lines(layout_mm: f64, cuts: &[Cut]) -> (Vec<String>, String) {
+    let pairs = cuts
+        .iter()
+        .filter(|c| matches!(c, Cut::Pair { .. }))
+        .count();
+    if pairs == 0 {
+        return (
+            vec![format!("FABRIC {layout_mm:.0} MM WIDE")],
+            format!("{} PIECES CUT 1 EACH", cuts.len()),
+        );
+    }
+    (
+        vec![
+            format!("FABRIC {:.0} MM WIDE", 2.0 * layout_mm),
+            format!("FOLDED IN HALF TO {layout_mm:.0} MM WITH THE FOLD AT LEFT"),
+        ],
         format!(
             "{} PIECES - {} CUT 1 FROM ONE LAYER AND {pairs} CUT 2 MIRRORED",
             cuts.len(),
             cuts.len() - pairs
-        )
-    } else {
-        format!("{} PIECES CUT 1 EACH", cuts.len())
-    };
-    (fold, count)
+        ),
+    )
 }
 
 /// The pieces as they will be cut from a folded pattern: each twin replaced by its pair's
@@ -102,7 +122,7 @@ pub(super) fn as_cut(pieces: &[Piece], pairs: &MirrorPairs) -> Vec<Piece> {
     pieces
         .iter()
         .map(|piece| {
-            let Some(&[kept, _]) = pairs.patches.iter().find(|p| p[1] == piece.patch) else {
+            let Some(kept) = pairs.paired_with(piece.patch) else {
                 return piece.clone();
             };
             let Some(original) = pieces.iter().find(|p| p.patch == kept) else {
@@ -112,7 +132,7 @@ pub(super) fn as_cut(pieces: &[Piece], pairs: &MirrorPairs) -> Vec<Piece> {
             copy.patch = piece.patch;
             for run in &mut copy.runs {
                 if let EdgeKind::Seam(id) = run.kind {
-                    run.kind = EdgeKind::Seam(pairs.seams.get(&id).copied().unwrap_or(id));
+                    run.kind = EdgeKind::Seam(pairs.image(id));
                 }
             }
             copy
@@ -123,8 +143,8 @@ pub(super) fn as_cut(pieces: &[Piece], pairs: &MirrorPairs) -> Vec<Piece> {
 /// Where a folded pattern prints seam `seam` of `patch`'s piece: a twin's on its pair's
 /// piece, at the seam's mirror image; any other where it is.
 pub(super) fn printed_as(pairs: &MirrorPairs, patch: PatchId, seam: SeamId) -> (PatchId, SeamId) {
-    match pairs.patches.iter().find(|p| p[1] == patch) {
-        Some(&[kept, _]) => (kept, pairs.seams.get(&seam).copied().unwrap_or(seam)),
+    match pairs.paired_with(patch) {
+        Some(kept) => (kept, pairs.image(seam)),
         None => (patch, seam),
     }
 }

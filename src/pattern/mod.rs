@@ -600,34 +600,26 @@ fn make(
             laid => laid?,
         },
     };
-    for piece in &mut pieces {
-        let cut = Cut::of(piece.patch, pairs.as_ref());
-        add_labels(piece, &options.title, &cut);
+    let cuts: Vec<Cut> = pieces
+        .iter()
+        .map(|p| Cut::of(p.patch, pairs.as_ref()))
+        .collect();
+    for (piece, cut) in pieces.iter_mut().zip(&cuts) {
+        add_labels(piece, &options.title, cut);
     }
-    // On folded fabric both layers are used: a pair's piece twice over twice the sheet.
-    let (cut_area, layers) = match &pairs {
-        Some(pairs) => (
-            pieces
-                .iter()
-                .map(|p| match Cut::of(p.patch, Some(pairs)) {
-                    Cut::Pair(_) => 2.0 * polygon_area(&p.cut),
-                    Cut::Once => polygon_area(&p.cut),
-                })
-                .sum::<f64>(),
-            2.0,
-        ),
-        None => (pieces.iter().map(|p| polygon_area(&p.cut)).sum(), 1.0),
-    };
+    // On folded fabric both layers are used, and a pair's piece is cut twice.
+    let cut_area: f64 = pieces
+        .iter()
+        .zip(&cuts)
+        .map(|(p, cut)| cut.copies() * polygon_area(&p.cut))
+        .sum();
+    let layers = if pairs.is_some() { 2.0 } else { 1.0 };
     let utilisation = cut_area / (layers * sheet_mm.x * sheet_mm.y).max(f64::MIN_POSITIVE);
     mark_easing(&mut pieces, seams, &matches, pairs.as_ref());
     let opening_mm: f64 = opening
         .iter()
         .map(|&[a, b]| cover.positions[a as usize].distance(cover.positions[b as usize]) as f64)
         .sum();
-    let cuts: Vec<Cut> = pieces
-        .iter()
-        .map(|p| Cut::of(p.patch, pairs.as_ref()))
-        .collect();
     let title_block = title_block(&options.title, options, sheet_mm, &cuts, opening_mm);
     Ok(Pattern {
         pieces,
@@ -753,17 +745,9 @@ fn title_block(
     } else {
         format!("{} COVER", printable(&title.kind))
     };
-    let folded = cuts
-        .iter()
-        .any(|c| matches!(c, Cut::Pair(_)))
-        .then_some(sheet.x);
-    let (fold, count) = fold::fabric_lines(folded, cuts);
-    let mut lines = vec![
-        name,
-        kind,
-        format!("FABRIC {:.0} MM WIDE", options.sheet_width_mm.max(sheet.x)),
-    ];
-    lines.extend(fold);
+    let (fabric, count) = fold::fabric_lines(sheet.x, cuts);
+    let mut lines = vec![name, kind];
+    lines.extend(fabric);
     lines.extend([
         format!("LENGTH {}", to_buy(sheet.y).to_uppercase()),
         format!("SEAM ALLOWANCE {} MM", options.seam_allowance_mm),

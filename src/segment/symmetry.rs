@@ -127,6 +127,23 @@ pub struct MirrorPairs {
     pub seams: HashMap<SeamId, SeamId>,
 }
 
+impl MirrorPairs {
+    /// The twin of `patch` where it is the first of a pair.
+    pub fn twin_of(&self, patch: PatchId) -> Option<PatchId> {
+        self.patches.iter().find(|p| p[0] == patch).map(|p| p[1])
+    }
+
+    /// The first of the pair whose twin is `patch`.
+    pub fn paired_with(&self, patch: PatchId) -> Option<PatchId> {
+        self.patches.iter().find(|p| p[1] == patch).map(|p| p[0])
+    }
+
+    /// The mirror image of `seam` (itself where none matched).
+    pub fn image(&self, seam: SeamId) -> SeamId {
+        self.seams.get(&seam).copied().unwrap_or(seam)
+    }
+}
+
 /// The mirror pairs of the patches of `mesh` across `mirror`: a patch's image is the patch
 /// where most of its faces' reflected centroids land (the nearest face), and two patches pair
 /// when each is the other's image. A seam's image joins the images of its patches, the one

@@ -180,12 +180,12 @@ pub fn poll_jobs(mut workspace: ResMut<Workspace>, mut jobs: ResMut<Jobs>) {
     if let Some((params, generation, task)) = &mut jobs.build
         && let Some(result) = block_on(poll_once(task))
     {
-        let built_for = (params.clone(), *generation);
-        jobs.build = None;
         // The user moved on while it ran: other parameters, or another model (a design
         // opened at start-up replaces the demo while the demo's cover is building, and the
         // demo's cover would end the design's symmetry).
-        if built_for != (workspace.params.clone(), workspace.model_generation) {
+        let moved_on = *params != workspace.params || *generation != workspace.model_generation;
+        jobs.build = None;
+        if moved_on {
             workspace.cover_stale = true;
             return;
         }

@@ -88,7 +88,7 @@ pub(super) fn shrink(
     }
     let mut step = STEP.0;
     let mut failures = 0;
-    let mut probe = Probe::new(candidates);
+    let mut probe = Probe::new(packing, candidates);
     let mut feasible = packing.clone();
     let mut pool: Vec<(f64, Packing)> = Vec::new();
     probe.target = feasible.length() * (1.0 - step);
@@ -222,6 +222,8 @@ struct Probe {
     shapes: Vec<Vec<SPolygon>>,
     /// Each candidate's poles in each turn, unmoved.
     poles: Vec<Vec<Poles>>,
+    /// The pinned pieces' poles, where they are, by their keys in the layout.
+    pinned: Vec<(PItemKey, Poles)>,
     /// The shortened sheet's length.
     target: f64,
 }
@@ -236,8 +238,9 @@ impl HazardFilter<BasicHazardEntity> for Except {
 }
 
 impl Probe {
-    /// A probe for `candidates`, every weight 1 (its target set before each separation).
-    fn new(candidates: &[Candidate]) -> Probe {
+    /// A probe for the `candidates` of `packing`, every weight 1 (its target set before each
+    /// separation).
+    fn new(packing: &Packing, candidates: &[Candidate]) -> Probe {
         let n = candidates.len();
         Probe {
             n,
@@ -256,6 +259,13 @@ impl Probe {
             poles: candidates
                 .iter()
                 .map(|c| c.turns.iter().map(|t| Poles::of(t.3.shape_cd())).collect())
+                .collect(),
+            pinned: packing
+                .layout
+                .placed_items()
+                .iter()
+                .filter(|(key, _)| packing.placed.iter().all(|p| p.0 != *key))
+                .map(|(key, item)| (key, Poles::of(item.shape())))
                 .collect(),
             target: 0.0,
         }
@@ -423,8 +433,9 @@ impl Probe {
                             (l, overlap(mine, spot.at, other, theirs.at))
                         }
                         None => {
-                            let other = Poles::of(packing.layout.placed_items()[*pk].shape());
-                            (k, overlap(mine, spot.at, &other, DVec2::ZERO))
+                            let pinned = self.pinned.iter().find(|p| p.0 == *pk);
+                            let other = &pinned.expect("a pinned piece's poles").1;
+                            (k, overlap(mine, spot.at, other, DVec2::ZERO))
                         }
                     }
                 }
