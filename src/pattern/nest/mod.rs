@@ -45,10 +45,10 @@ const HALVINGS: usize = 9;
 const STALL_ORDERS: usize = 15;
 
 /// Collision queries each search may make: its budget of work, which ends it at the same
-/// point whatever the machine's speed (about 1.1 s for the demo's six pieces on this
-/// project's 2-core machine, a release build, up to 1.6 s for larger patterns), so the time
+/// point whatever the machine's speed (about 1 s for the demo's six pieces on this
+/// project's 2-core machine, a release build, up to 1.4 s for larger patterns), so the time
 /// limit binds only on a slower machine or a busier moment.
-const QUERIES: u64 = 480_000;
+const QUERIES: u64 = 640_000;
 
 /// What the second search's seed adds to the first's.
 const SECOND_SEED: u64 = 0x9E37_79B9_7F4A_7C15;

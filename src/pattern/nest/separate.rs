@@ -417,23 +417,21 @@ impl Probe {
         shape.transform_from(item.shape_cd(), &translation(spot.at).compose());
         self.collector.clear();
         limits.query();
-        packing.layout.cde().collect_poly_collisions(
-            shape,
-            &Except(packing.placed[k].0),
-            &mut self.collector,
-        );
-        let mine = &self.poles[k][spot.turn];
-        for (_, entity) in self.collector.iter() {
+        let (poles, pinned) = (&self.poles, &self.pinned);
+        let mine = &poles[k][spot.turn];
+        // Each hazard found, as the candidate it is and how much it overlaps; false once
+        // `visit` has heard enough.
+        let mut heard = |entity: BasicHazardEntity| {
             let (l, overlap) = match entity {
                 BasicHazardEntity::PlacedItem { pk, .. } => {
-                    match packing.placed.iter().position(|p| p.0 == *pk) {
+                    match packing.placed.iter().position(|p| p.0 == pk) {
                         Some(l) => {
                             let theirs = packing.placed[l].1;
-                            let other = &self.poles[l][theirs.turn];
+                            let other = &poles[l][theirs.turn];
                             (l, overlap(mine, spot.at, other, theirs.at))
                         }
                         None => {
-                            let pinned = self.pinned.iter().find(|p| p.0 == *pk);
+                            let pinned = pinned.iter().find(|p| p.0 == pk);
                             let other = &pinned.expect("a pinned piece's poles").1;
                             (k, overlap(mine, spot.at, other, DVec2::ZERO))
                         }
@@ -441,9 +439,15 @@ impl Probe {
                 }
                 _ => (k, overlap(mine, spot.at, mine, spot.at)),
             };
-            if !visit(l, overlap) {
-                return;
-            }
+            !visit(l, overlap)
+        };
+        // The poles find the deep collisions cheaply, so a sample already past its bound
+        // stops before the exact pass, which checks only what they missed.
+        let cde = packing.layout.cde();
+        let filter = Except(packing.placed[k].0);
+        if !cde.collect_surrogate_collisions_until(shape, &filter, &mut self.collector, &mut heard)
+        {
+            let _ = cde.collect_poly_collisions_until(shape, &filter, &mut self.collector, heard);
         }
     }
 
