@@ -92,13 +92,14 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
         Some(n) if n.timed_out => ", nested (the time limit cut the search short)",
         Some(_) => ", nested",
     };
-    let sheet = match options.fold_pairs {
-        Some(_) => format!(
+    let sheet = if pattern.folded {
+        format!(
             "{:.0} mm wide fabric folded to {:.0} mm",
             2.0 * pattern.sheet_mm.x,
             pattern.sheet_mm.x
-        ),
-        None => format!("a {:.0} mm wide sheet", pattern.sheet_mm.x),
+        )
+    } else {
+        format!("a {:.0} mm wide sheet", pattern.sheet_mm.x)
     };
     println!(
         "{} pieces on {sheet}, {:.0} mm long (buy {}; {:.0}% used{nested}), {} of {} seams to ease{pages} -> {}",

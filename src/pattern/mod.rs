@@ -258,6 +258,10 @@ pub struct Pattern {
     /// How the nesting went, where it ran (its sheet is the pattern's if it was shorter
     /// than the rectangles' skyline).
     pub nesting: Option<nest::Nested>,
+    /// Whether mirror pairs are cut on folded fabric: asked for and found (the sheet is then
+    /// one layer, half the fabric's width).
+    #[serde(default)]
+    pub folded: bool,
 }
 
 /// Why a pattern could not be made.
@@ -628,6 +632,7 @@ fn make(
         seams: matches,
         title_block,
         nesting,
+        folded: pairs.is_some(),
     })
 }
 

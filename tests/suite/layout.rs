@@ -783,4 +783,20 @@ fn mirror_pairs_are_cut_once_on_folded_fabric_with_both_seam_numbers() {
         svg.matches("data-text=\"CUT 2 MIRRORED\"").count(),
         pairs.len()
     );
+    assert!(two.folded && !one.folded);
+    // Folding asked across a plane no patch is mirrored in (far off the box): nothing to
+    // fold, so the fabric stays single and whole, and the pattern says so.
+    let beside = PatternOptions {
+        fold_pairs: Some(coverwright::segment::symmetry::Mirror {
+            axis: mirror.axis,
+            offset: mirror.offset + 1000.0,
+        }),
+        ..single.clone()
+    };
+    let unpaired = pattern::build(c0, &patterns, &seams, &none, &beside).unwrap();
+    assert!(!unpaired.folded, "folded with no pair to fold");
+    assert_eq!(unpaired.sheet_mm.x, 600.0);
+    assert_eq!(unpaired.pieces.len(), one.pieces.len());
+    assert!(unpaired.title_block.contains(&"FABRIC 600 MM WIDE".to_string()));
+    assert!(!unpaired.title_block.iter().any(|l| l.contains("FOLDED")));
 }
