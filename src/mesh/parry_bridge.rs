@@ -21,7 +21,7 @@ pub struct Surface {
 }
 
 /// Why a surface could not be built.
-#[derive(Debug, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("cannot build a query structure for the surface: {0}")]
 pub struct SurfaceError(String);
 

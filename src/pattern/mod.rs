@@ -289,6 +289,9 @@ pub enum PatternError {
     /// Options out of range.
     #[error("{0}")]
     Options(String),
+    /// The cover has no surface to smooth the outlines on.
+    #[error("the cover cannot be measured: {0}")]
+    Surface(#[from] crate::mesh::parry_bridge::SurfaceError),
 }
 
 /// Side of the calibration square printed with every pattern (mm).
@@ -666,6 +669,7 @@ fn traced(
         .flat_map(|s| s.edges.iter().map(move |&[a, b]| (sorted_edge(a, b), s)))
         .collect();
     let mut pieces = Vec::with_capacity(patterns.patches.len());
+    let mut on_patches = Vec::with_capacity(patterns.patches.len());
     for (patch, mesh, flat) in patterns.each() {
         let (_, global) = extract_patch(cover, patch);
         let uv = &flat.uv;
@@ -683,9 +687,11 @@ fn traced(
         let mut stitch: Vec<DVec2> = loop_.iter().map(|&v| uv[v as usize]).collect();
         let mut vertices: Vec<u32> = loop_.iter().map(|&v| global[v as usize]).collect();
         let mut grain = grain::default_grain(mesh, uv);
+        let mut local = loop_.clone();
         // The loop follows the faces' orientation: clockwise on the pattern means the
         // flattening mirrored the patch, and the piece would show its inside.
-        if signed_area(&stitch) < 0.0 {
+        let mirrored = signed_area(&stitch) < 0.0;
+        if mirrored {
             stitch.iter_mut().for_each(|p| p.x = -p.x);
             grain.x = -grain.x;
         }
@@ -698,6 +704,7 @@ fn traced(
         {
             stitch.rotate_left(start);
             vertices.rotate_left(start);
+            local.rotate_left(start);
             kinds.rotate_left(start);
         }
         let piece = Piece {
@@ -714,8 +721,15 @@ fn traced(
             grain_line: [DVec2::ZERO; 2],
         };
         pieces.push(piece);
+        on_patches.push((
+            smooth::OnPatch::new(cover, patch, mesh, &global, uv, mirrored),
+            local,
+        ));
     }
-    smooth::smooth_pattern(&mut pieces, seams, options.smoothing);
+    if options.smoothing > 0 {
+        let surface = crate::mesh::parry_bridge::Surface::new(cover)?;
+        smooth::smooth_pattern(&mut pieces, &surface, &on_patches, options.smoothing);
+    }
     let uprights: Vec<f64> = pieces
         .iter()
         .map(|p| layout::upright_angle(&p.stitch))

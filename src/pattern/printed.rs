@@ -9,10 +9,13 @@
 //! The floor is checked against the cover smoothed alike: a seam along mesh edges zigzags on
 //! the cover too, and a smoothed stitch line is shorter than that zigzag without the cover
 //! being any smaller (a zigzag drawn across a flat side, straightened, fits as well). So each
-//! run's points on the cover get the same smoothing passes in 3D, the patch's inside follows
-//! harmonically, and a printed edge or run is compared with the same edge or run there.
+//! run is compared with the same smoothed line on the cover ([`OnPatch::smoothed_run`], the
+//! line the pattern's smoothing put it through), and each edge with the same edge there: its
+//! ends on that line, or inside the piece where the flattening puts them on the cover. An
+//! edit that moves the stitch line off the cover's line (a dent pulled in) shows as edges
+//! shorter than the floor along it.
 
-use super::smooth::smooth_points;
+use super::smooth::OnPatch;
 use super::{EdgeKind, Piece, run_length, signed_area};
 use crate::flatten::sparse::SpdSystem;
 use crate::flatten::{FlattenError, Patterns};
@@ -59,7 +62,7 @@ pub fn printed(
 ) -> Result<Printed, PrintedError> {
     let pieces = super::outlines(cover, patterns, seams, opening, options)?;
     let printed = as_printed(cover, patterns, &pieces)?;
-    let check = check_floor(cover, &printed, &pieces, floor, options.smoothing)?;
+    let check = check_floor(cover, patterns, &printed, &pieces, floor, options.smoothing)?;
     Ok(Printed {
         patterns: printed,
         check,
@@ -294,12 +297,14 @@ fn rounded_down(ratio: f64) -> String {
     format!("{:.3}", (ratio * 1000.0).floor() / 1000.0)
 }
 
-/// Measures every edge and every run of the printed pieces (`printed`, see [`as_printed`],
-/// and their outlines `pieces`) against the floor `floor`, each against the same edge or run
-/// on the cover with its runs smoothed by `smoothing` passes as the pattern's were (see the
-/// module's notes). A hair under the floor (one part in a million) still meets it.
+/// Measures every edge and every run of the printed pieces (`printed`, see [`as_printed`], of
+/// the patterns `flattened`, and their outlines `pieces`) against the floor `floor`, each
+/// against the same edge or run on the cover with its runs smoothed by `smoothing` passes as
+/// the pattern's were (see the module's notes). A hair under the floor (one part in a
+/// million) still meets it.
 pub fn check_floor(
     cover: &crate::mesh::TriMesh,
+    flattened: &Patterns,
     printed: &Patterns,
     pieces: &[Piece],
     floor: f64,
@@ -312,13 +317,14 @@ pub fn check_floor(
     };
     let surface = crate::mesh::parry_bridge::Surface::new(cover)
         .map_err(|e| FlattenError::Options(format!("the cover cannot be measured: {e}")))?;
-    for (patch, mesh, flat) in printed.each() {
+    for ((patch, mesh, flat), unsmoothed) in printed.each().zip(&flattened.flats) {
         let Some(piece) = pieces.iter().find(|p| p.patch == patch.id) else {
             continue;
         };
         let (global, local) = numbering(cover, patch);
         let at = |v: u32| mesh.positions[v as usize].as_dvec3();
         // The cover's runs smoothed as the pattern's were.
+        let on_cover = OnPatch::new(cover, patch, mesh, &global, &unsmoothed.uv, false);
         let n = piece.vertices.len();
         let mut moves = Vec::with_capacity(n);
         for run in &piece.runs {
@@ -327,14 +333,11 @@ pub fn check_floor(
                 piece,
                 (run.from..=run.to).map(|i| piece.vertices[i % n]),
             )?;
-            let mut points: Vec<DVec3> = ids.iter().map(|&v| at(v)).collect();
-            smooth_points(&mut points, smoothing);
-            // Back onto the cover: smoothing a run that curves in 3D cuts its bends, which
-            // would make the reference too short and let real shortfalls pass.
-            let inner = points.len().saturating_sub(1);
-            for p in points.iter_mut().take(inner).skip(1) {
-                *p = surface.closest_point(p.as_vec3()).0.as_dvec3();
-            }
+            let points: Vec<DVec3> = on_cover
+                .smoothed_run(&surface, &ids, smoothing)
+                .into_iter()
+                .map(|(q, _)| q)
+                .collect();
             let on_cover: f64 = points.windows(2).map(|w| w[0].distance(w[1])).sum();
             let ratio = run_length(&piece.stitch, run) / on_cover.max(f64::MIN_POSITIVE);
             if below(ratio) {
@@ -346,9 +349,15 @@ pub fn check_floor(
             }
             moves.extend(ids.iter().zip(points).map(|(&v, p)| (v, p - at(v))));
         }
-        let moved = harmonic_moves(mesh.positions.len(), &mesh.faces, &moves)?;
-        let reference: Vec<DVec3> = (0..mesh.positions.len() as u32)
-            .map(|v| at(v) + moved[v as usize])
+        // Inside, each printed point against where the flattening puts it on the cover.
+        let mut reference: Vec<Option<DVec3>> = vec![None; mesh.positions.len()];
+        for (v, by) in moves {
+            reference[v as usize] = Some(at(v) + by);
+        }
+        let reference: Vec<DVec3> = reference
+            .iter()
+            .enumerate()
+            .map(|(v, fixed)| fixed.unwrap_or_else(|| on_cover.pulled_back(v as u32, flat.uv[v])))
             .collect();
         for [a, b] in edges_of(&mesh.faces) {
             let [a, b] = [a as usize, b as usize];

@@ -1,30 +1,252 @@
 //! Boundary clean-up (paper 3.4): seams follow mesh edges, so piece outlines zigzag. Each run
-//! of a stitch line (a seam's or a hem's stretch) is smoothed with Laplacian passes, its ends
-//! (the corners where runs meet) held. Smoothing shortens a zigzag run more than a straight
-//! one, which would leave the two sides of a seam different lengths; so on every seam the side
-//! that lost more is eased back toward its unsmoothed line until both sides have lost the same
-//! share of their length, and a seam sews as well after smoothing as before.
+//! of a stitch line (a seam's or a hem's stretch) is smoothed on the cover, where a seam's two
+//! sides are one line: its points get Laplacian passes in 3D, its ends (the corners where runs
+//! meet) held, go back onto the cover, and each piece's stitch line goes through them where
+//! its flattening puts them (past its border, where the line ran into the next patch, that
+//! patch's face is laid flat beside the piece). So both sides of a seam follow the same line,
+//! each piece is as large as the cover inside it (what [`super::printed`] checks against the
+//! floor), and a seam's mismatch is the two flattenings' along the line that is sewn.
 
-use super::{EdgeKind, Piece, run_length};
-use crate::segment::Seam;
-use glam::DVec2;
+use super::Piece;
+use crate::mesh::TriMesh;
+use crate::mesh::parry_bridge::Surface as CoverSurface;
+use crate::segment::Patch;
+use glam::{DVec2, DVec3};
+use std::collections::HashMap;
 
 /// How far one pass moves a point toward the middle of its neighbours.
 const LAMBDA: f64 = 0.5;
 
-/// Smooths every run of every piece by `passes` passes, then evens out each seam's sides.
-pub fn smooth_pattern(pieces: &mut [Piece], seams: &[Seam], passes: usize) {
+/// A patch as the smoothing sees it: its points on the cover and flattened, its faces (and
+/// which of the cover's they are), the faces round each point, and whether its piece is the
+/// flattening mirrored.
+pub struct OnPatch<'a> {
+    cover: &'a TriMesh,
+    /// The patch's points on the cover.
+    positions: Vec<DVec3>,
+    /// Its points flattened.
+    uv: &'a [DVec2],
+    /// Its faces.
+    faces: &'a [[u32; 3]],
+    /// Its point of each of the cover's points it has.
+    points: HashMap<u32, u32>,
+    /// Its face of each of the cover's faces it has.
+    own: HashMap<u32, u32>,
+    /// The faces round each point.
+    around: Vec<Vec<u32>>,
+    /// Whether the piece is the flattened patch mirrored (x negated).
+    mirrored: bool,
+}
+
+impl<'a> OnPatch<'a> {
+    /// `patch` of `cover`, as `mesh` (its points numbered as `global`) flattened to `uv`.
+    pub fn new(
+        cover: &'a TriMesh,
+        patch: &Patch,
+        mesh: &'a TriMesh,
+        global: &[u32],
+        uv: &'a [DVec2],
+        mirrored: bool,
+    ) -> OnPatch<'a> {
+        let mut around = vec![Vec::new(); mesh.positions.len()];
+        for (f, face) in mesh.faces.iter().enumerate() {
+            for &v in face {
+                around[v as usize].push(f as u32);
+            }
+        }
+        OnPatch {
+            cover,
+            positions: mesh.positions.iter().map(|p| p.as_dvec3()).collect(),
+            uv,
+            faces: &mesh.faces,
+            points: global.iter().enumerate().map(|(l, &g)| (g, l as u32)).collect(),
+            own: patch.faces.iter().enumerate().map(|(l, &g)| (g, l as u32)).collect(),
+            around,
+            mirrored,
+        }
+    }
+
+    /// The run through the patch's points `ids` smoothed by `passes` passes on the cover,
+    /// its ends held, each point put back on the cover (`surface`: smoothing cuts a run's
+    /// bends) and found on the piece: where the flattening puts it, or where the line ran
+    /// into the next patch, where that patch's face, laid flat beside the piece across the
+    /// edge they share, puts it (the cloth carried on over the seam). Returns each point on
+    /// the cover and on the piece.
+    pub fn smoothed_run(
+        &self,
+        surface: &CoverSurface,
+        ids: &[u32],
+        passes: usize,
+    ) -> Vec<(DVec3, DVec2)> {
+        let mut points: Vec<DVec3> = ids.iter().map(|&v| self.positions[v as usize]).collect();
+        smooth_points(&mut points, passes);
+        let last = ids.len().saturating_sub(1);
+        points
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| {
+                let own = ids[k] as usize;
+                let (q, flat) = if p == self.positions[own] {
+                    (p, self.uv[own])
+                } else {
+                    let (q, face) = surface.closest_point(p.as_vec3());
+                    let q = q.as_dvec3();
+                    let near = [k.saturating_sub(1), k, (k + 1).min(last)].map(|j| ids[j]);
+                    (q, self.flat_point(q, face, &near))
+                };
+                let flat = if self.mirrored {
+                    DVec2::new(-flat.x, flat.y)
+                } else {
+                    flat
+                };
+                (q, flat)
+            })
+            .collect()
+    }
+
+    /// Where the flattening puts the point `p` of the pattern, near its point `v`, on the
+    /// cover: by its weights in the flattened face that holds it (looked for round `v` and its
+    /// neighbours first), or where it lies past the border, in the face round them it lies
+    /// most inside.
+    pub fn pulled_back(&self, v: u32, p: DVec2) -> DVec3 {
+        let flat = |c: u32| self.uv[c as usize].extend(0.0);
+        let weighed = |f: u32| {
+            let corners = self.faces[f as usize];
+            (corners, weights(corners.map(flat), p.extend(0.0)))
+        };
+        let most_inside = |faces: &mut dyn Iterator<Item = u32>| {
+            faces
+                .map(weighed)
+                .max_by(|a, b| a.1.min_element().total_cmp(&b.1.min_element()))
+        };
+        let near = most_inside(
+            &mut self.around[v as usize]
+                .iter()
+                .flat_map(|&f| self.faces[f as usize])
+                .flat_map(|c| self.around[c as usize].iter().copied()),
+        );
+        let inside = |found: &(_, DVec3)| found.1.min_element() >= -1e-9;
+        let best = match near {
+            Some(found) if inside(&found) => Some(found),
+            _ => most_inside(&mut (0..self.faces.len() as u32))
+                .filter(inside)
+                .or(near),
+        };
+        match best {
+            Some((corners, w)) => {
+                let [a, b, c] = corners.map(|c| self.positions[c as usize]);
+                a * w.x + b * w.y + c * w.z
+            }
+            None => self.positions[v as usize],
+        }
+    }
+
+    /// Where the point `q` of the cover's face `face` lies on the flattened patch: by its
+    /// weights in the face where the face is the patch's; laid flat beside the patch where
+    /// it shares an edge with it; else by its weights in the plane of the patch's face round
+    /// the points `near` where it lies most inside.
+    fn flat_point(&self, q: DVec3, face: u32, near: &[u32; 3]) -> DVec2 {
+        if let Some(&f) = self.own.get(&face) {
+            let corners = self.faces[f as usize];
+            let w = weights(corners.map(|v| self.positions[v as usize]), q);
+            return mix(corners.map(|v| self.uv[v as usize]), w);
+        }
+        let cover_face = self.cover.faces[face as usize];
+        let shared: Vec<(usize, u32)> = cover_face
+            .iter()
+            .enumerate()
+            .filter_map(|(i, g)| self.points.get(g).map(|&l| (i, l)))
+            .collect();
+        if let [(ia, a), (ib, b)] = shared[..] {
+            let beside = self.around[a as usize]
+                .iter()
+                .find(|f| self.faces[**f as usize].contains(&b));
+            if let Some(&f) = beside {
+                let c = self.faces[f as usize]
+                    .into_iter()
+                    .find(|&v| v != a && v != b)
+                    .unwrap_or(a);
+                let ix = 3 - ia - ib;
+                let x = self.cover.positions[cover_face[ix] as usize].as_dvec3();
+                let (a3, b3) = (self.positions[a as usize], self.positions[b as usize]);
+                let (a2, b2) = (self.uv[a as usize], self.uv[b as usize]);
+                let x2 = laid_beside([a3, b3, x], [a2, b2], self.uv[c as usize]);
+                let mut flat = [DVec2::ZERO; 3];
+                flat[ia] = a2;
+                flat[ib] = b2;
+                flat[ix] = x2;
+                let corners = cover_face.map(|v| self.cover.positions[v as usize].as_dvec3());
+                return mix(flat, weights(corners, q));
+            }
+        }
+        let best = near
+            .iter()
+            .flat_map(|&v| &self.around[v as usize])
+            .map(|&f| {
+                let corners = self.faces[f as usize];
+                (corners, weights(corners.map(|v| self.positions[v as usize]), q))
+            })
+            .max_by(|a, b| a.1.min_element().total_cmp(&b.1.min_element()));
+        match best {
+            Some((corners, w)) => mix(corners.map(|v| self.uv[v as usize]), w),
+            None => self.uv[near[1] as usize],
+        }
+    }
+}
+
+/// The weights of the corners of triangle `corners` that give `p` projected onto its plane
+/// (summing to 1; negative past its edges).
+fn weights(corners: [DVec3; 3], p: DVec3) -> DVec3 {
+    let [a, b, c] = corners;
+    let (e0, e1, e2) = (b - a, c - a, p - a);
+    let (d00, d01, d11) = (e0.dot(e0), e0.dot(e1), e1.dot(e1));
+    let (d20, d21) = (e2.dot(e0), e2.dot(e1));
+    let det = (d00 * d11 - d01 * d01).max(f64::MIN_POSITIVE);
+    let v = (d11 * d20 - d01 * d21) / det;
+    let w = (d00 * d21 - d01 * d20) / det;
+    DVec3::new(1.0 - v - w, v, w)
+}
+
+/// The point of weights `w` in the triangle `corners`.
+fn mix(corners: [DVec2; 3], w: DVec3) -> DVec2 {
+    corners[0] * w.x + corners[1] * w.y + corners[2] * w.z
+}
+
+/// The third corner of triangle `[a, b, x]` (on the cover) laid flat beside the edge from
+/// `a2` to `b2` (the flattened `a` and `b`), on the side away from `away`, its sides scaled
+/// as the flattening scaled that edge.
+fn laid_beside(triangle: [DVec3; 3], [a2, b2]: [DVec2; 2], away: DVec2) -> DVec2 {
+    let [a, b, x] = triangle;
+    let d = a2.distance(b2).max(f64::MIN_POSITIVE);
+    let scale = d / a.distance(b).max(f64::MIN_POSITIVE);
+    let (ra, rb) = (scale * x.distance(a), scale * x.distance(b));
+    let along = (ra * ra - rb * rb + d * d) / (2.0 * d);
+    let height = (ra * ra - along * along).max(0.0).sqrt();
+    let dir = (b2 - a2) / d;
+    let side = if (away - a2).perp_dot(dir) > 0.0 { 1.0 } else { -1.0 };
+    a2 + dir * along + dir.perp() * height * side
+}
+
+/// Smooths every run of every piece on the cover (`cover`; `patches`: each piece's patch,
+/// and per stitch-line point its point of the patch) by `passes` passes.
+pub fn smooth_pattern(
+    pieces: &mut [Piece],
+    cover: &CoverSurface,
+    patches: &[(OnPatch, Vec<u32>)],
+    passes: usize,
+) {
     if passes == 0 {
         return;
     }
-    let originals: Vec<Vec<DVec2>> = pieces.iter().map(|p| p.stitch.clone()).collect();
-    for piece in pieces.iter_mut() {
+    for (piece, (patch, ids)) in pieces.iter_mut().zip(patches) {
         for i in 0..piece.runs.len() {
-            smooth_run(piece, i, passes);
+            let run = run_ids(piece, i);
+            let through: Vec<u32> = run.iter().map(|&k| ids[k]).collect();
+            let smoothed = patch.smoothed_run(cover, &through, passes);
+            for (&k, (_, flat)) in run.iter().zip(smoothed) {
+                piece.stitch[k] = flat;
+            }
         }
-    }
-    for seam in seams {
-        even_out(pieces, &originals, seam);
     }
 }
 
@@ -36,19 +258,8 @@ fn run_ids(piece: &Piece, index: usize) -> Vec<usize> {
         .collect()
 }
 
-/// `passes` Laplacian passes over the inner points of run `index`.
-fn smooth_run(piece: &mut Piece, index: usize, passes: usize) {
-    let ids = run_ids(piece, index);
-    let mut points: Vec<DVec2> = ids.iter().map(|&i| piece.stitch[i]).collect();
-    smooth_points(&mut points, passes);
-    for (&i, p) in ids.iter().zip(points) {
-        piece.stitch[i] = p;
-    }
-}
-
-/// `passes` Laplacian passes over the inner points of a polyline, its ends held: on the
-/// pattern (2D) and, for the reference the printed pattern is checked against, on the cover
-/// (3D).
+/// `passes` Laplacian passes over the inner points of a polyline, its ends held: a run on the
+/// cover (3D), or a stretch of outline a hand edit smooths on the pattern (2D).
 pub fn smooth_points<T>(points: &mut [T], passes: usize)
 where
     T: Copy
@@ -66,50 +277,4 @@ where
             points[k] = before[k] + (middle - before[k]) * LAMBDA;
         }
     }
-}
-
-/// Blends the side of `seam` that smoothing shortened more back toward its unsmoothed line
-/// until both sides keep the same share of their length (bisection on the blend).
-fn even_out(pieces: &mut [Piece], originals: &[Vec<DVec2>], seam: &Seam) {
-    let kind = EdgeKind::Seam(seam.id);
-    let mut sides = Vec::new();
-    for (p, piece) in pieces.iter().enumerate() {
-        for (r, run) in piece.runs.iter().enumerate() {
-            if run.kind == kind {
-                let before = run_length(&originals[p], run);
-                let after = run_length(&piece.stitch, run);
-                sides.push((p, r, after / before.max(f64::MIN_POSITIVE)));
-            }
-        }
-    }
-    // An opened seam has no sides; one split into several runs is left as it is.
-    let [(pa, ra, kept_a), (pb, rb, kept_b)] = sides[..] else {
-        return;
-    };
-    let (p, r, target) = if kept_a < kept_b {
-        (pa, ra, kept_b)
-    } else {
-        (pb, rb, kept_a)
-    };
-    let ids = run_ids(&pieces[p], r);
-    let smoothed: Vec<DVec2> = ids.iter().map(|&i| pieces[p].stitch[i]).collect();
-    let original: Vec<DVec2> = ids.iter().map(|&i| originals[p][i]).collect();
-    let run = pieces[p].runs[r];
-    let full = run_length(&originals[p], &run);
-    let blend = |piece: &mut Piece, t: f64| {
-        for (k, &i) in ids.iter().enumerate() {
-            piece.stitch[i] = smoothed[k] + t * (original[k] - smoothed[k]);
-        }
-        run_length(&piece.stitch, &run) / full
-    };
-    let (mut low, mut high) = (0.0, 1.0);
-    for _ in 0..40 {
-        let mid = 0.5 * (low + high);
-        if blend(&mut pieces[p], mid) < target {
-            low = mid;
-        } else {
-            high = mid;
-        }
-    }
-    blend(&mut pieces[p], high);
 }

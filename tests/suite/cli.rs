@@ -2,7 +2,7 @@
 //! never a panic), `info`, and `design` with the files it writes.
 
 use crate::common::temp_dir;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -603,41 +603,59 @@ fn uncover_tells_a_large_opening_from_a_slit() {
     let saved = coverwright::project::Design::open(&design_dir.join("design.json")).unwrap();
     assert_eq!(saved.opening.len(), 1);
     assert_eq!(saved.opening[0].fraction, 0.1);
-    // The test sews the pieces as printed: where the default smoothing takes them below the
-    // floor, the report lists the edges and the CLI warns, naming each such piece; with no
-    // smoothing the flattened pieces meet the floor and nothing is said.
-    let short: BTreeSet<u64> = ["short_edges", "short_runs"]
+    // The test sews the pieces as printed. The default smoothing keeps them at the floor, and
+    // nothing is said; an outline point moved by hand (a seam's point, 15 mm across the
+    // piece: one side of the seam is pulled in) takes them below it, and the report lists
+    // the edges and the CLI warns, naming each such piece.
+    let short = |report: &serde_json::Value| -> BTreeSet<u64> {
+        assert_eq!(report["floor_check"]["floor"], 0.94, "{report}");
+        ["short_edges", "short_runs"]
+            .iter()
+            .flat_map(|k| report["floor_check"][k].as_array().unwrap().clone())
+            .map(|e| e["patch"].as_u64().unwrap())
+            .collect()
+    };
+    assert!(short(&large).is_empty(), "{large}");
+    assert!(!stderr(&out_large).contains("printed piece"), "{}", stderr(&out_large));
+    let design_path = design_dir.join("design.json");
+    let mut edited = coverwright::project::Design::open(&design_path).unwrap();
+    let labels = &edited.segmentation.as_ref().unwrap().labels;
+    let cover = std::fs::read_to_string(design_dir.join("cover.obj")).unwrap();
+    let faces = cover.lines().filter_map(|l| l.strip_prefix("f ")).map(|l| {
+        l.split_whitespace()
+            .map(|v| v.split('/').next().unwrap().parse::<u32>().unwrap() - 1)
+            .collect::<Vec<u32>>()
+    });
+    let mut patches_of: BTreeMap<u32, BTreeSet<u32>> = BTreeMap::new();
+    for (face, &label) in faces.zip(labels) {
+        for v in face {
+            patches_of.entry(v).or_default().insert(label.0);
+        }
+    }
+    // A point on the seam between patches 2 and 3 (neither opened above), not a corner.
+    let between: Vec<u32> = patches_of
         .iter()
-        .flat_map(|k| large["floor_check"][k].as_array().unwrap().clone())
-        .map(|e| e["patch"].as_u64().unwrap())
+        .filter(|(_, p)| p.len() == 2 && p.contains(&2) && p.contains(&3))
+        .map(|(&v, _)| v)
         .collect();
-    assert_eq!(large["floor_check"]["floor"], 0.94, "{large}");
-    assert!(
-        !short.is_empty(),
-        "the default smoothing leaves no edge short: {large}"
-    );
-    let warned: BTreeSet<u64> = stderr(&out_large)
+    assert!(!between.is_empty(), "patches 2 and 3 share no seam");
+    edited.pattern.outline_edits = vec![coverwright::pattern::edit::OutlineEdit {
+        patch: coverwright::segment::PatchId(2),
+        vertex: between[between.len() / 2],
+        change: coverwright::pattern::edit::OutlineChange::Move(glam::DVec2::new(15.0, 0.0)),
+    }];
+    edited.save(&design_path).unwrap();
+    let pulled = dir.join("pulled.json");
+    let out = run(&around, &pulled);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let named = short(&read_json(&pulled));
+    assert!(!named.is_empty(), "a point pulled 15 mm leaves no edge short");
+    let warned: BTreeSet<u64> = stderr(&out)
         .lines()
         .filter_map(|l| l.split_once("(patch ").and_then(|(_, r)| r.split_once(')')))
         .map(|(p, _)| p.parse().unwrap())
         .collect();
-    assert_eq!(short, warned, "{}", stderr(&out_large));
-    let design_path = design_dir.join("design.json");
-    let mut unsmoothed = coverwright::project::Design::open(&design_path).unwrap();
-    unsmoothed.pattern.smoothing = 0;
-    unsmoothed.save(&design_path).unwrap();
-    let plain = dir.join("plain.json");
-    let out = run(&around, &plain);
-    assert!(out.status.success(), "{}", stderr(&out));
-    assert!(!stderr(&out).contains("printed piece"), "{}", stderr(&out));
-    let plain = read_json(&plain);
-    for key in ["short_edges", "short_runs"] {
-        assert_eq!(
-            plain["floor_check"][key].as_array().unwrap().len(),
-            0,
-            "{plain}"
-        );
-    }
+    assert_eq!(named, warned, "{}", stderr(&out));
     // Bad openings and folders: one line naming the problem, exit 2.
     for (args, expected) in [
         (vec!["uncover", design, "--open", "99"], "no seam 99"),

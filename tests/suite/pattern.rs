@@ -15,7 +15,7 @@ use coverwright::pattern::{
 use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, Seam, SeamId};
 use geo::{Area, BooleanOps, Contains};
-use glam::{DVec2, Vec3};
+use glam::{DVec2, DVec3, Vec3};
 use std::collections::{BTreeSet, HashMap};
 
 /// The default options without outline smoothing.
@@ -505,6 +505,47 @@ pub fn no_overlaps(name: &str, p: &Pattern) {
     }
 }
 
+/// Where the flattening `(mesh, uv)` puts the pattern's point `p` on the cover: by its weights
+/// in the flattened triangle that holds it (or that it lies nearest inside, past the border).
+fn on_cover_at((mesh, uv): (&coverwright::mesh::TriMesh, &Vec<DVec2>), p: DVec2) -> DVec3 {
+    let weights = |f: &[u32; 3]| {
+        let [a, b, c] = f.map(|v| uv[v as usize]);
+        let area = (b - a).perp_dot(c - a);
+        let wb = (p - a).perp_dot(c - a) / area;
+        let wc = (b - a).perp_dot(p - a) / area;
+        [1.0 - wb - wc, wb, wc]
+    };
+    let face = mesh
+        .faces
+        .iter()
+        .max_by(|f, g| {
+            let least = |f: &[u32; 3]| weights(f).into_iter().fold(f64::INFINITY, f64::min);
+            least(f).total_cmp(&least(g))
+        })
+        .expect("a patch has faces");
+    let w = weights(face);
+    (0..3)
+        .map(|k| mesh.positions[face[k] as usize].as_dvec3() * w[k])
+        .sum()
+}
+
+/// Where the flattening `(mesh, uv)` puts the pattern's point `p` on the cover, if it lies in
+/// one of its triangles.
+fn inside_on_cover((mesh, uv): (&coverwright::mesh::TriMesh, &Vec<DVec2>), p: DVec2) -> Option<DVec3> {
+    mesh.faces.iter().find_map(|f| {
+        let [a, b, c] = f.map(|v| uv[v as usize]);
+        let area = (b - a).perp_dot(c - a);
+        let wb = (p - a).perp_dot(c - a) / area;
+        let wc = (b - a).perp_dot(p - a) / area;
+        let w = [1.0 - wb - wc, wb, wc];
+        w.iter().all(|&x| x >= -1e-9).then(|| {
+            (0..3)
+                .map(|k| mesh.positions[f[k] as usize].as_dvec3() * w[k])
+                .sum()
+        })
+    })
+}
+
 /// Sum of the turning angles along a polyline: how much it zigzags.
 fn turning(points: &[DVec2]) -> f64 {
     points
@@ -514,7 +555,7 @@ fn turning(points: &[DVec2]) -> f64 {
 }
 
 #[test]
-fn smoothing_straightens_outlines_and_keeps_seams_matched() {
+fn smoothing_straightens_outlines_along_one_line_per_seam() {
     let d = demo_design();
     let raw = d.pattern(&BTreeSet::new(), &UNSMOOTHED);
     let smooth = d.pattern(
@@ -544,17 +585,56 @@ fn smoothing_straightens_outlines_and_keeps_seams_matched() {
         after < 0.5 * before,
         "turning {before:.1} rad before, {after:.1} after"
     );
-    // Both sides of every seam lose the same share of their length: the mismatch stays.
-    for (a, b) in raw.seams.iter().zip(&smooth.seams) {
-        assert!(
-            (a.mismatch - b.mismatch).abs() < 1e-6,
-            "seam {}: mismatch {} before, {} after",
-            a.id.0,
-            a.mismatch,
-            b.mismatch
-        );
-        assert_eq!(a.easing, b.easing);
+    // Both sides of every seam follow one line on the cover: the seam's points smoothed in
+    // 3D and put back onto the cover. Each side's stitch points that lie inside its own
+    // flattened patch are carried back onto the cover through it and found on that line.
+    let none = BTreeSet::new();
+    let smoothed = PatternOptions {
+        smoothing: 8,
+        ..UNSMOOTHED
+    };
+    let pieces = pattern::outlines(&d.cover, &d.patterns, &d.seams, &none, &smoothed).unwrap();
+    let surface = coverwright::mesh::parry_bridge::Surface::new(&d.cover).unwrap();
+    let (mut found, mut points) = (0, 0);
+    for (index, piece) in pieces.iter().enumerate() {
+        let (mesh, uv) = (&d.patterns.meshes[index], &d.patterns.flats[index].uv);
+        let (_, global) = coverwright::flatten::extract_patch(&d.cover, &d.patterns.patches[index]);
+        let local = |g: u32| global.iter().position(|&v| v == g).unwrap();
+        // The piece is its flattening mirrored where its first point's x is negated.
+        let first = uv[local(piece.vertices[0])];
+        let mirrored = (piece.stitch[0].x + first.x).abs() < 1e-9 && first.x.abs() > 1e-6;
+        let n = piece.vertices.len();
+        for run in piece.runs.iter().filter(|r| matches!(r.kind, pattern::EdgeKind::Seam(_))) {
+            let mut line: Vec<DVec3> = (run.from..=run.to)
+                .map(|i| d.cover.positions[piece.vertices[i % n] as usize].as_dvec3())
+                .collect();
+            pattern::smooth::smooth_points(&mut line, 8);
+            let last = line.len() - 1;
+            for p in &mut line[1..last] {
+                *p = surface.closest_point(p.as_vec3()).0.as_dvec3();
+            }
+            for (k, p) in pattern::run_points(&piece.stitch, run).enumerate() {
+                points += 1;
+                let p = if mirrored { DVec2::new(-p.x, p.y) } else { p };
+                let Some(q) = inside_on_cover((mesh, uv), p) else {
+                    continue;
+                };
+                assert!(
+                    q.distance(line[k]) < 1e-6 * (1.0 + q.length()),
+                    "piece {} seam {:?}: point {k} is {:.4} mm off the seam's line",
+                    piece.patch.0,
+                    run.kind,
+                    q.distance(line[k])
+                );
+                found += 1;
+            }
+        }
     }
+    // About half of a seam's points lie on either side of it.
+    assert!(
+        3 * found > points,
+        "{found} of {points} stitch points found inside their patches"
+    );
 }
 
 #[test]
@@ -976,12 +1056,13 @@ fn the_test_sews_the_pieces_as_printed_and_says_where_they_fall_below_the_floor(
     // The flattened pieces themselves (no smoothing, no edits) meet the floor everywhere.
     let plain = printed(&d.cover, &d.patterns, &d.seams, &none, &UNSMOOTHED, floor).unwrap();
     assert!(plain.check.holds(), "unsmoothed: {:?}", plain.check.lines());
-    // Smoothing straightens zigzag seams without taking any run below the floor (the cover
-    // is smoothed alike for the comparison).
-    assert!(made.check.short_runs.is_empty(), "{:?}", made.check.lines());
+    // The default smoothing straightens zigzag seams on the cover, so no printed edge or run
+    // falls below the floor (the cover is smoothed alike for the comparison).
+    assert!(made.check.holds(), "{:?}", made.check.lines());
     // A stitch-line point of piece 0 pulled 12 mm into the piece (unsmoothed): the check names
     // the piece, and each named edge is short, recomputed from the printed pattern and the
-    // cover.
+    // cover (the outline's points on the cover where they were, the inner ones where the
+    // flattening puts them).
     let piece = &pieces[0];
     let (_, at, _, chord) = middle_of_longest(piece, |_| true);
     let inward = DVec2::new(-chord.y, chord.x);
@@ -1017,8 +1098,16 @@ fn the_test_sews_the_pieces_as_printed_and_says_where_they_fall_below_the_floor(
         let local = |g: u32| global.iter().position(|&v| v == g).unwrap();
         let [a, b] = short.vertices.map(local);
         let uv = &edited.patterns.flats[index].uv;
-        let [pa, pb] = short.vertices.map(|v| d.cover.positions[v as usize]);
-        let ratio = uv[a].distance(uv[b]) / pa.distance(pb) as f64;
+        let flattened = (&d.patterns.meshes[index], &d.patterns.flats[index].uv);
+        let outline = &pieces[index].vertices;
+        let [pa, pb] = [a, b].map(|v| {
+            if outline.contains(&global[v]) {
+                d.cover.positions[global[v] as usize].as_dvec3()
+            } else {
+                on_cover_at(flattened, uv[v])
+            }
+        });
+        let ratio = uv[a].distance(uv[b]) / pa.distance(pb);
         assert!(
             ratio < floor,
             "edge {:?} is named short at {ratio}",
@@ -1034,7 +1123,7 @@ fn the_test_sews_the_pieces_as_printed_and_says_where_they_fall_below_the_floor(
         .iter_mut()
         .for_each(|p| *p = centre + (*p - centre) * 0.9);
     let moved = pattern::printed::as_printed(&d.cover, &d.patterns, &shrunk).unwrap();
-    let check = pattern::printed::check_floor(&d.cover, &moved, &shrunk, floor, 0).unwrap();
+    let check = pattern::printed::check_floor(&d.cover, &d.patterns, &moved, &shrunk, floor, 0).unwrap();
     let piece = &shrunk[1];
     for run in &piece.runs {
         let n = piece.vertices.len();
