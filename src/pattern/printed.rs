@@ -322,18 +322,17 @@ pub fn check_floor(
             continue;
         };
         let (global, local) = numbering(cover, patch);
-        let at = |v: u32| mesh.positions[v as usize].as_dvec3();
         // The cover's runs smoothed as the pattern's were.
-        let on_cover = OnPatch::new(cover, patch, mesh, &global, &unsmoothed.uv, false);
+        let patch_on_cover = OnPatch::new(cover, patch, mesh, &global, &unsmoothed.uv, false);
         let n = piece.vertices.len();
-        let mut moves = Vec::with_capacity(n);
+        let mut on_line: Vec<Option<DVec3>> = vec![None; mesh.positions.len()];
         for run in &piece.runs {
             let ids = on_patch(
                 &local,
                 piece,
                 (run.from..=run.to).map(|i| piece.vertices[i % n]),
             )?;
-            let points: Vec<DVec3> = on_cover
+            let points: Vec<DVec3> = patch_on_cover
                 .smoothed_run(&surface, &ids, smoothing)
                 .into_iter()
                 .map(|(q, _)| q)
@@ -347,17 +346,15 @@ pub fn check_floor(
                     ratio,
                 });
             }
-            moves.extend(ids.iter().zip(points).map(|(&v, p)| (v, p - at(v))));
+            for (&v, p) in ids.iter().zip(points) {
+                on_line[v as usize] = Some(p);
+            }
         }
         // Inside, each printed point against where the flattening puts it on the cover.
-        let mut reference: Vec<Option<DVec3>> = vec![None; mesh.positions.len()];
-        for (v, by) in moves {
-            reference[v as usize] = Some(at(v) + by);
-        }
-        let reference: Vec<DVec3> = reference
+        let reference: Vec<DVec3> = on_line
             .iter()
             .enumerate()
-            .map(|(v, fixed)| fixed.unwrap_or_else(|| on_cover.pulled_back(v as u32, flat.uv[v])))
+            .map(|(v, p)| p.unwrap_or_else(|| patch_on_cover.pulled_back(v as u32, flat.uv[v])))
             .collect();
         for [a, b] in edges_of(&mesh.faces) {
             let [a, b] = [a as usize, b as usize];

@@ -21,6 +21,7 @@ const LAMBDA: f64 = 0.5;
 /// which of the cover's they are), the faces round each point, and whether its piece is the
 /// flattening mirrored.
 pub struct OnPatch<'a> {
+    /// The cover the patch is cut from.
     cover: &'a TriMesh,
     /// The patch's points on the cover.
     positions: Vec<DVec3>,
