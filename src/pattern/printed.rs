@@ -298,9 +298,10 @@ fn rounded_down(ratio: f64) -> String {
 }
 
 /// Measures every edge and every run of the printed pieces (`printed`, see [`as_printed`], of
-/// the patterns `flattened`, and their outlines `pieces`) against the floor `floor`, each
-/// against the same edge or run on the cover with its runs smoothed by `smoothing` passes as
-/// the pattern's were (see the module's notes). A hair under the floor (one part in a
+/// the patterns `flattened`, and their outlines `pieces`) against the floor `floor`: each run
+/// against the line on the cover that smoothing by `smoothing` passes puts it through, each
+/// edge against the same edge there, its ends on that line or, inside, where the flattening
+/// puts the printed points (see the module's notes). A hair under the floor (one part in a
 /// million) still meets it.
 pub fn check_floor(
     cover: &crate::mesh::TriMesh,

@@ -4,8 +4,8 @@
 //! meet) held, go back onto the cover, and each piece's stitch line goes through them where
 //! its flattening puts them (past its border, where the line ran into the next patch, that
 //! patch's face is laid flat beside the piece). So both sides of a seam follow the same line,
-//! each piece is as large as the cover inside it (what [`super::printed`] checks against the
-//! floor), and a seam's mismatch is the two flattenings' along the line that is sewn.
+//! each piece reaches it (what [`super::printed`] checks against the floor), and a seam's
+//! mismatch is the two flattenings' along the line that is sewn.
 
 use super::Piece;
 use crate::mesh::TriMesh;

@@ -604,9 +604,9 @@ fn uncover_tells_a_large_opening_from_a_slit() {
     assert_eq!(saved.opening.len(), 1);
     assert_eq!(saved.opening[0].fraction, 0.1);
     // The test sews the pieces as printed. The default smoothing keeps them at the floor, and
-    // nothing is said; an outline point moved by hand (a seam's point, 15 mm across the
-    // piece: one side of the seam is pulled in) takes them below it, and the report lists
-    // the edges and the CLI warns, naming each such piece.
+    // nothing is said; an outline point of a seam moved 15 mm by hand (its other side
+    // follows) takes edges below it, and the report lists them and the CLI warns, naming
+    // each such piece.
     let short = |report: &serde_json::Value| -> BTreeSet<u64> {
         assert_eq!(report["floor_check"]["floor"], 0.94, "{report}");
         ["short_edges", "short_runs"]

@@ -16,7 +16,7 @@ use coverwright::segment::auto::{AutoOptions, auto_segment};
 use coverwright::segment::{self, Seam, SeamId};
 use geo::{Area, BooleanOps, Contains};
 use glam::{DVec2, DVec3, Vec3};
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 /// The default options without outline smoothing.
 pub const UNSMOOTHED: PatternOptions = PatternOptions {
@@ -47,13 +47,18 @@ pub struct Design {
 }
 
 pub fn design(points: &[Vec3], kind: CoverKind) -> Design {
+    design_in(points, kind, if kind == CoverKind::Wrapping { 6 } else { 5 })
+}
+
+/// [`design`] cut into `patches` patches.
+pub fn design_in(points: &[Vec3], kind: CoverKind, patches: usize) -> Design {
     let params = CoverParams {
         kind,
         ..Default::default()
     };
     let geometry = cover::build(points, &params).unwrap();
     let auto = AutoOptions {
-        patches: if kind == CoverKind::Wrapping { 6 } else { 5 },
+        patches,
         ..Default::default()
     };
     let segmentation = auto_segment(&geometry.target, &auto).unwrap();
@@ -585,9 +590,24 @@ fn smoothing_straightens_outlines_along_one_line_per_seam() {
         after < 0.5 * before,
         "turning {before:.1} rad before, {after:.1} after"
     );
-    // Both sides of every seam follow one line on the cover: the seam's points smoothed in
-    // 3D and put back onto the cover. Each side's stitch points that lie inside its own
-    // flattened patch are carried back onto the cover through it and found on that line.
+    // Both sides of every seam follow one line on the cover, on the demo and on a sphere in
+    // two patches (one seam all round each).
+    for (name, d) in [
+        ("demo", &d),
+        (
+            "sphere in two",
+            &design_in(&crate::shapes::sphere_points(50.0, 400, 1), CoverKind::Wrapping, 2),
+        ),
+    ] {
+        on_one_line(name, d);
+    }
+}
+
+/// Checks that both sides of every seam of `d` follow one line on the cover: the seam's
+/// points smoothed in 3D and put back onto the cover, as each side's run gives them. Each
+/// side's stitch points that lie inside its own flattened patch, carried back onto the cover
+/// through it, are on the line the other side's run gives.
+fn on_one_line(name: &str, d: &Design) {
     let none = BTreeSet::new();
     let smoothed = PatternOptions {
         smoothing: 8,
@@ -595,7 +615,9 @@ fn smoothing_straightens_outlines_along_one_line_per_seam() {
     };
     let pieces = pattern::outlines(&d.cover, &d.patterns, &d.seams, &none, &smoothed).unwrap();
     let surface = coverwright::mesh::parry_bridge::Surface::new(&d.cover).unwrap();
-    let (mut found, mut points) = (0, 0);
+    // Per seam, per side: the line its run gives, and its points found inside its patch.
+    let mut sides: BTreeMap<u32, Vec<(Vec<DVec3>, Vec<DVec3>)>> = BTreeMap::new();
+    let mut points = 0;
     for (index, piece) in pieces.iter().enumerate() {
         let (mesh, uv) = (&d.patterns.meshes[index], &d.patterns.flats[index].uv);
         let (_, global) = coverwright::flatten::extract_patch(&d.cover, &d.patterns.patches[index]);
@@ -604,7 +626,10 @@ fn smoothing_straightens_outlines_along_one_line_per_seam() {
         let first = uv[local(piece.vertices[0])];
         let mirrored = (piece.stitch[0].x + first.x).abs() < 1e-9 && first.x.abs() > 1e-6;
         let n = piece.vertices.len();
-        for run in piece.runs.iter().filter(|r| matches!(r.kind, pattern::EdgeKind::Seam(_))) {
+        for run in &piece.runs {
+            let pattern::EdgeKind::Seam(seam) = run.kind else {
+                continue;
+            };
             let mut line: Vec<DVec3> = (run.from..=run.to)
                 .map(|i| d.cover.positions[piece.vertices[i % n] as usize].as_dvec3())
                 .collect();
@@ -613,18 +638,36 @@ fn smoothing_straightens_outlines_along_one_line_per_seam() {
             for p in &mut line[1..last] {
                 *p = surface.closest_point(p.as_vec3()).0.as_dvec3();
             }
-            for (k, p) in pattern::run_points(&piece.stitch, run).enumerate() {
-                points += 1;
-                let p = if mirrored { DVec2::new(-p.x, p.y) } else { p };
-                let Some(q) = inside_on_cover((mesh, uv), p) else {
-                    continue;
-                };
+            let inside: Vec<DVec3> = pattern::run_points(&piece.stitch, run)
+                .filter_map(|p| {
+                    points += 1;
+                    let p = if mirrored { DVec2::new(-p.x, p.y) } else { p };
+                    inside_on_cover((mesh, uv), p)
+                })
+                .collect();
+            sides.entry(seam.0).or_default().push((line, inside));
+        }
+    }
+    let off = |q: DVec3, line: &[DVec3]| {
+        line.windows(2)
+            .map(|w| {
+                let t = ((q - w[0]).dot(w[1] - w[0]) / w[0].distance_squared(w[1]).max(1e-30))
+                    .clamp(0.0, 1.0);
+                q.distance(w[0].lerp(w[1], t))
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut found = 0;
+    for (seam, two) in &sides {
+        let [(line_a, inside_a), (line_b, inside_b)] = &two[..] else {
+            continue;
+        };
+        for (inside, line) in [(inside_a, line_b), (inside_b, line_a)] {
+            for &q in inside {
+                let apart = off(q, line);
                 assert!(
-                    q.distance(line[k]) < 1e-6 * (1.0 + q.length()),
-                    "piece {} seam {:?}: point {k} is {:.4} mm off the seam's line",
-                    piece.patch.0,
-                    run.kind,
-                    q.distance(line[k])
+                    apart < 1e-6 * (1.0 + q.length()),
+                    "{name}: seam {seam}: a stitch point lies {apart:.4} mm off the other side's line"
                 );
                 found += 1;
             }
@@ -633,7 +676,7 @@ fn smoothing_straightens_outlines_along_one_line_per_seam() {
     // About half of a seam's points lie on either side of it.
     assert!(
         3 * found > points,
-        "{found} of {points} stitch points found inside their patches"
+        "{name}: {found} of {points} stitch points found inside their patches"
     );
 }
 
