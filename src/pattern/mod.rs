@@ -698,12 +698,16 @@ fn traced(
         if let Some(set) = options.grains.iter().find(|g| g.patch == patch.id) {
             grain = DVec2::from_angle(set.turn).rotate(grain);
         }
-        // Start the loop where its kind changes, so no run wraps past the start; a loop of
-        // one kind (a seam all round) at its lowest cover point, so that both sides of that
-        // seam hold the same point when it is smoothed.
+        // Start the loop where its kind changes, so no run wraps past the start; a seam all
+        // round at its lowest cover point, so that both its sides hold the same point when it
+        // is smoothed (a hem all round has one side, and starts where its loop does).
         let start = (0..kinds.len())
             .find(|&i| kinds[i] != kinds[(i + kinds.len() - 1) % kinds.len()])
-            .or_else(|| (0..vertices.len()).min_by_key(|&i| vertices[i]))
+            .or_else(|| {
+                matches!(kinds.first(), Some(EdgeKind::Seam(_)))
+                    .then(|| (0..vertices.len()).min_by_key(|&i| vertices[i]))
+                    .flatten()
+            })
             .unwrap_or(0);
         stitch.rotate_left(start);
         vertices.rotate_left(start);
