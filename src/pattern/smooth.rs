@@ -60,8 +60,17 @@ impl<'a> OnPatch<'a> {
             positions: mesh.positions.iter().map(|p| p.as_dvec3()).collect(),
             uv,
             faces: &mesh.faces,
-            points: global.iter().enumerate().map(|(l, &g)| (g, l as u32)).collect(),
-            own: patch.faces.iter().enumerate().map(|(l, &g)| (g, l as u32)).collect(),
+            points: global
+                .iter()
+                .enumerate()
+                .map(|(l, &g)| (g, l as u32))
+                .collect(),
+            own: patch
+                .faces
+                .iter()
+                .enumerate()
+                .map(|(l, &g)| (g, l as u32))
+                .collect(),
             around,
             mirrored,
         }
@@ -185,7 +194,10 @@ impl<'a> OnPatch<'a> {
             .flat_map(|&v| &self.around[v as usize])
             .map(|&f| {
                 let corners = self.faces[f as usize];
-                (corners, weights(corners.map(|v| self.positions[v as usize]), q))
+                (
+                    corners,
+                    weights(corners.map(|v| self.positions[v as usize]), q),
+                )
             })
             .max_by(|a, b| a.1.min_element().total_cmp(&b.1.min_element()));
         match best {
@@ -224,7 +236,11 @@ fn laid_beside(triangle: [DVec3; 3], [a2, b2]: [DVec2; 2], away: DVec2) -> DVec2
     let along = (ra * ra - rb * rb + d * d) / (2.0 * d);
     let height = (ra * ra - along * along).max(0.0).sqrt();
     let dir = (b2 - a2) / d;
-    let side = if (away - a2).perp_dot(dir) > 0.0 { 1.0 } else { -1.0 };
+    let side = if (away - a2).perp_dot(dir) > 0.0 {
+        1.0
+    } else {
+        -1.0
+    };
     a2 + dir * along + dir.perp() * height * side
 }
 

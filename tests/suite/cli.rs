@@ -616,7 +616,11 @@ fn uncover_tells_a_large_opening_from_a_slit() {
             .collect()
     };
     assert!(short(&large).is_empty(), "{large}");
-    assert!(!stderr(&out_large).contains("printed piece"), "{}", stderr(&out_large));
+    assert!(
+        !stderr(&out_large).contains("printed piece"),
+        "{}",
+        stderr(&out_large)
+    );
     let design_path = design_dir.join("design.json");
     let mut edited = coverwright::project::Design::open(&design_path).unwrap();
     let labels = &edited.segmentation.as_ref().unwrap().labels;
@@ -649,7 +653,10 @@ fn uncover_tells_a_large_opening_from_a_slit() {
     let out = run(&around, &pulled);
     assert!(out.status.success(), "{}", stderr(&out));
     let named = short(&read_json(&pulled));
-    assert!(!named.is_empty(), "a point pulled 15 mm leaves no edge short");
+    assert!(
+        !named.is_empty(),
+        "a point pulled 15 mm leaves no edge short"
+    );
     let warned: BTreeSet<u64> = stderr(&out)
         .lines()
         .filter_map(|l| l.split_once("(patch ").and_then(|(_, r)| r.split_once(')')))

@@ -797,6 +797,10 @@ fn mirror_pairs_are_cut_once_on_folded_fabric_with_both_seam_numbers() {
     assert!(!unpaired.folded, "folded with no pair to fold");
     assert_eq!(unpaired.sheet_mm.x, 600.0);
     assert_eq!(unpaired.pieces.len(), one.pieces.len());
-    assert!(unpaired.title_block.contains(&"FABRIC 600 MM WIDE".to_string()));
+    assert!(
+        unpaired
+            .title_block
+            .contains(&"FABRIC 600 MM WIDE".to_string())
+    );
     assert!(!unpaired.title_block.iter().any(|l| l.contains("FOLDED")));
 }

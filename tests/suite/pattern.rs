@@ -47,7 +47,11 @@ pub struct Design {
 }
 
 pub fn design(points: &[Vec3], kind: CoverKind) -> Design {
-    design_in(points, kind, if kind == CoverKind::Wrapping { 6 } else { 5 })
+    design_in(
+        points,
+        kind,
+        if kind == CoverKind::Wrapping { 6 } else { 5 },
+    )
 }
 
 /// [`design`] cut into `patches` patches.
@@ -536,7 +540,10 @@ fn on_cover_at((mesh, uv): (&coverwright::mesh::TriMesh, &Vec<DVec2>), p: DVec2)
 
 /// Where the flattening `(mesh, uv)` puts the pattern's point `p` on the cover, if it lies in
 /// one of its triangles.
-fn inside_on_cover((mesh, uv): (&coverwright::mesh::TriMesh, &Vec<DVec2>), p: DVec2) -> Option<DVec3> {
+fn inside_on_cover(
+    (mesh, uv): (&coverwright::mesh::TriMesh, &Vec<DVec2>),
+    p: DVec2,
+) -> Option<DVec3> {
     mesh.faces.iter().find_map(|f| {
         let [a, b, c] = f.map(|v| uv[v as usize]);
         let area = (b - a).perp_dot(c - a);
@@ -596,7 +603,11 @@ fn smoothing_straightens_outlines_along_one_line_per_seam() {
         ("demo", &d),
         (
             "sphere in two",
-            &design_in(&crate::shapes::sphere_points(50.0, 400, 1), CoverKind::Wrapping, 2),
+            &design_in(
+                &crate::shapes::sphere_points(50.0, 400, 1),
+                CoverKind::Wrapping,
+                2,
+            ),
         ),
     ] {
         on_one_line(name, d);
@@ -1166,7 +1177,8 @@ fn the_test_sews_the_pieces_as_printed_and_says_where_they_fall_below_the_floor(
         .iter_mut()
         .for_each(|p| *p = centre + (*p - centre) * 0.9);
     let moved = pattern::printed::as_printed(&d.cover, &d.patterns, &shrunk).unwrap();
-    let check = pattern::printed::check_floor(&d.cover, &d.patterns, &moved, &shrunk, floor, 0).unwrap();
+    let check =
+        pattern::printed::check_floor(&d.cover, &d.patterns, &moved, &shrunk, floor, 0).unwrap();
     let piece = &shrunk[1];
     for run in &piece.runs {
         let n = piece.vertices.len();
