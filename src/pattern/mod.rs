@@ -21,6 +21,7 @@ pub mod svg;
 pub mod tested;
 
 use crate::flatten::{Patterns, extract_patch};
+use crate::mesh::parry_bridge::{Surface, SurfaceError};
 use crate::mesh::{TriMesh, sorted_edge};
 use crate::segment::symmetry::{self, Mirror};
 use crate::segment::{PatchId, Seam, SeamId};
@@ -291,7 +292,7 @@ pub enum PatternError {
     Options(String),
     /// The cover has no surface to smooth the outlines on.
     #[error("the cover cannot be measured: {0}")]
-    Surface(#[from] crate::mesh::parry_bridge::SurfaceError),
+    Surface(#[from] SurfaceError),
 }
 
 /// Side of the calibration square printed with every pattern (mm).
@@ -561,7 +562,7 @@ fn make(
             options.nest_seconds
         )));
     }
-    let (mut pieces, uprights) = traced(cover, patterns, seams, opening, options)?;
+    let (mut pieces, uprights) = traced(cover, None, patterns, seams, opening, options)?;
     for piece in &mut pieces {
         piece.cut = cut_line(&piece.stitch, options.seam_allowance_mm);
     }
@@ -652,13 +653,15 @@ pub fn outlines(
     opening: &BTreeSet<[u32; 2]>,
     options: &PatternOptions,
 ) -> Result<Vec<Piece>, PatternError> {
-    traced(cover, patterns, seams, opening, options).map(|(pieces, _)| pieces)
+    traced(cover, None, patterns, seams, opening, options).map(|(pieces, _)| pieces)
 }
 
 /// [`outlines`], and each piece's upright angle (measured before the hand edits, so an edit
-/// does not turn the piece in the layout).
+/// does not turn the piece in the layout); smoothed on `surface`, the cover's, where the
+/// caller has it already (else made here when there is smoothing to do).
 fn traced(
     cover: &TriMesh,
+    surface: Option<&Surface>,
     patterns: &Patterns,
     seams: &[Seam],
     opening: &BTreeSet<[u32; 2]>,
@@ -727,14 +730,23 @@ fn traced(
             grain_line: [DVec2::ZERO; 2],
         };
         pieces.push(piece);
-        on_patches.push((
-            smooth::OnPatch::new(cover, patch, mesh, &global, uv, mirrored),
-            local,
-        ));
+        if options.smoothing > 0 {
+            on_patches.push((
+                smooth::OnPatch::new(cover, patch, mesh, &global, uv, mirrored),
+                local,
+            ));
+        }
     }
     if options.smoothing > 0 {
-        let surface = crate::mesh::parry_bridge::Surface::new(cover)?;
-        smooth::smooth_pattern(&mut pieces, &surface, &on_patches, options.smoothing);
+        let made;
+        let surface = match surface {
+            Some(surface) => surface,
+            None => {
+                made = Surface::new(cover)?;
+                &made
+            }
+        };
+        smooth::smooth_pattern(&mut pieces, surface, &on_patches, options.smoothing);
     }
     let uprights: Vec<f64> = pieces
         .iter()

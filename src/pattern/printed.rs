@@ -19,6 +19,7 @@ use super::smooth::OnPatch;
 use super::{EdgeKind, Piece, run_length, signed_area};
 use crate::flatten::sparse::SpdSystem;
 use crate::flatten::{FlattenError, Patterns};
+use crate::mesh::parry_bridge::Surface;
 use crate::mesh::sorted_edge;
 use crate::segment::{Patch, PatchId};
 use faer::Mat;
@@ -60,9 +61,18 @@ pub fn printed(
     options: &super::PatternOptions,
     floor: f64,
 ) -> Result<Printed, PrintedError> {
-    let pieces = super::outlines(cover, patterns, seams, opening, options)?;
+    let surface = Surface::new(cover).map_err(super::PatternError::from)?;
+    let (pieces, _) = super::traced(cover, Some(&surface), patterns, seams, opening, options)?;
     let printed = as_printed(cover, patterns, &pieces)?;
-    let check = check_floor(cover, patterns, &printed, &pieces, floor, options.smoothing)?;
+    let check = check_floor(
+        cover,
+        &surface,
+        patterns,
+        &printed,
+        &pieces,
+        floor,
+        options.smoothing,
+    )?;
     Ok(Printed {
         patterns: printed,
         check,
@@ -298,13 +308,15 @@ fn rounded_down(ratio: f64) -> String {
 }
 
 /// Measures every edge and every run of the printed pieces (`printed`, see [`as_printed`], of
-/// the patterns `flattened`, and their outlines `pieces`) against the floor `floor`: each run
+/// the patterns `flattened`, and their outlines `pieces`, of `cover`, whose `surface` the
+/// smoothing puts points back on) against the floor `floor`: each run
 /// against the line on the cover that smoothing by `smoothing` passes puts it through, each
 /// edge against the same edge there, its ends on that line or, inside, where the flattening
 /// puts the printed points (see the module's notes). A hair under the floor (one part in a
 /// million) still meets it.
 pub fn check_floor(
     cover: &crate::mesh::TriMesh,
+    surface: &Surface,
     flattened: &Patterns,
     printed: &Patterns,
     pieces: &[Piece],
@@ -316,8 +328,6 @@ pub fn check_floor(
         floor,
         ..FloorCheck::default()
     };
-    let surface = crate::mesh::parry_bridge::Surface::new(cover)
-        .map_err(|e| FlattenError::Options(format!("the cover cannot be measured: {e}")))?;
     for ((patch, mesh, flat), unsmoothed) in printed.each().zip(&flattened.flats) {
         let Some(piece) = pieces.iter().find(|p| p.patch == patch.id) else {
             continue;
@@ -334,7 +344,7 @@ pub fn check_floor(
                 (run.from..=run.to).map(|i| piece.vertices[i % n]),
             )?;
             let points: Vec<DVec3> = patch_on_cover
-                .smoothed_run(&surface, &ids, smoothing)
+                .smoothed_run(surface, &ids, smoothing)
                 .into_iter()
                 .map(|(q, _)| q)
                 .collect();

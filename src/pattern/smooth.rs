@@ -120,35 +120,42 @@ impl<'a> OnPatch<'a> {
     /// most inside.
     pub fn pulled_back(&self, v: u32, p: DVec2) -> DVec3 {
         let flat = |c: u32| self.uv[c as usize].extend(0.0);
-        let weighed = |f: u32| {
-            let corners = self.faces[f as usize];
-            (corners, weights(corners.map(flat), p.extend(0.0)))
-        };
-        let most_inside = |faces: &mut dyn Iterator<Item = u32>| {
-            faces
-                .map(weighed)
-                .max_by(|a, b| a.1.min_element().total_cmp(&b.1.min_element()))
-        };
-        let near = most_inside(
-            &mut self.around[v as usize]
+        let near = self.most_inside(
+            self.around[v as usize]
                 .iter()
                 .flat_map(|&f| self.faces[f as usize])
                 .flat_map(|c| self.around[c as usize].iter().copied()),
+            flat,
+            p.extend(0.0),
         );
-        let inside = |found: &(_, DVec3)| found.1.min_element() >= -1e-9;
+        let inside = |found: &([u32; 3], DVec3)| found.1.min_element() >= -1e-9;
         let best = match near {
             Some(found) if inside(&found) => Some(found),
-            _ => most_inside(&mut (0..self.faces.len() as u32))
+            _ => self
+                .most_inside(0..self.faces.len() as u32, flat, p.extend(0.0))
                 .filter(inside)
                 .or(near),
         };
         match best {
-            Some((corners, w)) => {
-                let [a, b, c] = corners.map(|c| self.positions[c as usize]);
-                a * w.x + b * w.y + c * w.z
-            }
+            Some((corners, w)) => mix(corners.map(|c| self.positions[c as usize]), w),
             None => self.positions[v as usize],
         }
+    }
+
+    /// Of the patch's `faces` (corners placed by `at`), the one where `p` lies most inside
+    /// (its least weight largest), with its corners and `p`'s weights there.
+    fn most_inside(
+        &self,
+        faces: impl Iterator<Item = u32>,
+        at: impl Fn(u32) -> DVec3,
+        p: DVec3,
+    ) -> Option<([u32; 3], DVec3)> {
+        faces
+            .map(|f| {
+                let corners = self.faces[f as usize];
+                (corners, weights(corners.map(&at), p))
+            })
+            .max_by(|a, b| a.1.min_element().total_cmp(&b.1.min_element()))
     }
 
     /// Where the point `q` of the cover's face `face` lies on the flattened patch: by its
@@ -189,18 +196,10 @@ impl<'a> OnPatch<'a> {
                 return mix(flat, weights(corners, q));
             }
         }
-        let best = near
+        let around = near
             .iter()
-            .flat_map(|&v| &self.around[v as usize])
-            .map(|&f| {
-                let corners = self.faces[f as usize];
-                (
-                    corners,
-                    weights(corners.map(|v| self.positions[v as usize]), q),
-                )
-            })
-            .max_by(|a, b| a.1.min_element().total_cmp(&b.1.min_element()));
-        match best {
+            .flat_map(|&v| self.around[v as usize].iter().copied());
+        match self.most_inside(around, |v| self.positions[v as usize], q) {
             Some((corners, w)) => mix(corners.map(|v| self.uv[v as usize]), w),
             None => self.uv[near[1] as usize],
         }
@@ -220,9 +219,13 @@ fn weights(corners: [DVec3; 3], p: DVec3) -> DVec3 {
     DVec3::new(1.0 - v - w, v, w)
 }
 
-/// The point of weights `w` in the triangle `corners`.
-fn mix(corners: [DVec2; 3], w: DVec3) -> DVec2 {
-    corners[0] * w.x + corners[1] * w.y + corners[2] * w.z
+/// The point of weights `w` in the triangle `corners` (on the pattern or on the cover).
+fn mix<T>(corners: [T; 3], w: DVec3) -> T
+where
+    T: std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
+{
+    let [a, b, c] = corners;
+    a * w.x + b * w.y + c * w.z
 }
 
 /// The third corner of triangle `[a, b, x]` (on the cover) laid flat beside the edge from

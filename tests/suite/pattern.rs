@@ -1177,8 +1177,10 @@ fn the_test_sews_the_pieces_as_printed_and_says_where_they_fall_below_the_floor(
         .iter_mut()
         .for_each(|p| *p = centre + (*p - centre) * 0.9);
     let moved = pattern::printed::as_printed(&d.cover, &d.patterns, &shrunk).unwrap();
+    let surface = coverwright::mesh::parry_bridge::Surface::new(&d.cover).unwrap();
     let check =
-        pattern::printed::check_floor(&d.cover, &d.patterns, &moved, &shrunk, floor, 0).unwrap();
+        pattern::printed::check_floor(&d.cover, &surface, &d.patterns, &moved, &shrunk, floor, 0)
+            .unwrap();
     let piece = &shrunk[1];
     for run in &piece.runs {
         let n = piece.vertices.len();
