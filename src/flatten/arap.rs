@@ -10,7 +10,7 @@
 
 use super::sparse::{Factor, SpdSystem};
 use super::{Disk, FlattenError, unknown_indices};
-use faer::Mat;
+use faer::MatMut;
 use glam::DVec2;
 
 /// Cotangent weights are kept at least this large so that obtuse triangles cannot make the
@@ -27,6 +27,9 @@ pub struct Arap<'a> {
     disk: &'a Disk,
     /// Per face, per corner k: half the cotangent at k, the weight of the opposite edge.
     cot: Vec<[f64; 3]>,
+    /// Per edge, the sum of its faces' cotangent weights, as is and with each at least
+    /// [`WEIGHTED_MIN_COT`] (the matrix is assembled per edge from these).
+    edge_cot: Vec<[f64; 2]>,
     /// Unknown index per vertex (`usize::MAX` when pinned).
     free: Vec<usize>,
     unknowns: usize,
@@ -47,13 +50,22 @@ impl<'a> Arap<'a> {
                     (0.5 * a.dot(b) / a.perp_dot(b)).max(MIN_COT)
                 })
             })
-            .collect();
-        let mut stamps = Vec::with_capacity(disk.faces.len() * 9);
-        for_each_stamp(disk, &free, |stamp, _, _, _| stamps.push(stamp));
+            .collect::<Vec<[f64; 3]>>();
+        let mut edge_cot = vec![[0.0; 2]; disk.edges.len()];
+        for (t, corners) in cot.iter().enumerate() {
+            for (k, &c) in corners.iter().enumerate() {
+                let sums = &mut edge_cot[disk.face_edges[t][k] as usize];
+                sums[0] += c;
+                sums[1] += c.max(WEIGHTED_MIN_COT);
+            }
+        }
+        let mut stamps = Vec::with_capacity(disk.edges.len() * 3);
+        for_each_stamp(disk, &free, |stamp, _, _| stamps.push(stamp));
         let system = SpdSystem::new(unknowns, &stamps)?;
         Ok(Arap {
             disk,
             cot,
+            edge_cot,
             free,
             unknowns,
             system,
@@ -73,9 +85,12 @@ impl<'a> Arap<'a> {
 
     /// Factors the global step's matrix for these edge weights (reused while they hold).
     pub fn factor(&self, weights: &[f64]) -> Result<Factor, FlattenError> {
-        let mut values = Vec::with_capacity(self.disk.faces.len() * 9);
-        for_each_stamp(self.disk, &self.free, |_, t, k, sign| {
-            values.push(sign * self.coefficient(t, k, weights[self.disk.face_edges[t][k] as usize]))
+        let mut values = Vec::with_capacity(self.disk.edges.len() * 3);
+        for_each_stamp(self.disk, &self.free, |_, e, sign| {
+            let [cot, weighted_cot] = self.edge_cot[e];
+            let weight = weights[e];
+            let cot = if weight > 1.0 { weighted_cot } else { cot };
+            values.push(sign * cot * weight)
         });
         self.system.factor(&values)
     }
@@ -89,8 +104,27 @@ impl<'a> Arap<'a> {
         weights: &[f64],
         targets: &[f64],
     ) -> Result<Vec<DVec2>, FlattenError> {
-        let rotations = self.rotations(uv, weights, targets);
-        let mut rhs = Mat::<f64>::zeros(self.unknowns, 2);
+        let (rotations, _) = self.fit(uv, weights, targets);
+        self.solve(factor, uv, &rotations, weights, targets)
+    }
+
+    /// The global step: the positions that best fit these per-face `rotations` (from
+    /// [`Arap::fit`]), the pins kept where `uv` has them.
+    pub fn solve(
+        &self,
+        factor: &Factor,
+        uv: &[DVec2],
+        rotations: &[DVec2],
+        weights: &[f64],
+        targets: &[f64],
+    ) -> Result<Vec<DVec2>, FlattenError> {
+        // Column-major, the x column then the y column.
+        let n = self.unknowns;
+        let mut rhs = vec![0.0; 2 * n];
+        let mut add = |row: usize, v: DVec2| {
+            rhs[row] += v.x;
+            rhs[n + row] += v.y;
+        };
         for (t, face) in self.disk.faces.iter().enumerate() {
             for k in 0..3 {
                 let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
@@ -101,92 +135,72 @@ impl<'a> Arap<'a> {
                 // Row i: a (u_i - u_j) = d; a pinned neighbour's term moves to the right.
                 match (self.free[i], self.free[j]) {
                     (usize::MAX, usize::MAX) => {}
-                    (usize::MAX, fj) => add(&mut rhs, fj, a * uv[i] - d),
-                    (fi, usize::MAX) => add(&mut rhs, fi, a * uv[j] + d),
+                    (usize::MAX, fj) => add(fj, a * uv[i] - d),
+                    (fi, usize::MAX) => add(fi, a * uv[j] + d),
                     (fi, fj) => {
-                        add(&mut rhs, fi, d);
-                        add(&mut rhs, fj, -d);
+                        add(fi, d);
+                        add(fj, -d);
                     }
                 }
             }
         }
-        factor.solve(&mut rhs)?;
+        factor.solve(MatMut::from_column_major_slice_mut(&mut rhs, n, 2))?;
         Ok((0..uv.len())
             .map(|v| match self.free[v] {
                 usize::MAX => uv[v],
-                f => DVec2::new(rhs[(f, 0)], rhs[(f, 1)]),
+                f => DVec2::new(rhs[f], rhs[n + f]),
             })
             .collect())
     }
 
-    /// The ARAP energy of `uv` with its best-fitting rotations.
-    pub fn energy(&self, uv: &[DVec2], weights: &[f64], targets: &[f64]) -> f64 {
-        let rotations = self.rotations(uv, weights, targets);
-        let mut energy = 0.0;
-        for (t, face) in self.disk.faces.iter().enumerate() {
-            for k in 0..3 {
-                let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
-                let e = self.disk.face_edges[t][k] as usize;
-                let x = self.disk.local[t][(k + 1) % 3] - self.disk.local[t][(k + 2) % 3];
-                let r = (uv[i] - uv[j]) - rotations[t].rotate(targets[e] * x);
-                energy += self.coefficient(t, k, weights[e]) * r.length_squared();
-            }
-        }
-        energy
-    }
-
     /// Local step: per face, the rotation (as a unit complex number) that best maps the
-    /// targets onto the current 2D edges.
-    fn rotations(&self, uv: &[DVec2], weights: &[f64], targets: &[f64]) -> Vec<DVec2> {
-        self.disk
+    /// targets onto the current 2D edges; also the ARAP energy of `uv` with those rotations
+    /// (what the iterations lower).
+    pub fn fit(&self, uv: &[DVec2], weights: &[f64], targets: &[f64]) -> (Vec<DVec2>, f64) {
+        let mut energy = 0.0;
+        let rotations = self
+            .disk
             .faces
             .iter()
             .enumerate()
             .map(|(t, face)| {
-                // Covariance S = sum a (u_i - u_j)(x_i - x_j)^T; best angle atan2(S10 - S01, S00 + S11).
+                // Covariance S = sum a g (u_i - u_j)(x_i - x_j)^T; the best angle is
+                // atan2(S10 - S01, S00 + S11), and at it the face's energy is
+                // sum a (|u|^2 + g^2 |x|^2) - 2 |(S00 + S11, S10 - S01)|.
                 let (mut cos, mut sin) = (0.0, 0.0);
                 for k in 0..3 {
                     let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
                     let e = self.disk.face_edges[t][k] as usize;
-                    let a = self.coefficient(t, k, weights[e]) * targets[e];
+                    let a = self.coefficient(t, k, weights[e]);
+                    let g = targets[e];
                     let u = uv[i] - uv[j];
                     let x = self.disk.local[t][(k + 1) % 3] - self.disk.local[t][(k + 2) % 3];
-                    cos += a * u.dot(x);
-                    sin += a * x.perp_dot(u);
+                    cos += a * g * u.dot(x);
+                    sin += a * g * x.perp_dot(u);
+                    energy += a * (u.length_squared() + g * g * x.length_squared());
                 }
-                DVec2::new(cos, sin).try_normalize().unwrap_or(DVec2::X)
+                let covariance = DVec2::new(cos, sin);
+                energy -= 2.0 * covariance.length();
+                covariance.try_normalize().unwrap_or(DVec2::X)
             })
-            .collect()
+            .collect();
+        (rotations, energy.max(0.0))
     }
 }
 
-/// Calls `f(stamp, face, corner, sign)` for every matrix stamp in a fixed order: per face,
-/// per edge, the diagonal of each free end (sign 1), then the off-diagonal when both ends
-/// are free (sign -1).
-fn for_each_stamp(
-    disk: &Disk,
-    free: &[usize],
-    mut f: impl FnMut((usize, usize), usize, usize, f64),
-) {
-    for (t, face) in disk.faces.iter().enumerate() {
-        for k in 0..3 {
-            let fi = free[face[(k + 1) % 3] as usize];
-            let fj = free[face[(k + 2) % 3] as usize];
-            if fi != usize::MAX {
-                f((fi, fi), t, k, 1.0);
-            }
-            if fj != usize::MAX {
-                f((fj, fj), t, k, 1.0);
-            }
-            if fi != usize::MAX && fj != usize::MAX {
-                f((fi.max(fj), fi.min(fj)), t, k, -1.0);
-            }
+/// Calls `f(stamp, edge, sign)` for every matrix stamp in a fixed order: per edge, the
+/// diagonal of each free end (sign 1), then the off-diagonal when both ends are free (sign -1).
+fn for_each_stamp(disk: &Disk, free: &[usize], mut f: impl FnMut((usize, usize), usize, f64)) {
+    for (e, &[i, j]) in disk.edges.iter().enumerate() {
+        let (fi, fj) = (free[i as usize], free[j as usize]);
+        if fi != usize::MAX {
+            f((fi, fi), e, 1.0);
+        }
+        if fj != usize::MAX {
+            f((fj, fj), e, 1.0);
+        }
+        if fi != usize::MAX && fj != usize::MAX {
+            f((fi.max(fj), fi.min(fj)), e, -1.0);
         }
     }
-}
-
-/// Adds `v` to row `row` of the two-column right-hand side.
-fn add(rhs: &mut Mat<f64>, row: usize, v: DVec2) {
-    rhs[(row, 0)] += v.x;
-    rhs[(row, 1)] += v.y;
 }

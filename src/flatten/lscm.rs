@@ -44,7 +44,7 @@ pub fn solve(disk: &Disk, pins: [u32; 2], at: [DVec2; 2]) -> Result<Vec<DVec2>, 
     }
     SpdSystem::new(2 * count, &stamps)?
         .factor(&values)?
-        .solve(&mut rhs)?;
+        .solve(rhs.as_mut())?;
     Ok((0..n)
         .map(|v| match free[v] {
             usize::MAX => at[if pins[0] == v as u32 { 0 } else { 1 }],

@@ -10,6 +10,7 @@
 //! Each report says whether the patch flattens well ([`Flattenability`]: no edge stretched past
 //! the stretch limit); [`split`] cuts the patches that do not.
 
+pub mod anderson;
 pub mod arap;
 pub mod lscm;
 pub mod metrics;

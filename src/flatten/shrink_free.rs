@@ -5,11 +5,13 @@
 //!    nearly always do), else the free-scale conformal map. ARAP converges to the same pattern
 //!    from either, and the projection costs no solve (the conformal map's system is twice the
 //!    size of ARAP's: it was half the time of a whole flattening).
-//! 2. ARAP iterations with every edge weight 1, until the energy settles.
+//! 2. ARAP iterations with every edge weight 1, until the energy settles, sped up by Anderson
+//!    mixing ([`super::anderson`]: half the iterations on large patches).
 //! 3. Refinement: each iteration weighs every edge by its 2D/3D length ratio ([`edge_weight`]:
 //!    1 when elongated, [`FULL_WEIGHT`] when shortened past [`FULL_WEIGHT_BELOW`], smooth in
 //!    between; a weight never drops), refits the rotations and solves again. It stops when every
-//!    edge is at least `min_ratio` x its 3D length.
+//!    edge is at least `min_ratio` x its 3D length. The matrix is refactored with the new
+//!    weights only once enough of them have grown, or when the shortest edge stalls.
 //!
 //! The paper also stops when every problem edge already has the full weight; least squares then
 //! leaves them a little short of their 3D length. To reach floors up to 1.0 we instead lengthen
@@ -26,6 +28,7 @@
 //! forces spreads over more edges instead of piling onto the few left at weight 1 (the most
 //! stretched edge of those patches goes from 1.27 to 1.22 x its 3D length).
 
+use super::anderson::Anderson;
 use super::arap::Arap;
 use super::{Disk, FlattenError, FlattenOptions, centre_edge, place_at_origin};
 use glam::DVec2;
@@ -36,8 +39,10 @@ pub const FULL_WEIGHT: f64 = 1000.0;
 pub const FULL_WEIGHT_BELOW: f64 = 0.97;
 /// ARAP iterations before the refinement, at most.
 const ARAP_ITERATIONS: usize = 20;
-/// ARAP stops early when an iteration lowers the energy by less than this fraction.
-const ARAP_TOLERANCE: f64 = 1e-4;
+/// ARAP stops early when an iteration lowers the energy by less than this fraction. With the
+/// Anderson mixing, 1e-3 stops in 8 iterations on a 5000-vertex patch at a lower energy than
+/// 20 plain iterations reach.
+const ARAP_TOLERANCE: f64 = 1e-3;
 /// The refinement stops once the shortest edge is within this fraction of the floor; the final
 /// uniform scale (at most 1 / (1 - this)) closes the gap. The last few edges otherwise take
 /// dozens of solves to creep up, and their lengthened targets stretch the patch around them.
@@ -55,6 +60,13 @@ const STALL_GAIN: f64 = 1e-4;
 /// A lengthened target comes back down once its edge is this much past the floor (twice the
 /// margin, so an edge that just cleared the floor keeps the target that made it).
 const RELEASE_ABOVE: f64 = 2.0 * TARGET_MARGIN;
+/// An edge's wanted weight counts as grown once it is this many times the weight factored.
+const REFACTOR_GROWTH: f64 = 1.5;
+/// The refinement refactors the matrix with the wanted weights only once at least this share
+/// of the edges have grown (or the shortest edge stalls): after the first reweighting the
+/// targets do most of the work, and on a 5000-vertex patch a factorisation costs as much as
+/// five iterations.
+const REFACTOR_SHARE: f64 = 0.002;
 /// Edges stretched past this ratio are weighted up by [`stretch_weight`].
 pub const STRETCH_WEIGHT_ABOVE: f64 = 1.2;
 /// How fast [`stretch_weight`] grows past [`STRETCH_WEIGHT_ABOVE`], per unit of ratio.
@@ -74,6 +86,9 @@ pub struct ShrinkFree {
 /// The weight of an edge with 2D/3D length ratio `ratio` (paper Figure 9): 1 at or above 1,
 /// [`FULL_WEIGHT`] at or below [`FULL_WEIGHT_BELOW`], and in between a smoothstep in log scale.
 pub fn edge_weight(ratio: f64) -> f64 {
+    if ratio >= 1.0 {
+        return 1.0;
+    }
     let t = ((1.0 - ratio) / (1.0 - FULL_WEIGHT_BELOW)).clamp(0.0, 1.0);
     FULL_WEIGHT.powf(t * t * (3.0 - 2.0 * t))
 }
@@ -96,12 +111,33 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
     let arap = Arap::new(disk, pins)?;
     let mut weights = vec![1.0; disk.edges.len()];
     let mut targets = vec![1.0; disk.edges.len()];
+    // The weights the refinement asks for; `weights` (those factored) catch up in bulk.
+    let mut wanted = weights.clone();
 
     let mut factor = arap.factor(&weights)?;
-    let mut energy = arap.energy(&uv, &weights, &targets);
+    // Each iteration's best rotations give both the energy and the next global step; a mix of
+    // the last iterates is taken instead of the plain one whenever its energy is lower.
+    let (mut rotations, mut energy) = arap.fit(&uv, &weights, &targets);
+    let mut anderson = Anderson::default();
     for _ in 0..ARAP_ITERATIONS {
-        uv = arap.step(&factor, &uv, &weights, &targets)?;
-        let next = arap.energy(&uv, &weights, &targets);
+        let plain = arap.solve(&factor, &uv, &rotations, &weights, &targets)?;
+        let mixed = anderson
+            .next(&as_floats(&uv), &as_floats(&plain))
+            .and_then(|mixed| {
+                let mixed = from_floats(&mixed);
+                let (rotations, mixed_energy) = arap.fit(&mixed, &weights, &targets);
+                if mixed_energy < energy {
+                    Some((mixed, rotations, mixed_energy))
+                } else {
+                    anderson.reset();
+                    None
+                }
+            });
+        let next;
+        (uv, rotations, next) = mixed.unwrap_or_else(|| {
+            let (rotations, energy) = arap.fit(&plain, &weights, &targets);
+            (plain, rotations, energy)
+        });
         let settled = energy - next <= ARAP_TOLERANCE * energy;
         energy = next;
         if settled {
@@ -128,7 +164,7 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         if close_enough || stalled >= STALL_ITERATIONS || iteration == options.max_iterations {
             break;
         }
-        let mut reweighted = false;
+        let mut grown = 0;
         for (e, &r) in ratios.iter().enumerate() {
             let aimed = targets[e] * (floor + TARGET_MARGIN) / r;
             if r < floor {
@@ -136,13 +172,15 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
             } else if r > floor + RELEASE_ABOVE {
                 targets[e] = aimed.clamp(1.0, targets[e]);
             }
-            let weight = edge_weight(r).max(stretch_weight(r));
-            if weight > weights[e] {
-                weights[e] = weight;
-                reweighted = true;
+            wanted[e] = wanted[e].max(edge_weight(r).max(stretch_weight(r)));
+            if wanted[e] > REFACTOR_GROWTH * weights[e] {
+                grown += 1;
             }
         }
-        if reweighted {
+        // Refactor once enough weights have grown, or as soon as the shortest edge stops
+        // growing: then the few edges that hold it back need their weights now.
+        if grown > 0 && (stalled > 0 || grown as f64 >= REFACTOR_SHARE * ratios.len() as f64) {
+            weights.copy_from_slice(&wanted);
             factor = arap.factor(&weights)?;
         }
         uv = arap.step(&factor, &uv, &weights, &targets)?;
@@ -211,4 +249,14 @@ pub fn edge_ratios(disk: &Disk, uv: &[DVec2]) -> Vec<f64> {
         .zip(&disk.lengths)
         .map(|(&[a, b], &l)| uv[a as usize].distance(uv[b as usize]) / l)
         .collect()
+}
+
+/// The coordinates of `uv` as one slice, x and y interleaved.
+fn as_floats(uv: &[DVec2]) -> Vec<f64> {
+    uv.iter().flat_map(|p| [p.x, p.y]).collect()
+}
+
+/// The inverse of [`as_floats`].
+fn from_floats(v: &[f64]) -> Vec<DVec2> {
+    v.chunks_exact(2).map(|c| DVec2::new(c[0], c[1])).collect()
 }

@@ -2,7 +2,7 @@
 //! change from solve to solve (faer's sparse Cholesky with a reused symbolic factorisation).
 
 use super::FlattenError;
-use faer::Mat;
+use faer::MatMut;
 use faer::Side;
 use faer::prelude::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
@@ -52,7 +52,7 @@ pub struct Factor(Llt<usize, f64>);
 
 impl Factor {
     /// Solves for every column of `rhs`, in place.
-    pub fn solve(&self, rhs: &mut Mat<f64>) -> Result<(), FlattenError> {
+    pub fn solve(&self, mut rhs: MatMut<'_, f64>) -> Result<(), FlattenError> {
         self.0.solve_in_place(rhs.as_mut());
         if rhs
             .col_iter()

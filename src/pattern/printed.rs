@@ -201,7 +201,7 @@ fn harmonic_moves(
         }
     }
     let system = SpdSystem::new(count, &stamps)?;
-    system.factor(&values)?.solve(&mut rhs)?;
+    system.factor(&values)?.solve(rhs.as_mut())?;
     for (v, &i) in unknown.iter().enumerate() {
         if i != usize::MAX {
             out[v] = DVec3::new(rhs[(i, 0)], rhs[(i, 1)], rhs[(i, 2)]);
