@@ -1,7 +1,8 @@
 //! Reproduces the paper's Table 1: flattens every automatic patch of the given models (or of
 //! the demo camera) shrink-free and with the LSCM baseline, and prints one Markdown row per
 //! patch and method. Each argument is `FILE` or `FILE:UNIT` or `FILE:UNIT:UP`. Options:
-//! `--min-ratio R` (default 0.94), `--vertices N` (default 1000), `--summary` (one row per
+//! `--min-ratio R` (default 0.94), `--vertices N` (default 1000), `--seed S` (the automatic
+//! segmentation's, default 0), `--summary` (one row per
 //! model and method instead of one per patch), `--generated` (also the generated box,
 //! cylinder, sphere, cloud, cone and tetrahedron the tests flatten), `--pooled` (shrink-free only: one line with
 //! the area of every pattern over the area of every patch, and the most stretched edge).
@@ -19,6 +20,7 @@ fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let min_ratio = take_option(&mut args, "--min-ratio").map_or(0.94, |v| v.parse().unwrap());
     let vertices = take_option(&mut args, "--vertices").map_or(1000, |v| v.parse().unwrap());
+    let seed = take_option(&mut args, "--seed").map_or(0, |v| v.parse().unwrap());
     let summary = take_flag(&mut args, "--summary");
     let generated = take_flag(&mut args, "--generated");
     let pooled = take_flag(&mut args, "--pooled");
@@ -27,7 +29,7 @@ fn main() {
         models.extend(generated_shapes());
     }
     if pooled {
-        print_pooled(&models, vertices, min_ratio);
+        print_pooled(&models, vertices, seed, min_ratio);
         return;
     }
     println!(
@@ -38,7 +40,7 @@ fn main() {
     );
     for (name, points) in models {
         for kind in [CoverKind::Wrapping, CoverKind::Draping] {
-            let (geometry, segmentation) = cut_cover(&points, kind, vertices);
+            let (geometry, segmentation) = cut_cover(&points, kind, vertices, seed);
             for method in [Method::ShrinkFree, Method::Lscm] {
                 let options = FlattenOptions {
                     method,
@@ -72,6 +74,7 @@ fn cut_cover(
     points: &[glam::Vec3],
     kind: CoverKind,
     vertices: usize,
+    seed: u64,
 ) -> (cover::CoverGeometry, coverwright::segment::Segmentation) {
     let params = CoverParams {
         kind,
@@ -81,6 +84,7 @@ fn cut_cover(
     let geometry = cover::build(points, &params).expect("cover");
     let auto = AutoOptions {
         patches: if kind == CoverKind::Wrapping { 6 } else { 5 },
+        seed,
         ..Default::default()
     };
     let segmentation = auto_segment(&geometry.target, &auto).expect("segmentation");
@@ -106,7 +110,12 @@ fn generated_shapes() -> Vec<(String, Vec<glam::Vec3>)> {
 /// Every automatic patch of every model's two covers flattened shrink-free to `min_ratio`:
 /// one line per cover and one for them all, with pattern area over patch area (pooled), the
 /// most stretched edge and the time, each recomputed from the patterns.
-fn print_pooled(models: &[(String, Vec<glam::Vec3>)], vertices: usize, min_ratio: f64) {
+fn print_pooled(
+    models: &[(String, Vec<glam::Vec3>)],
+    vertices: usize,
+    seed: u64,
+    min_ratio: f64,
+) {
     let options = FlattenOptions {
         min_ratio,
         ..Default::default()
@@ -115,7 +124,7 @@ fn print_pooled(models: &[(String, Vec<glam::Vec3>)], vertices: usize, min_ratio
     let mut patch_ratios = 0.0;
     for (name, points) in models {
         for kind in [CoverKind::Wrapping, CoverKind::Draping] {
-            let (geometry, segmentation) = cut_cover(points, kind, vertices);
+            let (geometry, segmentation) = cut_cover(points, kind, vertices, seed);
             let mesh = &geometry.target;
             let (mut cover_area, mut cover_worst) = ([0.0f64; 2], 0.0f64);
             for patch in segmentation.patches(mesh) {
