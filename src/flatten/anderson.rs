@@ -21,7 +21,7 @@ impl Anderson {
     /// (or the mix is degenerate), and the plain `g` is next.
     pub fn next(&mut self, x: &[f64], g: &[f64]) -> Option<Vec<f64>> {
         let residual: Vec<f64> = g.iter().zip(x).map(|(g, x)| g - x).collect();
-        if let Some((last_g, last_residual)) = self.last.take() {
+        if let Some((last_g, last_residual)) = self.last.replace((g.to_vec(), residual.clone())) {
             let dg = g.iter().zip(&last_g).map(|(a, b)| a - b).collect();
             let df = residual
                 .iter()
@@ -33,8 +33,6 @@ impl Anderson {
             }
             self.differences.push_back((dg, df));
         }
-        self.last = Some((g.to_vec(), residual));
-        let (_, residual) = self.last.as_ref()?;
         if self.differences.is_empty() {
             return None;
         }
@@ -47,7 +45,7 @@ impl Anderson {
                 normal[i][j] = d;
                 normal[j][i] = d;
             }
-            normal[i][m] = dot(a, residual);
+            normal[i][m] = dot(a, &residual);
         }
         let theta = solve_small(normal)?;
         let mut mixed = g.to_vec();
@@ -57,7 +55,7 @@ impl Anderson {
         mixed.iter().all(|v| v.is_finite()).then_some(mixed)
     }
 
-    /// Forgets the history (after a rejected mix, or when the map itself changes).
+    /// Forgets the history (after a rejected mix).
     pub fn reset(&mut self) {
         self.last = None;
         self.differences.clear();

@@ -204,3 +204,136 @@ fn for_each_stamp(disk: &Disk, free: &[usize], mut f: impl FnMut((usize, usize),
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flatten::centre_edge;
+    use crate::mesh::TriMesh;
+    use glam::Vec3;
+    use rand::{Rng, SeedableRng};
+
+    /// A 6 x 6 grid bent over a cylinder: a disk with every kind of vertex.
+    fn bent_grid() -> Disk {
+        let n = 6;
+        let positions = (0..=n)
+            .flat_map(|j| {
+                (0..=n).map(move |i| {
+                    let a = i as f32 * 0.25;
+                    Vec3::new(40.0 * a.sin(), 10.0 * j as f32, 40.0 * (1.0 - a.cos()))
+                })
+            })
+            .collect();
+        let at = |i: u32, j: u32| j * (n + 1) + i;
+        let faces = (0..n)
+            .flat_map(|j| {
+                (0..n).flat_map(move |i| {
+                    [
+                        [at(i, j), at(i + 1, j), at(i + 1, j + 1)],
+                        [at(i, j), at(i + 1, j + 1), at(i, j + 1)],
+                    ]
+                })
+            })
+            .collect();
+        Disk::new(&TriMesh { positions, faces }).unwrap()
+    }
+
+    /// The energy summed term by term: sum over faces and their edges of
+    /// a |(u_i - u_j) - R g (x_i - x_j)|^2.
+    fn summed_energy(
+        arap: &Arap,
+        uv: &[DVec2],
+        rotations: &[DVec2],
+        weights: &[f64],
+        targets: &[f64],
+    ) -> f64 {
+        let disk = arap.disk;
+        let mut energy = 0.0;
+        for (t, face) in disk.faces.iter().enumerate() {
+            for k in 0..3 {
+                let (i, j) = (face[(k + 1) % 3] as usize, face[(k + 2) % 3] as usize);
+                let e = disk.face_edges[t][k] as usize;
+                let x = disk.local[t][(k + 1) % 3] - disk.local[t][(k + 2) % 3];
+                let r = (uv[i] - uv[j]) - rotations[t].rotate(targets[e] * x);
+                energy += arap.coefficient(t, k, weights[e]) * r.length_squared();
+            }
+        }
+        energy
+    }
+
+    /// Weights on both sides of 1 (the weighted cotangent's branch too), targets off 1, and
+    /// positions off the isometric ones.
+    fn problem(disk: &Disk) -> (Vec<f64>, Vec<f64>, Vec<DVec2>) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let weights = (0..disk.edges.len())
+            .map(|_| {
+                if rng.random_bool(0.5) {
+                    1.0
+                } else {
+                    rng.random_range(2.0..1000.0)
+                }
+            })
+            .collect();
+        let targets = (0..disk.edges.len())
+            .map(|_| rng.random_range(1.0..1.1))
+            .collect();
+        let uv = disk
+            .positions
+            .iter()
+            .map(|p| DVec2::new(p.x, p.y) + DVec2::new(rng.random_range(-1.0..1.0), 0.0))
+            .collect();
+        (weights, targets, uv)
+    }
+
+    #[test]
+    fn the_fits_energy_is_the_summed_energy_at_its_rotations_and_they_are_the_best() {
+        let disk = bent_grid();
+        let arap = Arap::new(&disk, centre_edge(&disk)).unwrap();
+        let (weights, targets, uv) = problem(&disk);
+        let (rotations, energy) = arap.fit(&uv, &weights, &targets);
+        let summed = summed_energy(&arap, &uv, &rotations, &weights, &targets);
+        assert!(
+            (energy - summed).abs() <= 1e-9 * summed,
+            "{energy} against {summed}"
+        );
+        // Any other rotation of a face costs more.
+        for angle in [-0.05f64, 0.05] {
+            let turned: Vec<DVec2> = rotations
+                .iter()
+                .map(|r| r.rotate(DVec2::from_angle(angle)))
+                .collect();
+            assert!(summed_energy(&arap, &uv, &turned, &weights, &targets) > summed);
+        }
+    }
+
+    #[test]
+    fn the_global_step_minimises_the_energy_for_its_rotations() {
+        let disk = bent_grid();
+        let pins = centre_edge(&disk);
+        let arap = Arap::new(&disk, pins).unwrap();
+        let (weights, targets, uv) = problem(&disk);
+        let (rotations, _) = arap.fit(&uv, &weights, &targets);
+        let factor = arap.factor(&weights).unwrap();
+        let solved = arap
+            .solve(&factor, &uv, &rotations, &weights, &targets)
+            .unwrap();
+        let least = summed_energy(&arap, &solved, &rotations, &weights, &targets);
+        assert!(least < summed_energy(&arap, &uv, &rotations, &weights, &targets));
+        // Moving any free vertex either way costs energy; the pins stay put.
+        for v in 0..disk.positions.len() {
+            if pins.contains(&(v as u32)) {
+                assert_eq!(solved[v], uv[v]);
+                continue;
+            }
+            for step in [DVec2::X, DVec2::NEG_X, DVec2::Y, DVec2::NEG_Y] {
+                let mut moved = solved.clone();
+                moved[v] += 1e-3 * step;
+                let energy = summed_energy(&arap, &moved, &rotations, &weights, &targets);
+                assert!(
+                    energy > least,
+                    "vertex {v} moved by {step}: {energy} <= {least}"
+                );
+            }
+        }
+    }
+}

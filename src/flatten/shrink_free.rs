@@ -63,9 +63,9 @@ const RELEASE_ABOVE: f64 = 2.0 * TARGET_MARGIN;
 /// An edge's wanted weight counts as grown once it is this many times the weight factored.
 const REFACTOR_GROWTH: f64 = 1.5;
 /// The refinement refactors the matrix with the wanted weights only once at least this share
-/// of the edges have grown (or the shortest edge stalls): after the first reweighting the
-/// targets do most of the work, and on a 5000-vertex patch a factorisation costs as much as
-/// five iterations.
+/// of the edges have grown (or some have and the shortest edge stalls): after the first
+/// reweighting the targets do most of the work, and on a 5000-vertex patch a factorisation
+/// costs as much as five iterations.
 const REFACTOR_SHARE: f64 = 0.002;
 /// Edges stretched past this ratio are weighted up by [`stretch_weight`].
 pub const STRETCH_WEIGHT_ABOVE: f64 = 1.2;
@@ -177,8 +177,8 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
                 grown += 1;
             }
         }
-        // Refactor once enough weights have grown, or as soon as the shortest edge stops
-        // growing: then the few edges that hold it back need their weights now.
+        // Refactor once enough weights have grown 1.5-fold, or, once any has, as soon as the
+        // shortest edge stops growing: the few edges holding it back need their weights now.
         if grown > 0 && (stalled > 0 || grown as f64 >= REFACTOR_SHARE * ratios.len() as f64) {
             weights.copy_from_slice(&wanted);
             factor = arap.factor(&weights)?;

@@ -297,7 +297,7 @@ fn shared_mesh_patches_flatten_shrink_free() {
         }
     }
     for (pool, options) in pools.iter().zip(floors()) {
-        // At 0.94 the most stretched edge is a teapot patch's, 1.358x (1.345x before the
+        // At 0.94 the most stretched edge is a teapot patch's, 1.353x (1.345x before the
         // refinement's weighted edges kept a cotangent of at least 0.3).
         pool.check("the shared meshes", options.min_ratio, 1.36);
     }
