@@ -110,12 +110,7 @@ fn generated_shapes() -> Vec<(String, Vec<glam::Vec3>)> {
 /// Every automatic patch of every model's two covers flattened shrink-free to `min_ratio`:
 /// one line per cover and one for them all, with pattern area over patch area (pooled), the
 /// most stretched edge and the time, each recomputed from the patterns.
-fn print_pooled(
-    models: &[(String, Vec<glam::Vec3>)],
-    vertices: usize,
-    seed: u64,
-    min_ratio: f64,
-) {
+fn print_pooled(models: &[(String, Vec<glam::Vec3>)], vertices: usize, seed: u64, min_ratio: f64) {
     let options = FlattenOptions {
         min_ratio,
         ..Default::default()
