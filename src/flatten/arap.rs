@@ -76,11 +76,8 @@ impl<'a> Arap<'a> {
     /// weight times the edge weight, the cotangent at least [`WEIGHTED_MIN_COT`] on a weighted
     /// edge.
     fn coefficient(&self, t: usize, k: usize, weight: f64) -> f64 {
-        if weight > 1.0 {
-            self.cot[t][k].max(WEIGHTED_MIN_COT) * weight
-        } else {
-            self.cot[t][k] * weight
-        }
+        let cot = self.cot[t][k];
+        weighted(cot, cot.max(WEIGHTED_MIN_COT), weight)
     }
 
     /// Factors the global step's matrix for these edge weights (reused while they hold).
@@ -88,9 +85,7 @@ impl<'a> Arap<'a> {
         let mut values = Vec::with_capacity(self.disk.edges.len() * 3);
         for_each_stamp(self.disk, &self.free, |_, e, sign| {
             let [cot, weighted_cot] = self.edge_cot[e];
-            let weight = weights[e];
-            let cot = if weight > 1.0 { weighted_cot } else { cot };
-            values.push(sign * cot * weight)
+            values.push(sign * weighted(cot, weighted_cot, weights[e]))
         });
         self.system.factor(&values)
     }
@@ -185,6 +180,17 @@ impl<'a> Arap<'a> {
             })
             .collect();
         (rotations, energy.max(0.0))
+    }
+}
+
+/// The cotangent weight `cot` times the edge weight, or `weighted_cot` (the cotangent kept at
+/// least [`WEIGHTED_MIN_COT`]) on a weighted edge: one rule for a face's corner and for an
+/// edge's sum over its faces, so the matrix and the right-hand side agree.
+fn weighted(cot: f64, weighted_cot: f64, weight: f64) -> f64 {
+    if weight > 1.0 {
+        weighted_cot * weight
+    } else {
+        cot * weight
     }
 }
 
