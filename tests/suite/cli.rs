@@ -1050,8 +1050,12 @@ fn the_demo_openings_and_their_export_hold_through_the_cli() {
     // Hems exactly where the opening is: no stitch run of an open seam is left, and the
     // pieces on either side of them, and only those, have hems.
     let svg_path = dir.join("pattern.svg");
+    // The SVG and the PDFs come from separate runs and must lay the pieces out alike: the
+    // rectangles' layout does on any build, where a nesting cut short by its time limit (a
+    // debug build is slow enough) may not. Nesting has tests of its own.
     let export = |extra: &[&str], out: &Path| {
-        let mut args = vec!["export", d, "--sheet-width", "400", "--out"];
+        let mut args = vec!["export", d, "--sheet-width", "400", "--nest-seconds", "0"];
+        args.push("--out");
         args.push(out.to_str().unwrap());
         args.extend(extra);
         let run = coverwright(&args);
