@@ -149,6 +149,8 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
     let mut history = Vec::new();
     let mut best = f64::NEG_INFINITY;
     let mut stalled = 0;
+    let mut least_stretch = f64::INFINITY;
+    let mut kept: Option<(f64, Vec<DVec2>)> = None;
     for iteration in 0..=options.max_iterations {
         let ratios = edge_ratios(disk, &uv);
         let shortened = ratios.iter().filter(|&&r| r < floor).count();
@@ -156,12 +158,27 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         // Also true when nothing is shortened.
         let worst = ratios.iter().copied().fold(f64::INFINITY, f64::min);
         let close_enough = worst >= floor * (1.0 - FINISH_SLACK);
+        // Past the floor, more iterations are worth it while the most stretched edge is over
+        // the stretch weights' threshold and coming down; the least stretched pattern that
+        // reached the floor is the one kept.
+        let most = ratios.iter().copied().fold(0.0, f64::max);
+        let relaxing = most > STRETCH_WEIGHT_ABOVE && most < least_stretch - STALL_GAIN;
+        if most > STRETCH_WEIGHT_ABOVE {
+            least_stretch = least_stretch.min(most);
+        }
+        if close_enough && kept.as_ref().is_none_or(|(m, _)| most < *m) {
+            kept = Some((most, uv.clone()));
+        }
         if worst > best + STALL_GAIN {
             (best, stalled) = (worst, 0);
         } else {
             stalled += 1;
         }
-        if close_enough || stalled >= STALL_ITERATIONS || iteration == options.max_iterations {
+        if (close_enough && !relaxing)
+            || stalled >= STALL_ITERATIONS
+            || iteration == options.max_iterations
+        {
+            uv = kept.map_or(uv, |(_, uv)| uv);
             break;
         }
         let mut grown = 0;

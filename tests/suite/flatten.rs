@@ -146,8 +146,8 @@ impl Pool {
 
     /// Asserts the targets for hull patches: at a floor of 1.0 the patterns are at most 2%
     /// larger than the surface (pooled and as a mean) and no edge stretches past 1.3x; at the
-    /// paper's 0.94 at most 0.3% larger, and no edge stretched past `stretch_at_paper_floor`.
-    fn check(&self, what: &str, floor: f64, stretch_at_paper_floor: f64) {
+    /// paper's 0.94 at most 0.3% larger, and no edge stretched past 1.22x.
+    fn check(&self, what: &str, floor: f64) {
         let most = if floor >= 1.0 { 1.02 } else { 1.003 };
         let (pooled, mean) = (
             self.area_2d / self.area_3d,
@@ -161,11 +161,7 @@ impl Pool {
             pooled <= most && mean <= most,
             "{what}, floor {floor}: the patterns are {pooled:.4} (pooled) and {mean:.4} (mean) x the surface (at most {most})"
         );
-        let stretch = if floor >= 1.0 {
-            1.3
-        } else {
-            stretch_at_paper_floor
-        };
+        let stretch = if floor >= 1.0 { 1.3 } else { 1.22 };
         assert!(
             self.worst_stretch <= stretch,
             "{what}, floor {floor}: an edge stretches {:.3} x (at most {stretch})",
@@ -269,7 +265,7 @@ fn generated_covers_flatten_shrink_free() {
         }
     }
     for (pool, options) in pools.iter().zip(floors()) {
-        pool.check("generated shapes", options.min_ratio, 1.3);
+        pool.check("generated shapes", options.min_ratio);
     }
 }
 
@@ -297,9 +293,7 @@ fn shared_mesh_patches_flatten_shrink_free() {
         }
     }
     for (pool, options) in pools.iter().zip(floors()) {
-        // At 0.94 the most stretched edge is a teapot patch's, 1.353x (1.345x before the
-        // refinement's weighted edges kept a cotangent of at least 0.3).
-        pool.check("the shared meshes", options.min_ratio, 1.36);
+        pool.check("the shared meshes", options.min_ratio);
     }
 }
 
@@ -710,6 +704,14 @@ fn too_curved_patches_are_cut_until_they_flatten_well() {
         let split = split_curved(&mesh, &segmentation, &FlattenOptions::default()).unwrap();
         validate(&mesh, &split.segmentation)
             .unwrap_or_else(|e| panic!("{name}: a piece is not a disk: {e}"));
+        eprintln!(
+            "DBG cuts {:?}",
+            split
+                .cuts
+                .iter()
+                .map(|c| (c.patch, c.piece, c.before, c.after))
+                .collect::<Vec<_>>()
+        );
         let after = stretches_judged(&name, &mesh, &split.segmentation, false);
         let worst = after.iter().copied().fold(0.0, f64::max);
         eprintln!(
