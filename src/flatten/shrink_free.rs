@@ -30,6 +30,7 @@
 
 use super::anderson::Anderson;
 use super::arap::Arap;
+use super::sparse::Factor;
 use super::{Disk, FlattenError, FlattenOptions, centre_edge, place_at_origin};
 use glam::DVec2;
 
@@ -81,6 +82,10 @@ pub struct ShrinkFree {
     pub history: Vec<usize>,
     /// The uniform scale applied at the end to meet the floor (1 when the refinement met it).
     pub final_scale: f64,
+    /// ARAP iterations run before the refinement.
+    pub arap_iterations: usize,
+    /// Factorisations of the matrix: the first, and one per refactoring with new weights.
+    pub factorisations: usize,
 }
 
 /// The weight of an edge with 2D/3D length ratio `ratio` (paper Figure 9): 1 at or above 1,
@@ -102,12 +107,6 @@ pub fn stretch_weight(ratio: f64) -> f64 {
 /// Flattens `disk` shrink-free to `options.min_ratio`.
 pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, FlattenError> {
     let pins = centre_edge(disk);
-    let pin_length = disk.positions[pins[0] as usize].distance(disk.positions[pins[1] as usize]);
-    let at = [DVec2::ZERO, DVec2::new(pin_length, 0.0)];
-    let mut uv = match projected_start(disk, pins, at) {
-        Some(uv) => uv,
-        None => super::lscm::solve(disk, pins, at)?,
-    };
     let arap = Arap::new(disk, pins)?;
     let mut weights = vec![1.0; disk.edges.len()];
     let mut targets = vec![1.0; disk.edges.len()];
@@ -115,35 +114,9 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
     let mut wanted = weights.clone();
 
     let mut factor = arap.factor(&weights)?;
-    // Each iteration's best rotations give both the energy and the next global step; a mix of
-    // the last iterates is taken instead of the plain one whenever its energy is lower.
-    let (mut rotations, mut energy) = arap.fit(&uv, &weights, &targets);
-    let mut anderson = Anderson::default();
-    for _ in 0..ARAP_ITERATIONS {
-        let plain = arap.solve(&factor, &uv, &rotations, &weights, &targets)?;
-        let mixed = anderson
-            .next(&as_floats(&uv), &as_floats(&plain))
-            .and_then(|mixed| {
-                let mixed = from_floats(&mixed);
-                let (rotations, mixed_energy) = arap.fit(&mixed, &weights, &targets);
-                if mixed_energy < energy {
-                    Some((mixed, rotations, mixed_energy))
-                } else {
-                    anderson.reset();
-                    None
-                }
-            });
-        let next;
-        (uv, rotations, next) = mixed.unwrap_or_else(|| {
-            let (rotations, energy) = arap.fit(&plain, &weights, &targets);
-            (plain, rotations, energy)
-        });
-        let settled = energy - next <= ARAP_TOLERANCE * energy;
-        energy = next;
-        if settled {
-            break;
-        }
-    }
+    let mut factorisations = 1;
+    let settled = settle(&arap, &factor, start(disk, pins)?, &weights, &targets, true)?;
+    let mut uv = settled.uv;
 
     let floor = options.min_ratio;
     let mut history = Vec::new();
@@ -199,6 +172,7 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         if grown > 0 && (stalled > 0 || grown as f64 >= REFACTOR_SHARE * ratios.len() as f64) {
             weights.copy_from_slice(&wanted);
             factor = arap.factor(&weights)?;
+            factorisations += 1;
         }
         uv = arap.step(&factor, &uv, &weights, &targets)?;
     }
@@ -218,7 +192,89 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         uv,
         history,
         final_scale,
+        arap_iterations: settled.iterations,
+        factorisations,
     })
+}
+
+/// Where the ARAP iterations settled.
+pub struct Settled {
+    /// 2D coordinates per vertex.
+    pub uv: Vec<DVec2>,
+    /// The ARAP energy there.
+    pub energy: f64,
+    /// Iterations run.
+    pub iterations: usize,
+}
+
+/// The ARAP stage of [`flatten`] alone (every edge weight 1, no floor), with or without the
+/// Anderson mixing: what the mixing buys, measured on the same start.
+pub fn arap_only(disk: &Disk, mixing: bool) -> Result<Settled, FlattenError> {
+    let pins = centre_edge(disk);
+    let arap = Arap::new(disk, pins)?;
+    let ones = vec![1.0; disk.edges.len()];
+    let factor = arap.factor(&ones)?;
+    settle(&arap, &factor, start(disk, pins)?, &ones, &ones, mixing)
+}
+
+/// The start: `pins` at their 3D distance apart on the x axis, the patch projected onto its
+/// mean plane when that is safe, else its free-scale conformal map.
+fn start(disk: &Disk, pins: [u32; 2]) -> Result<Vec<DVec2>, FlattenError> {
+    let pin_length = disk.positions[pins[0] as usize].distance(disk.positions[pins[1] as usize]);
+    let at = [DVec2::ZERO, DVec2::new(pin_length, 0.0)];
+    match projected_start(disk, pins, at) {
+        Some(uv) => Ok(uv),
+        None => super::lscm::solve(disk, pins, at),
+    }
+}
+
+/// ARAP iterations from `uv` with the edge `weights` factored in `factor` and `targets`, until
+/// an iteration lowers the energy by less than [`ARAP_TOLERANCE`] of it or [`ARAP_ITERATIONS`]
+/// have run. With `mixing`, each iteration takes the Anderson mix of the last iterates instead
+/// of the plain one whenever its energy is lower.
+fn settle(
+    arap: &Arap,
+    factor: &Factor,
+    mut uv: Vec<DVec2>,
+    weights: &[f64],
+    targets: &[f64],
+    mixing: bool,
+) -> Result<Settled, FlattenError> {
+    // Each iteration's best rotations give both the energy and the next global step.
+    let (mut rotations, mut energy) = arap.fit(&uv, weights, targets);
+    let mut anderson = Anderson::default();
+    let mut iterations = 0;
+    loop {
+        iterations += 1;
+        let plain = arap.solve(factor, &uv, &rotations, weights, targets)?;
+        let mixed = mixing
+            .then(|| anderson.next(&as_floats(&uv), &as_floats(&plain)))
+            .flatten()
+            .and_then(|mixed| {
+                let mixed = from_floats(&mixed);
+                let (rotations, mixed_energy) = arap.fit(&mixed, weights, targets);
+                if mixed_energy < energy {
+                    Some((mixed, rotations, mixed_energy))
+                } else {
+                    anderson.reset();
+                    None
+                }
+            });
+        let next;
+        (uv, rotations, next) = mixed.unwrap_or_else(|| {
+            let (rotations, energy) = arap.fit(&plain, weights, targets);
+            (plain, rotations, energy)
+        });
+        let settled = energy - next <= ARAP_TOLERANCE * energy;
+        energy = next;
+        if settled || iterations == ARAP_ITERATIONS {
+            return Ok(Settled {
+                uv,
+                energy,
+                iterations,
+            });
+        }
+    }
 }
 
 /// The patch projected onto its mean plane, moved, turned and scaled so that the pins lie at

@@ -7,8 +7,8 @@ use crate::common::*;
 use coverwright::cover::CoverKind;
 use coverwright::flatten::split::split_curved;
 use coverwright::flatten::{
-    DEFAULT_STRETCH_LIMIT, FlattenError, FlattenOptions, Method, PAPER_MIN_RATIO, extract_patch,
-    flatten,
+    DEFAULT_STRETCH_LIMIT, Disk, FlattenError, FlattenOptions, Method, PAPER_MIN_RATIO,
+    extract_patch, flatten,
 };
 use coverwright::mesh::io::load;
 use coverwright::mesh::{TriMesh, sorted_edge};
@@ -759,5 +759,44 @@ fn shared_mesh_patches_need_no_cut_or_get_one() {
                 .fold(0.0, f64::max);
             assert!(worst <= DEFAULT_STRETCH_LIMIT, "{name}: {worst:.3}x");
         }
+    }
+}
+
+/// The README's account of the benches' patches: the Anderson-mixed ARAP settles in fewer
+/// iterations than plain ARAP from the same start, at a lower energy, and the refinement to a
+/// floor of 1.0 factors the matrix only a few times, where it used to refactor at every
+/// reweighting (once per iteration).
+#[test]
+fn mixing_and_lazy_refactoring_save_iterations_and_factorisations_on_the_bench_patches() {
+    use coverwright::flatten::shrink_free::{self, arap_only};
+    for (name, patch) in crate::bench_patches::bench_patches() {
+        let disk = Disk::new(&patch).unwrap();
+        let (mixed, plain) = (
+            arap_only(&disk, true).unwrap(),
+            arap_only(&disk, false).unwrap(),
+        );
+        let options = FlattenOptions {
+            min_ratio: 1.0,
+            ..Default::default()
+        };
+        let flat = shrink_free::flatten(&disk, &options).unwrap();
+        let refinement = flat.history.len() - 1;
+        eprintln!(
+            "patch {name}: ARAP mixed {} iterations to {:.5}, plain {} to {:.5}; at 1.0 {} factorisations in {refinement} refinement iterations",
+            mixed.iterations, mixed.energy, plain.iterations, plain.energy, flat.factorisations
+        );
+        assert!(
+            mixed.energy < plain.energy && 2 * mixed.iterations <= plain.iterations + 1,
+            "patch {name}: mixed {} iterations to {}, plain {} to {}",
+            mixed.iterations,
+            mixed.energy,
+            plain.iterations,
+            plain.energy
+        );
+        assert!(
+            flat.factorisations <= 3 && flat.factorisations < refinement,
+            "patch {name}: {} factorisations in {refinement} iterations",
+            flat.factorisations
+        );
     }
 }

@@ -1,6 +1,8 @@
 //! Coverwright's integration tests, one binary (each test binary links the whole crate).
 
 mod advisor;
+#[path = "../../examples/common/bench_patches.rs"]
+mod bench_patches;
 mod cli;
 mod cloth;
 mod common;
