@@ -10,8 +10,11 @@
 //! 3. Refinement: each iteration weighs every edge by its 2D/3D length ratio ([`edge_weight`]:
 //!    1 when elongated, [`FULL_WEIGHT`] when shortened past [`FULL_WEIGHT_BELOW`], smooth in
 //!    between; a weight never drops), refits the rotations and solves again. It stops when every
-//!    edge is at least `min_ratio` x its 3D length. The matrix is refactored with the new
-//!    weights only once enough of them have grown, or when the shortest edge stalls.
+//!    edge is at least `min_ratio` x its 3D length, unless the most stretched edge is still over
+//!    [`STRETCH_WEIGHT_ABOVE`] and coming down: then it goes on (at most [`RELAX_ITERATIONS`])
+//!    and keeps the least stretched unfolded pattern that met the floor. The matrix is
+//!    refactored with the new weights only once enough of them have grown, or when the
+//!    shortest edge stalls.
 //!
 //! The paper also stops when every problem edge already has the full weight; least squares then
 //! leaves them a little short of their 3D length. To reach floors up to 1.0 we instead lengthen
@@ -30,6 +33,7 @@
 
 use super::anderson::Anderson;
 use super::arap::Arap;
+use super::lscm::signed_area;
 use super::sparse::Factor;
 use super::{Disk, FlattenError, FlattenOptions, centre_edge, place_at_origin};
 use glam::DVec2;
@@ -41,8 +45,8 @@ pub const FULL_WEIGHT_BELOW: f64 = 0.97;
 /// ARAP iterations before the refinement, at most.
 const ARAP_ITERATIONS: usize = 20;
 /// ARAP stops early when an iteration lowers the energy by less than this fraction. With the
-/// Anderson mixing, 1e-3 stops in 8 iterations on a 5000-vertex patch at a lower energy than
-/// 20 plain iterations reach.
+/// Anderson mixing, 1e-3 stops in 8 iterations on a 4844-vertex patch at a lower energy than
+/// plain iterations reach in 17.
 const ARAP_TOLERANCE: f64 = 1e-3;
 /// The refinement stops once the shortest edge is within this fraction of the floor; the final
 /// uniform scale (at most 1 / (1 - this)) closes the gap. The last few edges otherwise take
@@ -58,6 +62,9 @@ const TARGET_MARGIN: f64 = 0.002;
 const STALL_ITERATIONS: usize = 20;
 /// See [`STALL_ITERATIONS`].
 const STALL_GAIN: f64 = 1e-4;
+/// Iterations the refinement may go on for, once the floor is met, to bring the most
+/// stretched edge down.
+const RELAX_ITERATIONS: usize = 10;
 /// A lengthened target comes back down once its edge is this much past the floor (twice the
 /// margin, so an edge that just cleared the floor keeps the target that made it).
 const RELEASE_ABOVE: f64 = 2.0 * TARGET_MARGIN;
@@ -78,7 +85,7 @@ pub struct ShrinkFree {
     /// 2D coordinates per vertex.
     pub uv: Vec<DVec2>,
     /// Edges shorter than the floor after the ARAP start and after each refinement iteration
-    /// (paper Figure 11).
+    /// up to the pattern kept (paper Figure 11).
     pub history: Vec<usize>,
     /// The uniform scale applied at the end to meet the floor (1 when the refinement met it).
     pub final_scale: f64,
@@ -123,7 +130,7 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
     let mut best = f64::NEG_INFINITY;
     let mut stalled = 0;
     let mut least_stretch = f64::INFINITY;
-    let mut kept: Option<(f64, Vec<DVec2>)> = None;
+    let (mut relaxed, mut kept) = (0, None::<Kept>);
     for iteration in 0..=options.max_iterations {
         let ratios = edge_ratios(disk, &uv);
         let shortened = ratios.iter().filter(|&&r| r < floor).count();
@@ -131,16 +138,25 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         // Also true when nothing is shortened.
         let worst = ratios.iter().copied().fold(f64::INFINITY, f64::min);
         let close_enough = worst >= floor * (1.0 - FINISH_SLACK);
-        // Past the floor, more iterations are worth it while the most stretched edge is over
-        // the stretch weights' threshold and coming down; the least stretched pattern that
-        // reached the floor is the one kept.
+        // Past the floor, more iterations are worth it (at most RELAX_ITERATIONS) while the
+        // most stretched edge is over the stretch weights' threshold and coming down; the
+        // least stretched unfolded pattern that reached the floor is the one kept.
         let most = ratios.iter().copied().fold(0.0, f64::max);
-        let relaxing = most > STRETCH_WEIGHT_ABOVE && most < least_stretch - STALL_GAIN;
+        let relaxing = most > STRETCH_WEIGHT_ABOVE
+            && most < least_stretch - STALL_GAIN
+            && relaxed < RELAX_ITERATIONS;
         if most > STRETCH_WEIGHT_ABOVE {
             least_stretch = least_stretch.min(most);
         }
-        if close_enough && kept.as_ref().is_none_or(|(m, _)| most < *m) {
-            kept = Some((most, uv.clone()));
+        if close_enough {
+            relaxed += 1;
+            if kept.as_ref().is_none_or(|k| most < k.most) && !folds(disk, &uv) {
+                kept = Some(Kept {
+                    most,
+                    uv: uv.clone(),
+                    history: history.len(),
+                });
+            }
         }
         if worst > best + STALL_GAIN {
             (best, stalled) = (worst, 0);
@@ -151,7 +167,10 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
             || stalled >= STALL_ITERATIONS
             || iteration == options.max_iterations
         {
-            uv = kept.map_or(uv, |(_, uv)| uv);
+            if let Some(kept) = kept {
+                uv = kept.uv;
+                history.truncate(kept.history);
+            }
             break;
         }
         let mut grown = 0;
@@ -195,6 +214,22 @@ pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, Flat
         arap_iterations: settled.iterations,
         factorisations,
     })
+}
+
+/// The least stretched pattern the refinement has found that meets the floor.
+struct Kept {
+    /// Its most stretched edge (2D / 3D length).
+    most: f64,
+    uv: Vec<DVec2>,
+    /// The length of the history up to it.
+    history: usize,
+}
+
+/// Whether some triangle of `uv` is flipped or degenerate.
+fn folds(disk: &Disk, uv: &[DVec2]) -> bool {
+    disk.faces
+        .iter()
+        .any(|f| signed_area(f.map(|v| uv[v as usize])) <= 0.0)
 }
 
 /// Where the ARAP iterations settled.
@@ -247,19 +282,21 @@ fn settle(
     loop {
         iterations += 1;
         let plain = arap.solve(factor, &uv, &rotations, weights, targets)?;
-        let mixed = mixing
-            .then(|| anderson.next(&as_floats(&uv), &as_floats(&plain)))
-            .flatten()
-            .and_then(|mixed| {
-                let mixed = from_floats(&mixed);
-                let (rotations, mixed_energy) = arap.fit(&mixed, weights, targets);
-                if mixed_energy < energy {
-                    Some((mixed, rotations, mixed_energy))
-                } else {
-                    anderson.reset();
-                    None
-                }
-            });
+        let mix = if mixing {
+            anderson.next(&as_floats(&uv), &as_floats(&plain))
+        } else {
+            None
+        };
+        let mixed = mix.and_then(|mixed| {
+            let mixed = from_floats(&mixed);
+            let (rotations, mixed_energy) = arap.fit(&mixed, weights, targets);
+            if mixed_energy < energy {
+                Some((mixed, rotations, mixed_energy))
+            } else {
+                anderson.reset();
+                None
+            }
+        });
         let next;
         (uv, rotations, next) = mixed.unwrap_or_else(|| {
             let (rotations, energy) = arap.fit(&plain, weights, targets);

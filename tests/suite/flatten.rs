@@ -704,14 +704,6 @@ fn too_curved_patches_are_cut_until_they_flatten_well() {
         let split = split_curved(&mesh, &segmentation, &FlattenOptions::default()).unwrap();
         validate(&mesh, &split.segmentation)
             .unwrap_or_else(|e| panic!("{name}: a piece is not a disk: {e}"));
-        eprintln!(
-            "DBG cuts {:?}",
-            split
-                .cuts
-                .iter()
-                .map(|c| (c.patch, c.piece, c.before, c.after))
-                .collect::<Vec<_>>()
-        );
         let after = stretches_judged(&name, &mesh, &split.segmentation, false);
         let worst = after.iter().copied().fold(0.0, f64::max);
         eprintln!(
@@ -768,18 +760,29 @@ fn shared_mesh_patches_need_no_cut_or_get_one() {
 /// reweighting (once per iteration).
 #[test]
 fn mixing_and_lazy_refactoring_save_iterations_and_factorisations_on_the_bench_patches() {
+    use coverwright::flatten::arap::Arap;
     use coverwright::flatten::shrink_free::{self, arap_only};
     for (name, patch) in crate::bench_patches::bench_patches() {
         let disk = Disk::new(&patch).unwrap();
-        let (mixed, plain) = (
+        let (mut mixed, mut plain) = (
             arap_only(&disk, true).unwrap(),
             arap_only(&disk, false).unwrap(),
         );
+        // The energies recomputed from the positions (the pins play no part in them).
+        let ones = vec![1.0; disk.edges.len()];
+        let arap = Arap::new(&disk, [0, 1]).unwrap();
+        for run in [&mut mixed, &mut plain] {
+            run.energy = arap.fit(&run.uv, &ones, &ones).1;
+        }
         let options = FlattenOptions {
             min_ratio: 1.0,
             ..Default::default()
         };
         let flat = shrink_free::flatten(&disk, &options).unwrap();
+        assert_eq!(
+            flat.arap_iterations, mixed.iterations,
+            "patch {name}: the flattening's ARAP is the mixed one"
+        );
         let refinement = flat.history.len() - 1;
         eprintln!(
             "patch {name}: ARAP mixed {} iterations to {:.5}, plain {} to {:.5}; at 1.0 {} factorisations in {refinement} refinement iterations",
