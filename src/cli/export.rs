@@ -1,6 +1,7 @@
 //! `coverwright export`: the pattern of a saved design, laid out and written.
 
 use super::ExportFormat;
+use super::layout_cache::{FILE, FileCache};
 use super::rebuilt::Rebuilt;
 use anyhow::{Context, Result};
 use coverwright::pattern::pdf::Paper;
@@ -51,12 +52,14 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
     options.title = rebuilt.design.title();
     let opening = rebuilt.opening(&rebuilt.design.opening)?;
     let patterns = rebuilt.patterns()?;
-    let pattern = pattern::build(
+    let mut saved = FileCache::new(dir);
+    let pattern = pattern::build_cached(
         &rebuilt.geometry.target,
         &patterns,
         &rebuilt.seams,
         &opening.edges,
         &options,
+        &mut saved,
     )
     .with_context(|| format!("{}", rebuilt.design_path.display()))?;
     let printed = rebuilt.printed(&patterns, &opening, &options)?;
@@ -92,6 +95,11 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
         Some(n) if n.timed_out => ", nested (the time limit cut the search short)",
         Some(_) => ", nested",
     };
+    let again = if saved.used {
+        format!(" as the last export did ({})", dir.join(FILE).display())
+    } else {
+        String::new()
+    };
     let sheet = if pattern.folded {
         format!(
             "{:.0} mm wide fabric folded to {:.0} mm",
@@ -102,7 +110,7 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
         format!("a {:.0} mm wide sheet", pattern.sheet_mm.x)
     };
     println!(
-        "{} pieces on {sheet}, {:.0} mm long (buy {}; {:.0}% used{nested}), {} of {} seams to ease{pages} -> {}",
+        "{} pieces on {sheet}{again}, {:.0} mm long (buy {}; {:.0}% used{nested}), {} of {} seams to ease{pages} -> {}",
         pattern.pieces.len(),
         pattern.sheet_mm.y,
         pattern::to_buy(pattern.sheet_mm.y),

@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 mod design;
 mod export;
 mod flatten;
+mod layout_cache;
 mod pull;
 mod rebuilt;
 mod suggest;

@@ -6,9 +6,12 @@
 //! lines are then nested ([`super::nest`]) and the shorter layout kept.
 
 use super::grain::GrainRule;
+use super::nest::Nested;
 use super::{PatternError, PatternOptions, Piece};
+use crate::segment::PatchId;
 use geo::MinimumRotatedRect;
 use glam::DVec2;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Places `pieces` (turning and moving them) and returns the sheet used (the given width and
@@ -202,14 +205,62 @@ fn turned_size(piece: &Piece, angle: f64) -> DVec2 {
     extent(&turned_cut(piece, angle)).1
 }
 
-/// Places `pieces` as the same pieces are placed in `like` (same turn and shift), for a
-/// pattern remade while an outline is being dragged: nothing moves under the pointer. Returns
-/// the sheet used: `like`'s, longer if a piece now reaches past it.
-pub fn keep(pieces: &mut [Piece], like: &super::Pattern, gap: f64) -> DVec2 {
+/// Where a pattern's pieces lie: each piece's turn and shift from its own frame, the sheet,
+/// and how the nesting went. Enough to lay the same pieces out again just so, without a new
+/// search: a layout a time limit cut short comes back as it was, not as another.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Layout {
+    /// The sheet used (mm).
+    pub sheet_mm: DVec2,
+    /// Per piece: its patch, its turn (radians, counter-clockwise) and then its shift (mm).
+    pub places: Vec<(PatchId, f64, DVec2)>,
+    /// How the nesting went, where it ran.
+    pub nesting: Option<Nested>,
+}
+
+/// Layouts made before, found by the key of what they laid out ([`key`]): the CLI keeps the
+/// last one beside the design, so that exporting the same pattern again (as SVG, then PDF)
+/// lays it out the same way, at once.
+pub trait LayoutCache {
+    /// The layout made for `key`, if it is known.
+    fn get(&mut self, key: u64) -> Option<Layout>;
+    /// Remembers the layout made for `key`.
+    fn put(&mut self, key: u64, layout: &Layout);
+}
+
+/// What a layout depends on, hashed: the pieces' cut lines, grain lines and upright turns as
+/// the layout gets them, and the options it reads (sheet, gap, grain rule, hand placements,
+/// the nesting's time and seed). The same pieces and options give the same key.
+pub fn key(pieces: &[Piece], uprights: &[f64], options: &PatternOptions) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut hash = std::hash::DefaultHasher::new();
+    let mut floats = |values: &[f64]| values.iter().for_each(|v| v.to_bits().hash(&mut hash));
+    for (piece, &upright) in pieces.iter().zip(uprights) {
+        floats(&[piece.patch.0 as f64, upright, piece.grain.x, piece.grain.y]);
+        piece.cut.iter().for_each(|p| floats(&[p.x, p.y]));
+    }
+    floats(&[
+        options.sheet_width_mm,
+        options.gap_mm,
+        options.nest_seconds,
+        options.grain as u8 as f64,
+    ]);
+    for p in &options.placements {
+        floats(&[p.patch.0 as f64, p.centre.x, p.centre.y, p.angle]);
+    }
+    options.nest_seed.hash(&mut hash);
+    hash.finish()
+}
+
+/// Places `pieces` as the same pieces are placed in `like` (same turn and shift): for a
+/// pattern remade while an outline is being dragged, nothing moves under the pointer; for a
+/// layout made before, the pieces go back where they were. Returns the sheet used: `like`'s,
+/// longer if a piece now reaches past it.
+pub fn keep(pieces: &mut [Piece], like: &Layout, gap: f64) -> DVec2 {
     for piece in pieces.iter_mut() {
-        if let Some(placed) = like.pieces.iter().find(|p| p.patch == piece.patch) {
-            turn(piece, placed.turn);
-            shift(piece, placed.shift);
+        if let Some(&(_, angle, by)) = like.places.iter().find(|p| p.0 == piece.patch) {
+            turn(piece, angle);
+            shift(piece, by);
         }
     }
     let top = pieces

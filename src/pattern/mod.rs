@@ -30,6 +30,7 @@ use fold::{Cut, fold};
 use geo::{Buffer, Contains, InteriorPoint};
 use glam::DVec2;
 use grain::{GrainRule, GrainSetting};
+pub use layout::{Layout, LayoutCache};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeSet, HashMap};
 
@@ -310,6 +311,19 @@ fn strip_mm(title_lines: usize) -> f64 {
 }
 
 impl Pattern {
+    /// Where its pieces lie, to lay the same pieces out again just so.
+    pub fn layout(&self) -> Layout {
+        Layout {
+            sheet_mm: self.sheet_mm,
+            places: self
+                .pieces
+                .iter()
+                .map(|p| (p.patch, p.turn, p.shift))
+                .collect(),
+            nesting: self.nesting,
+        }
+    }
+
     /// The size of the whole drawing: the sheet, and the strip above it with the calibration
     /// square (mm).
     pub fn drawing_size(&self) -> DVec2 {
@@ -494,7 +508,34 @@ pub fn build_with_progress(
     options: &PatternOptions,
     progress: &mut dyn FnMut(f64, f64) -> bool,
 ) -> Result<Pattern, PatternError> {
-    make(cover, patterns, seams, opening, options, None, progress)
+    make(
+        cover,
+        patterns,
+        seams,
+        opening,
+        options,
+        Placing::Anew(progress),
+    )
+}
+
+/// [`build`], taking the layout from `cache` when the same pieces were laid out with the
+/// same options before, and leaving the layout made there otherwise.
+pub fn build_cached(
+    cover: &TriMesh,
+    patterns: &Patterns,
+    seams: &[Seam],
+    opening: &BTreeSet<[u32; 2]>,
+    options: &PatternOptions,
+    cache: &mut dyn layout::LayoutCache,
+) -> Result<Pattern, PatternError> {
+    make(
+        cover,
+        patterns,
+        seams,
+        opening,
+        options,
+        Placing::Cached(cache),
+    )
 }
 
 /// Makes a pattern with `make` on the sheet of `options`, and where a piece is wider than
@@ -523,15 +564,28 @@ pub fn build_in_place(
     options: &PatternOptions,
     like: &Pattern,
 ) -> Result<Pattern, PatternError> {
+    let like = Layout {
+        nesting: None,
+        ..like.layout()
+    };
     make(
         cover,
         patterns,
         seams,
         opening,
         options,
-        Some(like),
-        &mut |_, _| true,
+        Placing::Like(&like),
     )
+}
+
+/// How [`make`] places the pieces.
+enum Placing<'a> {
+    /// Laid out anew, the nesting's progress told.
+    Anew(&'a mut dyn FnMut(f64, f64) -> bool),
+    /// Where they are in this layout.
+    Like(&'a Layout),
+    /// From the cache when it knows the layout, else anew (and the cache is told).
+    Cached(&'a mut dyn layout::LayoutCache),
 }
 
 fn make(
@@ -540,8 +594,7 @@ fn make(
     seams: &[Seam],
     opening: &BTreeSet<[u32; 2]>,
     options: &PatternOptions,
-    like: Option<&Pattern>,
-    progress: &mut dyn FnMut(f64, f64) -> bool,
+    mut placing: Placing,
 ) -> Result<Pattern, PatternError> {
     if !(options.seam_allowance_mm >= 0.0
         && options.sheet_width_mm > 0.0
@@ -586,8 +639,23 @@ fn make(
         None => (pieces, uprights, std::borrow::Cow::Borrowed(options)),
     };
     let mut pieces = pieces;
-    let (sheet_mm, nesting) = match like {
-        Some(like) => (layout::keep(&mut pieces, like, options.gap_mm), None),
+    let key = layout::key(&pieces, &uprights, &layout_options);
+    let known = match &mut placing {
+        Placing::Anew(_) => None,
+        Placing::Like(like) => Some((*like).clone()),
+        Placing::Cached(cache) => cache.get(key),
+    };
+    let laid_anew = known.is_none();
+    let mut no_progress = |_, _| true;
+    let progress: &mut dyn FnMut(f64, f64) -> bool = match &mut placing {
+        Placing::Anew(progress) => *progress,
+        _ => &mut no_progress,
+    };
+    let (sheet_mm, nesting) = match &known {
+        Some(like) => (
+            layout::keep(&mut pieces, like, options.gap_mm),
+            like.nesting,
+        ),
         None => match layout::lay_out(&mut pieces, &uprights, &layout_options, progress) {
             // A folded sheet needs twice the width the layout asks.
             Err(PatternError::TooWide {
@@ -629,7 +697,7 @@ fn make(
         .map(|&[a, b]| cover.positions[a as usize].distance(cover.positions[b as usize]) as f64)
         .sum();
     let title_block = title_block(&options.title, options, sheet_mm, &cuts, opening_mm);
-    Ok(Pattern {
+    let pattern = Pattern {
         pieces,
         sheet_mm,
         utilisation,
@@ -637,7 +705,11 @@ fn make(
         title_block,
         nesting,
         folded: pairs.is_some(),
-    })
+    };
+    if let (Placing::Cached(cache), true) = (placing, laid_anew) {
+        cache.put(key, &pattern.layout());
+    }
+    Ok(pattern)
 }
 
 /// The pieces' stitch lines as they will be cut, in each piece's own frame (the flattened

@@ -1050,12 +1050,11 @@ fn the_demo_openings_and_their_export_hold_through_the_cli() {
     // Hems exactly where the opening is: no stitch run of an open seam is left, and the
     // pieces on either side of them, and only those, have hems.
     let svg_path = dir.join("pattern.svg");
-    // The SVG and the PDFs come from separate runs and must lay the pieces out alike: the
-    // rectangles' layout does on any build, where a nesting cut short by its time limit (a
-    // debug build is slow enough) may not. Nesting has tests of its own.
+    // The SVG and the PDFs come from separate runs with the defaults, and lie out alike: the
+    // later ones take the first's saved layout (a debug build is slow enough for the
+    // nesting's time limit to end each search elsewhere).
     let export = |extra: &[&str], out: &Path| {
-        let mut args = vec!["export", d, "--sheet-width", "400", "--nest-seconds", "0"];
-        args.push("--out");
+        let mut args = vec!["export", d, "--sheet-width", "400", "--out"];
         args.push(out.to_str().unwrap());
         args.extend(extra);
         let run = coverwright(&args);
@@ -1584,4 +1583,71 @@ fn fold_pairs_cuts_mirror_pairs_on_folded_fabric() {
         stderr(&refused)
     );
     assert!(!dir.join("camera").exists(), "a refused design wrote files");
+}
+
+/// `export` keeps its layout beside the design, and the next export of the same pattern with
+/// the same layout options takes it as it was (byte for byte the same drawing, however the
+/// time limit cut the search); other options lay the pieces out anew, and a spoilt file is
+/// laid out anew with a warning that names it.
+#[test]
+fn export_lays_the_pattern_out_again_as_the_last_export_did() {
+    let dir = temp_dir("saved-layout");
+    let design_dir = design_demo(&dir.join("camera"), &[]);
+    let d = design_dir.to_str().unwrap();
+    let export = |width: &str, name: &str| {
+        let out = dir.join(name);
+        let args = [
+            "export",
+            d,
+            "--sheet-width",
+            width,
+            "--nest-seconds",
+            "0.2",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let run = coverwright(&args);
+        assert!(run.status.success(), "{}", stderr(&run));
+        let said = String::from_utf8_lossy(&run.stdout).into_owned();
+        (std::fs::read_to_string(&out).unwrap(), said, stderr(&run))
+    };
+    let height = |svg: &str| {
+        let doc = roxmltree::Document::parse(svg).unwrap();
+        let text = doc.root_element().attribute("height").unwrap();
+        text.trim_end_matches("mm").parse::<f64>().unwrap()
+    };
+    let (first, said, _) = export("400", "first.svg");
+    assert!(!said.contains("as the last export did"), "{said}");
+    let (again, said, _) = export("400", "again.svg");
+    assert!(said.contains("as the last export did"), "{said}");
+    assert_eq!(first, again, "the same pattern exported twice");
+
+    // The saved layout is what the next export draws: a sheet made longer there is longer.
+    let saved_path = design_dir.join("layout.json");
+    let mut saved = read_json(&saved_path);
+    let length = saved["layout"]["sheet_mm"][1].as_f64().unwrap();
+    saved["layout"]["sheet_mm"][1] = serde_json::json!(length + 500.0);
+    std::fs::write(&saved_path, serde_json::to_string(&saved).unwrap()).unwrap();
+    let (longer, _, _) = export("400", "longer.svg");
+    assert!(
+        (height(&longer) - height(&first) - 500.0).abs() < 1e-6,
+        "{} mm against {} mm",
+        height(&longer),
+        height(&first)
+    );
+
+    // Another sheet is laid out anew, and its layout saved in place of the other.
+    let (wider, said, _) = export("600", "wider.svg");
+    assert!(!said.contains("as the last export did"), "{said}");
+    assert!(height(&wider) < height(&longer) - 400.0);
+    assert!(read_json(&saved_path)["layout"]["sheet_mm"][0].as_f64() == Some(600.0));
+
+    std::fs::write(&saved_path, "{").unwrap();
+    let (anew, said, warned) = export("600", "anew.svg");
+    assert!(!said.contains("as the last export did"), "{said}");
+    assert!(
+        warned.contains("layout.json") && warned.contains("anew"),
+        "{warned}"
+    );
+    assert!(height(&anew) > 0.0);
 }
