@@ -53,13 +53,13 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
     let opening = rebuilt.opening(&rebuilt.design.opening)?;
     let patterns = rebuilt.patterns()?;
     let mut saved = FileCache::new(dir);
-    let pattern = pattern::build_cached(
+    let pattern = pattern::build_placed(
         &rebuilt.geometry.target,
         &patterns,
         &rebuilt.seams,
         &opening.edges,
         &options,
-        &mut saved,
+        pattern::Placing::Cached(&mut saved),
     )
     .with_context(|| format!("{}", rebuilt.design_path.display()))?;
     let printed = rebuilt.printed(&patterns, &opening, &options)?;
@@ -95,7 +95,7 @@ pub(super) fn export(dir: &Path, asked: &ExportOptions, out: &Path) -> Result<()
         Some(n) if n.timed_out => ", nested (the time limit cut the search short)",
         Some(_) => ", nested",
     };
-    let again = if saved.used {
+    let again = if !saved.laid_anew {
         format!(" as the last export did ({})", dir.join(FILE).display())
     } else {
         String::new()

@@ -20,8 +20,9 @@ struct Saved {
 /// The design's saved layout, read when the pattern asks for one.
 pub(super) struct FileCache {
     path: PathBuf,
-    /// Whether the saved layout was taken.
-    pub(super) used: bool,
+    /// Whether the pieces were laid out anew (the pattern gave the cache a new layout): when
+    /// not, the saved layout was taken.
+    pub(super) laid_anew: bool,
 }
 
 impl FileCache {
@@ -29,7 +30,7 @@ impl FileCache {
     pub(super) fn new(dir: &Path) -> Self {
         FileCache {
             path: dir.join(FILE),
-            used: false,
+            laid_anew: false,
         }
     }
 }
@@ -47,12 +48,11 @@ impl LayoutCache for FileCache {
                 return None;
             }
         };
-        let layout = (saved.key == format!("{key:016x}")).then_some(saved.layout)?;
-        self.used = true;
-        Some(layout)
+        (saved.key == format!("{key:016x}")).then_some(saved.layout)
     }
 
     fn put(&mut self, key: u64, layout: &Layout) {
+        self.laid_anew = true;
         let saved = Saved {
             key: format!("{key:016x}"),
             layout: layout.clone(),

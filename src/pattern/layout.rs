@@ -3,7 +3,9 @@
 //! without grain, its smallest enclosing rectangle upright), then placed largest first where
 //! its top ends lowest on the skyline of what is already placed (bottom-left skyline packing
 //! of the rectangles; without grain each is tried both ways round). Where asked, the cut
-//! lines are then nested ([`super::nest`]) and the shorter layout kept.
+//! lines are then nested ([`super::nest`]) and the shorter layout kept. A [`Layout`] records
+//! where the pieces went, so the same pieces can go there again ([`keep`]), and a
+//! [`LayoutCache`] keeps layouts by the [`key`] of what they laid out.
 
 use super::grain::GrainRule;
 use super::nest::Nested;
@@ -212,17 +214,47 @@ fn turned_size(piece: &Piece, angle: f64) -> DVec2 {
 pub struct Layout {
     /// The sheet used (mm).
     pub sheet_mm: DVec2,
-    /// Per piece: its patch, its turn (radians, counter-clockwise) and then its shift (mm).
-    pub places: Vec<(PatchId, f64, DVec2)>,
+    /// Where each piece lies.
+    pub places: Vec<Place>,
     /// How the nesting went, where it ran.
     pub nesting: Option<Nested>,
+}
+
+/// Where one piece lies: turned from its own frame, then shifted.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Place {
+    /// The piece's patch.
+    pub patch: PatchId,
+    /// Its turn (radians, counter-clockwise).
+    pub turn: f64,
+    /// Its shift after the turn (mm).
+    pub shift: DVec2,
+}
+
+impl Layout {
+    /// Whether this layout can place `pieces` on a sheet `width` wide: one place per piece,
+    /// and every number finite. A layout read back from a file for other pieces is not.
+    pub fn fits(&self, pieces: &[Piece], width: f64) -> bool {
+        let mut patches: Vec<PatchId> = self.places.iter().map(|p| p.patch).collect();
+        let mut wanted: Vec<PatchId> = pieces.iter().map(|p| p.patch).collect();
+        patches.sort_unstable();
+        wanted.sort_unstable();
+        patches == wanted
+            && self.sheet_mm.x == width
+            && self.sheet_mm.is_finite()
+            && self
+                .places
+                .iter()
+                .all(|p| p.turn.is_finite() && p.shift.is_finite())
+    }
 }
 
 /// Layouts made before, found by the key of what they laid out ([`key`]): the CLI keeps the
 /// last one beside the design, so that exporting the same pattern again (as SVG, then PDF)
 /// lays it out the same way, at once.
 pub trait LayoutCache {
-    /// The layout made for `key`, if it is known.
+    /// The layout made for `key`, if it is known (one that does not fit the pieces,
+    /// [`Layout::fits`], is not taken: they are laid out anew and [`LayoutCache::put`]).
     fn get(&mut self, key: u64) -> Option<Layout>;
     /// Remembers the layout made for `key`.
     fn put(&mut self, key: u64, layout: &Layout);
@@ -258,9 +290,9 @@ pub fn key(pieces: &[Piece], uprights: &[f64], options: &PatternOptions) -> u64 
 /// longer if a piece now reaches past it.
 pub fn keep(pieces: &mut [Piece], like: &Layout, gap: f64) -> DVec2 {
     for piece in pieces.iter_mut() {
-        if let Some(&(_, angle, by)) = like.places.iter().find(|p| p.0 == piece.patch) {
-            turn(piece, angle);
-            shift(piece, by);
+        if let Some(place) = like.places.iter().find(|p| p.patch == piece.patch) {
+            turn(piece, place.turn);
+            shift(piece, place.shift);
         }
     }
     let top = pieces

@@ -318,7 +318,11 @@ impl Pattern {
             places: self
                 .pieces
                 .iter()
-                .map(|p| (p.patch, p.turn, p.shift))
+                .map(|p| layout::Place {
+                    patch: p.patch,
+                    turn: p.turn,
+                    shift: p.shift,
+                })
                 .collect(),
             nesting: self.nesting,
         }
@@ -508,33 +512,13 @@ pub fn build_with_progress(
     options: &PatternOptions,
     progress: &mut dyn FnMut(f64, f64) -> bool,
 ) -> Result<Pattern, PatternError> {
-    make(
+    build_placed(
         cover,
         patterns,
         seams,
         opening,
         options,
         Placing::Anew(progress),
-    )
-}
-
-/// [`build`], taking the layout from `cache` when the same pieces were laid out with the
-/// same options before, and leaving the layout made there otherwise.
-pub fn build_cached(
-    cover: &TriMesh,
-    patterns: &Patterns,
-    seams: &[Seam],
-    opening: &BTreeSet<[u32; 2]>,
-    options: &PatternOptions,
-    cache: &mut dyn layout::LayoutCache,
-) -> Result<Pattern, PatternError> {
-    make(
-        cover,
-        patterns,
-        seams,
-        opening,
-        options,
-        Placing::Cached(cache),
     )
 }
 
@@ -568,7 +552,7 @@ pub fn build_in_place(
         nesting: None,
         ..like.layout()
     };
-    make(
+    build_placed(
         cover,
         patterns,
         seams,
@@ -578,17 +562,20 @@ pub fn build_in_place(
     )
 }
 
-/// How [`make`] places the pieces.
-enum Placing<'a> {
+/// How [`build_placed`] places the pieces.
+pub enum Placing<'a> {
     /// Laid out anew, the nesting's progress told.
     Anew(&'a mut dyn FnMut(f64, f64) -> bool),
     /// Where they are in this layout.
     Like(&'a Layout),
     /// From the cache when it knows the layout, else anew (and the cache is told).
-    Cached(&'a mut dyn layout::LayoutCache),
+    Cached(&'a mut dyn LayoutCache),
 }
 
-fn make(
+/// [`build`], the pieces placed as `placing` says: laid out anew, where they lie in a layout
+/// given, or from a cache of layouts (taken when the same pieces were laid out with the same
+/// options before, else laid out anew and left there).
+pub fn build_placed(
     cover: &TriMesh,
     patterns: &Patterns,
     seams: &[Seam],
@@ -643,7 +630,9 @@ fn make(
     let known = match &mut placing {
         Placing::Anew(_) => None,
         Placing::Like(like) => Some((*like).clone()),
-        Placing::Cached(cache) => cache.get(key),
+        Placing::Cached(cache) => cache
+            .get(key)
+            .filter(|known| known.fits(&pieces, layout_options.sheet_width_mm)),
     };
     let laid_anew = known.is_none();
     let mut no_progress = |_, _| true;

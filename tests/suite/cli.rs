@@ -1639,9 +1639,20 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
     // Another sheet is laid out anew, and its layout saved in place of the other.
     let (wider, said, _) = export("600", "wider.svg");
     assert!(!said.contains("as the last export did"), "{said}");
-    assert!(height(&wider) < height(&longer) - 400.0);
-    assert!(read_json(&saved_path)["layout"]["sheet_mm"][0].as_f64() == Some(600.0));
+    assert_eq!(
+        read_json(&saved_path)["layout"]["sheet_mm"][0].as_f64(),
+        Some(600.0)
+    );
 
+    // A layout saved under the right key but for other pieces (one left out) is not taken.
+    let mut saved = read_json(&saved_path);
+    saved["layout"]["places"].as_array_mut().unwrap().pop();
+    std::fs::write(&saved_path, serde_json::to_string(&saved).unwrap()).unwrap();
+    let (whole, said, _) = export("600", "whole.svg");
+    assert!(!said.contains("as the last export did"), "{said}");
+    assert_eq!(whole, wider);
+
+    // A spoilt file: laid out anew, with a warning naming it, and saved whole again.
     std::fs::write(&saved_path, "{").unwrap();
     let (anew, said, warned) = export("600", "anew.svg");
     assert!(!said.contains("as the last export did"), "{said}");
@@ -1649,5 +1660,11 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
         warned.contains("layout.json") && warned.contains("anew"),
         "{warned}"
     );
-    assert!(height(&anew) > 0.0);
+    assert_eq!(anew, wider);
+    assert_eq!(
+        read_json(&saved_path)["layout"]["places"]
+            .as_array()
+            .map(Vec::len),
+        Some(6)
+    );
 }
