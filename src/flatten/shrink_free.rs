@@ -113,17 +113,13 @@ pub fn stretch_weight(ratio: f64) -> f64 {
 
 /// Flattens `disk` shrink-free to `options.min_ratio`.
 pub fn flatten(disk: &Disk, options: &FlattenOptions) -> Result<ShrinkFree, FlattenError> {
-    let pins = centre_edge(disk);
-    let arap = Arap::new(disk, pins)?;
-    let mut weights = vec![1.0; disk.edges.len()];
-    let mut targets = vec![1.0; disk.edges.len()];
+    let (arap, mut factor, settled) = arap_stage(disk, true)?;
+    let mut factorisations = 1;
+    let mut uv = settled.uv;
+    let mut weights = vec![1.0f64; disk.edges.len()];
+    let mut targets = vec![1.0f64; disk.edges.len()];
     // The weights the refinement asks for; `weights` (those factored) catch up in bulk.
     let mut wanted = weights.clone();
-
-    let mut factor = arap.factor(&weights)?;
-    let mut factorisations = 1;
-    let settled = settle(&arap, &factor, start(disk, pins)?, &weights, &targets, true)?;
-    let mut uv = settled.uv;
 
     let floor = options.min_ratio;
     let mut history = Vec::new();
@@ -245,11 +241,18 @@ pub struct Settled {
 /// The ARAP stage of [`flatten`] alone (every edge weight 1, no floor), with or without the
 /// Anderson mixing: what the mixing buys, measured on the same start.
 pub fn arap_only(disk: &Disk, mixing: bool) -> Result<Settled, FlattenError> {
+    Ok(arap_stage(disk, mixing)?.2)
+}
+
+/// The ARAP stage from the start, every edge weight 1: the problem, its matrix factored for
+/// those weights, and where the iterations settled.
+fn arap_stage(disk: &Disk, mixing: bool) -> Result<(Arap<'_>, Factor, Settled), FlattenError> {
     let pins = centre_edge(disk);
     let arap = Arap::new(disk, pins)?;
     let ones = vec![1.0; disk.edges.len()];
     let factor = arap.factor(&ones)?;
-    settle(&arap, &factor, start(disk, pins)?, &ones, &ones, mixing)
+    let settled = settle(&arap, &factor, start(disk, pins)?, &ones, &ones, mixing)?;
+    Ok((arap, factor, settled))
 }
 
 /// The start: `pins` at their 3D distance apart on the x axis, the patch projected onto its

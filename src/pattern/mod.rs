@@ -626,13 +626,16 @@ pub fn build_placed(
         None => (pieces, uprights, std::borrow::Cow::Borrowed(options)),
     };
     let mut pieces = pieces;
-    let key = layout::key(&pieces, &uprights, &layout_options);
-    let known = match &mut placing {
-        Placing::Anew(_) => None,
-        Placing::Like(like) => Some((*like).clone()),
-        Placing::Cached(cache) => cache
+    // Only a cache needs the key (hashing every cut line would cost a drag frame for nothing).
+    let key = matches!(placing, Placing::Cached(_))
+        .then(|| layout::key(&pieces, &uprights, &layout_options));
+    let known = match (&mut placing, key) {
+        (Placing::Like(like), _) => Some(std::borrow::Cow::Borrowed(*like)),
+        (Placing::Cached(cache), Some(key)) => cache
             .get(key)
-            .filter(|known| known.fits(&pieces, layout_options.sheet_width_mm)),
+            .filter(|known| known.fits(&pieces, layout_options.sheet_width_mm))
+            .map(std::borrow::Cow::Owned),
+        _ => None,
     };
     let laid_anew = known.is_none();
     let mut no_progress = |_, _| true;
@@ -695,7 +698,7 @@ pub fn build_placed(
         nesting,
         folded: pairs.is_some(),
     };
-    if let (Placing::Cached(cache), true) = (placing, laid_anew) {
+    if let (Placing::Cached(cache), Some(key), true) = (placing, key, laid_anew) {
         cache.put(key, &pattern.layout());
     }
     Ok(pattern)
