@@ -1349,24 +1349,31 @@ fn design_names_the_patches_too_curved_and_split_curved_cuts_them() {
 }
 
 #[test]
-fn suggest_finds_a_zipper_that_uncover_confirms() {
+fn suggest_finds_a_zipper_that_uncover_confirms_and_the_same_one_twice() {
     let dir = temp_dir("suggest");
     let design_dir = design_demo(&dir.join("camera"), &["--vertices", "600"]);
     let d = design_dir.to_str().unwrap();
-    // (The same wishes give the same advice whatever the threads: the advisor's own test.)
-    let report = dir.join("suggestions.json");
-    let run = coverwright(&[
-        "suggest",
-        d,
-        "--count",
-        "1",
-        "--report",
-        report.to_str().unwrap(),
-        "--apply",
-    ]);
-    assert!(run.status.success(), "{}", stderr(&run));
-    let advice = read_json(&report);
-    let best = &advice["suggestions"][0];
+    let ask = |report: &Path, more: &[&str]| {
+        let mut args = vec![
+            "suggest",
+            d,
+            "--count",
+            "1",
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        args.extend(more);
+        let run = coverwright(&args);
+        assert!(run.status.success(), "{}", stderr(&run));
+        read_json(report)
+    };
+    let first = ask(&dir.join("first.json"), &[]);
+    let again = ask(&dir.join("again.json"), &["--apply"]);
+    assert_eq!(
+        first["suggestions"], again["suggestions"],
+        "the same design, the same advice"
+    );
+    let best = &first["suggestions"][0];
     let open: Vec<coverwright::cloth::opening::OpenSeam> =
         serde_json::from_value(best["open"].clone()).expect("a suggestion's opening");
     assert!(!open.is_empty(), "{best}");
@@ -1393,8 +1400,8 @@ fn suggest_finds_a_zipper_that_uncover_confirms() {
         "{best}"
     );
     assert!(
-        length >= advice["bound"]["least_mm"].as_f64().unwrap(),
-        "{advice}"
+        length >= first["bound"]["least_mm"].as_f64().unwrap(),
+        "{first}"
     );
     let whole: f64 = best["candidate"]["length_mm"].as_f64().unwrap();
     assert!(
