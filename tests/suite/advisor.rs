@@ -277,11 +277,11 @@ fn a_search_told_to_stop_stops_and_its_advice_does_not_depend_on_the_threads() {
     let counts: Vec<usize> = shown.iter().map(|a| a.tested).collect();
     assert_eq!(counts, (1..=one.tested).collect::<Vec<_>>());
     assert_eq!(shown.last(), Some(&one));
-    let three = advisor::suggest(bound, &offered, 1, 3, 3, test, &stop, |_| {}).unwrap();
     assert!(
         !one.suggestions.is_empty(),
         "nothing passed: nothing to compare"
     );
+    let three = advisor::suggest(bound, &offered, 1, 3, 3, test, &stop, |_| {}).unwrap();
     assert_eq!(one.suggestions, three.suggestions);
     assert!(!one.cancelled && one.tested >= 1);
 }
