@@ -15,7 +15,8 @@
 //! - [`record`]: videos of the uncovering test and of a pull rendered without a window, and the record
 //!   button that captures the window's view;
 //! - the design as a document: save, open, undo and redo of every edit, autosave, the top
-//!   and bottom bars and the help window.
+//!   and bottom bars and the help window;
+//! - `pacing`: frames drawn flat out only while something moves.
 
 mod advisor;
 mod background;
@@ -24,6 +25,7 @@ mod hand;
 mod jobs;
 mod nesting;
 mod opening;
+mod pacing;
 mod panel;
 mod pattern;
 mod preview;
@@ -174,6 +176,7 @@ impl Plugin for UiPlugin {
                     scene::apply_view_options,
                     document::record_edits,
                     document::file_tasks,
+                    pacing::pace_frames,
                 )
                     .chain(),
             )
