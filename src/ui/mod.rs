@@ -149,6 +149,8 @@ impl Plugin for UiPlugin {
             )
             .init_resource::<document::BarSpace>()
             .add_systems(Startup, (scene::setup, opening::configure_gizmos))
+            // After egui has asked to draw again (in PostUpdate).
+            .add_systems(Last, pacing::pace_frames)
             .add_systems(
                 Update,
                 (
@@ -176,7 +178,6 @@ impl Plugin for UiPlugin {
                     scene::apply_view_options,
                     document::record_edits,
                     document::file_tasks,
-                    pacing::pace_frames,
                 )
                     .chain(),
             )
