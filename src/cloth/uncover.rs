@@ -517,7 +517,7 @@ impl Uncover {
     }
 
     /// The G vertices the cloth still lies over.
-    pub fn covered(&self, cloth: &Cloth) -> Result<Vec<u32>, SurfaceError> {
+    pub fn covered(&mut self, cloth: &Cloth) -> Result<Vec<u32>, SurfaceError> {
         self.coverage.covered(cloth)
     }
 }
@@ -538,6 +538,9 @@ pub struct Coverage {
     /// Per G vertex, how far its coverage ray looks: from its origin out to a few edges
     /// past G.
     reach: Vec<f32>,
+    /// The cloth last measured, its faces and its surface: the next measure of a cloth with
+    /// the same faces (the one the test moves) refits that surface instead of building one.
+    cloth: Option<(Vec<[u32; 3]>, Surface)>,
 }
 
 impl Coverage {
@@ -574,6 +577,7 @@ impl Coverage {
             normals,
             origins,
             reach,
+            cloth: None,
         })
     }
 
@@ -583,8 +587,19 @@ impl Coverage {
     }
 
     /// The G vertices the cloth lies over.
-    pub fn covered(&self, cloth: &Cloth) -> Result<Vec<u32>, SurfaceError> {
-        let surface = Surface::new(&cloth.mesh())?;
+    pub fn covered(&mut self, cloth: &Cloth) -> Result<Vec<u32>, SurfaceError> {
+        let surface = match &mut self.cloth {
+            Some((faces, surface))
+                if *faces == cloth.faces && surface.vertex_count() == cloth.positions.len() =>
+            {
+                surface.set_positions(&cloth.positions);
+                surface
+            }
+            cached => {
+                let surface = Surface::new(&cloth.mesh())?;
+                &mut cached.insert((cloth.faces.clone(), surface)).1
+            }
+        };
         Ok((0..self.origins.len() as u32)
             .filter(|&v| {
                 let v = v as usize;

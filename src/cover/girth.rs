@@ -25,7 +25,38 @@ const SAMPLES: usize = 600;
 /// along `u` is the projection along `-u`), and the best few are refined by a pattern search;
 /// the perimeter is a smooth function of the direction almost everywhere, so this finds the
 /// minimum to well under a percent.
+///
+/// The last few answers are kept with the points they were found for ([`RECENT`]): every
+/// uncovering test, pull by hand and advisor's search on a design measures the same G again,
+/// some 70 ms for a G of 2000 vertices, where a whole test on it can take 20.
 pub fn smallest_girth(points: &[Vec3]) -> Option<Girth> {
+    let recent = || {
+        RECENT
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    };
+    if let Some((_, girth)) = recent().iter().find(|(seen, _)| seen[..] == *points) {
+        return *girth;
+    }
+    let girth = measure(points);
+    let mut recent = recent();
+    if recent.len() == KEPT {
+        recent.remove(0);
+    }
+    recent.push((points.to_vec(), girth));
+    girth
+}
+
+/// The girths [`smallest_girth`] found last, oldest first, each with its points.
+static RECENT: std::sync::Mutex<Vec<(Vec<Vec3>, Option<Girth>)>> =
+    std::sync::Mutex::new(Vec::new());
+
+/// How many girths [`RECENT`] keeps: a design's G, and a few more for the tests and tools
+/// that run on several.
+const KEPT: usize = 4;
+
+/// [`smallest_girth`] measured afresh.
+fn measure(points: &[Vec3]) -> Option<Girth> {
     if points.len() < 3 {
         return None;
     }
@@ -78,15 +109,64 @@ pub fn projected_perimeter(points: &[Vec3], u: Vec3) -> f32 {
         .iter()
         .map(|p| Vec2::new(p.dot(a), p.dot(b)))
         .collect();
-    let hull = convex_hull_2d(flat);
+    let hull = convex_hull_2d(outer(flat));
     (0..hull.len())
         .map(|i| hull[i].distance(hull[(i + 1) % hull.len()]))
         .sum()
 }
 
+/// `points` less those plainly inside the octagon of the extreme points along eight directions
+/// 45 degrees apart (Akl and Toussaint's filter): none of them can be a corner of the hull,
+/// and most of the points go before the sort the hull needs. A point near the octagon's
+/// border stays, so the hull's corners are those of all the points (up to the rounding that
+/// decides whether a corner almost in line with its neighbours counts), and so is its
+/// perimeter, to a few units in the last place.
+fn outer(points: Vec<Vec2>) -> Vec<Vec2> {
+    const DIRECTIONS: [Vec2; 8] = {
+        let d = std::f32::consts::FRAC_1_SQRT_2;
+        [
+            Vec2::new(1.0, 0.0),
+            Vec2::new(d, d),
+            Vec2::new(0.0, 1.0),
+            Vec2::new(-d, d),
+            Vec2::new(-1.0, 0.0),
+            Vec2::new(-d, -d),
+            Vec2::new(0.0, -1.0),
+            Vec2::new(d, -d),
+        ]
+    };
+    let Some(&first) = points.first() else {
+        return points;
+    };
+    let mut octagon = [first; 8];
+    for &p in &points {
+        for (corner, d) in octagon.iter_mut().zip(DIRECTIONS) {
+            if p.dot(d) > corner.dot(d) {
+                *corner = p;
+            }
+        }
+    }
+    let span = (octagon[0].x - octagon[4].x).max(octagon[2].y - octagon[6].y);
+    // A margin far above the rounding of these cross products, far below any mesh's detail.
+    let margin = 1e-4 * span * span;
+    let sides: Vec<(Vec2, Vec2)> = (0..8)
+        .map(|k| (octagon[k], octagon[(k + 1) % 8] - octagon[k]))
+        .filter(|(_, along)| *along != Vec2::ZERO)
+        .collect();
+    if sides.len() < 3 || !(margin > 0.0) {
+        return points;
+    }
+    let inside = |p: Vec2| {
+        sides
+            .iter()
+            .all(|&(from, along)| along.perp_dot(p - from) > margin)
+    };
+    points.into_iter().filter(|&p| !inside(p)).collect()
+}
+
 /// Andrew's monotone chain: the convex hull's corners, counter-clockwise.
 fn convex_hull_2d(mut points: Vec<Vec2>) -> Vec<Vec2> {
-    points.sort_by(|p, q| p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y)));
+    points.sort_unstable_by(|p, q| p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y)));
     points.dedup();
     if points.len() < 3 {
         return points;
@@ -147,5 +227,76 @@ mod tests {
             (girth.perimeter_mm - circle).abs() < 0.01 * circle,
             "{girth:?}"
         );
+    }
+
+    #[test]
+    fn a_kept_girth_is_given_only_for_the_same_points() {
+        // Boxes 40 x 60 by `long`: each passes end first, 200 mm round, until its end grows.
+        let corners = |end: f32, long: f32| -> Vec<Vec3> {
+            (0..8)
+                .map(|i| {
+                    let pick = |bit: u32, s: f32| if i & bit != 0 { s / 2.0 } else { -s / 2.0 };
+                    Vec3::new(pick(1, 40.0 * end), pick(2, 60.0 * end), pick(4, long))
+                })
+                .collect()
+        };
+        let girth = |points: &[Vec3]| smallest_girth(points).unwrap().perimeter_mm;
+        let first = girth(&corners(1.0, 200.0));
+        // More boxes than are kept, one of them the same size but for one corner's rounding.
+        for k in 1..=2 * KEPT {
+            let end = 1.0 + k as f32 / 10.0;
+            assert!((girth(&corners(end, 400.0)) - 200.0 * end).abs() < 0.5);
+        }
+        let mut nudged = corners(1.0, 200.0);
+        nudged[7].x += 20.0;
+        assert!(
+            girth(&nudged) > first + 5.0,
+            "a moved corner gets its own girth"
+        );
+        assert_eq!(girth(&corners(1.0, 200.0)), first);
+        assert_eq!(measure(&nudged), smallest_girth(&nudged));
+    }
+
+    #[test]
+    fn the_filter_leaves_the_perimeter_as_it_was() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut unit = || Vec3::new(rng.random(), rng.random(), rng.random()) * 2.0 - 1.0;
+        // On a sphere, and on a box's faces (many points on one line seen edge on).
+        let sphere: Vec<Vec3> = (0..2000).map(|_| unit().normalize() * 80.0).collect();
+        let slab: Vec<Vec3> = (0..2000)
+            .map(|k| {
+                let p = unit() * Vec3::new(100.0, 60.0, 5.0);
+                let axis = k % 3;
+                let mut q = p.to_array();
+                q[axis] = [100.0, 60.0, 5.0][axis] * q[axis].signum();
+                Vec3::from_array(q)
+            })
+            .collect();
+        for cloud in [sphere, slab] {
+            for _ in 0..100 {
+                let u = unit().normalize();
+                let (a, b) = u.any_orthonormal_pair();
+                let flat: Vec<Vec2> = cloud
+                    .iter()
+                    .map(|p| Vec2::new(p.dot(a), p.dot(b)))
+                    .collect();
+                let kept = outer(flat.clone()).len();
+                assert!(
+                    5 * kept < 4 * flat.len(),
+                    "the filter keeps {kept} of {}",
+                    flat.len()
+                );
+                let hull = convex_hull_2d(flat);
+                let every: f32 = (0..hull.len())
+                    .map(|i| hull[i].distance(hull[(i + 1) % hull.len()]))
+                    .sum();
+                let filtered = projected_perimeter(&cloud, u);
+                assert!(
+                    (filtered - every).abs() <= 1e-6 * every,
+                    "{u}: {filtered} {every}"
+                );
+            }
+        }
     }
 }

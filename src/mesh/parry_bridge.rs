@@ -16,6 +16,7 @@ fn from_parry(v: PVec) -> Vec3 {
 }
 
 /// A triangle mesh with a bounding-volume hierarchy, for nearest-point and ray queries.
+#[derive(Clone, Debug)]
 pub struct Surface {
     shape: ParryMesh,
 }
@@ -32,6 +33,23 @@ impl Surface {
         let shape = ParryMesh::new(vertices, mesh.faces.clone())
             .map_err(|e| SurfaceError(format!("{e:?}")))?;
         Ok(Surface { shape })
+    }
+
+    /// Moves the surface's vertices to `positions` (one per vertex, the triangles unchanged)
+    /// and refits its hierarchy's boxes in place, which for a surface that deforms a little at
+    /// a time (the cloth, tick by tick) costs a fraction of building it again. Queries stay
+    /// exact; only their speed depends on how well the old grouping suits the new shape.
+    pub fn set_positions(&mut self, positions: &[Vec3]) {
+        self.shape.update_vertices(|vertices| {
+            for (v, &p) in vertices.iter_mut().zip(positions) {
+                *v = to_parry(p);
+            }
+        });
+    }
+
+    /// The number of vertices the surface has.
+    pub fn vertex_count(&self) -> usize {
+        self.shape.vertices().len()
     }
 
     /// The closest point on the surface to `p` and the index of the face it lies on.
