@@ -1,7 +1,7 @@
 //! Benchmarks of the sewn cover on the demo camera's 2000-vertex cover: one relaxation tick
 //! (the default passes, each pushed out of G, as the ECS ticks), one tick of the uncovering
-//! test, and whole tests (a large opening that comes off, a slit that is stuck, and the large
-//! opening run through the headless ECS), and the object pulled out by hand through the large
+//! test, and whole tests (a large opening that comes off, a slit that is stuck, a flap that
+//! comes off slowly, and the large opening run through the headless ECS), and the object pulled out by hand through the large
 //! opening. The baseline is one pass over the cloth's edges that only measures their strain,
 //! the least any tick must do.
 
@@ -102,6 +102,10 @@ fn bench_tick(c: &mut Criterion) {
     };
     group.bench_function("uncover_one_patch_open", |b| b.iter(|| whole(&large)));
     group.bench_function("uncover_slit", |b| b.iter(|| whole(&small)));
+    // The same patch as a flap, hinged on its first seam: it comes off after some 50
+    // iterations, most of the ticks spent waiting for the cloth to give.
+    let flap = opening(&around[1..]);
+    group.bench_function("uncover_flap", |b| b.iter(|| whole(&flap)));
     // What the window runs in the background whenever the opening changes.
     group.bench_function("background_test_one_patch_open", |b| {
         b.iter(|| {

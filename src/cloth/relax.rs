@@ -158,12 +158,18 @@ pub fn relax_held(
     for _ in 0..params.iterations {
         relax(cloth, &one_pass);
         hold(cloth);
-        hull.push_out(cloth, contact);
+        pushed = hull.push_out(cloth, contact);
         // The stretch limit and G meet where the cloth is tight over the object: a sweep of
         // the one then a push out of the other, a few times, settles them far sooner than
         // the pass's own sweeps before a single push out.
         for _ in 0..CONTACT_SWEEPS {
-            limit_stretch(cloth, params.max_stretch);
+            let moved = limit_stretch(cloth, params.max_stretch);
+            if !moved && pushed == 0 {
+                // Nothing pushed out last time and nothing moved since: every vertex is where
+                // a push out found it outside, and would be found so again with the same
+                // memory, so the rounds left would change nothing.
+                break;
+            }
             hold(cloth);
             pushed = hull.push_out(cloth, contact);
         }
@@ -177,6 +183,11 @@ const SMOOTHED_TILT_COS: f32 = 0.5;
 
 /// Rounds of one hard-limit sweep and one push out of G that end each pass against G.
 const CONTACT_SWEEPS: usize = 16;
+
+/// A squared length under this share of the squared limit is within the limit whatever the
+/// rounding (far above it, far below any stretch that matters), so [`limit_stretch`] takes
+/// no square root for it and decides every edge as it would with one.
+const PLAINLY_WITHIN: f32 = 1.0 - 1e-5;
 
 /// Gauss-Seidel sweeps of the hard stretch limit per pass.
 const LIMIT_SWEEPS: usize = 4;
@@ -321,8 +332,12 @@ fn limit_stretch(cloth: &mut Cloth, max_stretch: f32) -> bool {
     for e in &cloth.edges {
         let [a, b] = e.vertices.map(|v| v as usize);
         let d = cloth.positions[b] - cloth.positions[a];
-        let length = d.length();
         let limit = e.rest * (1.0 + max_stretch);
+        let squared = d.length_squared();
+        if squared <= limit * limit * PLAINLY_WITHIN {
+            continue; // within the limit without a square root (most edges, most sweeps)
+        }
+        let length = squared.sqrt();
         if length > limit {
             let fix = d * (0.5 * (length - limit) / length);
             cloth.positions[a] += fix;
