@@ -9,7 +9,7 @@ use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::{OpenSeam, Opening};
 use coverwright::cloth::pull_out::{Holds, PullOut, PullParams};
 use coverwright::cloth::relax::{Contact, Hull, RelaxParams, relax, relax_outside};
-use coverwright::cloth::uncover::{Uncover, UncoverParams, test_cover};
+use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, test_cover};
 use coverwright::cover::{self, CoverParams};
 use coverwright::flatten::{FlattenOptions, flatten_patches};
 use coverwright::mesh::TriMesh;
@@ -105,6 +105,7 @@ fn bench_tick(c: &mut Criterion) {
     // The same patch as a flap, hinged on its first seam: it comes off after some 50
     // iterations, most of the ticks spent waiting for the cloth to give.
     let flap = opening(&around[1..]);
+    assert_eq!(whole(&flap), Verdict::Success, "the flap comes off");
     group.bench_function("uncover_flap", |b| b.iter(|| whole(&flap)));
     // What the window runs in the background whenever the opening changes.
     group.bench_function("background_test_one_patch_open", |b| {

@@ -186,7 +186,8 @@ const CONTACT_SWEEPS: usize = 16;
 
 /// A squared length under this share of the squared limit is within the limit whatever the
 /// rounding (far above it, far below any stretch that matters), so [`limit_stretch`] takes
-/// no square root for it and decides every edge as it would with one.
+/// no square root for it and decides every edge as it would with one (for a positive limit
+/// whose square is a normal float: 1e-19 to 1e19 mm).
 const PLAINLY_WITHIN: f32 = 1.0 - 1e-5;
 
 /// Gauss-Seidel sweeps of the hard stretch limit per pass.
@@ -334,7 +335,7 @@ fn limit_stretch(cloth: &mut Cloth, max_stretch: f32) -> bool {
         let d = cloth.positions[b] - cloth.positions[a];
         let limit = e.rest * (1.0 + max_stretch);
         let squared = d.length_squared();
-        if squared <= limit * limit * PLAINLY_WITHIN {
+        if limit > 0.0 && squared <= limit * limit * PLAINLY_WITHIN {
             continue; // within the limit without a square root (most edges, most sweeps)
         }
         let length = squared.sqrt();
