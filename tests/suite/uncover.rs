@@ -846,3 +846,50 @@ fn no_zipper_shorter_than_the_girth_lets_a_thin_plate_out() {
     }
     assert!(tried >= 4, "only {tried} seams are short enough to test");
 }
+
+/// The coverage rays' surface of the cloth is refitted tick by tick rather than built again:
+/// what it finds covered is what a surface built afresh from the moved cloth finds, at every
+/// tick of a test in which the cloth moves far (the top patch as a flap, hinged on one seam).
+#[test]
+fn a_refitted_cloth_covers_what_a_fresh_one_does() {
+    use coverwright::cloth::relax::{Contact, Hull};
+    use coverwright::cloth::uncover::Coverage;
+    let s = sewn(&coverwright::mesh::demo::camera().positions);
+    let g = &s.geometry.guide.mesh;
+    let flap = s.opening(&s.around_top()[1..]);
+    let mut cloth = s.cloth_for(&flap);
+    let (params, relaxation) = (UncoverParams::default(), RelaxParams::default());
+    let mut test = Uncover::new(&mut cloth, &flap, g, params.strain_limit(&relaxation)).unwrap();
+    let (hull, mut contact) = (Hull::new(g).unwrap(), Contact::default());
+    let mean_edge = cloth.mean_rest_edge();
+    let mut kept = Coverage::new(g, mean_edge).unwrap();
+    let start = cloth.positions.clone();
+    let mut ticks = 0;
+    while ticks < 40 {
+        let verdict = test.step(&mut cloth, &hull, &mut contact, &params, &relaxation);
+        ticks += 1;
+        let fresh = Coverage::new(g, mean_edge)
+            .unwrap()
+            .covered(&cloth)
+            .unwrap();
+        let refitted = kept.covered(&cloth).unwrap();
+        assert!(
+            refitted == fresh,
+            "tick {ticks}: {} vertices covered, {} by a surface built afresh",
+            refitted.len(),
+            fresh.len()
+        );
+        if verdict.unwrap().is_some() {
+            break;
+        }
+    }
+    let moved = start
+        .iter()
+        .zip(&cloth.positions)
+        .map(|(a, b)| a.distance(*b));
+    let farthest = moved.fold(0.0, f32::max);
+    assert!(
+        farthest > 2.0 * mean_edge,
+        "the cloth moved {farthest:.1} mm in {ticks} ticks: too little to test a refit"
+    );
+}
