@@ -243,6 +243,14 @@ mod tests {
         };
         let girth = |points: &[Vec3]| smallest_girth(points).unwrap().perimeter_mm;
         let first = girth(&corners(1.0, 200.0));
+        // Kept (the other tests here add two girths at most meanwhile: four are kept).
+        let kept = |points: &[Vec3]| {
+            let recent = RECENT
+                .lock()
+                .unwrap_or_else(|poisoned| poisoned.into_inner());
+            recent.iter().any(|(seen, _)| seen[..] == *points)
+        };
+        assert!(kept(&corners(1.0, 200.0)), "a girth found is kept");
         // More boxes than are kept, each as many points as the first.
         for k in 1..=2 * KEPT {
             let end = 1.0 + k as f32 / 10.0;
