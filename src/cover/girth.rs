@@ -28,7 +28,7 @@ const SAMPLES: usize = 600;
 ///
 /// The last few answers are kept with the points they were found for ([`RECENT`]): every
 /// uncovering test, pull by hand and advisor's search on a design measures the same G again,
-/// some 70 ms for a G of 2000 vertices, where a whole test on it can take 20. Keyed by the
+/// some 70 ms for a G of 2000 vertices, where a whole test on it can take 20 ms. Keyed by the
 /// points' values (a NaN point never matches), so no answer is given for other points.
 pub fn smallest_girth(points: &[Vec3]) -> Option<Girth> {
     let recent = || {
