@@ -1,8 +1,8 @@
 //! Benchmarks of the sewn cover on the demo camera's 2000-vertex cover: one relaxation tick
 //! (the default passes, each pushed out of G, as the ECS ticks), one tick of the uncovering
 //! test, and whole tests (a large opening that comes off, a slit that is stuck, a flap that
-//! comes off slowly, and the large opening run through the headless ECS), and the object pulled out by hand through the large
-//! opening. The baseline is one pass over the cloth's edges that only measures their strain,
+//! comes off slowly, and the large opening run through the headless ECS), and the object
+//! pulled out by hand through the large opening. The baseline is one pass over the cloth's edges that only measures their strain,
 //! the least any tick must do.
 
 use coverwright::cloth::Cloth;

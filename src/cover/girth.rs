@@ -105,14 +105,22 @@ fn refine(points: &[Vec3], mut value: f32, mut u: Vec3, mut step: f32) -> (f32, 
 
 /// The perimeter of the convex hull of `points` projected on the plane normal to `u`.
 pub fn projected_perimeter(points: &[Vec3], u: Vec3) -> f32 {
+    perimeter(&convex_hull_2d(outer(projected(points, u))))
+}
+
+/// `points` on the plane normal to `u`, in a frame of it.
+fn projected(points: &[Vec3], u: Vec3) -> Vec<Vec2> {
     let (a, b) = u.normalize().any_orthonormal_pair();
-    let flat: Vec<Vec2> = points
+    points
         .iter()
         .map(|p| Vec2::new(p.dot(a), p.dot(b)))
-        .collect();
-    let hull = convex_hull_2d(outer(flat));
-    (0..hull.len())
-        .map(|i| hull[i].distance(hull[(i + 1) % hull.len()]))
+        .collect()
+}
+
+/// The length round the closed polygon `corners`.
+fn perimeter(corners: &[Vec2]) -> f32 {
+    (0..corners.len())
+        .map(|i| corners[i].distance(corners[(i + 1) % corners.len()]))
         .sum()
 }
 
@@ -283,21 +291,14 @@ mod tests {
         for cloud in [sphere, slab] {
             for _ in 0..100 {
                 let u = unit().normalize();
-                let (a, b) = u.any_orthonormal_pair();
-                let flat: Vec<Vec2> = cloud
-                    .iter()
-                    .map(|p| Vec2::new(p.dot(a), p.dot(b)))
-                    .collect();
+                let flat = projected(&cloud, u);
                 let kept = outer(flat.clone()).len();
                 assert!(
                     5 * kept < 4 * flat.len(),
                     "the filter keeps {kept} of {}",
                     flat.len()
                 );
-                let hull = convex_hull_2d(flat);
-                let every: f32 = (0..hull.len())
-                    .map(|i| hull[i].distance(hull[(i + 1) % hull.len()]))
-                    .sum();
+                let every = perimeter(&convex_hull_2d(flat));
                 let filtered = projected_perimeter(&cloud, u);
                 assert!(
                     (filtered - every).abs() <= 1e-6 * every,

@@ -865,9 +865,9 @@ fn a_refitted_cloth_covers_what_a_fresh_one_does() {
     let mut kept = Coverage::new(g, mean_edge).unwrap();
     let start = cloth.positions.clone();
     let mut ticks = 0;
-    while ticks < 40 {
+    for tick in 1..=40 {
         let verdict = test.step(&mut cloth, &hull, &mut contact, &params, &relaxation);
-        ticks += 1;
+        ticks = tick;
         let fresh = Coverage::new(g, mean_edge)
             .unwrap()
             .covered(&cloth)
