@@ -11,6 +11,7 @@
 //! - [`advisor`] finds the shortest openings that let the object out, by the uncovering test.
 
 pub mod advisor;
+pub mod drag;
 pub mod opening;
 pub mod pull;
 pub mod pull_out;

@@ -4,11 +4,11 @@
 //! Each iteration:
 //! 1. [`Uncover::advance_opening`]: every vertex on the opening moves along G, perpendicular
 //!    to the opening and away from it (the opening widens);
-//! 2. [`Uncover::drag`]: every other cover vertex moves by the displacement of its nearest
-//!    opening vertex (nearest through the cut cloth, so each side follows its own edge of the
-//!    opening), an unconstrained 3D vector as the paper chose, but fading with the distance
-//!    (the paper's full-strength drag tears the cloth where neighbours follow different
-//!    opening vertices);
+//! 2. [`Uncover::drag`]: every other cover vertex moves with the opening, an unconstrained
+//!    3D vector as the paper chose, but fading with the distance and smooth across the cloth
+//!    (the field of [`super::drag`], over the cut cloth, so each side follows its own edge of
+//!    the opening; the paper's full-strength drag tears the cloth where neighbours follow
+//!    different opening vertices);
 //! 3. the cloth relaxes ([`relax_outside`]), pushed out of G after every pass;
 //! 4. [`Uncover::detect`] counts the G vertices still covered: a ray from each along its
 //!    normal that hits the cloth within a few edge lengths.
@@ -30,6 +30,7 @@
 //! system set; [`Uncover::step`] runs one whole tick for plain callers.
 
 use super::Cloth;
+use super::drag::DragField;
 use super::opening::{Opening, cut};
 use super::relax::{Contact, Hull, RelaxParams, relax_outside};
 use crate::cover::girth::smallest_girth;
@@ -39,6 +40,7 @@ use crate::mesh::{TriMesh, sorted_edge};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use std::collections::BinaryHeap;
+use std::sync::Arc;
 
 /// The test's parameters; read every tick, so they can change while it runs. The relaxation's
 /// own parameters ([`RelaxParams`]) are separate: the preview and the test share them.
@@ -71,7 +73,7 @@ pub struct UncoverParams {
     /// the vertex normals along a sphere's equator scatter by a few degrees (0.09: 5 degrees).
     pub side_tolerance: f32,
     /// How far the drag reaches into the cloth, as a fraction of the cover's size: a vertex
-    /// this far from the opening (through the cloth) moves with it by exp(-1).
+    /// this far from a straight opening moves with it by about exp(-1) ([`super::drag`]).
     pub drag_radius: f32,
 }
 
@@ -239,10 +241,8 @@ pub struct Uncover {
     /// Ticks run so far (iterations and the ticks spent waiting for the cloth to give).
     pub ticks: usize,
     coverage: Coverage,
-    /// Per cloth vertex, the opening vertex it follows.
-    leader: Vec<u32>,
-    /// Per cloth vertex, its distance to that vertex through the cloth.
-    distance: Vec<f32>,
+    /// The drag's field, factored for the cut cloth at the reach of the last drag.
+    field: Option<Arc<DragField>>,
     /// The cover's bounding-box diagonal.
     size_mm: f32,
     /// Per cloth vertex, whether it is on the opening.
@@ -277,7 +277,6 @@ impl Uncover {
         let open_edges = open_edges(cloth, &origin, opening);
         let opening_vertices = vertices_of(&open_edges);
         let mean_edge = cloth.mean_rest_edge();
-        let (leader, distance) = nearest_through_cloth(cloth, &opening_vertices);
         let size_mm = crate::mesh::Aabb::of(&cloth.positions).map_or(1.0, |b| b.diagonal());
         let mut is_opening = vec![false; cloth.positions.len()];
         opening_vertices
@@ -300,8 +299,7 @@ impl Uncover {
             verdict: None,
             ticks: 0,
             coverage,
-            leader,
-            distance,
+            field: None,
             size_mm,
             settling: 0,
             advanced: false,
@@ -417,27 +415,21 @@ impl Uncover {
         }
     }
 
-    /// Step 2: every other vertex moves with the opening vertex it follows, fading with its
-    /// distance from it and smoothed over the cloth.
+    /// Step 2: every other vertex moves with the opening, by the drag's field of the opening
+    /// vertices' moves ([`DragField`]: fading with the distance from the opening, smooth
+    /// across the cloth).
     pub fn drag(&mut self, cloth: &mut Cloth, params: &UncoverParams) {
         if !self.advancing() {
             return;
         }
         let reach = params.drag_radius * self.size_mm;
-        let mut field: Vec<Vec3> = self
-            .leader
-            .iter()
-            .zip(&self.distance)
-            .map(|(&l, &d)| {
-                if l == u32::MAX {
-                    Vec3::ZERO
-                } else {
-                    self.moved[l as usize] * (-(d / reach).powi(2)).exp()
-                }
-            })
-            .collect();
-        smooth_field(cloth, &mut field, &self.is_opening, SMOOTHING_PASSES);
-        for ((p, d), &fixed) in cloth.positions.iter_mut().zip(&field).zip(&self.is_opening) {
+        let n = cloth.positions.len();
+        if !self.field.as_ref().is_some_and(|f| f.fits(n, reach)) {
+            self.field = DragField::new(cloth, &self.is_opening, reach).map(Arc::new);
+        }
+        let Some(field) = &self.field else { return };
+        let moves = field.solve(&self.moved);
+        for ((p, d), &fixed) in cloth.positions.iter_mut().zip(&moves).zip(&self.is_opening) {
             if !fixed {
                 *p += *d;
             }
@@ -679,34 +671,6 @@ const COVER_REACH_EDGES: f32 = 4.0;
 
 /// Refinement steps of [`one_side`]'s search for a direction.
 const SIDE_SEARCH_STEPS: usize = 32;
-
-/// Passes of neighbour averaging over the followers' displacements, so that where two parts
-/// of the cloth follow differently moving stretches of the opening, the cloth bends rather than
-/// tears.
-const SMOOTHING_PASSES: usize = 10;
-
-/// Averages each free vertex's displacement with its neighbours' (`passes` Jacobi passes);
-/// the opening's own vertices keep theirs.
-fn smooth_field(cloth: &Cloth, field: &mut [Vec3], fixed: &[bool], passes: usize) {
-    let mut sum = vec![Vec3::ZERO; field.len()];
-    let mut count = vec![0.0f32; field.len()];
-    for _ in 0..passes {
-        sum.iter_mut().for_each(|s| *s = Vec3::ZERO);
-        count.iter_mut().for_each(|c| *c = 0.0);
-        for e in &cloth.edges {
-            let [a, b] = e.vertices.map(|v| v as usize);
-            sum[a] += field[b];
-            sum[b] += field[a];
-            count[a] += 1.0;
-            count[b] += 1.0;
-        }
-        for v in 0..field.len() {
-            if !fixed[v] && count[v] > 0.0 {
-                field[v] = 0.5 * field[v] + 0.5 * sum[v] / count[v];
-            }
-        }
-    }
-}
 
 /// Per vertex, the opening vertex nearest to it through the cloth's edges (Dijkstra from all
 /// opening vertices at once); `u32::MAX` where none can be reached.

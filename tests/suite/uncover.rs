@@ -7,7 +7,7 @@ use crate::openings::{Sewn, Watched, sewn, whole};
 use bevy::prelude::*;
 use coverwright::cloth::Cloth;
 use coverwright::cloth::opening::OpenSeam;
-use coverwright::cloth::relax::RelaxParams;
+use coverwright::cloth::relax::{Contact, Hull, RelaxParams};
 use coverwright::cloth::uncover::{Uncover, UncoverParams, Verdict, one_side, test_cover};
 use coverwright::sim::SimPlugin;
 use coverwright::sim::cloth::{CoverMesh, HullCollider, SimControl};
@@ -847,20 +847,28 @@ fn no_zipper_shorter_than_the_girth_lets_a_thin_plate_out() {
     assert!(tried >= 4, "only {tried} seams are short enough to test");
 }
 
+/// The demo's top patch as a flap (hinged on its first seam), cut open for a test with the
+/// defaults: the cover, the cut cloth, the test, G's hull and the hull's memory of the cloth.
+fn demo_flap() -> (Sewn, Cloth, Uncover, Hull, Contact) {
+    let s = sewn(&coverwright::mesh::demo::camera().positions);
+    let g = &s.geometry.guide.mesh;
+    let flap = s.opening(&s.around_top()[1..]);
+    let mut cloth = s.cloth_for(&flap);
+    let limit = UncoverParams::default().strain_limit(&RelaxParams::default());
+    let test = Uncover::new(&mut cloth, &flap, g, limit).unwrap();
+    let hull = Hull::new(g).unwrap();
+    (s, cloth, test, hull, Contact::default())
+}
+
 /// The coverage rays' surface of the cloth is refitted tick by tick rather than built again:
 /// what it finds covered is what a surface built afresh from the moved cloth finds, at every
 /// tick of a test in which the cloth moves far (the top patch as a flap, hinged on one seam).
 #[test]
 fn a_refitted_cloth_covers_what_a_fresh_one_does() {
-    use coverwright::cloth::relax::{Contact, Hull};
     use coverwright::cloth::uncover::Coverage;
-    let s = sewn(&coverwright::mesh::demo::camera().positions);
+    let (s, mut cloth, mut test, hull, mut contact) = demo_flap();
     let g = &s.geometry.guide.mesh;
-    let flap = s.opening(&s.around_top()[1..]);
-    let mut cloth = s.cloth_for(&flap);
     let (params, relaxation) = (UncoverParams::default(), RelaxParams::default());
-    let mut test = Uncover::new(&mut cloth, &flap, g, params.strain_limit(&relaxation)).unwrap();
-    let (hull, mut contact) = (Hull::new(g).unwrap(), Contact::default());
     let mean_edge = cloth.mean_rest_edge();
     let mut kept = Coverage::new(g, mean_edge).unwrap();
     let start = cloth.positions.clone();
@@ -892,4 +900,95 @@ fn a_refitted_cloth_covers_what_a_fresh_one_does() {
         farthest > 2.0 * mean_edge,
         "the cloth moved {farthest:.1} mm in {ticks} ticks: too little to test a refit"
     );
+}
+
+/// The drag carries the opening's moves into the cloth smoothly, fading with the distance: on
+/// the demo's flap (the patch around the top hinged on one seam, whose corners a
+/// nearest-vertex rule tore: neighbours there followed opening vertices moving different
+/// ways), the first advance's field changes little across any edge, moves the cloth next to
+/// the opening by most of what the opening moved, and the cloth far from it by little.
+#[test]
+fn the_drag_moves_the_cloth_smoothly_fading_with_the_distance() {
+    use coverwright::cloth::relax::relax_outside;
+    let (_, mut cloth, mut test, hull, mut contact) = demo_flap();
+    let (params, relaxation) = (UncoverParams::default(), RelaxParams::default());
+    // The first tick that moves the opening (the cloth just cut may wait to give first).
+    let (before, advanced) = loop {
+        let before = cloth.positions.clone();
+        test.advance_opening(&mut cloth, &hull, &params);
+        if cloth.positions != before {
+            break (before, cloth.positions.clone());
+        }
+        relax_outside(&mut cloth, &relaxation, &hull, &mut contact);
+        assert!(test.ticks < 30, "the opening never moved");
+        test.detect(&cloth, &params, &relaxation).unwrap();
+    };
+    test.drag(&mut cloth, &params);
+    let on_opening: Vec<bool> = (0..cloth.positions.len() as u32)
+        .map(|v| test.opening_vertices.contains(&v))
+        .collect();
+    let moved = |v: usize| cloth.positions[v] - before[v];
+    let step = test
+        .opening_vertices
+        .iter()
+        .map(|&v| (advanced[v as usize] - before[v as usize]).length())
+        .fold(0.0, f32::max);
+    assert!(
+        step > 0.1 * cloth.mean_rest_edge(),
+        "the opening did not move ({step} mm)"
+    );
+    // Per cloth vertex, how far it lies from the opening, in mean edges.
+    let edge = cloth.mean_rest_edge();
+    let from_opening: Vec<f32> = before
+        .iter()
+        .map(|&p| {
+            let d = test
+                .opening_vertices
+                .iter()
+                .map(|&o| before[o as usize].distance(p));
+            d.fold(f32::INFINITY, f32::min) / edge
+        })
+        .collect();
+    let (mut jump, mut next_to, mut next_to_count) = (0.0f32, 0.0f32, 0);
+    for e in &cloth.edges {
+        let [a, b] = e.vertices.map(|v| v as usize);
+        match (on_opening[a], on_opening[b]) {
+            (false, false) if from_opening[a].min(from_opening[b]) >= 3.0 => {
+                jump = jump.max((moved(a) - moved(b)).length());
+            }
+            (true, false) | (false, true) => {
+                let free = if on_opening[a] { b } else { a };
+                let fixed = a + b - free;
+                next_to += moved(free).length() / moved(fixed).length().max(1e-6);
+                next_to_count += 1;
+            }
+            _ => {}
+        }
+    }
+    let next_to = next_to / next_to_count.max(1) as f32;
+    let reach = params.drag_radius * test_size(&before);
+    let far = (0..cloth.positions.len())
+        .filter(|&v| from_opening[v] * edge > reach)
+        .map(|v| moved(v).length())
+        .fold(0.0, f32::max);
+    // Measured: 0.16 of the step with the field, 0.31 with the nearest-vertex rule (its moves
+    // smoothed over ten passes); 0.82 next to the opening; 0.35 a reach away.
+    assert!(
+        jump <= 0.2 * step,
+        "three edges or more from the opening, the drag moves two neighbours {jump:.2} mm apart, \
+         against the opening's step of {step:.2} mm"
+    );
+    assert!(
+        next_to >= 0.7,
+        "cloth next to the opening moves {next_to:.2} of what its neighbour on it does"
+    );
+    assert!(
+        far <= 0.5 * step,
+        "cloth a reach ({reach:.0} mm) from the opening moves {far:.2} mm, against its {step:.2} mm"
+    );
+}
+
+/// The diagonal of the points' bounding box.
+fn test_size(points: &[Vec3]) -> f32 {
+    coverwright::mesh::Aabb::of(points).map_or(0.0, |b| b.diagonal())
 }

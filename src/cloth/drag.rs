@@ -1,0 +1,122 @@
+//! The uncovering test's drag (its step 2): the opening's moves carried into the rest of the
+//! cloth, fading with the distance from the opening, as a screened Poisson field: per
+//! coordinate, `(L + a) f = 0` over the cloth's free vertices, with `L` the graph Laplacian of
+//! the cloth's edges, `f` the opening's own moves at its vertices, and `a` set by the reach.
+//! Away from a straight opening the field fades as `exp(-d / reach)`.
+//!
+//! A smooth field, where a nearest-vertex rule (each vertex moving as its nearest opening
+//! vertex does) jumps wherever two parts of the cloth follow differently moving stretches of
+//! the opening: at a flap's corners the rule moved neighbours half an edge apart each
+//! iteration, and the cloth then waited many ticks to take that stretch back. The matrix
+//! stays the same while the cut cloth and the reach do, so it is factored once (faer's sparse
+//! Cholesky) and every drag is three solves.
+
+use super::Cloth;
+use crate::flatten::sparse::{Factor, SpdSystem};
+use glam::Vec3;
+
+/// The factored field of one cut cloth at one reach.
+pub struct DragField {
+    /// Per cloth vertex, its unknown's index (`usize::MAX` on the opening, which is given).
+    unknown: Vec<usize>,
+    /// The cloth's edges, as pairs of vertices.
+    edges: Vec<[usize; 2]>,
+    factor: Factor,
+    /// The reach (mm) it was factored for.
+    reach_mm: f32,
+}
+
+impl std::fmt::Debug for DragField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DragField")
+            .field("vertices", &self.unknown.len())
+            .field("reach_mm", &self.reach_mm)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The uniform Laplacian of a regular triangle lattice of spacing `h` is 3/2 h² times the
+/// continuous one: the screening term of a field fading as `exp(-d / reach)` is this times
+/// `(h / reach)²`.
+const LATTICE: f64 = 1.5;
+
+impl DragField {
+    /// The field over `cloth` with the vertices `fixed` given (the opening's), fading by
+    /// exp(-1) at `reach_mm` from them; `None` for a reach that is not a positive number
+    /// (no drag then) or a cloth with no edges.
+    pub fn new(cloth: &Cloth, fixed: &[bool], reach_mm: f32) -> Option<DragField> {
+        let h = f64::from(cloth.mean_rest_edge());
+        if !(reach_mm > 0.0 && reach_mm.is_finite() && h > 0.0) {
+            return None;
+        }
+        let screening = LATTICE * (h / f64::from(reach_mm)).powi(2);
+        let mut unknown = vec![usize::MAX; cloth.positions.len()];
+        let mut count = 0;
+        for (v, index) in unknown.iter_mut().enumerate() {
+            if !fixed[v] {
+                *index = count;
+                count += 1;
+            }
+        }
+        let edges: Vec<[usize; 2]> = cloth
+            .edges
+            .iter()
+            .map(|e| e.vertices.map(|v| v as usize))
+            .collect();
+        let mut stamps: Vec<(usize, usize)> = (0..count).map(|i| (i, i)).collect();
+        let mut values = vec![screening; count];
+        for &[a, b] in &edges {
+            let (ia, ib) = (unknown[a], unknown[b]);
+            for i in [ia, ib].into_iter().filter(|&i| i != usize::MAX) {
+                stamps.push((i, i));
+                values.push(1.0);
+            }
+            if ia != usize::MAX && ib != usize::MAX {
+                stamps.push((ia.max(ib), ia.min(ib)));
+                values.push(-1.0);
+            }
+        }
+        let factor = SpdSystem::new(count, &stamps).ok()?.factor(&values).ok()?;
+        Some(DragField {
+            unknown,
+            edges,
+            factor,
+            reach_mm,
+        })
+    }
+
+    /// Whether it is the field of a cloth of `vertices` vertices at `reach_mm`.
+    pub fn fits(&self, vertices: usize, reach_mm: f32) -> bool {
+        self.unknown.len() == vertices && self.reach_mm == reach_mm
+    }
+
+    /// Per cloth vertex, its move: `given` at the fixed vertices, the field elsewhere.
+    pub fn solve(&self, given: &[Vec3]) -> Vec<Vec3> {
+        let count = self.unknown.iter().filter(|&&i| i != usize::MAX).count();
+        let mut rhs = faer::Mat::<f64>::zeros(count, 3);
+        for &[a, b] in &self.edges {
+            for (free, other) in [(a, b), (b, a)] {
+                let i = self.unknown[free];
+                if i != usize::MAX && self.unknown[other] == usize::MAX {
+                    for c in 0..3 {
+                        rhs[(i, c)] += f64::from(given[other][c]);
+                    }
+                }
+            }
+        }
+        // A non-finite solution (from a non-finite move given) moves no free vertex: the
+        // test then stops on the cloth that is not finite.
+        let solved = self.factor.solve(rhs.as_mut()).is_ok();
+        let mut field = given.to_vec();
+        for (v, &i) in self.unknown.iter().enumerate() {
+            if i != usize::MAX {
+                field[v] = if solved {
+                    Vec3::new(rhs[(i, 0)] as f32, rhs[(i, 1)] as f32, rhs[(i, 2)] as f32)
+                } else {
+                    Vec3::ZERO
+                };
+            }
+        }
+        field
+    }
+}
