@@ -9,7 +9,7 @@
 //! the opening: at a flap's corners the rule moved neighbours half an edge apart each
 //! iteration, and the cloth then waited many ticks to take that stretch back. The matrix
 //! stays the same while the cut cloth and the reach do, so it is factored once (faer's sparse
-//! Cholesky) and every drag is three solves.
+//! Cholesky) and every drag is one solve with three right-hand sides.
 
 use super::Cloth;
 use crate::flatten::sparse::{Factor, SpdSystem};
@@ -19,18 +19,18 @@ use glam::Vec3;
 pub struct DragField {
     /// Per cloth vertex, its unknown's index (`usize::MAX` on the opening, which is given).
     unknown: Vec<usize>,
+    /// How many unknowns there are.
+    count: usize,
     /// The cloth's edges, as pairs of vertices.
     edges: Vec<[usize; 2]>,
     factor: Factor,
-    /// The reach (mm) it was factored for.
-    reach_mm: f32,
 }
 
 impl std::fmt::Debug for DragField {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("DragField")
             .field("vertices", &self.unknown.len())
-            .field("reach_mm", &self.reach_mm)
+            .field("unknowns", &self.count)
             .finish_non_exhaustive()
     }
 }
@@ -43,10 +43,12 @@ const LATTICE: f64 = 1.5;
 impl DragField {
     /// The field over `cloth` with the vertices `fixed` given (the opening's), fading by
     /// exp(-1) at `reach_mm` from them; `None` for a reach that is not a positive number
-    /// (no drag then) or a cloth with no edges.
+    /// (no drag then), a cloth with no edges, a `fixed` not one flag per vertex, or a
+    /// factorisation that fails (a rest length that is not finite).
     pub fn new(cloth: &Cloth, fixed: &[bool], reach_mm: f32) -> Option<DragField> {
         let h = f64::from(cloth.mean_rest_edge());
-        if !(reach_mm > 0.0 && reach_mm.is_finite() && h > 0.0) {
+        let usable = reach_mm > 0.0 && reach_mm.is_finite() && h > 0.0 && h.is_finite();
+        if !usable || cloth.edges.is_empty() || fixed.len() != cloth.positions.len() {
             return None;
         }
         let screening = LATTICE * (h / f64::from(reach_mm)).powi(2);
@@ -79,21 +81,19 @@ impl DragField {
         let factor = SpdSystem::new(count, &stamps).ok()?.factor(&values).ok()?;
         Some(DragField {
             unknown,
+            count,
             edges,
             factor,
-            reach_mm,
         })
     }
 
-    /// Whether it is the field of a cloth of `vertices` vertices at `reach_mm`.
-    pub fn fits(&self, vertices: usize, reach_mm: f32) -> bool {
-        self.unknown.len() == vertices && self.reach_mm == reach_mm
-    }
-
-    /// Per cloth vertex, its move: `given` at the fixed vertices, the field elsewhere.
+    /// Per cloth vertex, its move: `given` (one per vertex of the cloth it was made for) at
+    /// the fixed vertices, the field elsewhere; no move at all for a `given` of another length.
     pub fn solve(&self, given: &[Vec3]) -> Vec<Vec3> {
-        let count = self.unknown.iter().filter(|&&i| i != usize::MAX).count();
-        let mut rhs = faer::Mat::<f64>::zeros(count, 3);
+        if given.len() != self.unknown.len() {
+            return vec![Vec3::ZERO; given.len()];
+        }
+        let mut rhs = faer::Mat::<f64>::zeros(self.count, 3);
         for &[a, b] in &self.edges {
             for (free, other) in [(a, b), (b, a)] {
                 let i = self.unknown[free];

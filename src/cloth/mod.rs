@@ -6,6 +6,8 @@
 //! - [`relax`] pulls stretched edges back (hard past a maximum stretch, compression allowed),
 //!   keeps triangles near their rest shape, flattens folds except at seams, and pushes
 //!   vertices that entered G back out;
+//! - [`uncover`] is the uncovering test, which pulls the object out through the opening, and
+//!   [`drag`] the field that carries the opening's moves into the rest of the cloth;
 //! - [`pull`] draws a grabbed point of the cloth toward the pointer (pulling by hand);
 //! - [`pull_out`] drags the object out of the cut cover held by a hand, as in real life;
 //! - [`advisor`] finds the shortest openings that let the object out, by the uncovering test.

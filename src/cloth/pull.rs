@@ -5,7 +5,7 @@
 //! hand: the cloth follows, gives no more than it may, and cannot pass through the object.
 
 use super::Cloth;
-use super::uncover::nearest_through_cloth;
+use super::uncover::distance_through_cloth;
 use glam::Vec3;
 
 /// A point of the cloth held by the pointer.
@@ -26,7 +26,7 @@ impl Grab {
     /// Holds `vertex` of `cloth`; the cloth within about `reach_mm` of it (through the cloth)
     /// follows its moves, by exp(-1) at that distance.
     pub fn new(cloth: &Cloth, vertex: u32, reach_mm: f32) -> Grab {
-        let (_, distance) = nearest_through_cloth(cloth, &[vertex]);
+        let distance = distance_through_cloth(cloth, &[vertex]);
         let reach = reach_mm.max(f32::MIN_POSITIVE);
         Grab {
             max_step_mm: 0.5 * cloth.mean_rest_edge(),

@@ -24,7 +24,7 @@ use super::Cloth;
 use super::opening::Opening;
 use super::relax::{Contact, Hull, Pin, RelaxParams, relax_held};
 use super::uncover::{
-    Coverage, UncoverError, UncoverParams, cut_open, finite, longest_hole, nearest_through_cloth,
+    Coverage, UncoverError, UncoverParams, cut_open, distance_through_cloth, finite, longest_hole,
     open_edges, vertices_of,
 };
 use crate::cover::girth::smallest_girth;
@@ -177,7 +177,7 @@ impl PullOut {
         let open = open_edges(cloth, &origin, opening);
         let centres: Vec<u32> = match holds {
             Holds::Auto => {
-                let (_, distance) = nearest_through_cloth(cloth, &vertices_of(&open));
+                let distance = distance_through_cloth(cloth, &vertices_of(&open));
                 // Farthest from the opening; with no opening, the top of the cover.
                 let far = (0..cloth.positions.len() as u32)
                     .filter(|&v| in_use[v as usize])
@@ -201,7 +201,7 @@ impl PullOut {
         };
         let mut gripped = vec![false; cloth.positions.len()];
         for &centre in &centres {
-            let (_, distance) = nearest_through_cloth(cloth, &[centre]);
+            let distance = distance_through_cloth(cloth, &[centre]);
             for (g, d) in gripped.iter_mut().zip(&distance) {
                 *g |= *d <= params.hold_radius * mean_edge;
             }

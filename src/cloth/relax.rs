@@ -193,8 +193,9 @@ const PLAINLY_WITHIN: f32 = 1.0 - 1e-5;
 /// How far past the limit a sweep takes an edge back, as a multiple of its excess: a
 /// Gauss-Seidel sweep that takes back just the excess passes stretch on an edge a sweep, and
 /// over-relaxing it (successive over-relaxation, projected: only edges past the limit move)
-/// carries it across the cloth far sooner. The cloth may shorten freely, so an edge taken
-/// back a little too far is no harm. Chosen on the demo's flap (the cloth bench's
+/// carries it across the cloth far sooner. The cloth shortens freely down to the fabric's
+/// least length (30% of the rest length for every preset, far under the half of the limit an
+/// edge is ever taken back to), so an edge taken back a little too far is no harm. Chosen on the demo's flap (the cloth bench's
 /// `uncover_flap`), with the nearest-vertex drag of before: it came off in 269 ticks at 1
 /// (plain Gauss-Seidel), 197 at 1.3, 141 at 1.6 and 102 at 1.9 (88 with the drag's field).
 const OVER_RELAXATION: f32 = 1.9;
@@ -349,9 +350,15 @@ fn limit_stretch(cloth: &mut Cloth, max_stretch: f32) -> bool {
         }
         let length = squared.sqrt();
         if length > limit {
-            // Over-relaxed (projected SOR): past the limit by the excess times
-            // OVER_RELAXATION - 1, never to under half the limit.
-            let shortening = (OVER_RELAXATION * (length - limit)).min(length - 0.5 * limit);
+            // Over-relaxed (projected SOR): back below the limit by the excess times
+            // OVER_RELAXATION - 1, never to under half the limit (a limit of zero or less, from
+            // a hand-edited fabric, is taken as it was: the excess alone).
+            let excess = length - limit;
+            let shortening = if limit > 0.0 {
+                (OVER_RELAXATION * excess).min(length - 0.5 * limit)
+            } else {
+                excess
+            };
             let fix = d * (0.5 * shortening / length);
             cloth.positions[a] += fix;
             cloth.positions[b] -= fix;

@@ -241,8 +241,9 @@ pub struct Uncover {
     /// Ticks run so far (iterations and the ticks spent waiting for the cloth to give).
     pub ticks: usize,
     coverage: Coverage,
-    /// The drag's field, factored for the cut cloth at the reach of the last drag.
-    field: Option<Arc<DragField>>,
+    /// The reach (mm) of the last drag and the drag's field factored for it (`None` where the
+    /// reach is not a positive number, or the factorisation failed: no drag then).
+    field: Option<(f32, Option<Arc<DragField>>)>,
     /// The cover's bounding-box diagonal.
     size_mm: f32,
     /// Per cloth vertex, whether it is on the opening.
@@ -423,11 +424,17 @@ impl Uncover {
             return;
         }
         let reach = params.drag_radius * self.size_mm;
-        let n = cloth.positions.len();
-        if !self.field.as_ref().is_some_and(|f| f.fits(n, reach)) {
-            self.field = DragField::new(cloth, &self.is_opening, reach).map(Arc::new);
+        if self
+            .field
+            .as_ref()
+            .is_none_or(|(made_for, _)| *made_for != reach)
+        {
+            let field = DragField::new(cloth, &self.is_opening, reach).map(Arc::new);
+            self.field = Some((reach, field));
         }
-        let Some(field) = &self.field else { return };
+        let Some((_, Some(field))) = &self.field else {
+            return;
+        };
         let moves = field.solve(&self.moved);
         for ((p, d), &fixed) in cloth.positions.iter_mut().zip(&moves).zip(&self.is_opening) {
             if !fixed {
@@ -672,9 +679,9 @@ const COVER_REACH_EDGES: f32 = 4.0;
 /// Refinement steps of [`one_side`]'s search for a direction.
 const SIDE_SEARCH_STEPS: usize = 32;
 
-/// Per vertex, the opening vertex nearest to it through the cloth's edges (Dijkstra from all
-/// opening vertices at once); `u32::MAX` where none can be reached.
-pub(super) fn nearest_through_cloth(cloth: &Cloth, sources: &[u32]) -> (Vec<u32>, Vec<f32>) {
+/// Per vertex, its distance through the cloth's edges to the nearest of `sources` (Dijkstra
+/// from all of them at once); infinite where none can be reached.
+pub(super) fn distance_through_cloth(cloth: &Cloth, sources: &[u32]) -> Vec<f32> {
     let n = cloth.positions.len();
     let mut neighbours: Vec<Vec<(u32, f32)>> = vec![Vec::new(); n];
     for e in &cloth.edges {
@@ -684,11 +691,9 @@ pub(super) fn nearest_through_cloth(cloth: &Cloth, sources: &[u32]) -> (Vec<u32>
         neighbours[b as usize].push((a, l));
     }
     let mut best = vec![f32::INFINITY; n];
-    let mut leader = vec![u32::MAX; n];
     let mut heap = BinaryHeap::new();
     for &s in sources {
         best[s as usize] = 0.0;
-        leader[s as usize] = s;
         heap.push(Entry(0.0, s));
     }
     while let Some(Entry(d, v)) = heap.pop() {
@@ -699,12 +704,11 @@ pub(super) fn nearest_through_cloth(cloth: &Cloth, sources: &[u32]) -> (Vec<u32>
             let nd = d + l;
             if nd < best[w as usize] {
                 best[w as usize] = nd;
-                leader[w as usize] = leader[v as usize];
                 heap.push(Entry(nd, w));
             }
         }
     }
-    (leader, best)
+    best
 }
 
 /// A heap entry ordered by smallest distance first, then vertex.

@@ -905,8 +905,9 @@ fn a_refitted_cloth_covers_what_a_fresh_one_does() {
 /// The drag carries the opening's moves into the cloth smoothly, fading with the distance: on
 /// the demo's flap (the patch around the top hinged on one seam, whose corners a
 /// nearest-vertex rule tore: neighbours there followed opening vertices moving different
-/// ways), the first advance's field changes little across any edge, moves the cloth next to
-/// the opening by most of what the opening moved, and the cloth far from it by little.
+/// ways), the first advance's field changes little across any edge three edges or more from
+/// the opening, moves the cloth next to the opening along with it by most of what the opening
+/// moved, and the cloth a reach from it (in a straight line) by little.
 #[test]
 fn the_drag_moves_the_cloth_smoothly_fading_with_the_distance() {
     use coverwright::cloth::relax::relax_outside;
@@ -949,30 +950,47 @@ fn the_drag_moves_the_cloth_smoothly_fading_with_the_distance() {
             d.fold(f32::INFINITY, f32::min) / edge
         })
         .collect();
-    let (mut jump, mut next_to, mut next_to_count) = (0.0f32, 0.0f32, 0);
+    // The largest jump across an edge three edges or more from the opening; and how much of
+    // the move of an opening vertex its free neighbours follow, along it (so a field turned
+    // or flipped does not pass), over all such pairs.
+    let (mut jump, mut far_edges) = (0.0f32, 0);
+    let (mut followed, mut led) = (0.0f32, 0.0f32);
     for e in &cloth.edges {
         let [a, b] = e.vertices.map(|v| v as usize);
         match (on_opening[a], on_opening[b]) {
             (false, false) if from_opening[a].min(from_opening[b]) >= 3.0 => {
                 jump = jump.max((moved(a) - moved(b)).length());
+                far_edges += 1;
             }
             (true, false) | (false, true) => {
                 let free = if on_opening[a] { b } else { a };
                 let fixed = a + b - free;
-                next_to += moved(free).length() / moved(fixed).length().max(1e-6);
-                next_to_count += 1;
+                followed += moved(free).dot(moved(fixed));
+                led += moved(fixed).length_squared();
             }
             _ => {}
         }
     }
-    let next_to = next_to / next_to_count.max(1) as f32;
+    assert!(
+        far_edges > 1000,
+        "{far_edges} edges three edges from the opening"
+    );
+    assert!(led > 0.0, "the opening's vertices did not move");
+    let next_to = followed / led;
     let reach = params.drag_radius * test_size(&before);
-    let far = (0..cloth.positions.len())
+    let far: Vec<f32> = (0..cloth.positions.len())
         .filter(|&v| from_opening[v] * edge > reach)
         .map(|v| moved(v).length())
-        .fold(0.0, f32::max);
+        .collect();
+    assert!(
+        far.len() > 100,
+        "{} vertices a reach from the opening",
+        far.len()
+    );
+    let far = far.into_iter().fold(0.0, f32::max);
     // Measured: 0.16 of the step with the field, 0.31 with the nearest-vertex rule (its moves
-    // smoothed over ten passes); 0.82 next to the opening; 0.35 a reach away.
+    // smoothed over ten passes, before commit 3599746); 0.78 next to the opening; 0.35 a
+    // reach away.
     assert!(
         jump <= 0.2 * step,
         "three edges or more from the opening, the drag moves two neighbours {jump:.2} mm apart, \
