@@ -120,3 +120,89 @@ impl DragField {
         field
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec2;
+
+    /// A flat strip of a regular triangle lattice, `columns` edges long and `rows` high, with
+    /// edges of 1 mm.
+    fn strip(columns: usize, rows: usize) -> Cloth {
+        let at = |i: usize, j: usize| {
+            let shift = if j % 2 == 1 { 0.5 } else { 0.0 };
+            Vec2::new(i as f32 + shift, j as f32 * 3f32.sqrt() / 2.0)
+        };
+        let index = |i: usize, j: usize| (j * (columns + 1) + i) as u32;
+        let mut positions = Vec::new();
+        for j in 0..=rows {
+            for i in 0..=columns {
+                positions.push(at(i, j).extend(0.0));
+            }
+        }
+        let mut faces = Vec::new();
+        for j in 0..rows {
+            for i in 0..columns {
+                let (a, b) = (index(i, j), index(i + 1, j));
+                let (c, d) = (index(i, j + 1), index(i + 1, j + 1));
+                faces.extend(if j % 2 == 0 {
+                    [[a, b, c], [b, d, c]]
+                } else {
+                    [[a, d, c], [a, b, d]]
+                });
+            }
+        }
+        let rest = faces
+            .iter()
+            .map(|f| f.map(|v| positions[v as usize].truncate()))
+            .collect();
+        let mut cloth = Cloth {
+            positions,
+            piece: vec![0; faces.len()],
+            faces,
+            rest,
+            edges: Vec::new(),
+        };
+        cloth.rebuild_edges();
+        cloth
+    }
+
+    /// Held at one end and moved along the strip, the cloth a reach away follows by exp(-1),
+    /// two reaches away by exp(-2) (within 10%: the lattice is discrete and the strip ends),
+    /// and the held end keeps exactly its move.
+    #[test]
+    fn the_field_fades_by_e_over_a_reach() {
+        let cloth = strip(80, 10);
+        let fixed: Vec<bool> = cloth.positions.iter().map(|p| p.x < 0.6).collect();
+        let field = DragField::new(&cloth, &fixed, 10.0).expect("a field");
+        let given: Vec<Vec3> = fixed
+            .iter()
+            .map(|&f| if f { Vec3::X } else { Vec3::ZERO })
+            .collect();
+        let moves = field.solve(&given);
+        let mean_at = |x: f32| {
+            let near: Vec<f32> = (0..moves.len())
+                .filter(|&v| (cloth.positions[v].x - x).abs() < 0.3)
+                .map(|v| moves[v].x)
+                .collect();
+            near.iter().sum::<f32>() / near.len() as f32
+        };
+        let start = mean_at(0.25);
+        for (reaches, expected) in [(1.0, (-1.0f32).exp()), (2.0, (-2.0f32).exp())] {
+            let found = mean_at(0.25 + 10.0 * reaches) / start;
+            assert!(
+                (found / expected - 1.0).abs() < 0.1,
+                "{reaches} reaches along: {found:.3} of the move, against {expected:.3}"
+            );
+        }
+        for (v, &f) in fixed.iter().enumerate() {
+            if f {
+                assert_eq!(moves[v], Vec3::X, "a held vertex moved otherwise");
+            }
+        }
+        assert!(
+            moves.iter().all(|m| m.y == 0.0 && m.z == 0.0),
+            "a move across the strip"
+        );
+    }
+}
