@@ -66,8 +66,9 @@ impl RelaxParams {
 
 /// How far every preset lets an edge shorten before it resists: to under 30% of its length
 /// the cloth of a mesh this coarse is no longer wrinkling but collapsing. Chosen on the
-/// generated shapes of `examples/uncover_calibration`: resisting from 70% or 50% of the
-/// length on made the slits there flip later (1.10, 1.11, 1.19 and 1.00, 1.11, 1.19 times the
+/// generated shapes of `examples/uncover_calibration` (with the test's nearest-vertex drag
+/// and plain sweeps of the stretch limit of then): resisting from 70% or 50% of the length on
+/// made the slits there flip later (1.10, 1.11, 1.19 and 1.00, 1.11, 1.19 times the
 /// critical length, against 1.00, 1.04, 1.08 from 30% or with shrinking free).
 const MAX_SHRINK: f32 = 0.7;
 
