@@ -21,8 +21,9 @@ pub struct DragField {
     unknown: Vec<usize>,
     /// How many unknowns there are.
     count: usize,
-    /// The cloth's edges, as pairs of vertices.
-    edges: Vec<[usize; 2]>,
+    /// Each edge from a free vertex to a given one, as the free vertex's unknown and the
+    /// given vertex (in the cloth's edge order: each solve sums them alike).
+    coupled: Vec<(usize, usize)>,
     factor: Factor,
 }
 
@@ -60,15 +61,17 @@ impl DragField {
                 count += 1;
             }
         }
-        let edges: Vec<[usize; 2]> = cloth
-            .edges
-            .iter()
-            .map(|e| e.vertices.map(|v| v as usize))
-            .collect();
         let mut stamps: Vec<(usize, usize)> = (0..count).map(|i| (i, i)).collect();
         let mut values = vec![screening; count];
-        for &[a, b] in &edges {
+        let mut coupled = Vec::new();
+        for e in &cloth.edges {
+            let [a, b] = e.vertices.map(|v| v as usize);
             let (ia, ib) = (unknown[a], unknown[b]);
+            for (i, other) in [(ia, b), (ib, a)] {
+                if i != usize::MAX && unknown[other] == usize::MAX {
+                    coupled.push((i, other));
+                }
+            }
             for i in [ia, ib].into_iter().filter(|&i| i != usize::MAX) {
                 stamps.push((i, i));
                 values.push(1.0);
@@ -82,7 +85,7 @@ impl DragField {
         Some(DragField {
             unknown,
             count,
-            edges,
+            coupled,
             factor,
         })
     }
@@ -94,14 +97,9 @@ impl DragField {
             return vec![Vec3::ZERO; given.len()];
         }
         let mut rhs = faer::Mat::<f64>::zeros(self.count, 3);
-        for &[a, b] in &self.edges {
-            for (free, other) in [(a, b), (b, a)] {
-                let i = self.unknown[free];
-                if i != usize::MAX && self.unknown[other] == usize::MAX {
-                    for c in 0..3 {
-                        rhs[(i, c)] += f64::from(given[other][c]);
-                    }
-                }
+        for &(i, other) in &self.coupled {
+            for c in 0..3 {
+                rhs[(i, c)] += f64::from(given[other][c]);
             }
         }
         // A non-finite solution (from a non-finite move given) moves no free vertex: the

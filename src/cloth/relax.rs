@@ -196,9 +196,10 @@ const PLAINLY_WITHIN: f32 = 1.0 - 1e-5;
 /// over-relaxing it (successive over-relaxation, projected: only edges past the limit move)
 /// carries it across the cloth far sooner. The cloth shortens freely down to the fabric's
 /// least length (30% of the rest length for every preset, far under the half of the limit an
-/// edge is ever taken back to), so an edge taken back a little too far is no harm. Chosen on the demo's flap (the cloth bench's
-/// `uncover_flap`), with the nearest-vertex drag of before: it came off in 269 ticks at 1
-/// (plain Gauss-Seidel), 197 at 1.3, 141 at 1.6 and 102 at 1.9 (88 with the drag's field).
+/// edge is ever taken back to), so an edge taken back a little too far is no harm. Chosen on
+/// the demo's flap (the cloth bench's `uncover_flap`), with the nearest-vertex drag of
+/// before: it came off in 269 ticks at 1 (plain Gauss-Seidel), 197 at 1.3, 141 at 1.6 and 102
+/// at 1.9 (88 with the drag's field).
 const OVER_RELAXATION: f32 = 1.9;
 
 /// Gauss-Seidel sweeps of the hard stretch limit per pass.
