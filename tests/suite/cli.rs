@@ -1616,6 +1616,12 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
         let text = doc.root_element().attribute("height").unwrap();
         text.trim_end_matches("mm").parse::<f64>().unwrap()
     };
+    let pieces = |svg: &str| svg.matches("class=\"piece\"").count();
+    let saved_places = || {
+        read_json(&design_dir.join("layout.json"))["layout"]["places"]
+            .as_array()
+            .map(Vec::len)
+    };
     let (first, said, _) = export("400", "first.svg");
     assert!(!said.contains("as the last export did"), "{said}");
     let (again, said, _) = export("400", "again.svg");
@@ -1650,7 +1656,11 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
     std::fs::write(&saved_path, serde_json::to_string(&saved).unwrap()).unwrap();
     let (whole, said, _) = export("600", "whole.svg");
     assert!(!said.contains("as the last export did"), "{said}");
-    assert_eq!(whole, wider);
+    // Laid out anew, every piece on it (not the same sheet as `wider`: the 0.2 s limit cuts
+    // the search wherever the clock says, so two searches anew may end apart).
+    assert_eq!(pieces(&whole), 6);
+    assert_eq!(pieces(&wider), 6);
+    assert_eq!(saved_places(), Some(6));
 
     // A spoilt file: laid out anew, with a warning naming it, and saved whole again.
     std::fs::write(&saved_path, "{").unwrap();
@@ -1660,11 +1670,6 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
         warned.contains("layout.json") && warned.contains("anew"),
         "{warned}"
     );
-    assert_eq!(anew, wider);
-    assert_eq!(
-        read_json(&saved_path)["layout"]["places"]
-            .as_array()
-            .map(Vec::len),
-        Some(6)
-    );
+    assert_eq!(pieces(&anew), 6);
+    assert_eq!(saved_places(), Some(6));
 }

@@ -20,10 +20,10 @@ use jagua_rs::collision_detection::hazards::filter::NoFilter;
 use jagua_rs::entities::{Container, Item, Layout, PItemKey};
 use jagua_rs::geometry::fail_fast::SPSurrogateConfig;
 use jagua_rs::geometry::geo_enums::RotationRange;
-use jagua_rs::geometry::geo_traits::TransformableFrom;
+use jagua_rs::geometry::geo_traits::{Transformable, TransformableFrom};
 use jagua_rs::geometry::primitives::{Point, Rect, SPolygon};
 use jagua_rs::geometry::shape_modification::{ShapeModifyConfig, ShapeModifyMode};
-use jagua_rs::geometry::{AllowedOrientations, DTransformation, OriginalShape, Transformation};
+use jagua_rs::geometry::{AllowedOrientations, DTransformation, OriginalShape};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::cell::Cell;
@@ -70,14 +70,41 @@ pub struct Nested {
     pub timed_out: bool,
 }
 
-/// One piece ready to nest: its cut line in each turn it may take, moved so its bounding
-/// box starts at the origin, as jagua-rs items.
+/// One piece ready to nest: its cut line grown by half the gap, in its first turn, as one
+/// jagua-rs item, and each turn it may take as a rotation of that item (so the costly
+/// growing and simplifying of an outline is done once a piece, not once a turn).
 struct Candidate {
-    /// For each allowed turn: the turn (radians), the turned cut line's lower corner before
-    /// the move, its size, and the item.
-    turns: Vec<(f64, DVec2, DVec2, Arc<Item>)>,
+    item: Arc<Item>,
+    turns: Vec<Turn>,
     /// Area of the cut line, for the first order.
     area: f64,
+}
+
+/// A turn a piece may take.
+struct Turn {
+    /// The turn (radians), as [`super::layout::turn`] takes it.
+    angle: f64,
+    /// The turned cut line's lower corner before the move, and its size.
+    min: DVec2,
+    size: DVec2,
+    /// The item's rotation into this turn (from the first turn), and where the lower corner
+    /// of its cut line is then: a placement moves that corner to the spot.
+    rotation: f32,
+    corner: DVec2,
+    /// The item's shape in this turn with that corner at the origin: its poles are what the
+    /// separation's overlap estimate reads.
+    shape: SPolygon,
+}
+
+impl Candidate {
+    /// The move that puts the item in turn `spot.turn` with its cut line's lower corner at
+    /// `spot.at`: every query and placement of the item goes through it, so a place found free
+    /// is the very shape placed there.
+    fn placement(&self, spot: Spot) -> DTransformation {
+        let turn = &self.turns[spot.turn];
+        let to = spot.at - turn.corner;
+        DTransformation::new(turn.rotation, (to.x as f32, to.y as f32))
+    }
 }
 
 /// The sheet as the search sees it: its width, a length long enough for anything, and the
@@ -149,10 +176,7 @@ pub fn nest(
         }
     }
     let free: Vec<usize> = (0..pieces.len()).filter(|&i| !pinned[i]).collect();
-    let candidates: Vec<Candidate> = free
-        .iter()
-        .map(|&i| candidate(i, &pieces[i], &turns[i], gap))
-        .collect::<Option<_>>()?;
+    let candidates = candidates(&free, pieces, turns, gap)?;
     // Two searches from two seeds, one on another thread; the shorter sheet wins (the
     // first on a tie), so the result does not depend on which ends first.
     let stop = AtomicBool::new(false);
@@ -209,9 +233,9 @@ pub fn nest(
     };
     for (k, &i) in free.iter().enumerate() {
         let spot = best[k];
-        let (turn, min, _, _) = &candidates[k].turns[spot.turn];
-        super::layout::turn(&mut pieces[i], *turn);
-        super::layout::shift(&mut pieces[i], spot.at - *min);
+        let turn = &candidates[k].turns[spot.turn];
+        super::layout::turn(&mut pieces[i], turn.angle);
+        super::layout::shift(&mut pieces[i], spot.at - turn.min);
     }
     let top = pieces
         .iter()
@@ -332,11 +356,10 @@ impl Packing {
             .iter()
             .zip(spots)
             .map(|(c, &spot)| {
-                let (_, _, size, item) = &c.turns[spot.turn];
                 (
-                    layout.place_item(item, translation(spot.at)),
+                    layout.place_item(&c.item, c.placement(spot)),
                     spot,
-                    spot.at.y + size.y,
+                    spot.at.y + c.turns[spot.turn].size.y,
                 )
             })
             .collect();
@@ -361,9 +384,9 @@ impl Packing {
 
     /// Places candidate `k` (out of the layout) at `spot`.
     fn put(&mut self, k: usize, spot: Spot, candidates: &[Candidate]) {
-        let (_, _, size, item) = &candidates[k].turns[spot.turn];
-        let key = self.layout.place_item(item, translation(spot.at));
-        self.placed[k] = (key, spot, spot.at.y + size.y);
+        let c = &candidates[k];
+        let key = self.layout.place_item(&c.item, c.placement(spot));
+        self.placed[k] = (key, spot, spot.at.y + c.turns[spot.turn].size.y);
     }
 }
 
@@ -385,7 +408,7 @@ fn construct(
     let mut top = 0.0f64;
     for &k in order {
         let (end, spot) = best_spot(layout, &candidates[k], limits, None)?;
-        layout.place_item(&candidates[k].turns[spot.turn].3, translation(spot.at));
+        layout.place_item(&candidates[k].item, candidates[k].placement(spot));
         spots[k] = spot;
         top = top.max(end);
     }
@@ -401,9 +424,9 @@ fn best_spot(
     under: Option<f64>,
 ) -> Option<(f64, Spot)> {
     let mut best: Option<(f64, Spot)> = None;
-    for (t, (_, _, size, item)) in candidate.turns.iter().enumerate() {
+    for t in 0..candidate.turns.len() {
         let bound = best.map(|b| b.0).or(under);
-        if let Some((at, end)) = lowest(layout, item, *size, limits, bound)
+        if let Some((at, end)) = lowest(layout, candidate, t, limits, bound)
             && best.is_none_or(|b| end < b.0 - 1e-9)
         {
             best = Some((end, Spot { turn: t, at }));
@@ -412,17 +435,18 @@ fn best_spot(
     best
 }
 
-/// The lowest place for `item` (its turned cut line, `size`, at the origin): sampled at
-/// [`ACROSS`] positions across the sheet, each dropped as low as it goes without touching
-/// anything, then refined about the best. Returns the lower corner and the top there, if
-/// some place has its top under `under`.
+/// The lowest place for `candidate` in its turn `turn`: sampled at [`ACROSS`] positions
+/// across the sheet, each dropped as low as it goes without touching anything, then refined
+/// about the best. Returns the lower corner and the top there, if some place has its top
+/// under `under`.
 fn lowest(
     layout: &Layout,
-    item: &Arc<Item>,
-    size: DVec2,
+    candidate: &Candidate,
+    turn: usize,
     limits: &Limits,
     under: Option<f64>,
 ) -> Option<(DVec2, f64)> {
+    let size = candidate.turns[turn].size;
     // The lower corner goes from a gap in from one edge to where the piece ends a gap in
     // from the other (a hair inside, as touching the edge counts as a collision).
     let (gap, width) = (limits.gap + HAIR, limits.width);
@@ -431,19 +455,15 @@ fn lowest(
         return None;
     }
     let step = (room - gap) / ACROSS as f64;
-    let shape = &mut item.shape_cd().as_ref().clone();
+    let shape = &mut candidate.item.shape_cd().as_ref().clone();
     let mut best: Option<(DVec2, f64)> = None;
     let mut bound = under.unwrap_or(limits.reach);
     let mut try_at = |x: f64, best: &mut Option<(DVec2, f64)>, bound: &mut f64| {
-        if let Some(y) = drop(
-            layout,
-            item,
-            shape,
-            DVec2::new(x, gap),
-            size,
-            limits,
-            *bound - size.y,
-        ) {
+        let from = Spot {
+            turn,
+            at: DVec2::new(x, gap),
+        };
+        if let Some(y) = drop(layout, candidate, shape, from, limits, *bound - size.y) {
             let end = y + size.y;
             if best.is_none_or(|b| end < b.1 - 1e-9 || (end < b.1 + 1e-9 && x < b.0.x)) {
                 *best = Some((DVec2::new(x, y), end));
@@ -468,25 +488,28 @@ fn lowest(
     best
 }
 
-/// How low the item goes at `from.x` (its lower corner's height), searching up from
-/// `from.y` (a gap in from the sheet's start) in steps of [`DROP_STEPS`]ths of its height (at
-/// least 0.5 mm), then [`HALVINGS`] halvings back down;
+/// How low the candidate goes in its turn `from.turn` at `from.at.x` (its lower corner's
+/// height), searching up from `from.at.y` (a gap in from the sheet's start) in steps of
+/// [`DROP_STEPS`]ths of its height (at least 0.5 mm), then [`HALVINGS`] halvings back down;
 /// `None` if it only fits with its corner at `above` or higher.
 fn drop(
     layout: &Layout,
-    item: &Arc<Item>,
+    candidate: &Candidate,
     shape: &mut SPolygon,
-    from: DVec2,
-    size: DVec2,
+    from: Spot,
     limits: &Limits,
     above: f64,
 ) -> Option<f64> {
-    let (x, gap) = (from.x, from.y);
-    let step = (size.y / DROP_STEPS).max(0.5);
+    let (x, gap) = (from.at.x, from.at.y);
+    let step = (candidate.turns[from.turn].size.y / DROP_STEPS).max(0.5);
     let collides = |shape: &mut SPolygon, y: f64| {
+        let at = Spot {
+            turn: from.turn,
+            at: DVec2::new(x, y),
+        };
         shape.transform_from(
-            item.shape_cd(),
-            &Transformation::from_translation((x as f32, y as f32)),
+            candidate.item.shape_cd(),
+            &candidate.placement(at).compose(),
         );
         limits.query();
         layout.cde().detect_poly_collision(shape, &NoFilter)
@@ -539,17 +562,60 @@ fn item(index: usize, cut: &[DVec2], min: DVec2, gap: f64) -> Option<Arc<Item>> 
         .map(Arc::new)
 }
 
-/// The piece in every turn of `turns`, as items.
+/// The pieces `free` as candidates, each in its `turns`: made on two threads, every other
+/// piece on each (growing and simplifying an outline takes tens of milliseconds, and
+/// nothing can be placed before they are all made).
+fn candidates(
+    free: &[usize],
+    pieces: &[Piece],
+    turns: &[Vec<f64>],
+    gap: f64,
+) -> Option<Vec<Candidate>> {
+    let make = |parity: usize| -> Option<Vec<Candidate>> {
+        free.iter()
+            .skip(parity)
+            .step_by(2)
+            .map(|&i| candidate(i, &pieces[i], &turns[i], gap))
+            .collect()
+    };
+    let (even, odd) = std::thread::scope(|scope| {
+        let odd = scope.spawn(|| make(1));
+        (make(0), odd.join().ok().flatten())
+    });
+    let (mut even, mut odd) = (even?.into_iter(), odd?.into_iter());
+    (0..free.len())
+        .map(|k| if k % 2 == 0 { even.next() } else { odd.next() })
+        .collect()
+}
+
+/// The piece as an item in the first of `turns`, and every turn as a rotation of it.
 fn candidate(index: usize, piece: &Piece, turns: &[f64], gap: f64) -> Option<Candidate> {
+    let first = *turns.first()?;
+    let cut = super::layout::turned_cut(piece, first);
+    let (first_min, _) = super::layout::extent(&cut);
+    let item = item(index, &cut, first_min, gap)?;
     let turns = turns
         .iter()
-        .map(|&turn| {
-            let cut = super::layout::turned_cut(piece, turn);
-            let (min, size) = super::layout::extent(&cut);
-            Some((turn, min, size, item(index, &cut, min, gap)?))
+        .map(|&angle| {
+            let (min, size) = super::layout::extent(&super::layout::turned_cut(piece, angle));
+            // The first turn's cut line, its lower corner at the origin, turned on by the
+            // difference about the origin: the same rotation of the piece less a move.
+            let rotation = angle - first;
+            let corner = min - DVec2::from_angle(rotation).rotate(first_min);
+            let to_origin =
+                DTransformation::new(rotation as f32, ((-corner.x) as f32, (-corner.y) as f32));
+            Turn {
+                angle,
+                min,
+                size,
+                rotation: rotation as f32,
+                corner,
+                shape: item.shape_cd().transform_clone(&to_origin.compose()),
+            }
         })
-        .collect::<Option<Vec<_>>>()?;
+        .collect();
     Some(Candidate {
+        item,
         turns,
         area: super::polygon_area(&piece.cut),
     })

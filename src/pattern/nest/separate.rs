@@ -12,7 +12,7 @@
 //! least overlapping layouts with two large pieces swapped, and after a few such failures at
 //! one length the last feasible layout comes back and the step halves.
 
-use super::{Candidate, HAIR, Limits, Packing, Search, Spot, translation};
+use super::{Candidate, HAIR, Limits, Packing, Search, Spot, Turn};
 use glam::DVec2;
 use jagua_rs::collision_detection::hazards::collector::BasicHazardCollector;
 use jagua_rs::collision_detection::hazards::filter::HazardFilter;
@@ -170,12 +170,12 @@ fn disrupt(
     };
     let centre = |k: usize| {
         let spot = packing.placed[k].1;
-        spot.at + 0.5 * candidates[k].turns[spot.turn].2
+        spot.at + 0.5 * candidates[k].turns[spot.turn].size
     };
     let (a, b) = (centre(first), centre(second));
     for (k, to) in [(first, b), (second, a)] {
         let turn = packing.placed[k].1.turn;
-        let size = candidates[k].turns[turn].2;
+        let size = candidates[k].turns[turn].size;
         let (low, high) = room(limits, size, target);
         let at = (to - 0.5 * size).clamp(low, high.max(low));
         packing.move_to(k, Spot { turn, at }, candidates);
@@ -195,7 +195,7 @@ fn squeeze(
     let cut = rng.random_range(0.0..=length);
     for k in 0..candidates.len() {
         let mut spot = packing.placed[k].1;
-        let size = candidates[k].turns[spot.turn].2;
+        let size = candidates[k].turns[spot.turn].size;
         if spot.at.y + 0.5 * size.y > cut {
             spot.at.y -= length - target;
         }
@@ -218,8 +218,8 @@ struct Probe {
     /// apart).
     weights: Vec<f64>,
     collector: BasicHazardCollector,
-    /// Each candidate's shape in each turn, moved about for queries.
-    shapes: Vec<Vec<SPolygon>>,
+    /// Each candidate's shape, moved about for queries.
+    shapes: Vec<SPolygon>,
     /// Each candidate's poles in each turn, unmoved.
     poles: Vec<Vec<Poles>>,
     /// The pinned pieces' poles, where they are, by their keys in the layout.
@@ -249,16 +249,11 @@ impl Probe {
             collector: BasicHazardCollector::new(),
             shapes: candidates
                 .iter()
-                .map(|c| {
-                    c.turns
-                        .iter()
-                        .map(|t| t.3.shape_cd().as_ref().clone())
-                        .collect()
-                })
+                .map(|c| c.item.shape_cd().as_ref().clone())
                 .collect(),
             poles: candidates
                 .iter()
-                .map(|c| c.turns.iter().map(|t| Poles::of(t.3.shape_cd())).collect())
+                .map(|c| c.turns.iter().map(|t| Poles::of(&t.shape)).collect())
                 .collect(),
             pinned: packing
                 .layout
@@ -412,9 +407,12 @@ impl Probe {
         spot: Spot,
         mut visit: impl FnMut(usize, f64) -> bool,
     ) {
-        let item = &candidates[k].turns[spot.turn].3;
-        let shape = &mut self.shapes[k][spot.turn];
-        shape.transform_from(item.shape_cd(), &translation(spot.at).compose());
+        let candidate = &candidates[k];
+        let shape = &mut self.shapes[k];
+        shape.transform_from(
+            candidate.item.shape_cd(),
+            &candidate.placement(spot).compose(),
+        );
         self.collector.clear();
         limits.query();
         let (poles, pinned) = (&self.poles, &self.pinned);
@@ -488,7 +486,7 @@ impl Probe {
         let now = self.weighted(packing, candidates, limits, k, here, f64::INFINITY);
         // The best samples so far, best first.
         let mut samples: Vec<(f64, Spot)> = Vec::with_capacity(DESCENTS + 1);
-        for (turn, (_, _, size, _)) in candidates[k].turns.iter().enumerate() {
+        for (turn, Turn { size, .. }) in candidates[k].turns.iter().enumerate() {
             let (low, high) = room(limits, *size, self.target);
             if high.x < low.x || high.y < low.y {
                 continue;
@@ -542,7 +540,7 @@ impl Probe {
         k: usize,
         start: (f64, Spot),
     ) -> (f64, Spot) {
-        let size = candidates[k].turns[start.1.turn].2;
+        let size = candidates[k].turns[start.1.turn].size;
         let (low, high) = room(limits, size, self.target);
         let mut best = start;
         let mut step = 0.1 * size.max_element();
