@@ -45,10 +45,12 @@ const HALVINGS: usize = 9;
 const STALL_ORDERS: usize = 15;
 
 /// Collision queries each search may make: its budget of work, which ends it at the same
-/// point whatever the machine's speed (about 1 s for the demo's six pieces on this
-/// project's 2-core machine, a release build, up to 1.4 s for larger patterns), so the time
-/// limit binds only on a slower machine or a busier moment.
-const QUERIES: u64 = 640_000;
+/// point whatever the machine's speed (about 1.3 s for the demo's six pieces on this
+/// project's 2-core machine, a release build, up to 1.8 s for larger patterns), so the time
+/// limit binds only on a slower machine or a busier moment. Raised from 640,000 when the
+/// pieces' items came to be made once a piece on two threads, which left that much of the
+/// 2 s unused.
+const QUERIES: u64 = 800_000;
 
 /// What the second search's seed adds to the first's.
 const SECOND_SEED: u64 = 0x9E37_79B9_7F4A_7C15;
