@@ -1594,7 +1594,9 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
     let dir = temp_dir("saved-layout");
     let design_dir = design_demo(&dir.join("camera"), &[]);
     let d = design_dir.to_str().unwrap();
-    let export = |width: &str, name: &str| {
+    // A search cut by its time limit (0.2 s) ends wherever the clock says; the rectangles
+    // alone (0 s) are laid out alike every time, so two layouts made anew can be compared.
+    let export = |width: &str, seconds: &str, name: &str| {
         let out = dir.join(name);
         let args = [
             "export",
@@ -1602,7 +1604,7 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
             "--sheet-width",
             width,
             "--nest-seconds",
-            "0.2",
+            seconds,
             "--out",
             out.to_str().unwrap(),
         ];
@@ -1616,15 +1618,9 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
         let text = doc.root_element().attribute("height").unwrap();
         text.trim_end_matches("mm").parse::<f64>().unwrap()
     };
-    let pieces = |svg: &str| svg.matches("class=\"piece\"").count();
-    let saved_places = || {
-        read_json(&design_dir.join("layout.json"))["layout"]["places"]
-            .as_array()
-            .map(Vec::len)
-    };
-    let (first, said, _) = export("400", "first.svg");
+    let (first, said, _) = export("400", "0.2", "first.svg");
     assert!(!said.contains("as the last export did"), "{said}");
-    let (again, said, _) = export("400", "again.svg");
+    let (again, said, _) = export("400", "0.2", "again.svg");
     assert!(said.contains("as the last export did"), "{said}");
     assert_eq!(first, again, "the same pattern exported twice");
 
@@ -1634,7 +1630,7 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
     let length = saved["layout"]["sheet_mm"][1].as_f64().unwrap();
     saved["layout"]["sheet_mm"][1] = serde_json::json!(length + 500.0);
     std::fs::write(&saved_path, serde_json::to_string(&saved).unwrap()).unwrap();
-    let (longer, _, _) = export("400", "longer.svg");
+    let (longer, _, _) = export("400", "0.2", "longer.svg");
     assert!(
         (height(&longer) - height(&first) - 500.0).abs() < 1e-6,
         "{} mm against {} mm",
@@ -1643,7 +1639,7 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
     );
 
     // Another sheet is laid out anew, and its layout saved in place of the other.
-    let (wider, said, _) = export("600", "wider.svg");
+    let (wider, said, _) = export("600", "0", "wider.svg");
     assert!(!said.contains("as the last export did"), "{said}");
     assert_eq!(
         read_json(&saved_path)["layout"]["sheet_mm"][0].as_f64(),
@@ -1654,22 +1650,23 @@ fn export_lays_the_pattern_out_again_as_the_last_export_did() {
     let mut saved = read_json(&saved_path);
     saved["layout"]["places"].as_array_mut().unwrap().pop();
     std::fs::write(&saved_path, serde_json::to_string(&saved).unwrap()).unwrap();
-    let (whole, said, _) = export("600", "whole.svg");
+    let (whole, said, _) = export("600", "0", "whole.svg");
     assert!(!said.contains("as the last export did"), "{said}");
-    // Laid out anew, every piece on it (not the same sheet as `wider`: the 0.2 s limit cuts
-    // the search wherever the clock says, so two searches anew may end apart).
-    assert_eq!(pieces(&whole), 6);
-    assert_eq!(pieces(&wider), 6);
-    assert_eq!(saved_places(), Some(6));
+    assert_eq!(whole, wider);
 
     // A spoilt file: laid out anew, with a warning naming it, and saved whole again.
     std::fs::write(&saved_path, "{").unwrap();
-    let (anew, said, warned) = export("600", "anew.svg");
+    let (anew, said, warned) = export("600", "0", "anew.svg");
     assert!(!said.contains("as the last export did"), "{said}");
     assert!(
         warned.contains("layout.json") && warned.contains("anew"),
         "{warned}"
     );
-    assert_eq!(pieces(&anew), 6);
-    assert_eq!(saved_places(), Some(6));
+    assert_eq!(anew, wider);
+    assert_eq!(
+        read_json(&saved_path)["layout"]["places"]
+            .as_array()
+            .map(Vec::len),
+        Some(6)
+    );
 }

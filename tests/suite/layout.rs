@@ -116,6 +116,10 @@ fn nested_pieces_keep_the_gap_stay_on_the_sheet_and_need_less_fabric_than_rectan
             length(&skyline)
         );
     }
+    // A fabric without grain turns the pieces by eighths too (each turn a rotation of the
+    // one item the nesting makes of a piece): the gap holds there as well.
+    let (_, free, options) = demo_on(350.0, GrainRule::Free);
+    check_spacing("demo camera, 350 mm, free", &free, &options);
 }
 
 #[test]

@@ -47,9 +47,7 @@ const STALL_ORDERS: usize = 15;
 /// Collision queries each search may make: its budget of work, which ends it at the same
 /// point whatever the machine's speed (about 1.3 s for the demo's six pieces on this
 /// project's 2-core machine, a release build, up to 1.8 s for larger patterns), so the time
-/// limit binds only on a slower machine or a busier moment. Raised from 640,000 when the
-/// pieces' items came to be made once a piece on two threads, which left that much of the
-/// 2 s unused.
+/// limit binds only on a slower machine or a busier moment.
 const QUERIES: u64 = 800_000;
 
 /// What the second search's seed adds to the first's.
@@ -103,9 +101,15 @@ impl Candidate {
     /// `spot.at`: every query and placement of the item goes through it, so a place found free
     /// is the very shape placed there.
     fn placement(&self, spot: Spot) -> DTransformation {
-        let turn = &self.turns[spot.turn];
-        let to = spot.at - turn.corner;
-        DTransformation::new(turn.rotation, (to.x as f32, to.y as f32))
+        self.turns[spot.turn].placement(spot.at)
+    }
+}
+
+impl Turn {
+    /// The move that puts the item in this turn with its cut line's lower corner at `at`.
+    fn placement(&self, at: DVec2) -> DTransformation {
+        let to = at - self.corner;
+        DTransformation::new(self.rotation, (to.x as f32, to.y as f32))
     }
 }
 
@@ -173,7 +177,7 @@ pub fn nest(
     for (i, piece) in pieces.iter().enumerate() {
         if pinned[i] {
             let (min, _) = super::layout::extent(&piece.cut);
-            let item = item(i, &piece.cut, min, gap)?;
+            let item = item(i, &piece.cut, min, gap, &[])?;
             layout.place_item(&item, translation(min));
         }
     }
@@ -542,8 +546,9 @@ fn drop(
     Some(high)
 }
 
-/// The item of piece `index`'s cut line `cut` moved by `-min`, grown by half the gap.
-fn item(index: usize, cut: &[DVec2], min: DVec2, gap: f64) -> Option<Arc<Item>> {
+/// The item of piece `index`'s cut line `cut` moved by `-min`, grown by half the gap, to be
+/// placed turned by any of `rotations` (radians; none: as it is).
+fn item(index: usize, cut: &[DVec2], min: DVec2, gap: f64, rotations: &[f64]) -> Option<Arc<Item>> {
     let points: Vec<Point> = cut
         .iter()
         .map(|p| Point((p.x - min.x) as f32, (p.y - min.y) as f32))
@@ -558,8 +563,9 @@ fn item(index: usize, cut: &[DVec2], min: DVec2, gap: f64) -> Option<Arc<Item>> 
             narrow_concavity_cutoff: None,
         },
     };
-    let fixed = AllowedOrientations::new(RotationRange::None, Vec::new()).ok()?;
-    Item::new(index, index as u64, shape, fixed, None, surrogates())
+    let rotations = RotationRange::Discrete(rotations.iter().map(|&r| r as f32).collect());
+    let allowed = AllowedOrientations::new(rotations, Vec::new()).ok()?;
+    Item::new(index, index as u64, shape, allowed, None, surrogates())
         .ok()
         .map(Arc::new)
 }
@@ -582,7 +588,12 @@ fn candidates(
     };
     let (even, odd) = std::thread::scope(|scope| {
         let odd = scope.spawn(|| make(1));
-        (make(0), odd.join().ok().flatten())
+        let even = make(0);
+        // A panic there is a bug, not a refused outline: passed on, as one here would be.
+        let odd = odd
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (even, odd)
     });
     let (mut even, mut odd) = (even?.into_iter(), odd?.into_iter());
     (0..free.len())
@@ -595,25 +606,28 @@ fn candidate(index: usize, piece: &Piece, turns: &[f64], gap: f64) -> Option<Can
     let first = *turns.first()?;
     let cut = super::layout::turned_cut(piece, first);
     let (first_min, _) = super::layout::extent(&cut);
-    let item = item(index, &cut, first_min, gap)?;
+    let rotations: Vec<f64> = turns.iter().map(|&angle| angle - first).collect();
+    let item = item(index, &cut, first_min, gap, &rotations)?;
     let turns = turns
         .iter()
-        .map(|&angle| {
+        .zip(rotations)
+        .map(|(&angle, rotation)| {
             let (min, size) = super::layout::extent(&super::layout::turned_cut(piece, angle));
             // The first turn's cut line, its lower corner at the origin, turned on by the
             // difference about the origin: the same rotation of the piece less a move.
-            let rotation = angle - first;
             let corner = min - DVec2::from_angle(rotation).rotate(first_min);
-            let to_origin =
-                DTransformation::new(rotation as f32, ((-corner.x) as f32, (-corner.y) as f32));
-            Turn {
+            let mut turn = Turn {
                 angle,
                 min,
                 size,
                 rotation: rotation as f32,
                 corner,
-                shape: item.shape_cd().transform_clone(&to_origin.compose()),
-            }
+                shape: item.shape_cd().as_ref().clone(),
+            };
+            turn.shape = item
+                .shape_cd()
+                .transform_clone(&turn.placement(DVec2::ZERO).compose());
+            turn
         })
         .collect();
     Some(Candidate {

@@ -585,8 +585,8 @@ struct Poles {
 
 /// Lanes of the overlap's inner loop: each shape's poles are padded to a multiple of this
 /// with poles of radius 0 (which add nothing), so the loop runs on whole chunks and vectorises
-/// (four, the width of the SSE registers every x86-64 has: eight wasted about a third of
-/// the lanes on the 10 to 14 poles most pieces have).
+/// (four, the width of the SSE registers every x86-64 has: eight wasted a quarter of the
+/// lanes on average on the 10 to 14 poles most pieces have).
 const LANES: usize = 4;
 
 impl Poles {
