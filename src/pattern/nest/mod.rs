@@ -74,7 +74,9 @@ pub struct Nested {
 /// jagua-rs item, and each turn it may take as a rotation of that item (so the costly
 /// growing and simplifying of an outline is done once a piece, not once a turn).
 struct Candidate {
+    /// The cut line grown by half the gap, in the first turn, its lower corner at the origin.
     item: Arc<Item>,
+    /// Each turn the grain allows, the first first.
     turns: Vec<Turn>,
     /// Area of the cut line, for the first order.
     area: f64,
