@@ -20,7 +20,7 @@ use jagua_rs::collision_detection::hazards::filter::NoFilter;
 use jagua_rs::entities::{Container, Item, Layout, PItemKey};
 use jagua_rs::geometry::fail_fast::SPSurrogateConfig;
 use jagua_rs::geometry::geo_enums::RotationRange;
-use jagua_rs::geometry::geo_traits::{Transformable, TransformableFrom};
+use jagua_rs::geometry::geo_traits::TransformableFrom;
 use jagua_rs::geometry::primitives::{Point, Rect, SPolygon};
 use jagua_rs::geometry::shape_modification::{ShapeModifyConfig, ShapeModifyMode};
 use jagua_rs::geometry::{AllowedOrientations, DTransformation, OriginalShape};
@@ -93,9 +93,6 @@ struct Turn {
     /// of its cut line is then: a placement moves that corner to the spot.
     rotation: f32,
     corner: DVec2,
-    /// The item's shape in this turn with that corner at the origin: its poles are what the
-    /// separation's overlap estimate reads.
-    shape: SPolygon,
 }
 
 impl Candidate {
@@ -617,19 +614,13 @@ fn candidate(index: usize, piece: &Piece, turns: &[f64], gap: f64) -> Option<Can
             let (min, size) = super::layout::extent(&super::layout::turned_cut(piece, angle));
             // The first turn's cut line, its lower corner at the origin, turned on by the
             // difference about the origin: the same rotation of the piece less a move.
-            let corner = min - DVec2::from_angle(rotation).rotate(first_min);
-            let mut turn = Turn {
+            Turn {
                 angle,
                 min,
                 size,
                 rotation: rotation as f32,
-                corner,
-                shape: item.shape_cd().as_ref().clone(),
-            };
-            turn.shape = item
-                .shape_cd()
-                .transform_clone(&turn.placement(DVec2::ZERO).compose());
-            turn
+                corner: min - DVec2::from_angle(rotation).rotate(first_min),
+            }
         })
         .collect();
     Some(Candidate {

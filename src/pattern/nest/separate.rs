@@ -17,7 +17,7 @@ use glam::DVec2;
 use jagua_rs::collision_detection::hazards::collector::BasicHazardCollector;
 use jagua_rs::collision_detection::hazards::filter::HazardFilter;
 use jagua_rs::collision_detection::hazards::{BasicHazardEntity, HazKey, PItemKey};
-use jagua_rs::geometry::geo_traits::TransformableFrom;
+use jagua_rs::geometry::geo_traits::{Transformable, TransformableFrom};
 use jagua_rs::geometry::primitives::SPolygon;
 use rand::Rng;
 use rand::seq::SliceRandom;
@@ -253,7 +253,12 @@ impl Probe {
                 .collect(),
             poles: candidates
                 .iter()
-                .map(|c| c.turns.iter().map(|t| Poles::of(&t.shape)).collect())
+                .map(|c| {
+                    // Each turn's shape with its cut line's lower corner at the origin.
+                    let at_origin = |t: &Turn| t.placement(DVec2::ZERO).compose();
+                    let shape = |t| c.item.shape_cd().transform_clone(&at_origin(t));
+                    c.turns.iter().map(|t| Poles::of(&shape(t))).collect()
+                })
                 .collect(),
             pinned: packing
                 .layout
